@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "command.hpp"
 #include "resotherm/io/column_scan.hpp"
@@ -23,6 +24,8 @@ std::string unit_of(const std::string& column) {
   return {};
 }
 
+std::string shown(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+
 // Median of the steps, from at most ~10^5 of them spread over the record.
 double median_step(const std::vector<double>& t) {
   const std::size_t steps = t.size() - 1;
@@ -31,6 +34,25 @@ double median_step(const std::vector<double>& t) {
   for (std::size_t i = 0; i < steps; i += stride) d.push_back(t[i + 1] - t[i]);
   std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
   return d[d.size() / 2];
+}
+
+// Regular sampling is what every statistic here assumes: a step more than
+// 1 % off the median is a gap or jitter, refused with the line it is on
+// (from `lines` when the input was streamed, else by rescanning the file).
+void check_regular_steps(const std::vector<double>& t, const std::vector<std::size_t>& lines, const std::string& path,
+                         const std::string& tcol) {
+  const double tau0 = median_step(t);
+  for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+    const double step = t[i + 1] - t[i];
+    if (!(tau0 > 0) || !(std::abs(step - tau0) <= 0.01 * tau0)) {
+      const std::size_t line = lines.empty() ? io::data_row_line(path, i + 1) : lines[i + 1];
+      throw io::DataError(
+          fmt::format("{}:{}: column '{}': time step {} s after the previous row differs from the median step {} s by "
+                      "more than 1 %: irregular or gapped sampling; give a gap-free, regularly sampled record (or "
+                      "--rate-hz to ignore the time column)",
+                      shown(path), line, tcol, step, tau0));
+    }
+  }
 }
 
 }  // namespace
@@ -57,26 +79,25 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
     r.tau0_s = 1.0 / *rate_hz;
     r.tau0_source = fmt::format("--rate-hz {}", *rate_hz);
   } else {
-    auto cols = io::scan_columns(path, {*tcol, column});
-    std::vector<double> t = std::move(cols.values[0]);
+    // A file that can be read twice has its time column first only
+    // summarised (the steps' range, not the values): when every step is
+    // within 0.9 % of every other, each is within 1 % of the median and the
+    // row-by-row check would pass, without storing 10^7 times. Otherwise
+    // the column is read again and checked row by row.
+    const bool twice = std::filesystem::is_regular_file(path);
+    io::ColumnScanOptions options;
+    if (twice) options.summarise = {*tcol};
+    auto cols = io::scan_columns(path, {*tcol, column}, options);
     r.y = std::move(cols.values[1]);
-    if (t.size() < 2) throw io::DataError(path + ": one row: a time column needs at least 2 to give the sample interval");
-    const double tau0 = median_step(t);
-    // Regular sampling is what every statistic here assumes: a step more
-    // than 1 % off the median is a gap or jitter, refused.
-    for (std::size_t i = 0; i + 1 < t.size(); ++i) {
-      const double step = t[i + 1] - t[i];
-      if (!(tau0 > 0) || !(std::abs(step - tau0) <= 0.01 * tau0)) {
-        const std::size_t line = io::data_row_line(path, i + 1);
-        throw io::DataError(fmt::format(
-            "{}:{}: column '{}': time step {} s after the previous row differs from the median step {} s by more "
-            "than 1 %: irregular or gapped sampling; give a gap-free, regularly sampled record (or --rate-hz "
-            "to ignore the time column)",
-            path, line, *tcol, step, tau0));
-      }
-    }
+    io::StepSummary steps = cols.steps[0];
+    for (double t : cols.values[0]) steps.add(t);  // when not summarised
+    if (steps.count < 2)
+      throw io::DataError(shown(path) + ": one row: a time column needs at least 2 to give the sample interval");
+    if (!(steps.min_step > 0 && steps.max_step <= 1.009 * steps.min_step))
+      check_regular_steps(twice ? io::scan_columns(path, {*tcol}).values[0] : cols.values[0], cols.line_numbers, path,
+                          *tcol);
     // The mean step over the whole record: more digits than the median.
-    r.tau0_s = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+    r.tau0_s = (steps.last - steps.first) / static_cast<double>(steps.count - 1);
     r.tau0_source = fmt::format("time column '{}'", *tcol);
   }
   return r;

@@ -6,10 +6,11 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <charconv>
-#include <cmath>
+#include <bit>
 #include <cerrno>
 #include <cfloat>
+#include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string_view>
@@ -73,62 +74,23 @@ void huge_page_hint(const void* data, std::size_t bytes) {
   if (e > a) ::madvise(reinterpret_cast<void*>(a), e - a, MADV_HUGEPAGE);
 }
 
-// A fast path for the commonest cells, [-]digits[.digits] with at most 19
-// digits and no exponent, giving the same double as std::from_chars: for
-// w ≤ 2^53 and f ≤ 22 the value w/10^f is one IEEE division of two exact
-// doubles (Clinger), hence correctly rounded. Anything else returns false.
-bool fast_decimal(const char* p, const char* end, double& out, const char*& stop) {
-  static constexpr double pow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                                     1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-  const char* q = p;
-  const bool negative = q < end && *q == '-';
-  if (negative) ++q;
-  std::uint64_t w = 0;
-  int digits = 0;
-  const char* const first = q;
-  while (q < end && static_cast<unsigned>(*q - '0') < 10) {
-    w = w * 10 + static_cast<unsigned>(*q - '0');
-    ++q;
-    ++digits;
-  }
-  if (q == first) return false;
-  int fraction = 0;
-  if (q < end && *q == '.') {
-    const char* const f = ++q;
-    while (q < end && static_cast<unsigned>(*q - '0') < 10) {
-      w = w * 10 + static_cast<unsigned>(*q - '0');
-      ++q;
-      ++digits;
+// The first ',' or '\n' at or after p (end if none), eight bytes at a time.
+const char* delimiter_at_or_after(const char* p, const char* end) {
+  if constexpr (std::endian::native == std::endian::little) {
+    constexpr std::uint64_t ones = 0x0101010101010101ULL;
+    // High bit of each byte set iff the byte is non-zero (no carries across
+    // bytes).
+    const auto nonzero = [](std::uint64_t x) { return ((x & (0x7F * ones)) + 0x7F * ones) | x; };
+    while (end - p >= 8) {
+      std::uint64_t v;
+      std::memcpy(&v, p, 8);
+      const std::uint64_t hit = ~(nonzero(v ^ (',' * ones)) & nonzero(v ^ ('\n' * ones))) & (0x80 * ones);
+      if (hit) return p + std::countr_zero(hit) / 8;
+      p += 8;
     }
-    fraction = static_cast<int>(q - f);
-    if (fraction == 0) return false;
   }
-  if (digits > 19 || fraction > 22) return false;
-  if (q < end && (*q == 'e' || *q == 'E')) return false;
-  double v = 0.0;
-  if (w <= (std::uint64_t{1} << 53)) {
-    v = static_cast<double>(w);
-    if (fraction > 0) v /= pow10[fraction];
-  } else {
-#if defined(__x86_64__) && LDBL_MANT_DIG == 64
-    // 16–19 digits: w is exact in x87 long double (64-bit mantissa), so is
-    // 10^f, and their quotient is within half a long-double ulp of the true
-    // value. Rounding it to double is then correct unless it sits within one
-    // long-double ulp of a double halfway point (low 11 bits near 0x400):
-    // those few go to from_chars.
-    const long double ld = static_cast<long double>(w) / static_cast<long double>(pow10[fraction]);
-    std::uint64_t mantissa = 0;
-    std::memcpy(&mantissa, &ld, sizeof mantissa);
-    const std::uint64_t low = mantissa & 0x7FF;
-    if (low >= 0x3FF && low <= 0x401) return false;
-    v = static_cast<double>(ld);
-#else
-    return false;
-#endif
-  }
-  out = negative ? -v : v;
-  stop = q;
-  return true;
+  while (p < end && *p != ',' && *p != '\n') ++p;
+  return p;
 }
 
 std::size_t line_number_of(const char* base, std::size_t pos) {
@@ -147,11 +109,25 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   if (names.empty()) throw DataError(path + ": no columns asked for");
   ScannedColumns out;
   out.names = names;
+  std::vector<char> summarised(names.size(), 0);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    summarised[i] = std::find(options.summarise.begin(), options.summarise.end(), names[i]) != options.summarise.end();
+  out.steps.resize(names.size());
   auto stream = [&] {  // stdin, a pipe, an empty file: the streaming reader
     ColumnTable t = read_columns(path, names);
     out.header = names;
     out.values = std::move(t.values);
-    for (auto& v : out.values) v.reserve(v.size() + options.reserve_extra);
+    out.row_count = t.rows();
+    out.line_numbers = std::move(t.line_numbers);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      std::vector<double>& v = out.values[i];
+      if (summarised[i]) {
+        for (double x : v) out.steps[i].add(x);
+        std::vector<double>().swap(v);
+      } else {
+        v.reserve(v.size() + options.reserve_extra);
+      }
+    }
     return out;
   };
   if (path == "-") return stream();
@@ -219,6 +195,8 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
     huge_page_hint(blocks.back().data(), rows * sizeof(double));
   };
   std::vector<Fault> faults(threads);
+  std::vector<std::vector<StepSummary>> steps(threads, std::vector<StepSummary>(names.size()));
+  std::vector<std::size_t> rows(threads, 0);
 
   // One pass per line: a wanted cell is read by from_chars straight from the
   // mapping, which also finds its end; anything unusual (blanks, '+', a bad
@@ -228,6 +206,13 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   // whole lines from it.
   auto work = [&](unsigned t) {
     std::vector<Blocks>& mine = parts[t];
+    const auto keep = [&mine, &summary = steps[t], &summarised](int target, double v) {
+      const auto k = static_cast<std::size_t>(target);
+      if (summarised[k])
+        summary[k].add(v);
+      else
+        mine[k].back().push_back(v);
+    };
     // the first thread's one block grows (push_back) if the estimate was short
     const std::size_t limit = t == 0 ? static_cast<std::size_t>(-1) : block_rows;
     std::size_t in_block = limit;  // rows in the current blocks
@@ -243,7 +228,8 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
         }
         const char* const line = p;
         if (in_block == limit) {
-          for (auto& blocks : mine) new_block(blocks, t == 0 ? first_rows : block_rows);
+          for (std::size_t k = 0; k < mine.size(); ++k)
+            if (!summarised[k]) new_block(mine[k], t == 0 ? first_rows : block_rows);
           in_block = 0;
         }
         std::size_t field = 0;
@@ -253,23 +239,16 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
           bool parsed = false;
           if (target >= 0) {
             double v = 0.0;
-            const char* ptr = p;
-            std::errc ec = std::errc();
-            if (!fast_decimal(p, end, v, ptr)) {
-              auto res = std::from_chars(p, end, v);
-              ptr = res.ptr;
-              ec = res.ec;
-            }
-            const bool at_end = ptr == end || *ptr == ',' || *ptr == '\n' ||
-                                (*ptr == '\r' && (ptr + 1 == end || ptr[1] == '\n'));
+            const auto [ptr, ec] = std::from_chars(p, end, v);
+            const bool at_end =
+                ptr == end || *ptr == ',' || *ptr == '\n' || (*ptr == '\r' && (ptr + 1 == end || ptr[1] == '\n'));
             if (ec == std::errc() && ptr != p && at_end && std::isfinite(v) && *p != '+') {
-              mine[static_cast<std::size_t>(target)].back().push_back(v);
+              keep(target, v);
               p = ptr;
               parsed = true;
             }
           }
-          if (!parsed)
-            while (p < end && *p != ',' && *p != '\n') ++p;
+          if (!parsed) p = delimiter_at_or_after(p, end);
           if (target >= 0 && !parsed) {
             const char* cell_end = p;
             if (cell_end > cell && cell_end[-1] == '\r' && (p == end || *p == '\n')) --cell_end;
@@ -278,12 +257,12 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
             if (n.problem != NumberProblem::none) {
               const std::string shown = printable(text);
               faults[t] = {at(line), at(cell),
-                           "column '" + out.header[field] + "': " +
-                               (n.problem == NumberProblem::empty ? std::string("cell ") : "'" + shown + "' ") +
+                           "column '" + out.header[field] +
+                               "': " + (n.problem == NumberProblem::empty ? std::string("cell ") : "'" + shown + "' ") +
                                std::string(describe(n.problem))};
               return false;
             }
-            mine[static_cast<std::size_t>(target)].back().push_back(n.value);
+            keep(target, n.value);
           }
           if (p < end && *p == '\r' && (p + 1 == end || p[1] == '\n')) ++p;
           ++field;
@@ -300,13 +279,16 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
           return false;
         }
         ++in_block;
+        ++rows[t];
       }
       return true;
     };
-    constexpr std::size_t chunk = std::size_t{4} << 20;
+    // Small enough to stay in L2 between the copy and the parse, and few
+    // fresh pages to fault in (each costs ~20 µs on a VM).
+    constexpr std::size_t chunk = std::size_t{256} << 10;
     std::vector<char> buf(2 * chunk);
-    std::size_t read_pos = cut[t];      // file offset of the next byte to read
-    std::size_t carry = 0;         // bytes of a partial line kept at buf's start
+    std::size_t read_pos = cut[t];  // file offset of the next byte to read
+    std::size_t carry = 0;          // bytes of a partial line kept at buf's start
     while (read_pos < cut[t + 1]) {
       const std::size_t want = std::min(chunk, cut[t + 1] - read_pos);
       if (buf.size() < carry + want) buf.resize(2 * (carry + want));  // a line longer than a chunk
@@ -315,7 +297,8 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
         const ssize_t r = ::pread(fd, buf.data() + carry + got, want - got, static_cast<off_t>(read_pos + got));
         if (r < 0 && errno == EINTR) continue;
         if (r <= 0) {
-          faults[t] = {read_pos, read_pos, std::string("cannot read: ") + (r < 0 ? std::strerror(errno) : "file shrank")};
+          faults[t] = {read_pos, read_pos,
+                       std::string("cannot read: ") + (r < 0 ? std::strerror(errno) : "file shrank")};
           return;
         }
         got += static_cast<std::size_t>(r);
@@ -347,10 +330,14 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
                       (whole_row ? "" : ":" + std::to_string(f.cell_pos - f.line_pos + 1)) + ": " + f.what);
     }
   std::size_t total = 0;
-  for (unsigned t = 0; t < threads; ++t)
-    for (const auto& b : parts[t][0]) total += b.size();
+  for (unsigned t = 0; t < threads; ++t) total += rows[t];
+  out.row_count = total;
   out.values.resize(names.size());
   for (std::size_t k = 0; k < names.size(); ++k) {
+    if (summarised[k]) {
+      for (unsigned t = 0; t < threads; ++t) out.steps[k].append(steps[t][k]);
+      continue;
+    }
     std::vector<double>& v = out.values[k];
     if (!parts[0][k].empty()) v = std::move(parts[0][k].front());
     if (v.capacity() < total + options.reserve_extra) {
@@ -368,6 +355,30 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   }
   if (total == 0) throw DataError(path + ": header only, no data rows");
   return out;
+}
+
+void StepSummary::add(double v) noexcept {
+  if (count > 0) {
+    min_step = std::min(min_step, v - last);
+    max_step = std::max(max_step, v - last);
+  } else {
+    first = v;
+  }
+  last = v;
+  ++count;
+}
+
+void StepSummary::append(const StepSummary& later) noexcept {
+  if (later.count == 0) return;
+  if (count == 0) {
+    *this = later;
+    return;
+  }
+  const double joint = later.first - last;  // the step across the boundary
+  min_step = std::min({min_step, joint, later.min_step});
+  max_step = std::max({max_step, joint, later.max_step});
+  last = later.last;
+  count += later.count;
 }
 
 std::size_t data_row_line(const std::string& path, std::size_t row) {

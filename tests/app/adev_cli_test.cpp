@@ -25,6 +25,12 @@ std::string phase_dat_csv(const std::filesystem::path& dir) {
   return path.string();
 }
 
+std::string fmt_time(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", t);
+  return buf;
+}
+
 TEST(AdevCli, JsonHasTheContractKeysAndStable32sNumbers) {
   const auto dir = scratch_dir();
   const auto csv = phase_dat_csv(dir);
@@ -66,6 +72,38 @@ TEST(AdevCli, RefusesAGappedTimeColumnNamingTheLine) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("gap.csv:5: column 'time_s': time step 2 s"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("irregular or gapped"), std::string::npos) << r.err;
+}
+
+// Jitter of about ±0.5 % around the median step is accepted (every step
+// within 1 % of the median), a single step 1.6 % off is refused: from a file
+// (whose time column is first only summarised) and from stdin (stored) alike.
+// Steps are multiples of 2^-10 s so the times, and the step named, are exact.
+TEST(AdevCli, AcceptsJitterWithinOnePercentAndRefusesMore) {
+  const auto dir = scratch_dir();
+  auto csv = [](double odd_step) {
+    const double steps[] = {1019.0 / 1024, 1.0, 1029.0 / 1024, 1.0};
+    std::string text = "time_s,rate_dph\n";
+    double t = 0;
+    for (int i = 0; i < 64; ++i) {
+      text += fmt_time(t) + "," + std::to_string(i % 5) + "\n";
+      t += i == 40 ? odd_step : steps[i % 4];
+    }
+    return text;
+  };
+  write_file(dir / "jitter.csv", csv(1.0));
+  const auto ok = run_resotherm("adev --input " + (dir / "jitter.csv").string() + " --json");
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  EXPECT_NEAR(nlohmann::json::parse(ok.out)["tau0_s"].get<double>(), 1.0, 1e-3);
+  EXPECT_EQ(run_resotherm("adev --input - --json", csv(1.0)).status, 0);
+
+  write_file(dir / "odd.csv", csv(1040.0 / 1024));
+  const auto from_file = run_resotherm("adev --input " + (dir / "odd.csv").string());
+  const auto from_stdin = run_resotherm("adev --input -", csv(1040.0 / 1024));
+  for (const auto& [r, where] :
+       {std::pair{from_file, (dir / "odd.csv").string()}, std::pair{from_stdin, std::string("<stdin>")}}) {
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find(where + ":43: column 'time_s': time step 1.015625 s"), std::string::npos) << r.err;
+  }
 }
 
 TEST(AdevCli, AsksForTheSampleIntervalWhenThereIsNoTimeColumn) {

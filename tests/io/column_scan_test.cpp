@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -89,6 +90,42 @@ TEST(ColumnScan, NumbersAreExactlyWhatFromCharsReads) {
       ADD_FAILURE() << cells[i] << " read as " << s.values[0][i];
   }
   EXPECT_EQ(wrong, 0u);
+}
+
+// A summarised column keeps no values, only its count, ends and the range
+// of its steps: the same as computed from the stored column, across the
+// threads' boundary too.
+TEST(ColumnScan, ASummarisedColumnGivesTheRangeOfItsSteps) {
+  const auto dir = test::scratch_dir();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+  std::string text = "t,y\n";
+  double t = 0;
+  for (int i = 0; i < 100000; ++i) {
+    text += std::to_string(t) + "," + std::to_string(i) + "\n";
+    t += 1.0 + jitter(rng);
+  }
+  test::write_file(dir / "t.csv", text);
+  const std::string path = (dir / "t.csv").string();
+  const auto s = scan_columns(path, {"y", "t"}, {.summarise = {"t"}});
+  const auto stored = scan_columns(path, {"t"});
+  ASSERT_EQ(s.rows(), 100000u);
+  EXPECT_TRUE(s.values[1].empty());
+  EXPECT_EQ(s.values[0].size(), 100000u);
+  const std::vector<double>& v = stored.values[0];
+  StepSummary want;
+  want.first = v.front();
+  want.last = v.back();
+  for (std::size_t i = 0; i + 1 < v.size(); ++i) {
+    want.min_step = std::min(want.min_step, v[i + 1] - v[i]);
+    want.max_step = std::max(want.max_step, v[i + 1] - v[i]);
+  }
+  EXPECT_EQ(s.steps[1].count, 100000u);
+  EXPECT_EQ(s.steps[1].first, want.first);
+  EXPECT_EQ(s.steps[1].last, want.last);
+  EXPECT_EQ(s.steps[1].min_step, want.min_step);
+  EXPECT_EQ(s.steps[1].max_step, want.max_step);
+  EXPECT_EQ(s.steps[0].count, 0u);  // not summarised
 }
 
 TEST(ColumnScan, ShortRowsAndMissingColumnsAreErrors) {

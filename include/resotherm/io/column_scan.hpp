@@ -10,28 +10,46 @@
 // "file:line:col: column 'x': ...". "-" or a non-regular file falls back to
 // read_columns.
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace resotherm::io {
 
+// A column seen only through the steps between consecutive rows: enough to
+// check a time column's sampling without storing it (10^7 rows: 80 MB and
+// their page faults saved).
+struct StepSummary {
+  std::size_t count = 0;  // values
+  double first = 0.0, last = 0.0;
+  double min_step = std::numeric_limits<double>::infinity();  // of value[i+1] − value[i]
+  double max_step = -std::numeric_limits<double>::infinity();
+  void add(double v) noexcept;
+  void append(const StepSummary& later) noexcept;  // the rows after these
+};
+
 struct ScannedColumns {
   std::vector<std::string> header;          // every column of the file (streamed input: the names asked for)
   std::vector<std::string> names;           // as requested
-  std::vector<std::vector<double>> values;  // values[i] is column names[i]
-  std::size_t rows() const noexcept { return values.empty() ? 0 : values[0].size(); }
+  std::vector<std::vector<double>> values;  // values[i] is column names[i] (empty if summarised)
+  std::vector<StepSummary> steps;           // steps[i]: column names[i] if summarised (else empty)
+  std::vector<std::size_t> line_numbers;    // streamed input only (a file has data_row_line)
+  std::size_t row_count = 0;
+  std::size_t rows() const noexcept { return row_count; }
 };
 
 struct ColumnScanOptions {
-  unsigned threads = 2;        // parsing threads (0 = hardware concurrency)
-  std::size_t reserve_extra = 1;  // spare capacity per column (the Allan sums need N + 1)
+  unsigned threads = 2;                // parsing threads (0 = hardware concurrency)
+  std::size_t reserve_extra = 1;       // spare capacity per column (the Allan sums need N + 1)
+  std::vector<std::string> summarise;  // of the names: read as a StepSummary, values not kept
 };
 
 ScannedColumns scan_columns(const std::string& path, const std::vector<std::string>& names,
                             const ColumnScanOptions& options = {});
 
 // The file line (1-based) of data row `row` (0-based), for messages about a
-// row found wrong after reading (a gap in a time column, say). Rescans.
+// row found wrong after reading (a gap in a time column, say). Rescans, so
+// not for "-": streamed input has ScannedColumns::line_numbers instead.
 std::size_t data_row_line(const std::string& path, std::size_t row);
 
 // The header of a CSV file (after `#` comment lines).
