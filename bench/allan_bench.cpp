@@ -66,6 +66,22 @@ void CentringOnly(benchmark::State& state) {
 }
 BENCHMARK(CentringOnly)->Arg(10000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// What `resotherm adev` does: the record's own storage becomes the sums
+// (the copy of the record is made outside the timing).
+void CentringOnlyInPlace(benchmark::State& state) {
+  const auto y = record(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::vector<double> copy;
+    copy.reserve(y.size() + 1);
+    copy.assign(y.begin(), y.end());
+    state.ResumeTiming();
+    auto p = centred_phase(std::move(copy), 1.0);
+    benchmark::DoNotOptimize(p.sums.data());
+  }
+}
+BENCHMARK(CentringOnlyInPlace)->Arg(10000000)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void OadevOctaveSumsOnly(benchmark::State& state) {
   const auto y = record(static_cast<std::size_t>(state.range(0)));
   const auto p = centred_phase(y, 1.0);

@@ -59,8 +59,9 @@ int run_adev(const AdevArgs& a) {
     throw UsageError(std::string("--taus: ") + e.what());
   }
   const auto t_read = std::chrono::steady_clock::now();
-  const RateRecord rec = read_rate_record(a.source);
+  RateRecord rec = read_rate_record(a.source);  // not const: centring takes rec.y's storage
   const double read_s = seconds_since(t_read);
+  const nlohmann::json provenance = provenance_json(rec);  // while rec.y still holds the samples
   const auto t_compute = std::chrono::steady_clock::now();
   const std::size_t n = rec.y.size();
   std::vector<std::size_t> m;
@@ -94,7 +95,7 @@ int run_adev(const AdevArgs& a) {
                read_s, seconds_since(t_compute), centre_s, deviation_s, noise_s, intervals_s);
 
   if (a.json) {
-    nlohmann::json j = provenance_json(rec);
+    nlohmann::json j = provenance;
     j["stat"] = sname;
     j["statistic"] = long_name(stat);
     j["mean"] = phase.mean;

@@ -1,13 +1,13 @@
 #include "resotherm/analysis/allan_deviation.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <thread>
 
 #include "resotherm/analysis/all_tau_sums.hpp"
+#include "parallel_for.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -125,23 +125,7 @@ unsigned thread_count(const DeviationOptions& o, std::size_t jobs) {
   return static_cast<unsigned>(std::min<std::size_t>(t, std::max<std::size_t>(jobs, 1)));
 }
 
-// Runs job(i) for i = 0..count-1 on the worker threads, largest work first
-// is not needed: every m costs about N.
-template <class Job>
-void parallel_for(std::size_t count, unsigned threads, Job job) {
-  if (threads <= 1) {
-    for (std::size_t i = 0; i < count; ++i) job(i);
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < count;) job(i);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
-}
+using detail::parallel_for;
 
 }  // namespace
 

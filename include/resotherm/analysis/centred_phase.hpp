@@ -4,10 +4,16 @@
 // eq. (5): x is the running sum of y·τ0).
 //
 // Exactness: a large mean would swamp the second differences of the running
-// sum, so the mean is removed first (two long-double passes), and the running
-// sum is accumulated in long double before being rounded to double. With the
-// mean 100× the noise and 10^8 samples the stored sums then keep ~12 digits
-// of every difference (see docs/benchmarks.md and the large-mean test).
+// sum, so the mean is removed first (shift + Σ(y − shift)/N with a shift on
+// the data's scale, long-double block totals), and the running sum is
+// accumulated in long double block bases with short double sums within a
+// block before being rounded to double. With the mean 100× the noise and
+// 10^8 samples the stored sums then keep ~12 digits of every difference
+// (see docs/benchmarks.md and the large-mean test).
+//
+// From 2^18 samples both passes (the mean's sum, then the running sum) are
+// split into one part per hardware thread; every part's running sum starts
+// from its long-double base, known from the first pass.
 #include <cstddef>
 #include <span>
 #include <vector>

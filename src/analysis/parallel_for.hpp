@@ -1,0 +1,40 @@
+#pragma once
+// Internal to the analysis module: the one thread helper its long loops
+// share (no global state: threads are started and joined per call).
+#include <algorithm>
+#include <atomic>
+#include <cstddef>
+#include <thread>
+#include <vector>
+
+namespace resotherm::analysis::detail {
+
+// Runs job(i) for i = 0..count-1 on `threads` threads (the caller's among
+// them), each taking the next i not yet taken.
+template <class Job>
+void parallel_for(std::size_t count, unsigned threads, Job job) {
+  if (threads <= 1 || count <= 1) {
+    for (std::size_t i = 0; i < count; ++i) job(i);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < count;) job(i);
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads && t < count; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+}
+
+// Threads for one pass over n samples: a single one below 2^18 samples
+// (starting a thread costs ~50 µs, as much as such a pass), else one per
+// hardware thread, each given at least 2^17 samples.
+inline unsigned threads_for_samples(std::size_t n) {
+  constexpr std::size_t parallel_from = std::size_t{1} << 18;
+  if (n < parallel_from) return 1;
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  return static_cast<unsigned>(std::min<std::size_t>(hw, n >> 17));
+}
+
+}  // namespace resotherm::analysis::detail
