@@ -206,20 +206,47 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   // whole lines from it.
   auto work = [&](unsigned t) {
     std::vector<Blocks>& mine = parts[t];
-    const auto keep = [&mine, &summary = steps[t], &summarised](int target, double v) {
-      const auto k = static_cast<std::size_t>(target);
-      if (summarised[k])
-        summary[k].add(v);
-      else
-        mine[k].back().push_back(v);
-    };
-    // the first thread's one block grows (push_back) if the estimate was short
+    // the first thread's one block grows if the estimate was short
     const std::size_t limit = t == 0 ? static_cast<std::size_t>(-1) : block_rows;
     std::size_t in_block = limit;  // rows in the current blocks
+    // Cells are staged per column and moved on in bulk: the parsing loop
+    // then keeps its counters and pointers in registers (across the opaque
+    // from_chars call, state reachable from memory is stored and reloaded
+    // per cell: that was about a third of the reading time).
+    constexpr std::size_t stage_rows = 1024;
+    std::vector<double> stage(names.size() * stage_rows);
+    auto flush = [&](std::size_t count) {
+      rows[t] += count;
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        const double* v = stage.data() + k * stage_rows;
+        if (!summarised[k]) continue;
+        StepSummary s = steps[t][k];
+        for (std::size_t i = 0; i < count; ++i) s.add(v[i]);
+        steps[t][k] = s;
+      }
+      for (std::size_t done = 0; done < count;) {
+        if (in_block == limit) {
+          for (std::size_t k = 0; k < names.size(); ++k)
+            if (!summarised[k]) new_block(mine[k], t == 0 ? first_rows : block_rows);
+          in_block = 0;
+        }
+        const std::size_t take = std::min(count - done, limit - in_block);
+        for (std::size_t k = 0; k < names.size(); ++k) {
+          const double* v = stage.data() + k * stage_rows + done;
+          if (!summarised[k]) mine[k].back().insert(mine[k].back().end(), v, v + take);
+        }
+        in_block += take;
+        done += take;
+      }
+    };
     // Parses the whole lines of [p, end); `off` is the file offset of p.
     auto parse = [&](const char* p, const char* const end, std::size_t off) -> bool {
       const char* const origin = p;
       auto at = [&](const char* q) { return off + static_cast<std::size_t>(q - origin); };
+      double* const staged_values = stage.data();
+      const int* const slots = slot.data();
+      const std::size_t fields = ncols;
+      std::size_t staged = 0;  // rows in the stage
       while (p < end) {
         if (*p == '\n' || (*p == '\r' && p + 1 < end && p[1] == '\n') || *p == '#') {  // blank or comment
           const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
@@ -227,23 +254,17 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
           continue;
         }
         const char* const line = p;
-        if (in_block == limit) {
-          for (std::size_t k = 0; k < mine.size(); ++k)
-            if (!summarised[k]) new_block(mine[k], t == 0 ? first_rows : block_rows);
-          in_block = 0;
-        }
         std::size_t field = 0;
         for (;;) {
           const char* const cell = p;
-          const int target = field < ncols ? slot[field] : -1;
+          const int target = field < fields ? slots[field] : -1;
           bool parsed = false;
+          double v = 0.0;
           if (target >= 0) {
-            double v = 0.0;
             const auto [ptr, ec] = std::from_chars(p, end, v);
             const bool at_end =
                 ptr == end || *ptr == ',' || *ptr == '\n' || (*ptr == '\r' && (ptr + 1 == end || ptr[1] == '\n'));
             if (ec == std::errc() && ptr != p && at_end && std::isfinite(v) && *p != '+') {
-              keep(target, v);
               p = ptr;
               parsed = true;
             }
@@ -262,8 +283,9 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
                                std::string(describe(n.problem))};
               return false;
             }
-            keep(target, n.value);
+            v = n.value;
           }
+          if (target >= 0) staged_values[static_cast<std::size_t>(target) * stage_rows + staged] = v;
           if (p < end && *p == '\r' && (p + 1 == end || p[1] == '\n')) ++p;
           ++field;
           if (p < end && *p == ',') {
@@ -273,14 +295,17 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
           break;
         }
         if (p < end) ++p;  // the '\n'
-        if (field != ncols) {
+        if (field != fields) {
           faults[t] = {at(line), at(line),
-                       "row has " + std::to_string(field) + " cells, the header has " + std::to_string(ncols)};
+                       "row has " + std::to_string(field) + " cells, the header has " + std::to_string(fields)};
           return false;
         }
-        ++in_block;
-        ++rows[t];
+        if (++staged == stage_rows) {
+          flush(staged);
+          staged = 0;
+        }
       }
+      flush(staged);
       return true;
     };
     // Small enough to stay in L2 between the copy and the parse, and few
