@@ -4,8 +4,10 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
-#include <thread>
+
+#include "parallel_for.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -205,127 +207,215 @@ struct SeriesMoments {
 };
 
 constexpr std::size_t max_differences = 2;
+constexpr std::size_t max_levels = max_differences + 1;
 
-// State of one averaging factor across the two sweeps: the drift line's
-// moments, then the lag-1 moments after d = 0 … d_max differences. The
-// block means are v_k = (S[(k+1)m] − S[km])/m (the removed mean ȳ changes
-// none of the statistics).
-struct Lag1Moments {
-  std::size_t m, points, levels;
-  std::size_t next = 0;  // next block to take in the current sweep
-  double inv_m, t_mean, sum_v = 0, sum_tv = 0, v_mean = 0, slope = 0;
-  std::array<SeriesMoments, max_differences + 1> level{};
-
-  Lag1Moments(std::size_t m_, std::size_t points_, int d_max)
-      : m(m_), points(points_), levels(static_cast<std::size_t>(std::clamp(d_max, 0, 2)) + 1),
-        inv_m(1.0 / static_cast<double>(m_)), t_mean((static_cast<double>(points_) - 1) / 2) {}
-
-  double mean_at(const double* sums, std::size_t k) const noexcept {
-    return (sums[(k + 1) * m] - sums[k * m]) * inv_m;
+// Least-squares slope, per sample, of the rates' coarse block means
+// V_j = (S[(j+1)M] − S[jM])/M, j < J (≤ 4096 of them, M = N/J samples
+// each), fitted over the blocks inside the first `span` samples. It only
+// has to be close: it takes most of a drift out of the moments below before
+// the exact line is removed, so the removal cancels little.
+struct CoarseMeans {
+  std::size_t block = 1;
+  std::vector<double> v;
+  explicit CoarseMeans(std::span<const double> sums) {
+    const std::size_t n = sums.size() - 1;
+    const std::size_t count = std::min<std::size_t>(n, 4096);
+    block = n / count;
+    v.resize(count);
+    for (std::size_t j = 0; j < count; ++j)
+      v[j] = (sums[(j + 1) * block] - sums[j * block]) / static_cast<double>(block);
   }
-  // Sweep 1: Σv and Σtv (Σt = 0 exactly, half-integers: Σt(v − v̄) = Σtv).
-  // Two lanes (even, odd k) halve the add latency chains; locals, since
-  // stores into members could alias the sums.
-  void add_line_points(const double* sums, std::size_t k0, std::size_t k1) noexcept {
-    double sv[2] = {0, 0}, stv[2] = {0, 0};
-    std::size_t k = k0;
-    for (; k + 2 <= k1; k += 2)
-      for (std::size_t lane = 0; lane < 2; ++lane) {
-        const double v = mean_at(sums, k + lane);
-        sv[lane] += v;
-        stv[lane] += (static_cast<double>(k + lane) - t_mean) * v;
-      }
-    if (k < k1) {
-      const double v = mean_at(sums, k);
-      sv[0] += v;
-      stv[0] += (static_cast<double>(k) - t_mean) * v;
+  double slope_per_sample(std::size_t span) const noexcept {
+    const std::size_t count = std::min(v.size(), span / block);
+    if (count < 2) return 0;
+    const double t_mean = (static_cast<double>(count) - 1) / 2;
+    double stv = 0, stt = 0;
+    for (std::size_t j = 0; j < count; ++j) {
+      const double t = static_cast<double>(j) - t_mean;
+      stv += t * v[j];
+      stt += t * t;
     }
-    sum_v += sv[0] + sv[1];
-    sum_tv += stv[0] + stv[1];
-  }
-  void fit_line() noexcept {
-    const double n = static_cast<double>(points);
-    v_mean = sum_v / n;
-    const double stt = n * (n * n - 1) / 12;  // Σ t² of the centred indices
-    slope = stt > 0 ? sum_tv / stt : 0;
-  }
-  // Sweep 2: the detrended x, then its differences (later − earlier), each
-  // into its level; level d's first point is block d. Two lanes as above.
-  template <std::size_t L>
-  void add_detrended_points(const double* sums, std::size_t k0, std::size_t k1) noexcept {
-    double sum[2][L] = {}, sq[2][L] = {}, lag[2][L] = {}, last[L];
-    for (std::size_t d = 0; d < L; ++d) last[d] = level[d].last;
-    const auto detrended = [&](std::size_t k) {
-      return mean_at(sums, k) - (v_mean + slope * (static_cast<double>(k) - t_mean));
-    };
-    std::size_t k = k0;
-    for (; k < k1 && k < L; ++k) {  // the levels' first points
-      double x = detrended(k);
-      for (std::size_t d = 0; d < L && d <= k; ++d) {
-        if (k == d) level[d].first = x;
-        else lag[0][d] += last[d] * x;
-        sum[0][d] += x;
-        sq[0][d] += x * x;
-        const double prev = last[d];
-        last[d] = x;
-        x -= prev;
-      }
-    }
-    const auto step = [&](std::size_t kk, std::size_t lane) {
-      double x = detrended(kk);
-      for (std::size_t d = 0; d < L; ++d) {
-        lag[lane][d] += last[d] * x;
-        sum[lane][d] += x;
-        sq[lane][d] += x * x;
-        const double prev = last[d];
-        last[d] = x;
-        x -= prev;
-      }
-    };
-    for (; k + 2 <= k1; k += 2) {
-      step(k, 0);
-      step(k + 1, 1);
-    }
-    if (k < k1) step(k, 0);
-    for (std::size_t d = 0; d < L; ++d) {
-      level[d].sum += sum[0][d] + sum[1][d];
-      level[d].sum_sq += sq[0][d] + sq[1][d];
-      level[d].sum_lag += lag[0][d] + lag[1][d];
-      level[d].last = last[d];
-      level[d].count = k1 > d ? k1 - d : 0;
-    }
-  }
-  void add_detrended(const double* sums, std::size_t k0, std::size_t k1) noexcept {
-    if (levels == 1) add_detrended_points<1>(sums, k0, k1);
-    else if (levels == 2) add_detrended_points<2>(sums, k0, k1);
-    else add_detrended_points<3>(sums, k0, k1);
-  }
-  NoiseEstimate estimate(int d_max) const noexcept {
-    for (int d = 0;; ++d) {
-      const auto& s = level[static_cast<std::size_t>(d)];
-      const double r1 = s.lag1_autocorrelation();
-      const double delta = r1 / (1 + r1);
-      if (delta < 0.25 || d >= d_max || static_cast<std::size_t>(d) + 1 >= levels || s.count < 4)
-        return lag1_estimate(m, d, delta, d_max);
-    }
+    return stv / stt / static_cast<double>(block);
   }
 };
 
-// Visits every averaging factor's block means in order, the sums read in
-// chunks that stay in cache while every factor takes the blocks ending in
-// the chunk: one pass over memory for all τ.
-template <class Visit>
-void sweep(std::span<const double> sums, std::span<Lag1Moments> states, Visit visit) {
-  constexpr std::size_t chunk = std::size_t{1} << 15;
-  for (auto& s : states) s.next = 0;
-  const std::size_t n = sums.empty() ? 0 : sums.size() - 1;
-  for (std::size_t end = 0; end < n;) {
-    end = std::min(n, end + chunk);
-    for (auto& s : states) {
-      const std::size_t k1 = std::min(s.points, end / s.m);
-      if (k1 > s.next) visit(s, sums.data(), s.next, k1);
-      s.next = std::max(s.next, k1);
+// One lag-1 averaging factor, fixed before the sweep. Its block means are
+// v_k = (S[(k+1)m] − S[km])/m, k < points (the removed mean ȳ changes none
+// of the statistics); the sweep takes moments of
+//   u_k = v_k − (mean_v + provisional_slope·t_k),  t_k = k − (points − 1)/2,
+// with mean_v = Σv/points exact from the telescoping sum and the slope from
+// the coarse means; the least-squares line of u is removed afterwards.
+struct Lag1Factor {
+  std::size_t m, points, levels;
+  double inv_m, t_mean, mean_v, slope;
+
+  Lag1Factor(std::span<const double> sums, const CoarseMeans& coarse, std::size_t m_, int d_max)
+      : m(m_), points((sums.size() - 1) / m_),
+        levels(static_cast<std::size_t>(std::clamp(d_max, 0, static_cast<int>(max_differences))) + 1),
+        inv_m(1.0 / static_cast<double>(m_)), t_mean((static_cast<double>(points) - 1) / 2),
+        mean_v((sums[points * m] - sums[0]) / static_cast<double>(points * m)),
+        slope(coarse.slope_per_sample(points * m) * static_cast<double>(m)) {}
+};
+
+// Moments of u (level 0) and of its d-th differences (levels d = 1, 2;
+// later − earlier, level d's first point at block d) over one thread's
+// blocks [k_begin, k_end): Σx, Σx², Σx_k·x_{k+1} (the pair straddling
+// k_begin included), level 0 also Σt·u. `last` carries each level's latest
+// point between chunks. Ranges of the same factor add up (see combine()).
+struct Lag1Partial {
+  std::size_t k_begin = 0, k_end = 0, next = 0;
+  double sum_tu = 0;
+  std::array<double, max_levels> sum{}, sum_sq{}, sum_lag{}, first{}, last{};
+};
+
+template <std::size_t L>
+void add_blocks(const Lag1Factor& f, Lag1Partial& p, const double* sums, std::size_t k0, std::size_t k1) noexcept {
+  // Locals (two lanes, even and odd k, halving the add latency chains):
+  // stores into p could alias the sums.
+  double sum[2][L] = {}, sq[2][L] = {}, lag[2][L] = {}, tu[2] = {0, 0}, last[L];
+  for (std::size_t d = 0; d < L; ++d) last[d] = p.last[d];
+  const std::size_t m = f.m;
+  const double inv_m = f.inv_m, mean_v = f.mean_v, slope = f.slope;
+  double t = static_cast<double>(k0) - f.t_mean;  // exact: half-integers ≪ 2^53
+  double s_prev = sums[k0 * m];
+  std::size_t k = k0;
+  const auto u_next = [&] {
+    const double s_next = sums[(k + 1) * m];
+    const double u = (s_next - s_prev) * inv_m - (mean_v + slope * t);
+    s_prev = s_next;
+    return u;
+  };
+  for (; k < k1 && k < L; ++k, t += 1) {  // the levels' first points (thread 0 only)
+    double x = u_next();
+    tu[0] += t * x;
+    for (std::size_t d = 0; d < L && d <= k; ++d) {
+      if (k == d) p.first[d] = x;
+      else lag[0][d] += last[d] * x;
+      sum[0][d] += x;
+      sq[0][d] += x * x;
+      const double prev = last[d];
+      last[d] = x;
+      x -= prev;
     }
+  }
+  const auto step = [&](std::size_t lane) {
+    double x = u_next();
+    tu[lane] += t * x;
+    for (std::size_t d = 0; d < L; ++d) {
+      lag[lane][d] += last[d] * x;
+      sum[lane][d] += x;
+      sq[lane][d] += x * x;
+      const double prev = last[d];
+      last[d] = x;
+      x -= prev;
+    }
+    ++k;
+    t += 1;
+  };
+  while (k + 2 <= k1) {
+    step(0);
+    step(1);
+  }
+  if (k < k1) step(0);
+  p.sum_tu += tu[0] + tu[1];
+  for (std::size_t d = 0; d < L; ++d) {
+    p.sum[d] += sum[0][d] + sum[1][d];
+    p.sum_sq[d] += sq[0][d] + sq[1][d];
+    p.sum_lag[d] += lag[0][d] + lag[1][d];
+    p.last[d] = last[d];
+  }
+}
+
+void add_blocks(const Lag1Factor& f, Lag1Partial& p, const double* sums, std::size_t k0, std::size_t k1) noexcept {
+  if (f.levels == 1) add_blocks<1>(f, p, sums, k0, k1);
+  else if (f.levels == 2) add_blocks<2>(f, p, sums, k0, k1);
+  else add_blocks<3>(f, p, sums, k0, k1);
+}
+
+// A range starting past the first points (k_begin ≥ levels) first runs the
+// difference cascade over the `levels` blocks before it, so `last` holds
+// every level's point at k_begin − 1.
+void start_range(const Lag1Factor& f, Lag1Partial& p, const double* sums) noexcept {
+  p.next = p.k_begin;
+  if (p.k_begin == 0) return;
+  for (std::size_t k = p.k_begin - f.levels; k < p.k_begin; ++k) {
+    double x = (sums[(k + 1) * f.m] - sums[k * f.m]) * f.inv_m -
+               (f.mean_v + f.slope * (static_cast<double>(k) - f.t_mean));
+    for (std::size_t d = 0; d < f.levels; ++d) {
+      const double prev = p.last[d];
+      p.last[d] = x;
+      x -= prev;
+    }
+  }
+}
+
+// One thread's share: samples [s0, s1) read in chunks that stay in cache
+// while every factor takes its blocks ending in the chunk (one pass over
+// memory for all τ); each factor's last range ends at its last block.
+void sweep(std::span<const double> sums, std::span<const Lag1Factor> factors, std::span<Lag1Partial> parts,
+           std::size_t s0, std::size_t s1) {
+  constexpr std::size_t chunk = std::size_t{1} << 15;
+  for (std::size_t i = 0; i < factors.size(); ++i) start_range(factors[i], parts[i], sums.data());
+  for (std::size_t end = s0; end < s1;) {
+    end = std::min(s1, end + chunk);
+    for (std::size_t i = 0; i < factors.size(); ++i) {
+      Lag1Partial& p = parts[i];
+      const std::size_t k1 = end == s1 ? p.k_end : std::min(p.k_end, end / factors[i].m);
+      if (k1 > p.next) add_blocks(factors[i], p, sums.data(), p.next, k1);
+      p.next = std::max(p.next, k1);
+    }
+  }
+}
+
+// The ranges' moments added; level 0 then has the least-squares line of u,
+// x_k = u_k − (a + b·t_k) with a = Σu/n, b = Σtu/Σt², removed
+// algebraically (Σt = 0, Σt² = n(n²−1)/12; sums over k < n − 1 of t_k,
+// t_k², t_k·u_{k+1} and t_{k+1}·u_k follow from Σtu, the first and last
+// u, and t_{k+1} = t_k + 1):
+//   Σx² = Σu² − n·a² − b²·Σt²
+//   Σx_k·x_{k+1} = Σu_k·u_{k+1} − a(2Σu − u_0 − u_{n−1})
+//                  − b(2Σtu + (t̄ + 1)(u_0 − u_{n−1})) + (n − 1)a² + b²(Σt² − t̄² − t̄)
+// (t̄ = (n − 1)/2). The terms removed are small: u is nearly detrended
+// already. The differences' lag-1 autocorrelation is unchanged by the line
+// (it adds a constant to the first differences, none to the second).
+std::array<SeriesMoments, max_levels> combine(const Lag1Factor& f, std::span<const Lag1Partial> ranges) {
+  std::array<SeriesMoments, max_levels> level{};
+  double sum_tu = 0;
+  for (const Lag1Partial& p : ranges) {
+    if (p.k_end <= p.k_begin) continue;
+    sum_tu += p.sum_tu;
+    for (std::size_t d = 0; d < f.levels; ++d) {
+      level[d].sum += p.sum[d];
+      level[d].sum_sq += p.sum_sq[d];
+      level[d].sum_lag += p.sum_lag[d];
+      if (p.k_begin == 0) level[d].first = p.first[d];
+      level[d].last = p.last[d];
+    }
+  }
+  for (std::size_t d = 0; d < f.levels; ++d) level[d].count = f.points > d ? f.points - d : 0;
+  SeriesMoments& u = level[0];
+  const double n = static_cast<double>(f.points), tm = f.t_mean;
+  const double stt = n * (n * n - 1) / 12;
+  const double a = u.sum / n, b = stt > 0 ? sum_tu / stt : 0;
+  SeriesMoments x;
+  x.count = u.count;
+  x.sum = 0;  // Σx = Σu − n·a − b·Σt
+  x.sum_sq = u.sum_sq - a * u.sum - b * sum_tu;
+  x.sum_lag = u.sum_lag - a * (2 * u.sum - u.first - u.last) - b * (2 * sum_tu + (tm + 1) * (u.first - u.last)) +
+              (n - 1) * a * a + b * b * (stt - tm * tm - tm);
+  x.first = u.first - a + b * tm;
+  x.last = u.last - a - b * tm;
+  level[0] = x;
+  return level;
+}
+
+NoiseEstimate lag1_from_levels(const Lag1Factor& f, const std::array<SeriesMoments, max_levels>& level, int d_max) {
+  for (int d = 0;; ++d) {
+    const auto& s = level[static_cast<std::size_t>(d)];
+    const double r1 = s.lag1_autocorrelation();
+    const double delta = r1 / (1 + r1);
+    if (delta < 0.25 || d >= d_max || static_cast<std::size_t>(d) + 1 >= f.levels || s.count < 4)
+      return lag1_estimate(f.m, d, delta, d_max);
   }
 }
 
@@ -387,12 +477,14 @@ std::vector<NoiseEstimate> identify_noise(const CentredPhase& phase, std::span<c
   const std::size_t n = phase.n_samples();
   std::vector<NoiseEstimate> out(m.size());
   std::vector<bool> known(m.size(), false);
-  std::vector<Lag1Moments> lag1;
+  std::vector<Lag1Factor> lag1;
   std::vector<std::size_t> lag1_index;
+  std::optional<CoarseMeans> coarse;
   for (std::size_t i = 0; i < m.size(); ++i) {
     switch (method_for(n, m[i], options)) {
       case NoiseMethod::lag1_acf:
-        lag1.emplace_back(m[i], n / m[i], options.d_max);
+        if (!coarse) coarse.emplace(sums);
+        lag1.emplace_back(sums, *coarse, m[i], options.d_max);
         lag1_index.push_back(i);
         break;
       case NoiseMethod::b1_ratio: out[i] = b1_from_sums(sums, m[i], -2 * options.d_max); break;
@@ -400,26 +492,32 @@ std::vector<NoiseEstimate> identify_noise(const CentredPhase& phase, std::span<c
     }
     known[i] = true;
   }
-  // The shortest τ has as many block means as all the others together:
-  // it gets a thread of its own.
-  auto run = [sums](std::span<Lag1Moments> group) {
-    sweep(sums, group, [](Lag1Moments& s, const double* S, std::size_t k0, std::size_t k1) {
-      s.add_line_points(S, k0, k1);
-    });
-    for (auto& s : group) s.fit_line();
-    sweep(sums, group, [](Lag1Moments& s, const double* S, std::size_t k0, std::size_t k1) {
-      s.add_detrended(S, k0, k1);
-    });
-  };
-  const std::span<Lag1Moments> all(lag1);
-  if (lag1.size() >= 2 && n >= (std::size_t{1} << 18)) {
-    std::thread others(run, all.subspan(1));
-    run(all.first(1));
-    others.join();
-  } else {
-    run(all);
+  // One sweep over the sums, split into one range of samples per thread;
+  // each factor's blocks go to the thread whose range holds their end
+  // (thread 0 keeps the first `levels` blocks).
+  const unsigned threads = lag1.empty() ? 1 : detail::threads_for_samples(n);
+  const std::size_t f = lag1.size();
+  std::vector<std::size_t> s(threads + 1);
+  for (unsigned t = 0; t <= threads; ++t) s[t] = n / threads * t + (t == threads ? n % threads : 0);
+  std::vector<Lag1Partial> parts(threads * f);
+  for (std::size_t i = 0; i < f; ++i)
+    for (unsigned t = 0; t < threads; ++t) {
+      const auto boundary = [&](unsigned u) {
+        if (u == 0) return std::size_t{0};
+        if (u == threads) return lag1[i].points;
+        return std::clamp(s[u] / lag1[i].m, std::min(lag1[i].levels, lag1[i].points), lag1[i].points);
+      };
+      parts[t * f + i].k_begin = boundary(t);
+      parts[t * f + i].k_end = boundary(t + 1);
+    }
+  detail::parallel_for(threads, threads, [&](std::size_t t) {
+    sweep(sums, lag1, std::span(parts).subspan(t * f, f), s[t], s[t + 1]);
+  });
+  std::vector<Lag1Partial> ranges(threads);
+  for (std::size_t i = 0; i < f; ++i) {
+    for (unsigned t = 0; t < threads; ++t) ranges[t] = parts[t * f + i];
+    out[lag1_index[i]] = lag1_from_levels(lag1[i], combine(lag1[i], ranges), options.d_max);
   }
-  for (std::size_t j = 0; j < lag1.size(); ++j) out[lag1_index[j]] = lag1[j].estimate(options.d_max);
   fill_from_neighbours(out, known, m);
   return out;
 }

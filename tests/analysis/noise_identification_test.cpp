@@ -187,3 +187,15 @@ TEST(NoiseIdentification, FromRunningSumsAgreesWithTheRates) {
   for (std::size_t i = 0; i < rw.size(); ++i) run[i] = acc += rw[i];
   expect_same_from_sums(run, octaves_to(run.size()), 2, 1e-4, "random run");
 }
+
+// A record long enough (2^19 + 4321 samples) for the threaded sweep, whose
+// ranges split every factor's blocks: white FM, a random walk and a drift
+// of 5σ over the record. δ to 1e-9 as above (1.5e-13 seen).
+TEST(NoiseIdentification, FromRunningSumsOnALongRecordAgreesWithTheRates) {
+  std::mt19937_64 rng(7);
+  const std::size_t n = (std::size_t{1} << 19) + 4321;
+  std::vector<double> y = rt::white_noise(n, 1.0, rng);
+  rt::add_to(y, rt::random_walk(n, 0.01, rng));
+  for (std::size_t i = 0; i < n; ++i) y[i] += 5.0 + 1e-5 * static_cast<double>(i);
+  for (int d_max : {1, 2}) expect_same_from_sums(y, octaves_to(n), d_max, 1e-9, "long record");
+}
