@@ -3,8 +3,10 @@
 # (allantools style: cumulative sum, one vectorised pass per tau) on a
 # 10-million-row CSV, octave taus; wall time and peak RSS by /usr/bin/time -v;
 # the two results must agree to 1e-9 relative. Then --taus all on 10^6 rows.
-# Each command runs REPEAT times (default 3), alternating with nothing else;
-# the fastest run of each is reported (the machine is shared).
+# Each command runs once unmeasured (a warm-up: fresh process memory on this
+# VM is slow to touch the first time after another program freed it), then
+# REPEAT times (default 3), alternating with nothing else; the fastest run of
+# each is reported (the machine is shared). Both sides are treated alike.
 # usage: bench/compare_adev.sh [BUILD_DIR] [ROWS]     (data cached in /tmp/resotherm-bench)
 set -eu
 BUILD=${1:-build}
@@ -22,6 +24,7 @@ REPEAT=${REPEAT:-3}  # runs per command; the fastest (by wall time) is kept, for
 measure() {  # name, command...: wall s and max RSS MiB from /usr/bin/time -v, best of $REPEAT
   name=$1; shift
   best=
+  "$@" > /dev/null 2>&1  # warm-up, not measured
   for i in $(seq "$REPEAT"); do
     /usr/bin/time -v "$@" > "$DIR/$name.run.json" 2> "$DIR/$name.run.time"
     w=$(grep 'Elapsed (wall clock)' "$DIR/$name.run.time" | awk '{n=split($NF,a,":"); s=0; for(k=1;k<=n;k++) s=s*60+a[k]; print s}')
