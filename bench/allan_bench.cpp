@@ -94,7 +94,7 @@ void OadevOctaveSumsOnly(benchmark::State& state) {
 BENCHMARK(OadevOctaveSumsOnly)->Arg(10000000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // What `resotherm adev` adds per octave τ: the noise type from the same
-// sums (lag-1 ACF, two sweeps; the shortest τ on a second thread).
+// sums (lag-1 ACF, one sweep split over the threads).
 void NoiseIdOctaveFromSums(benchmark::State& state) {
   const auto y = record(static_cast<std::size_t>(state.range(0)));
   const auto p = centred_phase(y, 1.0);

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cerrno>
 #include <cfloat>
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <mutex>
 #include <string_view>
 #include <thread>
 
@@ -72,6 +74,23 @@ void huge_page_hint(const void* data, std::size_t bytes) {
   const std::uintptr_t a = (p + huge - 1) & ~(huge - 1);
   const std::uintptr_t e = (p + bytes) & ~(huge - 1);
   if (e > a) ::madvise(reinterpret_cast<void*>(a), e - a, MADV_HUGEPAGE);
+}
+
+// The offset of the first line starting at or after `pos` (size if none),
+// by pread of small windows: searching the mapping instead would fault in
+// (and count in the RSS) 64 KiB of file pages around every chunk boundary.
+std::size_t line_start_at_or_after(int fd, std::size_t pos, std::size_t size) {
+  if (pos == 0 || pos >= size) return std::min(pos, size);
+  char window[4096];
+  for (std::size_t at = pos - 1; at < size;) {  // a '\n' at pos − 1 means a line starts at pos
+    const ssize_t r = ::pread(fd, window, std::min(sizeof window, size - at), static_cast<off_t>(at));
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) return size;  // the reader then reports the short read
+    const void* nl = std::memchr(window, '\n', static_cast<std::size_t>(r));
+    if (nl) return at + static_cast<std::size_t>(static_cast<const char*>(nl) - window) + 1;
+    at += static_cast<std::size_t>(r);
+  }
+  return size;
 }
 
 // The first ',' or '\n' at or after p (end if none), eight bytes at a time.
@@ -163,80 +182,93 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   }
   const std::size_t data_begin = next;
 
-  // Split the data into ranges of whole lines, one per thread.
-  unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
-  if (size - data_begin < (1u << 20)) threads = 1;
+  // The data in chunks of whole lines (~1 MiB), taken in file order from a
+  // shared counter by the threads. A chunk is parsed into a batch of values
+  // per column, and finished batches are appended to the final columns in
+  // file order by whichever thread completes the next one, then their
+  // buffers go back to a pool: the columns (reserved for the file's rows as
+  // estimated from its first lines) are the only large memory touched, once
+  // and while the parsing goes on. (Fresh memory is slow here: touching it
+  // the first time costs 0.5–2 ms per MB on this VM, page clearing included.)
+  constexpr std::size_t chunk_bytes = std::size_t{1} << 20;
   std::vector<std::size_t> cut{data_begin};
-  for (unsigned t = 1; t < threads; ++t) {
-    std::size_t c = data_begin + (size - data_begin) * t / threads;
-    const void* nl = std::memchr(base + c, '\n', size - c);
-    c = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - base) + 1 : size;
-    cut.push_back(std::max(c, cut.back()));
-  }
-  cut.push_back(size);
-  // The other threads fill blocks of their own, appended in file order at
-  // the end, each freed once copied, so the peak is the columns plus a
-  // block. The first thread writes straight into the final column, reserved
-  // for the whole file's rows as estimated from the first lines (only
-  // written pages are resident): its half is neither copied nor first-
-  // touched twice (page clearing was ~1/5 of the CPU time on 10^7 rows).
-  constexpr std::size_t block_rows = std::size_t{1} << 20;
-  const std::size_t first_rows = [&] {
-    const std::size_t sample = std::min<std::size_t>(size - data_begin, 1 << 16);
-    const auto lines = static_cast<std::size_t>(std::count(base + data_begin, base + data_begin + sample, '\n'));
-    const std::size_t rows = lines ? (size - data_begin) / std::max<std::size_t>(1, sample / lines) : 0;
-    return rows + rows / 16 + options.reserve_extra + 1024;
-  }();
-  using Blocks = std::vector<std::vector<double>>;
-  std::vector<std::vector<Blocks>> parts(threads, std::vector<Blocks>(names.size()));
-  auto new_block = [](Blocks& blocks, std::size_t rows) {
-    blocks.emplace_back();
-    blocks.back().reserve(rows);
-    huge_page_hint(blocks.back().data(), rows * sizeof(double));
+  while (cut.back() < size) cut.push_back(line_start_at_or_after(fd, std::min(size, cut.back() + chunk_bytes), size));
+  const std::size_t chunks = cut.size() - 1;
+  unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::clamp<std::size_t>(chunks, 1, threads));
+  const std::size_t sample = std::min<std::size_t>(size - data_begin, 1 << 16);
+  const auto sample_lines = static_cast<std::size_t>(std::count(base + data_begin, base + data_begin + sample, '\n'));
+  const std::size_t line_bytes = sample_lines ? std::max<std::size_t>(1, sample / sample_lines) : 1;
+  const std::size_t chunk_rows = chunk_bytes / line_bytes + chunk_bytes / line_bytes / 16 + 64;
+  out.values.resize(names.size());
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (!summarised[k]) {
+      const std::size_t rows = (size - data_begin) / line_bytes;
+      std::vector<double>& v = out.values[k];
+      v.reserve(rows + rows / 16 + options.reserve_extra + 1024);
+      huge_page_hint(v.data(), v.capacity() * sizeof(double));
+    }
+
+  struct Batch {
+    std::vector<std::vector<double>> values;  // per column (empty if summarised)
+    std::vector<StepSummary> steps;           // per column (if summarised)
+    std::size_t rows = 0;
+    Fault fault;
+    bool done = false;
   };
-  std::vector<Fault> faults(threads);
-  std::vector<std::vector<StepSummary>> steps(threads, std::vector<StepSummary>(names.size()));
-  std::vector<std::size_t> rows(threads, 0);
+  std::vector<Batch> batches(chunks);
+  std::vector<std::vector<double>> pool;  // spare batch buffers
+  std::mutex lock;                        // guards pool, batches[].done, appended, out.*
+  std::size_t appended = 0;               // batches [0, appended) are in out
+  std::atomic<std::size_t> next_chunk{0};
+  std::atomic<bool> stop{false};
+
+  // Called with `lock` held once batch i is done: moves every finished batch
+  // that is next in file order into the columns.
+  auto append_ready = [&] {
+    for (; appended < chunks && batches[appended].done; ++appended) {
+      Batch& b = batches[appended];
+      if (b.fault.line_pos != static_cast<std::size_t>(-1)) return;  // reported after the join
+      out.row_count += b.rows;
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        if (summarised[k]) {
+          out.steps[k].append(b.steps[k]);
+          continue;
+        }
+        std::vector<double>& v = out.values[k];
+        v.insert(v.end(), b.values[k].begin(), b.values[k].end());
+        b.values[k].clear();
+        pool.push_back(std::move(b.values[k]));
+      }
+      b.values.clear();
+    }
+  };
 
   // One pass per line: a wanted cell is read by from_chars straight from the
-  // mapping, which also finds its end; anything unusual (blanks, '+', a bad
+  // buffer, which also finds its end; anything unusual (blanks, '+', a bad
   // cell) goes through parse_number for the exact rules and message.
-  // Each thread reads its range with pread into its own buffer (no page
-  // faults on the file, no file pages in this process's memory) and parses
-  // whole lines from it.
-  auto work = [&](unsigned t) {
-    std::vector<Blocks>& mine = parts[t];
-    // the first thread's one block grows if the estimate was short
-    const std::size_t limit = t == 0 ? static_cast<std::size_t>(-1) : block_rows;
-    std::size_t in_block = limit;  // rows in the current blocks
+  // Each thread reads its chunks with pread into a buffer of its own (no
+  // page faults on the file, no file pages in this process's memory).
+  auto work = [&] {
     // Cells are staged per column and moved on in bulk: the parsing loop
     // then keeps its counters and pointers in registers (across the opaque
     // from_chars call, state reachable from memory is stored and reloaded
     // per cell: that was about a third of the reading time).
     constexpr std::size_t stage_rows = 1024;
     std::vector<double> stage(names.size() * stage_rows);
+    std::vector<char> buf;
+    Batch* batch = nullptr;
     auto flush = [&](std::size_t count) {
-      rows[t] += count;
+      batch->rows += count;
       for (std::size_t k = 0; k < names.size(); ++k) {
         const double* v = stage.data() + k * stage_rows;
-        if (!summarised[k]) continue;
-        StepSummary s = steps[t][k];
-        for (std::size_t i = 0; i < count; ++i) s.add(v[i]);
-        steps[t][k] = s;
-      }
-      for (std::size_t done = 0; done < count;) {
-        if (in_block == limit) {
-          for (std::size_t k = 0; k < names.size(); ++k)
-            if (!summarised[k]) new_block(mine[k], t == 0 ? first_rows : block_rows);
-          in_block = 0;
+        if (summarised[k]) {
+          StepSummary s = batch->steps[k];
+          for (std::size_t i = 0; i < count; ++i) s.add(v[i]);
+          batch->steps[k] = s;
+        } else {
+          batch->values[k].insert(batch->values[k].end(), v, v + count);
         }
-        const std::size_t take = std::min(count - done, limit - in_block);
-        for (std::size_t k = 0; k < names.size(); ++k) {
-          const double* v = stage.data() + k * stage_rows + done;
-          if (!summarised[k]) mine[k].back().insert(mine[k].back().end(), v, v + take);
-        }
-        in_block += take;
-        done += take;
       }
     };
     // Parses the whole lines of [p, end); `off` is the file offset of p.
@@ -277,10 +309,10 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
             const ParsedNumber n = parse_number(text);
             if (n.problem != NumberProblem::none) {
               const std::string shown = printable(text);
-              faults[t] = {at(line), at(cell),
-                           "column '" + out.header[field] +
-                               "': " + (n.problem == NumberProblem::empty ? std::string("cell ") : "'" + shown + "' ") +
-                               std::string(describe(n.problem))};
+              batch->fault = {at(line), at(cell),
+                              "column '" + out.header[field] + "': " +
+                                  (n.problem == NumberProblem::empty ? std::string("cell ") : "'" + shown + "' ") +
+                                  std::string(describe(n.problem))};
               return false;
             }
             v = n.value;
@@ -296,8 +328,8 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
         }
         if (p < end) ++p;  // the '\n'
         if (field != fields) {
-          faults[t] = {at(line), at(line),
-                       "row has " + std::to_string(field) + " cells, the header has " + std::to_string(fields)};
+          batch->fault = {at(line), at(line),
+                          "row has " + std::to_string(field) + " cells, the header has " + std::to_string(fields)};
           return false;
         }
         if (++staged == stage_rows) {
@@ -308,77 +340,62 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
       flush(staged);
       return true;
     };
-    // Small enough to stay in L2 between the copy and the parse, and few
-    // fresh pages to fault in (each costs ~20 µs on a VM).
-    constexpr std::size_t chunk = std::size_t{256} << 10;
-    std::vector<char> buf(2 * chunk);
-    std::size_t read_pos = cut[t];  // file offset of the next byte to read
-    std::size_t carry = 0;          // bytes of a partial line kept at buf's start
-    while (read_pos < cut[t + 1]) {
-      const std::size_t want = std::min(chunk, cut[t + 1] - read_pos);
-      if (buf.size() < carry + want) buf.resize(2 * (carry + want));  // a line longer than a chunk
-      std::size_t got = 0;
-      while (got < want) {
-        const ssize_t r = ::pread(fd, buf.data() + carry + got, want - got, static_cast<off_t>(read_pos + got));
+    auto read_chunk = [&](std::size_t from, std::size_t to) -> bool {
+      buf.resize(to - from);
+      for (std::size_t got = 0; got < to - from;) {
+        const ssize_t r = ::pread(fd, buf.data() + got, to - from - got, static_cast<off_t>(from + got));
         if (r < 0 && errno == EINTR) continue;
         if (r <= 0) {
-          faults[t] = {read_pos, read_pos,
-                       std::string("cannot read: ") + (r < 0 ? std::strerror(errno) : "file shrank")};
-          return;
+          batch->fault = {from, from, std::string("cannot read: ") + (r < 0 ? std::strerror(errno) : "file shrank")};
+          return false;
         }
         got += static_cast<std::size_t>(r);
       }
-      const std::size_t filled = carry + got;
-      const std::size_t start_off = read_pos - carry;
-      read_pos += got;
-      std::size_t usable = filled;
-      if (read_pos < cut[t + 1]) {  // keep a partial last line for the next read
-        const char* last_nl = static_cast<const char*>(::memrchr(buf.data(), '\n', filled));
-        usable = last_nl ? static_cast<std::size_t>(last_nl - buf.data()) + 1 : 0;
+      return true;
+    };
+    // An index once taken is always parsed, so every chunk before a faulty
+    // one is parsed too and the first fault in file order is found.
+    while (!stop.load(std::memory_order_relaxed)) {
+      const std::size_t i = next_chunk.fetch_add(1);
+      if (i >= chunks) break;
+      batch = &batches[i];
+      batch->steps.resize(names.size());
+      batch->values.resize(names.size());
+      {
+        const std::lock_guard<std::mutex> guard(lock);
+        for (std::size_t k = 0; k < names.size(); ++k)
+          if (!summarised[k] && !pool.empty()) {
+            batch->values[k] = std::move(pool.back());
+            pool.pop_back();
+          }
       }
-      if (!parse(buf.data(), buf.data() + usable, start_off)) return;
-      carry = filled - usable;
-      std::memmove(buf.data(), buf.data() + usable, carry);
+      for (std::size_t k = 0; k < names.size(); ++k)
+        if (!summarised[k]) batch->values[k].reserve(chunk_rows);
+      const bool ok = read_chunk(cut[i], cut[i + 1]) && parse(buf.data(), buf.data() + buf.size(), cut[i]);
+      if (!ok) stop = true;
+      const std::lock_guard<std::mutex> guard(lock);
+      batch->done = true;
+      append_ready();
     }
   };
   {
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
-    work(0);
-    for (auto& th : pool) th.join();
+    std::vector<std::thread> pool_threads;
+    for (unsigned t = 1; t < threads; ++t) pool_threads.emplace_back(work);
+    work();
+    for (auto& th : pool_threads) th.join();
   }
-  for (const Fault& f : faults)  // ranges are in file order: the first fault is the earliest
+  for (const Batch& b : batches) {  // in file order: the first fault is the earliest
+    const Fault& f = b.fault;
     if (f.line_pos != static_cast<std::size_t>(-1)) {
       const std::size_t line = line_number_of(base, f.line_pos);
       const bool whole_row = f.cell_pos == f.line_pos && f.what.rfind("row has", 0) == 0;
       throw DataError(path + ":" + std::to_string(line) +
                       (whole_row ? "" : ":" + std::to_string(f.cell_pos - f.line_pos + 1)) + ": " + f.what);
     }
-  std::size_t total = 0;
-  for (unsigned t = 0; t < threads; ++t) total += rows[t];
-  out.row_count = total;
-  out.values.resize(names.size());
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    if (summarised[k]) {
-      for (unsigned t = 0; t < threads; ++t) out.steps[k].append(steps[t][k]);
-      continue;
-    }
-    std::vector<double>& v = out.values[k];
-    if (!parts[0][k].empty()) v = std::move(parts[0][k].front());
-    if (v.capacity() < total + options.reserve_extra) {
-      std::vector<double> grown;
-      grown.reserve(total + options.reserve_extra);
-      huge_page_hint(grown.data(), grown.capacity() * sizeof(double));
-      grown.assign(v.begin(), v.end());
-      v.swap(grown);
-    }
-    for (unsigned t = 1; t < threads; ++t)
-      for (auto& b : parts[t][k]) {
-        v.insert(v.end(), b.begin(), b.end());
-        std::vector<double>().swap(b);
-      }
   }
-  if (total == 0) throw DataError(path + ": header only, no data rows");
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (!summarised[k]) out.values[k].reserve(out.row_count + options.reserve_extra);
+  if (out.row_count == 0) throw DataError(path + ": header only, no data rows");
   return out;
 }
 

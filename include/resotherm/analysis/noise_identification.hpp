@@ -67,9 +67,10 @@ std::vector<NoiseEstimate> identify_noise(std::span<const double> rate, std::spa
 
 // The same from the centred running sums of the rates (what `adev` holds
 // once the record is summed): block means are (S[(k+1)m] − S[km])/m, O(1)
-// each, and every lag-1 τ is done in two sweeps over the sums (a moment
-// pass for the drift line, then the lag-1 moments of the detrended series
-// and of its differences), without copying the record. Equal to the rate
+// each, and every lag-1 τ is done in one sweep over the sums, split over
+// the threads (the lag-1 moments of the series less a provisional drift
+// line and of its differences; the exact line is then removed from the
+// moments algebraically), without copying the record. Equal to the rate
 // version up to rounding (tests: same α and d, δ to 1e-9).
 std::vector<NoiseEstimate> identify_noise(const CentredPhase& phase, std::span<const std::size_t> m,
                                           const NoiseIdOptions& options = {});

@@ -3,8 +3,8 @@
 // (adev, stability on 10^7 rows): the data rows are split at line boundaries
 // over several threads, each reading its range with pread into a buffer of
 // its own (no file pages mapped into the process) and parsing the wanted
-// cells with a fast decimal path or std::from_chars, bitwise the same
-// doubles. Same rules and messages as CsvReader / read_columns: header after
+// cells with std::from_chars (anything it refuses goes to parse_number for
+// the exact rule and message). Same rules and messages as CsvReader / read_columns: header after
 // `#` comment lines, blank and `#` lines skipped, LF or CRLF, every row as
 // many cells as the header, every cell a finite number, else a DataError
 // "file:line:col: column 'x': ...". "-" or a non-regular file falls back to
