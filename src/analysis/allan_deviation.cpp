@@ -51,8 +51,9 @@ constexpr std::size_t block = 2048;
 // cache; one pass over memory serves every τ of an octave grid.
 // Built twice, AVX2 (4 lanes in one ymm) and baseline (two xmm), chosen at
 // run time: the same operations in the same order (no FMA), so the same
-// bits; 10^7 samples, 22 octave τ: 47–50 → 37–40 ms in `adev`.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// bits; 10^7 samples, 22 octave τ: 47–50 → 37–40 ms in `adev`. (Not under
+// ThreadSanitizer: GCC 12's ifunc resolver crashes there before main.)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 __attribute__((target_clones("avx2", "default")))
 #endif
 void overlapping_range(Statistic stat, const double* s, std::span<TauSum> taus, std::size_t j0, std::size_t j1) {
