@@ -9,7 +9,6 @@
 #include <atomic>
 #include <bit>
 #include <cerrno>
-#include <cfloat>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -223,8 +222,8 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   std::atomic<std::size_t> next_chunk{0};
   std::atomic<bool> stop{false};
 
-  // Called with `lock` held once batch i is done: moves every finished batch
-  // that is next in file order into the columns.
+  // Called with `lock` held after a batch is done: moves every finished
+  // batch that is next in file order into the columns.
   auto append_ready = [&] {
     for (; appended < chunks && batches[appended].done; ++appended) {
       Batch& b = batches[appended];
@@ -253,7 +252,7 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
     // Cells are staged per column and moved on in bulk: the parsing loop
     // then keeps its counters and pointers in registers (across the opaque
     // from_chars call, state reachable from memory is stored and reloaded
-    // per cell: that was about a third of the reading time).
+    // per cell: that was about half of the reading time).
     constexpr std::size_t stage_rows = 1024;
     std::vector<double> stage(names.size() * stage_rows);
     std::vector<char> buf;
