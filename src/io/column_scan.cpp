@@ -63,6 +63,7 @@ struct Fault {
   std::size_t line_pos = static_cast<std::size_t>(-1);
   std::size_t cell_pos = 0;
   std::string what;
+  bool whole_line = false;  // the message names the line only, no column
 };
 
 // Long columns: ask for 2 MiB pages before the first touch (thousands fewer
@@ -181,7 +182,7 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   }
   const std::size_t data_begin = next;
 
-  // The data in chunks of whole lines (~1 MiB), taken in file order from a
+  // The data in chunks of whole lines (1 MiB by default), taken in file order from a
   // shared counter by the threads. A chunk is parsed into a batch of values
   // per column, and finished batches are appended to the final columns in
   // file order by whichever thread completes the next one, then their
@@ -189,7 +190,7 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   // estimated from its first lines) are the only large memory touched, once
   // and while the parsing goes on. (Fresh memory is slow here: touching it
   // the first time costs 0.5–2 ms per MB on this VM, page clearing included.)
-  constexpr std::size_t chunk_bytes = std::size_t{1} << 20;
+  const std::size_t chunk_bytes = std::max<std::size_t>(1, options.chunk_bytes);
   std::vector<std::size_t> cut{data_begin};
   while (cut.back() < size) cut.push_back(line_start_at_or_after(fd, std::min(size, cut.back() + chunk_bytes), size));
   const std::size_t chunks = cut.size() - 1;
@@ -286,6 +287,10 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
         }
         const char* const line = p;
         std::size_t field = 0;
+        // A bad cell is reported as the streaming reader would: after the
+        // row's cell count is checked, and the first in the order the
+        // columns were asked for.
+        int bad_target = -1;
         for (;;) {
           const char* const cell = p;
           const int target = field < fields ? slots[field] : -1;
@@ -306,13 +311,13 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
             if (cell_end > cell && cell_end[-1] == '\r' && (p == end || *p == '\n')) --cell_end;
             const std::string_view text(cell, static_cast<std::size_t>(cell_end - cell));
             const ParsedNumber n = parse_number(text);
-            if (n.problem != NumberProblem::none) {
+            if (n.problem != NumberProblem::none && (bad_target < 0 || target < bad_target)) {
               const std::string shown = printable(text);
               batch->fault = {at(line), at(cell),
                               "column '" + out.header[field] + "': " +
                                   (n.problem == NumberProblem::empty ? std::string("cell ") : "'" + shown + "' ") +
                                   std::string(describe(n.problem))};
-              return false;
+              bad_target = target;
             }
             v = n.value;
           }
@@ -328,9 +333,10 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
         if (p < end) ++p;  // the '\n'
         if (field != fields) {
           batch->fault = {at(line), at(line),
-                          "row has " + std::to_string(field) + " cells, the header has " + std::to_string(fields)};
+                          "row has " + std::to_string(field) + " cells, the header has " + std::to_string(fields), true};
           return false;
         }
+        if (bad_target >= 0) return false;
         if (++staged == stage_rows) {
           flush(staged);
           staged = 0;
@@ -345,7 +351,8 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
         const ssize_t r = ::pread(fd, buf.data() + got, to - from - got, static_cast<off_t>(from + got));
         if (r < 0 && errno == EINTR) continue;
         if (r <= 0) {
-          batch->fault = {from, from, std::string("cannot read: ") + (r < 0 ? std::strerror(errno) : "file shrank")};
+          batch->fault = {from, from, std::string("cannot read: ") + (r < 0 ? std::strerror(errno) : "file shrank"),
+                          true};
           return false;
         }
         got += static_cast<std::size_t>(r);
@@ -370,7 +377,25 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
       }
       for (std::size_t k = 0; k < names.size(); ++k)
         if (!summarised[k]) batch->values[k].reserve(chunk_rows);
-      const bool ok = read_chunk(cut[i], cut[i + 1]) && parse(buf.data(), buf.data() + buf.size(), cut[i]);
+      bool ok = read_chunk(cut[i], cut[i + 1]);
+      if (ok) {
+        // A NUL byte anywhere, comment lines included, is binary data, as
+        // for the streaming reader; the lines before it are parsed first,
+        // since an earlier fault is the one to report.
+        const char* const b = buf.data();
+        const auto* nul = static_cast<const char*>(std::memchr(b, '\0', buf.size()));
+        const char* stop_at = b + buf.size();
+        if (nul) {
+          const auto* nl = static_cast<const char*>(::memrchr(b, '\n', static_cast<std::size_t>(nul - b)));
+          stop_at = nl ? nl + 1 : b;
+        }
+        ok = parse(b, stop_at, cut[i]);
+        if (ok && nul) {
+          const std::size_t pos = cut[i] + static_cast<std::size_t>(stop_at - b);
+          batch->fault = {pos, pos, "binary data (NUL byte): not a CSV text file", true};
+          ok = false;
+        }
+      }
       if (!ok) stop = true;
       const std::lock_guard<std::mutex> guard(lock);
       batch->done = true;
@@ -387,9 +412,8 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
     const Fault& f = b.fault;
     if (f.line_pos != static_cast<std::size_t>(-1)) {
       const std::size_t line = line_number_of(base, f.line_pos);
-      const bool whole_row = f.cell_pos == f.line_pos && f.what.rfind("row has", 0) == 0;
       throw DataError(path + ":" + std::to_string(line) +
-                      (whole_row ? "" : ":" + std::to_string(f.cell_pos - f.line_pos + 1)) + ": " + f.what);
+                      (f.whole_line ? "" : ":" + std::to_string(f.cell_pos - f.line_pos + 1)) + ": " + f.what);
     }
   }
   for (std::size_t k = 0; k < names.size(); ++k)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "resotherm/io/column_scan.hpp"
+#include "resotherm/io/column_table.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "support/cli.hpp"
 
@@ -128,6 +129,44 @@ TEST(ColumnScan, ASummarisedColumnGivesTheRangeOfItsSteps) {
   EXPECT_EQ(s.steps[0].count, 0u);  // not summarised
 }
 
+// Tiny chunks (a few bytes: nearly a chunk a line, taken by two threads in
+// any order) give what the streaming reader gives, values and messages
+// alike: the chunks are put back in file order and the first fault in the
+// file is the one reported.
+TEST(ColumnScan, TinyChunksReadLikeTheStreamingReader) {
+  const auto dir = test::scratch_dir();
+  const std::string path = (dir / "t.csv").string();
+  std::string text = "# comment\r\ntime_s, y ,z\r\n";
+  for (int i = 0; i < 3000; ++i) {
+    if (i % 250 == 0) text += "\n# a comment\n";
+    text += std::to_string(i) + "," + std::to_string(0.001 * i * i) + "," + std::to_string(i % 11) + "\r\n";
+  }
+  ColumnScanOptions tiny;
+  tiny.threads = 2;
+  tiny.chunk_bytes = 5;
+  test::write_file(path, text);
+  const auto scanned = scan_columns(path, {"z", "time_s", "y"}, tiny);
+  const ColumnTable streamed = read_columns(path, {"z", "time_s", "y"});
+  EXPECT_EQ(scanned.values, streamed.values);
+  EXPECT_EQ(scanned.rows(), 3000u);
+
+  auto message = [&](auto&& read) {
+    try {
+      read();
+    } catch (const DataError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  for (const std::string bad : {"7,1e999,1\r\n", "7,2\r\n"}) {
+    const std::size_t at = text.find("2900,");
+    test::write_file(path, text.substr(0, at) + bad + text.substr(at) + bad);  // twice: the first counts
+    const std::string want = message([&] { read_columns(path, {"y"}); });
+    EXPECT_NE(want, "no error");
+    EXPECT_EQ(message([&] { scan_columns(path, {"y"}, tiny); }), want);
+  }
+}
+
 TEST(ColumnScan, ShortRowsAndMissingColumnsAreErrors) {
   const auto dir = test::scratch_dir();
   test::write_file(dir / "s.csv", "a,b\n1,2\n3\n");
@@ -155,6 +194,11 @@ TEST(ColumnScan, HeaderAndMessagesFollowTheStreamingReadersRules) {
   };
   EXPECT_EQ(message(std::string("\x7f" "ELF\0\x01,b\n1,2\n", 12)), ":1: binary data (NUL byte): not a CSV text file");
   EXPECT_EQ(message("a,b\n1,\x01x\n"), ":2:3: column 'b': '?x' is not a number");
+  // As the streaming reader: a NUL byte anywhere (a comment, a column not
+  // asked for) is binary data; a row's cell count comes before its cells.
+  EXPECT_EQ(message(std::string("a,b\n1,2\n# \0\n", 12)), ":3: binary data (NUL byte): not a CSV text file");
+  EXPECT_EQ(message(std::string("a,b\n\0,2\n", 9)), ":2: binary data (NUL byte): not a CSV text file");
+  EXPECT_EQ(message("a,b\n1,x,3\n"), ":2: row has 3 cells, the header has 2");
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
 #pragma once
 // A fast path for reading a few whole numeric columns of a large CSV file
-// (adev, stability on 10^7 rows): the data rows are split at line boundaries
-// over several threads, each reading its range with pread into a buffer of
-// its own (no file pages mapped into the process) and parsing the wanted
-// cells with std::from_chars (anything it refuses goes to parse_number for
+// (adev, stability on 10^7 rows): the data rows are split into chunks of
+// whole lines taken in file order by several threads, each reading a chunk
+// with pread into a buffer of its own (no file pages mapped into the
+// process) and parsing the wanted cells with std::from_chars (anything it refuses goes to parse_number for
 // the exact rule and message). Same rules and messages as CsvReader / read_columns: header after
 // `#` comment lines, blank and `#` lines skipped, LF or CRLF, every row as
 // many cells as the header, every cell a finite number, else a DataError
@@ -42,6 +42,7 @@ struct ColumnScanOptions {
   unsigned threads = 2;                // parsing threads (0 = hardware concurrency)
   std::size_t reserve_extra = 1;       // spare capacity per column (the Allan sums need N + 1)
   std::vector<std::string> summarise;  // of the names: read as a StepSummary, values not kept
+  std::size_t chunk_bytes = std::size_t{1} << 20;  // the data are parsed in chunks of whole lines of about this size
 };
 
 ScannedColumns scan_columns(const std::string& path, const std::vector<std::string>& names,
