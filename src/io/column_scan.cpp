@@ -280,7 +280,9 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
       const std::size_t fields = ncols;
       std::size_t staged = 0;  // rows in the stage
       while (p < end) {
-        if (*p == '\n' || (*p == '\r' && p + 1 < end && p[1] == '\n') || *p == '#') {  // blank or comment
+        // Blank (a lone CR too: a chunk ends after a LF or at the end of the
+        // file) or a comment.
+        if (*p == '\n' || (*p == '\r' && (p + 1 == end || p[1] == '\n')) || *p == '#') {
           const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
           p = nl ? static_cast<const char*>(nl) + 1 : end;
           continue;

@@ -199,6 +199,7 @@ TEST(ColumnScan, HeaderAndMessagesFollowTheStreamingReadersRules) {
   EXPECT_EQ(message(std::string("a,b\n1,2\n# \0\n", 12)), ":3: binary data (NUL byte): not a CSV text file");
   EXPECT_EQ(message(std::string("a,b\n\0,2\n", 9)), ":2: binary data (NUL byte): not a CSV text file");
   EXPECT_EQ(message("a,b\n1,x,3\n"), ":2: row has 3 cells, the header has 2");
+  EXPECT_EQ(message("a,b\n\r"), ": header only, no data rows");  // a last line of just CR is blank
 }
 
 }  // namespace
