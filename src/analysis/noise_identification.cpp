@@ -255,6 +255,11 @@ struct Lag1Factor {
         inv_m(1.0 / static_cast<double>(m_)), t_mean((static_cast<double>(points) - 1) / 2),
         mean_v((sums[points * m] - sums[0]) / static_cast<double>(points * m)),
         slope(coarse.slope_per_sample(points * m) * static_cast<double>(m)) {}
+
+  // u_k from the sums at the block's ends, S[(k+1)m] and S[km], and t_k.
+  double u(double s_end, double s_start, double t) const noexcept {
+    return (s_end - s_start) * inv_m - (mean_v + slope * t);
+  }
 };
 
 // Moments of u (level 0) and of its d-th differences (levels d = 1, 2;
@@ -274,14 +279,14 @@ void add_blocks(const Lag1Factor& f, Lag1Partial& p, const double* sums, std::si
   // stores into p could alias the sums.
   double sum[2][L] = {}, sq[2][L] = {}, lag[2][L] = {}, tu[2] = {0, 0}, last[L];
   for (std::size_t d = 0; d < L; ++d) last[d] = p.last[d];
-  const std::size_t m = f.m;
-  const double inv_m = f.inv_m, mean_v = f.mean_v, slope = f.slope;
-  double t = static_cast<double>(k0) - f.t_mean;  // exact: half-integers ≪ 2^53
+  const Lag1Factor factor = f;  // a local copy: kept in registers whatever p's stores alias
+  const std::size_t m = factor.m;
+  double t = static_cast<double>(k0) - factor.t_mean;  // exact: half-integers ≪ 2^53
   double s_prev = sums[k0 * m];
   std::size_t k = k0;
   const auto u_next = [&] {
     const double s_next = sums[(k + 1) * m];
-    const double u = (s_next - s_prev) * inv_m - (mean_v + slope * t);
+    const double u = factor.u(s_next, s_prev, t);
     s_prev = s_next;
     return u;
   };
@@ -339,8 +344,7 @@ void start_range(const Lag1Factor& f, Lag1Partial& p, const double* sums) noexce
   p.next = p.k_begin;
   if (p.k_begin == 0) return;
   for (std::size_t k = p.k_begin - f.levels; k < p.k_begin; ++k) {
-    double x = (sums[(k + 1) * f.m] - sums[k * f.m]) * f.inv_m -
-               (f.mean_v + f.slope * (static_cast<double>(k) - f.t_mean));
+    double x = f.u(sums[(k + 1) * f.m], sums[k * f.m], static_cast<double>(k) - f.t_mean);
     for (std::size_t d = 0; d < f.levels; ++d) {
       const double prev = p.last[d];
       p.last[d] = x;

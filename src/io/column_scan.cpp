@@ -182,8 +182,8 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   }
   const std::size_t data_begin = next;
 
-  // The data in chunks of whole lines (1 MiB by default), taken in file order from a
-  // shared counter by the threads. A chunk is parsed into a batch of values
+  // The data in chunks of whole lines (1 MiB by default), taken in file
+  // order from a shared counter by the threads. A chunk is parsed into a batch of values
   // per column, and finished batches are appended to the final columns in
   // file order by whichever thread completes the next one, then their
   // buffers go back to a pool: the columns (reserved for the file's rows as
@@ -199,13 +199,17 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   const std::size_t sample = std::min<std::size_t>(size - data_begin, 1 << 16);
   const auto sample_lines = static_cast<std::size_t>(std::count(base + data_begin, base + data_begin + sample, '\n'));
   const std::size_t line_bytes = sample_lines ? std::max<std::size_t>(1, sample / sample_lines) : 1;
-  const std::size_t chunk_rows = chunk_bytes / line_bytes + chunk_bytes / line_bytes / 16 + 64;
+  const auto rows_in = [line_bytes](std::size_t bytes) {  // estimated, with 1/16 to spare
+    const std::size_t rows = bytes / line_bytes;
+    return rows + rows / 16;
+  };
+  const std::size_t chunk_rows = rows_in(chunk_bytes) + 64;
+  const std::size_t column_rows = rows_in(size - data_begin) + options.reserve_extra + 1024;
   out.values.resize(names.size());
   for (std::size_t k = 0; k < names.size(); ++k)
     if (!summarised[k]) {
-      const std::size_t rows = (size - data_begin) / line_bytes;
       std::vector<double>& v = out.values[k];
-      v.reserve(rows + rows / 16 + options.reserve_extra + 1024);
+      v.reserve(column_rows);
       huge_page_hint(v.data(), v.capacity() * sizeof(double));
     }
 

@@ -3,10 +3,11 @@
 // (adev, stability on 10^7 rows): the data rows are split into chunks of
 // whole lines taken in file order by several threads, each reading a chunk
 // with pread into a buffer of its own (no file pages mapped into the
-// process) and parsing the wanted cells with std::from_chars (anything it refuses goes to parse_number for
-// the exact rule and message). Same rules and messages as CsvReader / read_columns: header after
-// `#` comment lines, blank and `#` lines skipped, LF or CRLF, every row as
-// many cells as the header, every cell a finite number, else a DataError
+// process) and parsing the wanted cells with std::from_chars (anything it
+// refuses goes to parse_number for the exact rule and message). Same rules
+// and messages as CsvReader / read_columns: header after `#` comment lines,
+// blank and `#` lines skipped, LF or CRLF, every row as many cells as the
+// header, every cell a finite number, no NUL byte anywhere, else a DataError
 // "file:line:col: column 'x': ...". "-" or a non-regular file falls back to
 // read_columns.
 #include <cstddef>
