@@ -1,20 +1,27 @@
-cmake_minimum_required(VERSION 3.20)
-project(resotherm VERSION 0.1.0 LANGUAGES CXX)
+cmake_minimum_required(VERSION 3.21)
+project(resotherm VERSION 0.2.0 LANGUAGES CXX
+  DESCRIPTION "Temperature compensation of vibratory gyroscopes without a temperature sensor")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
 endif()
 
-option(RESOTHERM_BUILD_TESTS "Build the test suite" ON)
-option(RESOTHERM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# Tests, benchmarks and the install rules default on only when resotherm is
+# the top-level project (not when a parent project add_subdirectory()s it).
+option(RESOTHERM_BUILD_TESTS "Build the test suite (needs GoogleTest)" ${PROJECT_IS_TOP_LEVEL})
+option(RESOTHERM_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(RESOTHERM_BUILD_APP "Build the resotherm command (needs CLI11 and fmt)" ON)
+option(RESOTHERM_INSTALL "Generate the install rules and the CMake package" ${PROJECT_IS_TOP_LEVEL})
 
 # Reference data (NIST StRD, Stable32 results) lives outside the repository:
 # ../shared beside the checkout, or /work/shared on the project's machines.
-set(_shared "${CMAKE_SOURCE_DIR}/../shared")
+set(_shared "${PROJECT_SOURCE_DIR}/../shared")
 if(NOT EXISTS "${_shared}/data")
   set(_shared "/work/shared")
 endif()
@@ -22,58 +29,110 @@ set(RESOTHERM_SHARED_DIR "${_shared}" CACHE PATH "Folder holding the shared refe
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 # Boost.Math (header-only): χ² quantiles for the confidence intervals (analysis).
 find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+# FFTW (libfftw3-dev): FFT lag products for `adev --taus all`.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET GLOBAL fftw3)
 
 set(RESOTHERM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+# resotherm/version.hpp, generated from the project version.
+configure_file(cmake/version.hpp.in "${PROJECT_BINARY_DIR}/include/resotherm/version.hpp" @ONLY)
+
+include(GNUInstallDirs)
+set(RESOTHERM_MODULES "")
+
 # resotherm_module(<name> [DEPS ...]): a library per folder src/<name>/,
-# public headers in include/resotherm/<name>/. Header-only modules become
-# INTERFACE libraries.
+# public headers in include/resotherm/<name>/, exported as resotherm::<name>.
+# Header-only modules become INTERFACE libraries.
 function(resotherm_module name)
   cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
-  file(GLOB _src CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/${name}/*.cpp")
+  file(GLOB _src CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/${name}/*.cpp")
+  set(_includes "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
+                "$<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>"
+                "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
   if(_src)
     add_library(resotherm_${name} STATIC ${_src})
-    target_include_directories(resotherm_${name} PUBLIC "${CMAKE_SOURCE_DIR}/include")
+    target_include_directories(resotherm_${name} PUBLIC ${_includes})
     target_compile_options(resotherm_${name} PRIVATE ${RESOTHERM_WARNINGS})
     target_link_libraries(resotherm_${name} PUBLIC ${M_DEPS})
   else()
     add_library(resotherm_${name} INTERFACE)
-    target_include_directories(resotherm_${name} INTERFACE "${CMAKE_SOURCE_DIR}/include")
+    target_include_directories(resotherm_${name} INTERFACE ${_includes})
     target_link_libraries(resotherm_${name} INTERFACE ${M_DEPS})
   endif()
+  set_target_properties(resotherm_${name} PROPERTIES EXPORT_NAME ${name})
   add_library(resotherm::${name} ALIAS resotherm_${name})
+  set(RESOTHERM_MODULES ${RESOTHERM_MODULES} resotherm_${name} PARENT_SCOPE)
 endfunction()
 
-# One-way dependencies (design §3): core <- fit <- calib <- app;
-# io, analysis and sim sit beside them.
+# One-way dependencies (design §3): core <- fit <- calib <- workflow <- app;
+# model, io, analysis, sim and report sit beside them.
 resotherm_module(core)
-find_package(Threads REQUIRED)
-resotherm_module(io DEPS resotherm::core nlohmann_json::nlohmann_json Threads::Threads)
+# The calibrated model as plain values (header-only; MODEL.json is its serialisation).
+resotherm_module(model)
+resotherm_module(io DEPS resotherm::core resotherm::model nlohmann_json::nlohmann_json Threads::Threads)
 resotherm_module(fit DEPS resotherm::core Eigen3::Eigen)
 resotherm_module(calib DEPS resotherm::fit resotherm::core)
-# FFTW (libfftw3-dev): FFT lag products for `adev --taus all`.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 resotherm_module(analysis DEPS Eigen3::Eigen Boost::headers PkgConfig::FFTW3 Threads::Threads)
 resotherm_module(sim DEPS resotherm::core)
 # Figures (gnuplot) and the HTML report, from the results of the others.
 resotherm_module(report DEPS resotherm::io resotherm::analysis)
+# The pipelines a user runs (calibrate, compensate, Allan analysis, report,
+# demo), each one call; the command-line app is argument parsing around them.
+resotherm_module(workflow DEPS resotherm::io resotherm::calib resotherm::analysis resotherm::sim resotherm::report
+  fmt::fmt Threads::Threads)
 
-file(GLOB _app_src CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/apps/resotherm/*.cpp")
-add_executable(resotherm ${_app_src})
-target_compile_options(resotherm PRIVATE ${RESOTHERM_WARNINGS})
-target_compile_definitions(resotherm PRIVATE RESOTHERM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(resotherm PRIVATE
-  resotherm::core resotherm::io resotherm::fit resotherm::calib
-  resotherm::analysis resotherm::sim resotherm::report CLI11::CLI11 fmt::fmt Threads::Threads)
+# resotherm::resotherm: every module, for users who want the whole library.
+add_library(resotherm_all INTERFACE)
+target_link_libraries(resotherm_all INTERFACE ${RESOTHERM_MODULES})
+set_target_properties(resotherm_all PROPERTIES EXPORT_NAME resotherm)
+add_library(resotherm::resotherm ALIAS resotherm_all)
+
+if(RESOTHERM_BUILD_APP)
+  find_package(CLI11 REQUIRED)
+  file(GLOB _app_src CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/apps/resotherm/*.cpp")
+  add_executable(resotherm ${_app_src})
+  target_compile_options(resotherm PRIVATE ${RESOTHERM_WARNINGS})
+  target_link_libraries(resotherm PRIVATE resotherm::resotherm CLI11::CLI11 fmt::fmt Threads::Threads)
+endif()
+
+if(RESOTHERM_INSTALL)
+  include(CMakePackageConfigHelpers)
+  set(_targets ${RESOTHERM_MODULES} resotherm_all)
+  if(RESOTHERM_BUILD_APP)
+    list(APPEND _targets resotherm)
+  endif()
+  install(TARGETS ${_targets} EXPORT resothermTargets
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/resotherm "${PROJECT_BINARY_DIR}/include/resotherm"
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set(_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/resotherm)
+  install(EXPORT resothermTargets NAMESPACE resotherm:: DESTINATION ${_cmake_dir})
+  configure_package_config_file(cmake/resothermConfig.cmake.in
+    "${PROJECT_BINARY_DIR}/resothermConfig.cmake" INSTALL_DESTINATION ${_cmake_dir})
+  write_basic_package_version_file("${PROJECT_BINARY_DIR}/resothermConfigVersion.cmake"
+    COMPATIBILITY SameMinorVersion)
+  install(FILES "${PROJECT_BINARY_DIR}/resothermConfig.cmake" "${PROJECT_BINARY_DIR}/resothermConfigVersion.cmake"
+    DESTINATION ${_cmake_dir})
+  install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+endif()
 
 if(RESOTHERM_BUILD_TESTS)
-  enable_testing()
-  add_subdirectory(tests)
+  # GoogleTest comes with `make test` (not `make demo`): without it the
+  # library and the command still build.
+  find_package(GTest QUIET)
+  if(GTest_FOUND)
+    enable_testing()
+    add_subdirectory(tests)
+  else()
+    message(STATUS "resotherm: GoogleTest not found, tests not built (make test installs it)")
+  endif()
 endif()
 if(RESOTHERM_BUILD_BENCH)
   find_package(benchmark QUIET)

@@ -6,17 +6,24 @@ MAKEFLAGS += --no-print-directory
 JOBS  ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-# Debian 12 packages the build, the tests and the report need.
+# Debian 12 packages the library, the command and its report need (make demo).
 DEB_PACKAGES = g++ cmake make libeigen3-dev libcli11-dev nlohmann-json3-dev \
-  libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox chromium \
-  libfftw3-dev pkg-config libboost-dev
+  libfmt-dev gnuplot-nox libfftw3-dev pkg-config libboost-dev
+# ... and what only the tests and benchmarks need (make test).
+TEST_PACKAGES = libgtest-dev libgmock-dev libbenchmark-dev chromium
 
-.PHONY: all deps configure build test demo bench clean fuzz sanitize
+.PHONY: all deps deps-test install-packages configure build test demo bench clean fuzz sanitize
 
 all: build
 
 deps:
-	@missing=""; for p in $(DEB_PACKAGES); do \
+	@$(MAKE) install-packages PACKAGES="$(DEB_PACKAGES)"
+
+deps-test:
+	@$(MAKE) install-packages PACKAGES="$(DEB_PACKAGES) $(TEST_PACKAGES)"
+
+install-packages:
+	@missing=""; for p in $(PACKAGES); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
 	done; \
 	if [ -z "$$missing" ]; then exit 0; fi; \
@@ -36,13 +43,16 @@ $(BUILD)/CMakeCache.txt:
 configure: deps
 	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
 
-build: deps $(BUILD)/CMakeCache.txt
+build: deps-test
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS)
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-demo: build
+# The demo needs the command only: no test or benchmark program is built.
+demo: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS) --target resotherm
 	$(BUILD)/resotherm demo --out demo-out
 
 bench: build
@@ -61,7 +71,7 @@ fuzz:
 	$(BUILD)/fuzz/csv_reader_fuzz -max_total_time=$(FUZZ_SECONDS) -max_len=4096 $(BUILD)/fuzz/corpus
 
 # The test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
-sanitize: deps
+sanitize: deps-test
 	cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=Debug -DRESOTHERM_BUILD_BENCH=OFF \
 	  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer"
 	cmake --build $(BUILD)-asan -j $(JOBS)

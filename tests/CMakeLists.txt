@@ -1,10 +1,26 @@
-find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test program per module: tests/<module>/*_test.cpp -> test_<module>.
-# Tests find the binary, the shared reference data and a scratch folder
-# through these definitions.
-foreach(module core io fit calib analysis sim report app)
+# One test program per module: tests/<module>/*_test.cpp -> test_<module>,
+# linked to that module only. tests/app/ holds the command-line tests, which
+# run the built `resotherm` (linked to io only, for its number formatting). Tests find the binary, the shared reference data
+# and a scratch folder through these definitions.
+set(_module_libs
+  core     resotherm::core
+  model    resotherm::model
+  io       resotherm::io
+  fit      resotherm::fit
+  calib    resotherm::calib
+  analysis resotherm::analysis
+  sim      resotherm::sim
+  report   resotherm::report
+  workflow resotherm::workflow
+  app      resotherm::io)
+list(LENGTH _module_libs _n)
+math(EXPR _last "${_n} - 1")
+foreach(_i RANGE 0 ${_last} 2)
+  list(GET _module_libs ${_i} module)
+  math(EXPR _j "${_i} + 1")
+  list(GET _module_libs ${_j} lib)
   file(GLOB _tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp")
   if(NOT _tests)
     continue()
@@ -15,12 +31,11 @@ foreach(module core io fit calib analysis sim report app)
   target_compile_definitions(test_${module} PRIVATE
     RESOTHERM_EXE="$<TARGET_FILE:resotherm>"
     RESOTHERM_SHARED_DIR="${RESOTHERM_SHARED_DIR}"
-    RESOTHERM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    RESOTHERM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RESOTHERM_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-  target_link_libraries(test_${module} PRIVATE
-    resotherm::core resotherm::io resotherm::fit resotherm::calib
-    resotherm::analysis resotherm::sim resotherm::report GTest::gtest GTest::gtest_main
+  target_link_libraries(test_${module} PRIVATE ${lib} GTest::gtest GTest::gtest_main
     nlohmann_json::nlohmann_json fmt::fmt)
+  # Only the command-line tests (and the StrdCommand tests of fit) run the binary.
   add_dependencies(test_${module} resotherm)
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "RESOTHERM_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp")
@@ -31,3 +46,5 @@ add_executable(test_core_no_exceptions core/no_exceptions_check.cpp)
 target_link_libraries(test_core_no_exceptions PRIVATE resotherm::core)
 target_compile_options(test_core_no_exceptions PRIVATE -fno-exceptions -fno-rtti ${RESOTHERM_WARNINGS} -Werror)
 add_test(NAME core.compiles_without_exceptions COMMAND test_core_no_exceptions)
+
+add_subdirectory(package)

@@ -2,13 +2,29 @@
 // a readable summary (design §5).
 #include <fmt/core.h>
 
+#include <charconv>
 #include <memory>
 
-#include "calibrate_run.hpp"
 #include "command.hpp"
-#include "report_writer.hpp"
+#include "progress_bar.hpp"
+#include "resotherm/io/model_json.hpp"
+#include "resotherm/workflow/calibrate.hpp"
+#include "resotherm/workflow/report.hpp"
 
 namespace resotherm::app {
+
+namespace {
+
+int parse_bias_order(const std::string& text) {
+  if (text == "auto") return 0;
+  int order = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), order);
+  if (ec != std::errc{} || ptr != text.data() + text.size() || order < 1 || order > 7)
+    throw UsageError("--bias-order: expected 'auto' or an order from 1 to 7, got '" + text + "'");
+  return order;
+}
+
+}  // namespace
 
 void add_calibrate_command(CLI::App& app, Runner& run) {
   auto* sub = app.add_subcommand(
@@ -17,7 +33,8 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
       "A time series is searched for temperature plateaus (chamber holding AND frequency settled);\n"
       "the settled tails are averaged. A table without a time column is read as pre-averaged\n"
       "points, one row per temperature.");
-  auto args = std::make_shared<CalibrateArgs>();
+  auto args = std::make_shared<workflow::CalibrateArgs>();
+  auto bias_order = std::make_shared<std::string>("auto");
   auto out = std::make_shared<std::string>();
   sub->add_option("--input", args->input, "Chamber log CSV ('-' = stdin)")->required();
   sub->add_option("--out", *out, "Model file to write (MODEL.json)")->required();
@@ -25,8 +42,9 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   sub->add_option("--freq-col", args->freq_col, "Resonance frequency column, Hz")->capture_default_str();
   sub->add_option("--rate-col", args->rate_col, "Gyro rate column (its unit is the bias unit)")->capture_default_str();
   sub->add_option("--temp-col", args->temp_col, "Chamber (reference) temperature column, °C")->capture_default_str();
-  sub->add_option("--bias-order", args->bias_order, "Bias polynomial order: auto (chosen from the data) or 1..7")
+  sub->add_option("--bias-order", *bias_order, "Bias polynomial order: auto (chosen from the data) or 1..7")
       ->capture_default_str();
+  sub->add_option("--unit-id", args->unit_id, "Serial number or name of the unit, recorded in the model");
   sub->add_flag("--points", args->points, "The input is a table of pre-averaged points (one row per temperature)");
   sub->add_option("--window-s", args->plateau.window_s, "Plateau detection: window for the slopes, s")
       ->capture_default_str()->check(CLI::PositiveNumber);
@@ -43,15 +61,16 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
       "  resotherm calibrate --input chamber.csv --out model.json\n"
       "  resotherm calibrate --input chamber.csv --out model.json --report calib-report\n"
       "  resotherm calibrate --input points.csv --out model.json --bias-order 2 --rate-col bias_dph");
-  sub->callback([&run, args, out, report_dir] {
-    run = [args, out, report_dir] {
-      const CalibrateRun result = run_calibration(*args);
+  sub->callback([&run, args, bias_order, out, report_dir] {
+    run = [args, bias_order, out, report_dir] {
+      args->bias_order = parse_bias_order(*bias_order);
+      const workflow::CalibrateRun result = workflow::run_calibration(*args);
       io::write_model(*out, result.model);
       // With --out - the model goes to stdout, so the summary moves to stderr.
-      fmt::print(*out == "-" ? stderr : stdout, "{}Model written to {}\n", calibration_summary(result),
+      fmt::print(*out == "-" ? stderr : stdout, "{}Model written to {}\n", workflow::calibration_summary(result),
                  *out == "-" ? "stdout" : *out);
       if (!report_dir->empty()) {
-        ReportRequest req;
+        workflow::ReportRequest req;
         req.model = result.model;
         req.model_path = *out == "-" ? "" : *out;
         // A time series read from a file is drawn too; a points table or
@@ -62,8 +81,9 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
         req.columns.rate = args->rate_col;
         req.columns.chamber_temp = args->temp_col;
         req.title = "resotherm calibration report";
+        req.progress = progress_reporter();
         req.commands = {"resotherm calibrate --input " + args->input + " --out " + *out + " --report " + *report_dir};
-        const auto summary = write_report(req, *report_dir);
+        const auto summary = workflow::write_report(req, *report_dir);
         fmt::print(*out == "-" ? stderr : stdout, "Report written to {}\n", summary.index.string());
       }
       if (!result.plateaus.warning.empty())

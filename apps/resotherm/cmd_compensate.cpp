@@ -1,72 +1,23 @@
 // resotherm compensate: eq. (17) sample by sample, streaming with bounded
-// memory: every input line is passed through byte for byte, the compensated
-// rate appended in shortest round-trip form (design §5).
+// memory (workflow::compensate_file).
 #include <fmt/core.h>
 
-#include <cmath>
 #include <memory>
 
 #include "command.hpp"
-#include "resotherm/core/compensator.hpp"
-#include "resotherm/io/csv_reader.hpp"
-#include "resotherm/io/data_error.hpp"
-#include "resotherm/io/model_json.hpp"
-#include "resotherm/io/number_text.hpp"
-#include "resotherm/io/output_file.hpp"
+#include "resotherm/workflow/compensate.hpp"
 
 namespace resotherm::app {
 
 namespace {
 
-struct CompensateArgs {
-  std::string model;
-  std::string input;
-  std::string out;
-  std::string freq_col = "freq_hz";
-  std::string rate_col = "rate_dph";
-  std::string out_col = "rate_comp";
-  std::string time_col = "time_s";  // checked to increase when the input has it
-};
-
-int run_compensate(const CompensateArgs& a) {
-  const io::ModelDocument doc = io::read_model(a.model);
-  core::Compensator<double> compensate(io::to_core<double>(doc));
-  io::CsvReader reader(a.input);
-  const std::size_t freq = reader.column(a.freq_col);
-  const std::size_t rate = reader.column(a.rate_col);
-  if (reader.has_column(a.out_col))
-    throw io::DataError(reader.path() + ": already has a column '" + a.out_col + "'; name another with --out-col");
-  const bool timed = !a.time_col.empty() && reader.has_column(a.time_col);
-  const std::size_t time = timed ? reader.column(a.time_col) : 0;
-  double last_time_s = -INFINITY;
-  io::OutputFile out(a.out);
-  std::string& buf = out.buffer();
-  buf.append(reader.line());  // the header, as it was
-  buf += ',';
-  buf += a.out_col;
-  buf += '\n';
-  while (reader.next()) {
-    if (timed) {
-      const double t = reader.number(time);
-      if (!(t > last_time_s))
-        reader.fail(time, "time does not increase (" + io::format_number(t) + " after " +
-                              io::format_number(last_time_s) + ")");
-      last_time_s = t;
-    }
-    const auto sample = compensate(reader.number(freq), reader.number(rate));
-    buf.append(reader.line());
-    buf += ',';
-    io::append_number(buf, sample.rate);
-    buf += '\n';
-    out.flush_if_large();
-  }
-  if (compensate.samples() == 0) throw io::DataError(reader.path() + ": header only, no data rows");
-  out.commit();
-  const auto n = compensate.samples(), outside = compensate.out_of_range();
+int run_compensate(const workflow::CompensateRequest& a) {
+  const workflow::CompensateSummary s = workflow::compensate_file(a);
   fmt::print(stderr,
              "resotherm compensate: {} samples, {} out of the calibrated range {:.6f} .. {:.6f} Hz ({:.3g} %), "
              "compensated anyway\n",
-             n, outside, doc.freq_min_hz, doc.freq_max_hz, 100.0 * static_cast<double>(outside) / static_cast<double>(n));
+             s.samples, s.out_of_range, s.freq_min_hz, s.freq_max_hz,
+             100.0 * static_cast<double>(s.out_of_range) / static_cast<double>(s.samples));
   return exit_ok;
 }
 
@@ -79,8 +30,8 @@ void add_compensate_command(CLI::App& app, Runner& run) {
       "Streams (bounded memory); the input columns are passed through and the compensated rate\n"
       "appended. Samples outside the calibrated frequency range are compensated, counted and\n"
       "reported on stderr.");
-  auto a = std::make_shared<CompensateArgs>();
-  sub->add_option("--model", a->model, "Model from `resotherm calibrate` (MODEL.json)")->required();
+  auto a = std::make_shared<workflow::CompensateRequest>();
+  sub->add_option("--model", a->model_path, "Model from `resotherm calibrate` (MODEL.json)")->required();
   sub->add_option("--input", a->input, "Gyro log CSV ('-' = stdin)")->required();
   sub->add_option("--out", a->out, "Output CSV ('-' = stdout)")->required();
   sub->add_option("--freq-col", a->freq_col, "Resonance frequency column, Hz")->capture_default_str();

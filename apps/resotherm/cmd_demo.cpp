@@ -4,12 +4,12 @@
 #include <memory>
 
 #include "command.hpp"
-#include "demo_run.hpp"
+#include "resotherm/workflow/demo.hpp"
 
 namespace resotherm::app {
 
 void add_demo_command(CLI::App& app, Runner& run) {
-  auto args = std::make_shared<DemoArgs>();
+  auto args = std::make_shared<workflow::DemoArgs>();
   auto* sub = app.add_subcommand(
       "demo",
       "The seed paper's experiment end to end on the simulator: simulate the chamber test "
@@ -28,7 +28,7 @@ void add_demo_command(CLI::App& app, Runner& run) {
   sub->footer("Example:\n  resotherm demo --out demo-out   (what `make demo` runs)");
   sub->callback([args, &run] {
     run = [args] {
-      const DemoResult r = run_demo(*args);
+      const workflow::DemoResult r = workflow::run_demo(*args);
       fmt::print("{}", r.table);
       return exit_ok;
     };

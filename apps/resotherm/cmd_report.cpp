@@ -3,7 +3,8 @@
 #include <fmt/core.h>
 
 #include "command.hpp"
-#include "report_writer.hpp"
+#include "progress_bar.hpp"
+#include "resotherm/workflow/report.hpp"
 
 namespace resotherm::app {
 
@@ -31,7 +32,7 @@ void add_report_command(CLI::App& app, Runner& run) {
       "Example:\n"
       "  resotherm report --model model.json --chamber chamber.csv --run run.csv --out report\n"
       "  (then open report/index.html; restyle a figure: cd report && gnuplot adev.gp)");
-  auto req = std::make_shared<ReportRequest>();
+  auto req = std::make_shared<workflow::ReportRequest>();
   auto out_dir = std::make_shared<std::string>();
   sub->add_option("--model", req->model_path, "MODEL.json from calibrate")->required();
   sub->add_option("--chamber", req->chamber_path, "chamber log the model was calibrated on (thermometer and bias figures)");
@@ -60,7 +61,8 @@ void add_report_command(CLI::App& app, Runner& run) {
         for (const auto& v : opt->results()) cmd += " " + opt->get_name() + " " + shell_word(v);
       }
       req->commands = {cmd};
-      const auto summary = write_report(*req, *out_dir);
+      req->progress = progress_reporter();
+      const auto summary = workflow::write_report(*req, *out_dir);
       fmt::print("report: {} ({} figures", summary.index.string(), summary.figures);
       if (summary.run_samples)
         fmt::print("; run of {} samples, bias stability at τ = {:g} s: {:.4g} → {:.4g} {}", summary.run_samples,

@@ -7,7 +7,7 @@
 #include "command.hpp"
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/sim/scenario.hpp"
-#include "sim_output.hpp"
+#include "resotherm/workflow/simulation.hpp"
 
 namespace resotherm::app {
 
@@ -69,8 +69,8 @@ void add_simulate_command(CLI::App& app, Runner& run) {
       }
       if (opt->scenario.empty()) throw UsageError("simulate: --scenario is required (see --list)");
       if (opt->out.empty()) throw UsageError("simulate: --out is required");
-      const sim::Scenario s = resolve_scenario(opt->scenario, opt->profile, opt->duration_s, opt->rate_hz);
-      const std::size_t rows = write_simulation(s, opt->seed, opt->out);
+      const sim::Scenario s = workflow::resolve_scenario(opt->scenario, opt->profile, opt->duration_s, opt->rate_hz);
+      const std::size_t rows = workflow::write_simulation(s, opt->seed, opt->out);
       if (opt->out != "-")
         fmt::print(stderr, "simulate: {} rows, {} s at {} Hz, scenario {}, seed {} -> {}\n", rows,
                    io::format_number(s.duration_s), io::format_number(s.rate_hz), s.name, opt->seed, opt->out);

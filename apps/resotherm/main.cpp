@@ -4,6 +4,8 @@
 #include <exception>
 
 #include "command.hpp"
+#include "resotherm/version.hpp"
+#include "resotherm/workflow/request_error.hpp"
 
 int main(int argc, char** argv) {
   using namespace resotherm::app;
@@ -17,7 +19,7 @@ int main(int argc, char** argv) {
       "  resotherm compensate --model model.json --input run.csv --out run_comp.csv\n"
       "  resotherm stability --input run_comp.csv --col rate_comp\n",
       "resotherm"};
-  app.set_version_flag("--version", RESOTHERM_VERSION);
+  app.set_version_flag("--version", resotherm::version);
   app.require_subcommand(1);
   Runner run;
   add_simulate_command(app, run);
@@ -37,6 +39,9 @@ int main(int argc, char** argv) {
   try {
     return run ? run() : exit_usage;
   } catch (const UsageError& e) {
+    fmt::print(stderr, "resotherm: {}\n", e.what());
+    return exit_usage;
+  } catch (const resotherm::workflow::RequestError& e) {
     fmt::print(stderr, "resotherm: {}\n", e.what());
     return exit_usage;
   } catch (const std::exception& e) {

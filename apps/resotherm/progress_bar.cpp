@@ -1,5 +1,7 @@
 #include "progress_bar.hpp"
 
+#include <memory>
+
 #include <fmt/core.h>
 #include <unistd.h>
 
@@ -53,6 +55,19 @@ void ProgressBar::finish() {
     drawn_ = false;
   }
   enabled_ = false;
+}
+
+std::function<void(const std::string&, std::uint64_t, std::uint64_t)> progress_reporter() {
+  auto bar = std::make_shared<std::unique_ptr<ProgressBar>>();
+  return [bar](const std::string& label, std::uint64_t done, std::uint64_t total) {
+    if (!*bar) *bar = std::make_unique<ProgressBar>(label, total);
+    if (done < total) {
+      (*bar)->update(done);
+    } else {
+      (*bar)->finish();
+      bar->reset();
+    }
+  };
 }
 
 }  // namespace resotherm::app

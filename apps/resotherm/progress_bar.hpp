@@ -6,6 +6,7 @@
 // to stdout, so JSON on stdout stays clean.
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 namespace resotherm::app {
@@ -44,5 +45,9 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_;
 };
+
+// A progress callback for the workflow layer (label, done, total): draws a
+// ProgressBar from the first call and clears it when done reaches total.
+std::function<void(const std::string&, std::uint64_t, std::uint64_t)> progress_reporter();
 
 }  // namespace resotherm::app

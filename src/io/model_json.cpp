@@ -1,6 +1,10 @@
 #include "resotherm/io/model_json.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 
@@ -9,97 +13,499 @@
 
 namespace resotherm::io {
 
+using nlohmann::json;
+using namespace resotherm::model;
+
 namespace {
 
-double finite_number(const nlohmann::json& obj, const char* key, const std::string& where,
-                     const std::string& source) {
-  if (!obj.contains(key) || !obj[key].is_number())
-    throw DataError(source + ": model has no number " + where + "." + key);
-  double v = obj[key].get<double>();
-  if (!std::isfinite(v)) throw DataError(source + ": model value " + where + "." + key + " is not finite");
-  return v;
+// ---- writing ---------------------------------------------------------------
+
+// Quality figures a model does not carry are left out rather than written as null.
+void put(json& j, const char* key, double v) {
+  if (std::isfinite(v)) j[key] = v;
+}
+
+const char* kind_name(ThermometerKind k) {
+  switch (k) {
+    case ThermometerKind::frequency: return "frequency";
+    case ThermometerKind::sensor: return "sensor";
+    case ThermometerKind::none: return "none";
+  }
+  return "";
+}
+
+json thermometer_json(const ThermometerModel& t) {
+  json j = {{"kind", kind_name(t.kind)}};
+  switch (t.kind) {
+    case ThermometerKind::frequency:
+      j["model"] = "f = k_hz_per_c * T + f0_hz (seed paper eq. 13)";
+      j["k_hz_per_c"] = t.k_hz_per_c;
+      j["f0_hz"] = t.f0_hz;
+      put(j, "k_std_error_hz_per_c", t.k_std_error_hz_per_c);
+      put(j, "f0_std_error_hz", t.f0_std_error_hz);
+      put(j, "max_residual_hz", t.max_residual_hz);
+      if (std::isfinite(t.nonlinearity)) {
+        j["nonlinearity"] = t.nonlinearity;
+        j["nonlinearity_definition"] = "max |residual| / (f_max - f_min) of the points";
+      }
+      put(j, "residual_sd_hz", t.residual_sd_hz);
+      put(j, "r_squared", t.r_squared);
+      if (!t.lag_time_constants_s.empty()) j["lag_time_constants_s"] = t.lag_time_constants_s;
+      break;
+    case ThermometerKind::sensor:
+      j["model"] = "x = the sensor's temperature, °C";
+      break;
+    case ThermometerKind::none:
+      j["model"] = "x = f - freq_ref_hz, Hz (no temperature reference)";
+      j["freq_ref_hz"] = t.freq_ref_hz;
+      break;
+  }
+  return j;
+}
+
+json bias_json(const BiasModel& b, ThermometerKind kind) {
+  json j;
+  j["model"] = kind == ThermometerKind::frequency
+                   ? "q = sum c_i * That^i, That = (f - f0_hz) / k_hz_per_c in °C (seed paper eqs. 12, 16)"
+                   : kind == ThermometerKind::sensor ? "q = sum c_i * T^i, T the sensor's temperature in °C"
+                                                     : "q = sum c_i * (f - freq_ref_hz)^i, f in Hz";
+  j["coefficients"] = b.coefficients;
+  if (!b.std_errors.empty()) j["std_errors"] = b.std_errors;
+  if (!b.covariance.empty()) j["covariance"] = b.covariance;
+  if (b.order >= 0) {
+    j["order"] = b.order;
+    j["order_forced"] = b.order_forced;
+    j["order_criterion"] = b.order_criterion;
+    json scores = json::array();
+    for (const auto& s : b.order_scores)
+      scores.push_back({{"order", s.order}, {"score", s.score}, {"residual_sd", s.residual_sd}});
+    j["order_scores"] = scores;
+  }
+  put(j, "max_residual", b.max_residual);
+  put(j, "residual_sd", b.residual_sd);
+  put(j, "r_squared", b.r_squared);
+  if (b.rate_term)
+    j["rate_term"] = {{"coefficient", b.rate_term->coefficient},
+                      {"filter_tau_s", b.rate_term->filter_tau_s},
+                      {"model", "d * dx/dt, dx/dt per minute by the causal estimator of core/temperature_rate.hpp"}};
+  return j;
+}
+
+json range_json(const ModelRange& r) {
+  json j = json::object();
+  if (r.recorded()) {
+    j["freq_min_hz"] = r.freq_min_hz;
+    j["freq_max_hz"] = r.freq_max_hz;
+  }
+  put(j, "temp_hat_min_c", r.temp_hat_min_c);
+  put(j, "temp_hat_max_c", r.temp_hat_max_c);
+  if (!r.widening.empty()) j["widening"] = r.widening;
+  return j;
+}
+
+json point_json(const FittedPoint& p) {
+  json j = {{"temp_c", p.temp_c}, {"freq_hz", p.freq_hz}, {"rate", p.rate}};
+  put(j, "temp_hat_c", p.temp_hat_c);
+  put(j, "thermometer_residual_hz", p.thermometer_residual_hz);
+  put(j, "bias_residual", p.bias_residual);
+  return j;
+}
+
+json axis_json(const AxisModel& a) {
+  json j;
+  j["name"] = a.name;
+  j["rate_col"] = a.rate_col;
+  j["freq_col"] = a.freq_col;
+  j["sensor_col"] = a.sensor_col;
+  j["thermometer"] = thermometer_json(a.thermometer);
+  j["bias"] = bias_json(a.bias, a.thermometer.kind);
+  if (a.scale_factor) {
+    j["scale_factor"] = {{"model", "SF = 1 + 1e-6 * sum s_i * x^i; output = SF * rate + q"},
+                         {"coefficients_ppm", a.scale_factor->coefficients_ppm}};
+    if (!a.scale_factor->std_errors_ppm.empty()) j["scale_factor"]["std_errors_ppm"] = a.scale_factor->std_errors_ppm;
+  }
+  const json range = range_json(a.range);
+  if (!range.empty()) j["range"] = range;
+  json points = json::array();
+  for (const auto& p : a.points) points.push_back(point_json(p));
+  j["points"] = points;
+  return j;
+}
+
+json plateau_json(const PlateauRecord& p) {
+  json j = {{"used", p.used},
+            {"settled", p.settled},
+            {"hold_start_s", p.hold_start_s},
+            {"hold_end_s", p.hold_end_s},
+            {"chamber_temp_c", p.chamber_temp_c},
+            {"chamber_temp_sd_c", p.chamber_temp_sd_c},
+            {"freq_hz", p.freq_hz},
+            {"freq_sd_hz", p.freq_sd_hz},
+            {"rate", p.rate},
+            {"rate_sd", p.rate_sd},
+            {"samples", p.samples}};
+  put(j, "tail_start_s", p.tail_start_s);
+  put(j, "tail_end_s", p.tail_end_s);
+  put(j, "temp_rate_c_per_min", p.temp_rate_c_per_min);
+  if (!p.note.empty()) j["note"] = p.note;
+  return j;
+}
+
+json pairs_json(const std::vector<std::pair<std::string, std::string>>& pairs) {
+  json j = json::object();
+  for (const auto& [k, v] : pairs) j[k] = v;
+  return j;
+}
+
+json provenance_json(const Provenance& p) {
+  json j = json::object();
+  auto text = [&j](const char* key, const std::string& v) {
+    if (!v.empty()) j[key] = v;
+  };
+  text("unit_id", p.unit_id);
+  text("date", p.date);
+  text("resotherm_version", p.resotherm_version);
+  text("input", p.input);
+  text("input_sha256", p.input_sha256);
+  if (p.rows) j["rows"] = p.rows;
+  text("mode", p.mode);
+  text("made_by", p.made_by);
+  if (!p.columns.empty()) j["columns"] = pairs_json(p.columns);
+  if (!p.options.empty()) j["options"] = pairs_json(p.options);
+  return j;
+}
+
+// ---- reading ---------------------------------------------------------------
+
+struct Reader {
+  const std::string& source;
+
+  [[noreturn]] void fail(const std::string& what) const { throw DataError(source + ": " + what); }
+
+  const json& object(const json& parent, const char* key, const std::string& where) const {
+    if (!parent.contains(key) || !parent[key].is_object()) fail("model has no \"" + where + key + "\" object");
+    return parent[key];
+  }
+  double number(const json& obj, const char* key, const std::string& where) const {
+    if (!obj.contains(key) || !obj[key].is_number()) fail("model has no number " + where + key);
+    return finite(obj[key], where + key);
+  }
+  double finite(const json& v, const std::string& where) const {
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) fail("model value " + where + " is not finite");
+    return d;
+  }
+  // An optional figure: absent or null is not_given.
+  double optional(const json& obj, const char* key, const std::string& where) const {
+    if (!obj.contains(key) || obj[key].is_null()) return not_given;
+    if (!obj[key].is_number()) fail("model value " + where + key + " is not a number");
+    return finite(obj[key], where + key);
+  }
+  bool flag(const json& obj, const char* key) const {
+    return obj.contains(key) && obj[key].is_boolean() && obj[key].get<bool>();
+  }
+  std::string text(const json& obj, const char* key) const {
+    return obj.contains(key) && obj[key].is_string() ? obj[key].get<std::string>() : std::string();
+  }
+  std::vector<double> numbers(const json& obj, const char* key, const std::string& where, bool required) const {
+    std::vector<double> out;
+    if (!obj.contains(key)) {
+      if (required) fail("model has no array " + where + key);
+      return out;
+    }
+    if (!obj[key].is_array()) fail("model has no array " + where + key);
+    for (const auto& c : obj[key]) {
+      if (!c.is_number() || !std::isfinite(c.get<double>()))
+        fail(where + key + " holds a value that is not a finite number");
+      out.push_back(c.get<double>());
+    }
+    return out;
+  }
+};
+
+ThermometerModel read_thermometer(const Reader& r, const json& t, const std::string& where) {
+  ThermometerModel m;
+  const std::string kind = t.contains("kind") ? r.text(t, "kind") : "frequency";
+  if (kind == "frequency") {
+    m.kind = ThermometerKind::frequency;
+    m.k_hz_per_c = r.number(t, "k_hz_per_c", where);
+    m.f0_hz = r.number(t, "f0_hz", where);
+    if (m.k_hz_per_c == 0.0) r.fail(where + "k_hz_per_c is zero");
+    m.k_std_error_hz_per_c = r.optional(t, "k_std_error_hz_per_c", where);
+    m.f0_std_error_hz = r.optional(t, "f0_std_error_hz", where);
+    m.max_residual_hz = r.optional(t, "max_residual_hz", where);
+    m.nonlinearity = r.optional(t, "nonlinearity", where);
+    m.residual_sd_hz = r.optional(t, "residual_sd_hz", where);
+    m.r_squared = r.optional(t, "r_squared", where);
+    m.lag_time_constants_s = r.numbers(t, "lag_time_constants_s", where, false);
+  } else if (kind == "sensor") {
+    m.kind = ThermometerKind::sensor;
+  } else if (kind == "none") {
+    m.kind = ThermometerKind::none;
+    m.freq_ref_hz = r.number(t, "freq_ref_hz", where);
+  } else {
+    r.fail(where + "kind must be frequency, sensor or none");
+  }
+  return m;
+}
+
+BiasModel read_bias(const Reader& r, const json& b, const std::string& where) {
+  BiasModel m;
+  m.coefficients = r.numbers(b, "coefficients", where, true);
+  m.std_errors = r.numbers(b, "std_errors", where, false);
+  if (b.contains("covariance") && b["covariance"].is_array())
+    for (const auto& row : b["covariance"]) {
+      if (!row.is_array()) r.fail(where + "covariance is not a matrix");
+      std::vector<double> v;
+      for (const auto& c : row) {
+        if (!c.is_number()) r.fail(where + "covariance holds a value that is not a number");
+        v.push_back(r.finite(c, where + "covariance"));
+      }
+      m.covariance.push_back(std::move(v));
+    }
+  if (b.contains("order") && b["order"].is_number_integer()) {
+    m.order = b["order"].get<int>();
+    m.order_forced = r.flag(b, "order_forced");
+    m.order_criterion = r.text(b, "order_criterion");
+    if (b.contains("order_scores") && b["order_scores"].is_array())
+      for (const auto& s : b["order_scores"])
+        if (s.is_object() && s.contains("order") && s["order"].is_number_integer())
+          m.order_scores.push_back({s["order"].get<int>(), r.optional(s, "score", where + "order_scores."),
+                                    r.optional(s, "residual_sd", where + "order_scores.")});
+  }
+  m.max_residual = r.optional(b, "max_residual", where);
+  m.residual_sd = r.optional(b, "residual_sd", where);
+  m.r_squared = r.optional(b, "r_squared", where);
+  if (b.contains("rate_term")) {
+    const json& t = r.object(b, "rate_term", where);
+    m.rate_term = RateTerm{r.number(t, "coefficient", where + "rate_term."),
+                           r.number(t, "filter_tau_s", where + "rate_term.")};
+    if (!(m.rate_term->filter_tau_s > 0)) r.fail(where + "rate_term.filter_tau_s must be > 0");
+  }
+  return m;
+}
+
+ModelRange read_range(const Reader& r, const json& parent, const std::string& where) {
+  ModelRange m;
+  if (!parent.contains("range") || !parent["range"].is_object()) return m;  // nothing counts as outside
+  const json& g = parent["range"];
+  if (g.contains("freq_min_hz") || g.contains("freq_max_hz")) {
+    m.freq_min_hz = r.number(g, "freq_min_hz", where + "range.");
+    m.freq_max_hz = r.number(g, "freq_max_hz", where + "range.");
+  }
+  m.temp_hat_min_c = r.optional(g, "temp_hat_min_c", where + "range.");
+  m.temp_hat_max_c = r.optional(g, "temp_hat_max_c", where + "range.");
+  m.widening = r.text(g, "widening");
+  return m;
+}
+
+std::vector<FittedPoint> read_points(const Reader& r, const json& parent) {
+  std::vector<FittedPoint> out;
+  if (!parent.contains("points") || !parent["points"].is_array()) return out;
+  for (const auto& p : parent["points"]) {
+    if (!p.is_object()) r.fail("points holds a value that is not an object");
+    out.push_back({r.number(p, "temp_c", "points."), r.number(p, "freq_hz", "points."), r.number(p, "rate", "points."),
+                   r.optional(p, "temp_hat_c", "points."), r.optional(p, "thermometer_residual_hz", "points."),
+                   r.optional(p, "bias_residual", "points.")});
+  }
+  return out;
+}
+
+AxisModel read_axis(const Reader& r, const json& a, const std::string& where) {
+  AxisModel m;
+  m.name = r.text(a, "name");
+  m.rate_col = r.text(a, "rate_col");
+  m.freq_col = r.text(a, "freq_col");
+  m.sensor_col = r.text(a, "sensor_col");
+  m.thermometer = read_thermometer(r, r.object(a, "thermometer", where), where + "thermometer.");
+  m.bias = read_bias(r, r.object(a, "bias", where), where + "bias.");
+  if (a.contains("scale_factor")) {
+    const json& s = r.object(a, "scale_factor", where);
+    m.scale_factor = ScaleFactorModel{r.numbers(s, "coefficients_ppm", where + "scale_factor.", true),
+                                      r.numbers(s, "std_errors_ppm", where + "scale_factor.", false)};
+  }
+  m.range = read_range(r, a, where);
+  m.points = read_points(r, a);
+  return m;
+}
+
+std::vector<std::pair<std::string, std::string>> read_pairs(const json& obj, const char* key) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (!obj.contains(key) || !obj[key].is_object()) return out;
+  for (const auto& [k, v] : obj[key].items()) out.emplace_back(k, v.is_string() ? v.get<std::string>() : v.dump());
+  return out;
+}
+
+Provenance read_provenance(const Reader& r, const json& p) {
+  Provenance m;
+  m.unit_id = r.text(p, "unit_id");
+  m.date = r.text(p, "date");
+  m.resotherm_version = r.text(p, "resotherm_version");
+  m.input = r.text(p, "input");
+  m.input_sha256 = r.text(p, "input_sha256");
+  if (p.contains("rows") && p["rows"].is_number_unsigned()) m.rows = p["rows"].get<std::size_t>();
+  m.mode = r.text(p, "mode");
+  m.made_by = r.text(p, "made_by");
+  m.columns = read_pairs(p, "columns");
+  m.options = read_pairs(p, "options");
+  return m;
+}
+
+std::optional<PlateauSummary> read_plateaus(const Reader& r, const json& doc) {
+  if (!doc.contains("plateaus") || !doc["plateaus"].is_object()) return std::nullopt;
+  const json& p = doc["plateaus"];
+  PlateauSummary s;
+  if (p.contains("criterion") && p["criterion"].is_object()) {
+    const json& c = p["criterion"];
+    const std::string w = "plateaus.criterion.";
+    s.window_s = r.optional(c, "window_s", w);
+    s.max_chamber_rate_c_per_min = r.optional(c, "max_chamber_rate_c_per_min", w);
+    s.max_temp_rate_c_per_min = r.optional(c, "max_temp_rate_c_per_min", w);
+    s.min_settled_s = r.optional(c, "min_settled_s", w);
+    s.tail_fraction = r.optional(c, "tail_fraction", w);
+  }
+  s.k_rough_hz_per_c = r.optional(p, "k_rough_hz_per_c", "plateaus.");
+  s.warning = r.text(p, "warning");
+  if (p.contains("holds") && p["holds"].is_array())
+    for (const auto& h : p["holds"]) {
+      if (!h.is_object()) r.fail("plateaus.holds holds a value that is not an object");
+      const std::string w = "plateaus.holds.";
+      PlateauRecord x;
+      x.used = r.flag(h, "used");
+      x.settled = r.flag(h, "settled");
+      x.hold_start_s = r.optional(h, "hold_start_s", w);
+      x.hold_end_s = r.optional(h, "hold_end_s", w);
+      x.chamber_temp_c = r.optional(h, "chamber_temp_c", w);
+      x.chamber_temp_sd_c = r.optional(h, "chamber_temp_sd_c", w);
+      x.freq_hz = r.optional(h, "freq_hz", w);
+      x.freq_sd_hz = r.optional(h, "freq_sd_hz", w);
+      x.rate = r.optional(h, "rate", w);
+      x.rate_sd = r.optional(h, "rate_sd", w);
+      if (h.contains("samples") && h["samples"].is_number_unsigned()) x.samples = h["samples"].get<std::size_t>();
+      x.tail_start_s = r.optional(h, "tail_start_s", w);
+      x.tail_end_s = r.optional(h, "tail_end_s", w);
+      x.temp_rate_c_per_min = r.optional(h, "temp_rate_c_per_min", w);
+      x.note = r.text(h, "note");
+      s.holds.push_back(x);
+    }
+  return s;
+}
+
+json parse(std::string_view text, const std::string& source) {
+  try {
+    return json::parse(text);
+  } catch (const json::out_of_range&) {
+    // e.g. a number too large for a double: found by fuzzing.
+    throw DataError(source + ": not a valid model file (a number is out of range)");
+  } catch (const json::parse_error& e) {
+    // e.byte is the offset of the fault; turn it into line:column.
+    std::size_t line = 1, col = 1;
+    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+    throw DataError(source + ":" + std::to_string(line) + ":" + std::to_string(col) +
+                    ": not valid JSON (truncated or corrupt model file)");
+  }
 }
 
 }  // namespace
 
-nlohmann::json to_json(const ModelDocument& m) {
-  nlohmann::json doc = m.extra.is_object() ? m.extra : nlohmann::json::object();
+std::string model_to_json(const GyroModel& m) {
+  json doc;
   doc["format"] = model_format;
   doc["version"] = model_version;
-  doc["thermometer"]["k_hz_per_c"] = m.k_hz_per_c;
-  doc["thermometer"]["f0_hz"] = m.f0_hz;
-  doc["bias"]["coefficients"] = m.bias_coefficients;
-  if (std::isfinite(m.freq_min_hz) && std::isfinite(m.freq_max_hz)) {
-    doc["range"]["freq_min_hz"] = m.freq_min_hz;
-    doc["range"]["freq_max_hz"] = m.freq_max_hz;
-  } else {
-    doc.erase("range");
+  json axes = json::array();
+  for (const auto& a : m.axes) axes.push_back(axis_json(a));
+  doc["axes"] = axes;
+  // Axis 0 at top level, where design §5 (and version 1) readers look.
+  if (!m.axes.empty()) {
+    for (const char* key : {"thermometer", "bias", "range"})
+      if (axes[0].contains(key)) doc[key] = axes[0][key];
   }
-  return doc;
+  doc["units"] = {{"time", m.units.time},
+                  {"frequency", m.units.frequency},
+                  {"temperature", m.units.temperature},
+                  {"rate", m.units.rate}};
+  if (!m.method.empty()) doc["method"] = m.method;
+  doc["provenance"] = provenance_json(m.provenance);
+  if (m.plateaus) {
+    const PlateauSummary& p = *m.plateaus;
+    json holds = json::array();
+    for (const auto& h : p.holds) holds.push_back(plateau_json(h));
+    doc["plateaus"] = {{"criterion",
+                        {{"window_s", p.window_s},
+                         {"max_chamber_rate_c_per_min", p.max_chamber_rate_c_per_min},
+                         {"max_temp_rate_c_per_min", p.max_temp_rate_c_per_min},
+                         {"min_settled_s", p.min_settled_s},
+                         {"tail_fraction", p.tail_fraction}}},
+                       {"k_rough_hz_per_c", p.k_rough_hz_per_c},
+                       {"warning", p.warning},
+                       {"holds", holds}};
+  }
+  // Names that are not UTF-8 are written with U+FFFD rather than aborting.
+  return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
-ModelDocument model_from_json(const nlohmann::json& doc, const std::string& source) {
+GyroModel model_from_json(std::string_view text, const std::string& source) {
+  const json doc = parse(text, source);
+  const Reader r{source};
   if (!doc.is_object() || !doc.contains("format") || doc["format"] != model_format)
-    throw DataError(source + ": not a resotherm model (expected \"format\": \"" + model_format + "\")");
-  if (!doc.contains("version") || !doc["version"].is_number_integer())
-    throw DataError(source + ": model has no integer \"version\"");
-  const int version = doc["version"].get<int>();
+    r.fail(std::string("not a resotherm model (expected \"format\": \"") + model_format + "\")");
+  if (!doc.contains("version") || !doc["version"].is_number_integer()) r.fail("model has no integer \"version\"");
+  // Compared as a 64-bit integer: a huge version must not wrap into a readable one.
+  const json& v = doc["version"];
+  const std::int64_t version =
+      v.is_number_unsigned() ? static_cast<std::int64_t>(std::min<std::uint64_t>(v.get<std::uint64_t>(), INT64_MAX))
+                             : v.get<std::int64_t>();
   if (version > model_version)
-    throw DataError(source + ": model version " + std::to_string(version) +
-                    " is newer than this resotherm reads (" + std::to_string(model_version) +
-                    "); upgrade resotherm");
-  if (version < 1) throw DataError(source + ": invalid model version " + std::to_string(version));
-  ModelDocument m;
-  if (!doc.contains("thermometer") || !doc["thermometer"].is_object())
-    throw DataError(source + ": model has no \"thermometer\" object");
-  m.k_hz_per_c = finite_number(doc["thermometer"], "k_hz_per_c", "thermometer", source);
-  m.f0_hz = finite_number(doc["thermometer"], "f0_hz", "thermometer", source);
-  if (m.k_hz_per_c == 0.0) throw DataError(source + ": thermometer.k_hz_per_c is zero");
-  if (!doc.contains("bias") || !doc["bias"].is_object() || !doc["bias"].contains("coefficients") ||
-      !doc["bias"]["coefficients"].is_array())
-    throw DataError(source + ": model has no array bias.coefficients");
-  for (const auto& c : doc["bias"]["coefficients"]) {
-    if (!c.is_number() || !std::isfinite(c.get<double>()))
-      throw DataError(source + ": bias.coefficients holds a value that is not a finite number");
-    m.bias_coefficients.push_back(c.get<double>());
-  }
-  if (doc.contains("range") && doc["range"].is_object()) {
-    m.freq_min_hz = finite_number(doc["range"], "freq_min_hz", "range", source);
-    m.freq_max_hz = finite_number(doc["range"], "freq_max_hz", "range", source);
+    r.fail("model version " + v.dump() + " is newer than this resotherm reads (" + std::to_string(model_version) +
+           "); upgrade resotherm");
+  if (version < 1) r.fail("invalid model version " + v.dump());
+  GyroModel m;
+  if (version >= 2 && doc.contains("axes")) {
+    if (!doc["axes"].is_array() || doc["axes"].empty()) r.fail("model has no axes");
+    for (std::size_t i = 0; i < doc["axes"].size(); ++i) {
+      if (!doc["axes"][i].is_object()) r.fail("axes holds a value that is not an object");
+      m.axes.push_back(read_axis(r, doc["axes"][i], ""));
+    }
   } else {
-    m.freq_min_hz = -INFINITY;  // no range recorded: nothing counts as outside
-    m.freq_max_hz = INFINITY;
+    // Version 1: one axis at top level, the frequency as thermometer.
+    m.axes.push_back(read_axis(r, doc, ""));
+    if (doc.contains("source") && doc["source"].is_object()) {
+      const json& s = doc["source"];
+      m.provenance = read_provenance(r, s);
+      auto& axis = m.axes[0];
+      for (const auto& [role, col] : m.provenance.columns) {
+        if (role == "rate") axis.rate_col = axis.name = col;
+        if (role == "freq") axis.freq_col = col;
+      }
+    }
   }
-  m.extra = doc;
+  if (doc.contains("units") && doc["units"].is_object()) {
+    const json& u = doc["units"];
+    for (auto [key, field] : {std::pair{"time", &m.units.time}, std::pair{"frequency", &m.units.frequency},
+                              std::pair{"temperature", &m.units.temperature}, std::pair{"rate", &m.units.rate}})
+      if (u.contains(key) && u[key].is_string()) *field = u[key].get<std::string>();
+  }
+  m.method = r.text(doc, "method");
+  if (doc.contains("provenance") && doc["provenance"].is_object()) m.provenance = read_provenance(r, doc["provenance"]);
+  m.plateaus = read_plateaus(r, doc);
   return m;
 }
 
-ModelDocument read_model(const std::string& path) {
+GyroModel read_model(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DataError(path + ": cannot open model file");
   std::stringstream ss;
   ss << in.rdbuf();
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(ss.str());
-  } catch (const nlohmann::json::out_of_range&) {
-    // e.g. a number too large for a double: found by fuzzing.
-    throw DataError(path + ": not a valid model file (a number is out of range)");
-  } catch (const nlohmann::json::parse_error& e) {
-    // e.byte is the offset of the fault; turn it into line:column.
-    const std::string text = ss.str();
-    std::size_t line = 1, col = 1;
-    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') { ++line; col = 1; } else { ++col; }
-    }
-    throw DataError(path + ":" + std::to_string(line) + ":" + std::to_string(col) +
-                    ": not valid JSON (truncated or corrupt model file)");
-  }
-  return model_from_json(doc, path);
+  return model_from_json(ss.str(), path);
 }
 
-void write_model(const std::string& path, const ModelDocument& model) {
-  write_text_file(path, to_json(model).dump(2) + "\n");
-}
+void write_model(const std::string& path, const GyroModel& model) { write_text_file(path, model_to_json(model)); }
 
 }  // namespace resotherm::io

@@ -112,4 +112,29 @@ TEST_F(Demo, IsTheDocumentedCommandPipelineNotASpecialPath) {
   EXPECT_NEAR(nlohmann::json::parse(after.out)["stability"].get<double>(), summary()["stability_after"].get<double>(), 1e-9);
 }
 
+// The table with this caption in a report page, from <table> to </table>.
+std::string table_with_caption(const std::string& html, const std::string& caption) {
+  const auto at = html.find("<caption>" + caption + "</caption>");
+  if (at == std::string::npos) return "";
+  const auto begin = html.rfind("<table", at);
+  return html.substr(begin, html.find("</table>", at) - begin);
+}
+
+TEST_F(Demo, ReportCarriesTheSameModelSectionsAsCalibrateReport) {
+  // The demo calibrates through the same library call as `calibrate`: its
+  // report shows the same model table (with standard errors) and fit quality.
+  auto dir = scratch_dir();
+  const auto cal = run_resotherm("calibrate --input '" + (*dir_ / "chamber.csv").string() + "' --bias-order 2 --out '" +
+                                 (dir / "m.json").string() + "' --report '" + (dir / "report").string() + "'");
+  ASSERT_EQ(cal.status, 0) << cal.err;
+  const std::string demo = read_file(*dir_ / "index.html");
+  const std::string calibrate = read_file(dir / "report" / "index.html");
+  for (const char* caption : {"The model (MODEL.json)", "Fit quality"}) {
+    const std::string t = table_with_caption(demo, caption);
+    EXPECT_NE(t, "") << caption;
+    EXPECT_EQ(t, table_with_caption(calibrate, caption)) << caption;
+  }
+  EXPECT_NE(table_with_caption(demo, "The model (MODEL.json)").find("std. error"), std::string::npos);
+}
+
 }  // namespace

@@ -1,43 +1,36 @@
 #pragma once
-// MODEL.json, the calibration result (design §5):
-// {"format": "resotherm-model", "version": 1,
-//  "thermometer": {"k_hz_per_c": k, "f0_hz": f0},
-//  "bias": {"coefficients": [c0, c1, ...]}, "range": {...}, ...}
-// q = Σ cᵢ·T̂ⁱ with T̂ = (f − f0)/k. A foreign format or a newer version is
-// refused with a DataError.
-#include <nlohmann/json.hpp>
+// MODEL.json, the calibration result (design §5), format version 2: the
+// serialisation of model::GyroModel.
+// {"format": "resotherm-model", "version": 2,
+//  "thermometer": {...}, "bias": {"coefficients": [c0, c1, ...], ...}, "range": {...},   <- axis 0, as version 1
+//  "axes": [{"name", "rate_col", "thermometer", "bias", "scale_factor", "range", "points"}, ...],
+//  "units", "method", "provenance", "plateaus"}
+// Version 1 files (one axis, the frequency as thermometer) still read. A
+// foreign format, a newer version or a value that is not finite is refused
+// with a DataError naming the file.
 #include <string>
-#include <vector>
+#include <string_view>
 
 #include "resotherm/core/compensator.hpp"
+#include "resotherm/model/gyro_model.hpp"
 
 namespace resotherm::io {
 
 inline constexpr const char* model_format = "resotherm-model";
-inline constexpr int model_version = 1;
+inline constexpr int model_version = 2;
 
-struct ModelDocument {
-  double k_hz_per_c = 0.0;
-  double f0_hz = 0.0;
-  std::vector<double> bias_coefficients;  // ascending plain powers of T̂, rate unit
-  double freq_min_hz = 0.0;               // calibrated frequency range, Hz
-  double freq_max_hz = 0.0;
-  // Everything else the calibration reports (quality figures, plateaus,
-  // units); kept verbatim on read and merged on write.
-  nlohmann::json extra = nlohmann::json::object();
-};
+// The MODEL.json text (two-space indented, newline-terminated).
+std::string model_to_json(const model::GyroModel& model);
+// Parses and validates; `source` names the file in errors.
+model::GyroModel model_from_json(std::string_view text, const std::string& source);
 
-nlohmann::json to_json(const ModelDocument& model);
-// Validates format, version and values; `source` names the file in errors.
-ModelDocument model_from_json(const nlohmann::json& doc, const std::string& source);
+model::GyroModel read_model(const std::string& path);
+void write_model(const std::string& path, const model::GyroModel& model);
 
-ModelDocument read_model(const std::string& path);
-void write_model(const std::string& path, const ModelDocument& model);
-
-// The model as the embeddable core holds it; DataError if it has more
-// coefficients than the capacity.
+// One axis as the embeddable core holds it; DataError if it has more
+// coefficients than the capacity or terms the core does not evaluate.
 template <typename Scalar, std::size_t Capacity = 8>
-core::CompensationModel<Scalar, Capacity> to_core(const ModelDocument& m);
+core::CompensationModel<Scalar, Capacity> to_core(const model::AxisModel& axis);
 
 }  // namespace resotherm::io
 

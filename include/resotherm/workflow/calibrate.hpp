@@ -1,14 +1,14 @@
 #pragma once
-// What `resotherm calibrate` computes, apart from its options and printing,
-// so that other parts of the app (the report, `--report DIR`) can reuse it.
+// Calibrate a chamber log (or a table of pre-averaged points) into a model:
+// what `resotherm calibrate`, `demo` and `calibrate --report` run.
 #include <string>
 #include <vector>
 
 #include "resotherm/calib/calibration.hpp"
 #include "resotherm/calib/plateau_detection.hpp"
-#include "resotherm/io/model_json.hpp"
+#include "resotherm/model/gyro_model.hpp"
 
-namespace resotherm::app {
+namespace resotherm::workflow {
 
 struct CalibrateArgs {
   std::string input;
@@ -16,9 +16,10 @@ struct CalibrateArgs {
   std::string freq_col = "freq_hz";
   std::string rate_col = "rate_dph";
   std::string temp_col = "chamber_temp_c";
-  std::string bias_order = "auto";  // "auto" or 1..7
+  int bias_order = 0;               // 0: chosen from the data; 1..7: forced
   bool points = false;              // the input is a table of pre-averaged points
   calib::PlateauOptions plateau{};
+  std::string unit_id;              // recorded in the model's provenance
 };
 
 struct CalibrateRun {
@@ -28,11 +29,10 @@ struct CalibrateRun {
   calib::PlateauDetection plateaus;  // time-series mode only
   std::vector<calib::CalibrationPoint> points;
   calib::Calibration calibration;
-  io::ModelDocument model;           // what MODEL.json holds
+  model::GyroModel model;            // what MODEL.json holds
 };
 
-// Reads, detects plateaus, fits. Throws io::DataError for bad data and
-// UsageError for a bad --bias-order.
+// Reads, detects plateaus, fits. Throws io::DataError for bad data.
 CalibrateRun run_calibration(const CalibrateArgs& args);
 
 // The readable summary (plateaus, fits, residuals, range; units throughout).
@@ -41,4 +41,4 @@ std::string calibration_summary(const CalibrateRun& run);
 // "°/h" for rate_dph and the like; empty when the name says nothing.
 std::string rate_unit_from_column(const std::string& column);
 
-}  // namespace resotherm::app
+}  // namespace resotherm::workflow

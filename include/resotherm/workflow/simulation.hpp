@@ -6,7 +6,7 @@
 #include "resotherm/sim/gyro_simulator.hpp"
 #include "resotherm/sim/scenario.hpp"
 
-namespace resotherm::app {
+namespace resotherm::workflow {
 
 // The CSV header of a simulated log: the default columns of design §5, then
 // the truth columns.
@@ -24,4 +24,4 @@ std::size_t write_simulation(const sim::Scenario& scenario, std::uint64_t seed, 
 sim::Scenario resolve_scenario(const std::string& name, const std::string& profile_path, double duration_s,
                                double rate_hz);
 
-}  // namespace resotherm::app
+}  // namespace resotherm::workflow

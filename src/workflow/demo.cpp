@@ -1,13 +1,13 @@
-#include "demo_run.hpp"
+#include "resotherm/workflow/demo.hpp"
 
 #include <fmt/core.h>
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <span>
 
-#include "calibrate_run.hpp"
-#include "report_writer.hpp"
 #include "resotherm/analysis/bias_stability.hpp"
 #include "resotherm/calib/calibration.hpp"
 #include "resotherm/calib/plateau_detection.hpp"
@@ -19,9 +19,11 @@
 #include "resotherm/io/output_file.hpp"
 #include "resotherm/sim/gyro_simulator.hpp"
 #include "resotherm/sim/scenario.hpp"
-#include "sim_output.hpp"
+#include "resotherm/workflow/calibrate.hpp"
+#include "resotherm/workflow/report.hpp"
+#include "resotherm/workflow/simulation.hpp"
 
-namespace resotherm::app {
+namespace resotherm::workflow {
 
 namespace {
 
@@ -94,9 +96,9 @@ struct Compensated {
   std::vector<double> sensorless, case_sensor, ideal, temp_hat_c;
 };
 
-Compensated compensate(const Run& run, const io::ModelDocument& model, const std::vector<double>& case_coeffs,
+Compensated compensate(const Run& run, const model::GyroModel& model, const std::vector<double>& case_coeffs,
                        const std::vector<double>& ideal_coeffs) {
-  core::Compensator<double> sensorless(io::to_core<double>(model));
+  core::Compensator<double> sensorless(io::to_core<double>(model.axis()));
   Compensated c;
   for (std::size_t i = 0; i < run.rate_dph.size(); ++i) {
     const auto s = sensorless(run.freq_hz[i], run.rate_dph[i]);  // eq. (17)
@@ -151,21 +153,16 @@ DemoResult run_demo(const DemoArgs& args) {
 
   // 1. The paper's chamber test, §3.1–3.2, calibrated as `resotherm calibrate` does.
   const Run chamber = simulate("paper-chamber", args.seed, dir / "chamber.csv");
-  calib::PlateauDetection plateaus =
-      calib::detect_plateaus({chamber.time_s, chamber.chamber_c, chamber.freq_hz, chamber.rate_dph});
-  if (!plateaus.ok()) throw io::DataError("demo: plateau detection failed: " + plateaus.message);
-  const auto points = calib::calibration_points(plateaus);
-  const calib::Calibration cal = calib::calibrate(points, {.bias_order = args.bias_order});
-  if (!cal.ok()) throw io::DataError("demo: calibration failed: " + cal.message);
+  CalibrateArgs calibrate_args;
+  calibrate_args.input = (dir / "chamber.csv").string();
+  calibrate_args.bias_order = args.bias_order;
+  CalibrateRun calibrated = run_calibration(calibrate_args);
+  const calib::PlateauDetection& plateaus = calibrated.plateaus;
+  const calib::Calibration& cal = calibrated.calibration;
   // What the data would choose by itself (design §2), reported beside the paper's order.
-  const calib::Calibration auto_cal = calib::calibrate(points, {.bias_order = 0});
-  io::ModelDocument model;
-  model.k_hz_per_c = cal.thermometer.k_hz_per_c;
-  model.f0_hz = cal.thermometer.f0_hz;
-  model.bias_coefficients = cal.bias.coefficients;
-  model.freq_min_hz = cal.freq_min_hz;
-  model.freq_max_hz = cal.freq_max_hz;
-  model.extra["source"] = {{"input", (dir / "chamber.csv").string()}, {"made_by", "resotherm demo"}};
+  const calib::Calibration auto_cal = calib::calibrate(calibrated.points, {.bias_order = 0});
+  model::GyroModel& model = calibrated.model;
+  model.provenance.made_by = "resotherm demo";
   io::write_model((dir / "model.json").string(), model);
 
   // The two other thermometers, fitted over the same plateau tails.
@@ -252,17 +249,13 @@ DemoResult run_demo(const DemoArgs& args) {
   for (std::size_t i = 0; i <= runs.size(); ++i)
     scen.push_back({{"name", i == 0 ? "paper-chamber" : runs[i - 1].first}, {"seed", args.seed + i}});
   s["scenarios"] = scen;
-  io::write_text_file((dir / "summary.json").string(), s.dump(2) + "\n");
+  const std::string summary = s.dump(2) + "\n";
+  io::write_text_file((dir / "summary.json").string(), summary);
 
   // 3b. DIR/index.html, the report of the paper's static test (issue 5); the
   // model given with the plateau points it was fitted to.
   ReportRequest report;
   report.model = model;
-  nlohmann::json report_points = nlohmann::json::array();
-  for (std::size_t i = 0; i < points.size(); ++i)
-    report_points.push_back({{"temp_c", points[i].temp_c}, {"freq_hz", points[i].freq_hz}, {"rate", points[i].rate},
-                             {"temp_hat_c", cal.bias.temp_hat_c[i]}});
-  report.model->extra["points"] = report_points;
   report.model_path = (dir / "model.json").string();
   report.chamber_path = (dir / "chamber.csv").string();
   report.run_path = (dir / "static.csv").string();
@@ -313,7 +306,7 @@ DemoResult run_demo(const DemoArgs& args) {
   t += fmt::format("\nWrote {}/summary.json, model.json, the CSVs (chamber, static, ambient_swing, power_on, *_comp) "
                    "and the report index.html.\n",
                    args.out_dir);
-  return {s, t};
+  return {summary, t};
 }
 
-}  // namespace resotherm::app
+}  // namespace resotherm::workflow

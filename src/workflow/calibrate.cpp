@@ -1,18 +1,18 @@
-#include "calibrate_run.hpp"
+#include "resotherm/workflow/calibrate.hpp"
 
 #include <fmt/core.h>
 #include <fmt/format.h>
 
-#include <charconv>
 #include <cmath>
+#include <ctime>
 
-#include "command.hpp"
 #include "resotherm/io/column_table.hpp"
 #include "resotherm/io/csv_reader.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/number_text.hpp"
+#include "resotherm/version.hpp"
 
-namespace resotherm::app {
+namespace resotherm::workflow {
 
 namespace {
 
@@ -21,34 +21,35 @@ namespace {
 // has another name.
 constexpr std::size_t max_points_rows = 200;
 
-int parse_bias_order(const std::string& text) {
-  if (text == "auto") return 0;
-  int order = 0;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), order);
-  if (ec != std::errc{} || ptr != text.data() + text.size() || order < 1 || order > 7)
-    throw UsageError("--bias-order: expected 'auto' or an order from 1 to 7, got '" + text + "'");
-  return order;
+std::string utc_now_iso8601() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
 }
 
-nlohmann::json plateau_json(const calib::Plateau& p) {
-  nlohmann::json j = {{"used", p.used},
-                      {"settled", p.settled},
-                      {"hold_start_s", p.hold_start_s},
-                      {"hold_end_s", p.hold_end_s},
-                      {"chamber_temp_c", p.chamber_temp_c},
-                      {"chamber_temp_sd_c", p.chamber_temp_sd_c},
-                      {"freq_hz", p.freq_hz},
-                      {"freq_sd_hz", p.freq_sd_hz},
-                      {"rate", p.rate},
-                      {"rate_sd", p.rate_sd},
-                      {"samples", p.samples}};
+model::PlateauRecord plateau_record(const calib::Plateau& p) {
+  model::PlateauRecord r;
+  r.used = p.used;
+  r.settled = p.settled;
+  r.hold_start_s = p.hold_start_s;
+  r.hold_end_s = p.hold_end_s;
+  r.chamber_temp_c = p.chamber_temp_c;
+  r.chamber_temp_sd_c = p.chamber_temp_sd_c;
+  r.freq_hz = p.freq_hz;
+  r.freq_sd_hz = p.freq_sd_hz;
+  r.rate = p.rate;
+  r.rate_sd = p.rate_sd;
+  r.samples = p.samples;
   if (p.used) {
-    j["tail_start_s"] = p.start_s;
-    j["tail_end_s"] = p.end_s;
-    j["temp_rate_c_per_min"] = p.max_temp_rate_c_per_min;
+    r.tail_start_s = p.start_s;
+    r.tail_end_s = p.end_s;
+    r.temp_rate_c_per_min = p.max_temp_rate_c_per_min;
   }
-  if (!p.note.empty()) j["note"] = p.note;
-  return j;
+  r.note = p.note;
+  return r;
 }
 
 // The named columns of every row; the first strictly increasing if `timed`
@@ -73,78 +74,71 @@ io::ColumnTable read_all(io::CsvReader& reader, const std::vector<std::string>& 
   return table;
 }
 
-io::ModelDocument make_model(const CalibrateRun& run) {
+model::GyroModel make_model(const CalibrateRun& run) {
   const calib::Calibration& c = run.calibration;
-  io::ModelDocument m;
-  m.k_hz_per_c = c.thermometer.k_hz_per_c;
-  m.f0_hz = c.thermometer.f0_hz;
-  m.bias_coefficients = c.bias.coefficients;
-  m.freq_min_hz = c.freq_min_hz;
-  m.freq_max_hz = c.freq_max_hz;
-  const std::string rate_unit = rate_unit_from_column(run.args.rate_col);
-  nlohmann::json& x = m.extra;
-  x["units"] = {{"time", "s"},
-                {"frequency", "Hz"},
-                {"temperature", "°C"},
-                {"rate", rate_unit.empty() ? "unit of column '" + run.args.rate_col + "'" : rate_unit}};
-  x["source"] = {{"input", run.args.input},
-                 {"rows", run.rows},
-                 {"mode", run.points_table ? "points table" : "time series"},
-                 {"columns",
-                  {{"time", run.points_table ? "" : run.args.time_col},
-                   {"freq", run.args.freq_col},
-                   {"rate", run.args.rate_col},
-                   {"temp", run.args.temp_col}}}};
-  nlohmann::json points = nlohmann::json::array();
+  model::GyroModel m;
+  model::AxisModel& a = m.axes.emplace_back();
+  a.name = a.rate_col = run.args.rate_col;
+  a.freq_col = run.args.freq_col;
+  const calib::ThermometerFit& t = c.thermometer;
+  a.thermometer.kind = model::ThermometerKind::frequency;
+  a.thermometer.k_hz_per_c = t.k_hz_per_c;
+  a.thermometer.f0_hz = t.f0_hz;
+  a.thermometer.k_std_error_hz_per_c = t.k_std_error;
+  a.thermometer.f0_std_error_hz = t.f0_std_error;
+  a.thermometer.max_residual_hz = t.max_residual_hz;
+  a.thermometer.nonlinearity = t.nonlinearity;
+  a.thermometer.residual_sd_hz = t.residual_sd_hz;
+  a.thermometer.r_squared = t.r_squared;
+  const calib::BiasFit& b = c.bias;
+  a.bias.coefficients = b.coefficients;
+  a.bias.std_errors = b.std_errors;
+  a.bias.order = b.order;
+  a.bias.order_forced = b.forced;
+  a.bias.order_criterion = b.criterion;
+  for (const auto& s : b.scores) a.bias.order_scores.push_back({s.order, s.score, s.residual_sd});
+  a.bias.max_residual = b.max_residual;
+  a.bias.residual_sd = b.residual_sd;
+  a.bias.r_squared = b.r_squared;
+  a.range.freq_min_hz = c.freq_min_hz;
+  a.range.freq_max_hz = c.freq_max_hz;
+  a.range.temp_hat_min_c = c.temp_hat_min_c;
+  a.range.temp_hat_max_c = c.temp_hat_max_c;
+  a.range.widening = run.points_table ? "none (a points table carries no scatter)"
+                                      : "each end widened by 3 SD of that plateau's frequency";
   for (std::size_t i = 0; i < run.points.size(); ++i)
-    points.push_back({{"temp_c", run.points[i].temp_c},
-                      {"freq_hz", run.points[i].freq_hz},
-                      {"rate", run.points[i].rate},
-                      {"temp_hat_c", c.bias.temp_hat_c[i]},
-                      {"thermometer_residual_hz", c.thermometer.residuals_hz[i]},
-                      {"bias_residual", c.bias.residuals[i]}});
-  x["points"] = points;
+    a.points.push_back({run.points[i].temp_c, run.points[i].freq_hz, run.points[i].rate, b.temp_hat_c[i],
+                        t.residuals_hz[i], b.residuals[i]});
+  const std::string rate_unit = rate_unit_from_column(run.args.rate_col);
+  m.units.rate = rate_unit.empty() ? "unit of column '" + run.args.rate_col + "'" : rate_unit;
+  m.method = run.points_table ? "points" : "plateaus";
+  model::Provenance& p = m.provenance;
+  p.unit_id = run.args.unit_id;
+  p.date = utc_now_iso8601();
+  p.resotherm_version = resotherm::version;
+  p.input = run.args.input;
+  p.rows = run.rows;
+  p.mode = run.points_table ? "points table" : "time series";
+  p.columns = {{"time", run.points_table ? "" : run.args.time_col},
+               {"freq", run.args.freq_col},
+               {"rate", run.args.rate_col},
+               {"temp", run.args.temp_col}};
+  p.options = {{"bias_order", run.args.bias_order == 0 ? "auto" : std::to_string(run.args.bias_order)}};
   if (!run.points_table) {
     const calib::PlateauOptions& o = run.args.plateau;
-    nlohmann::json list = nlohmann::json::array();
-    for (const auto& p : run.plateaus.holds) list.push_back(plateau_json(p));
-    x["plateaus"] = {{"criterion",
-                      {{"window_s", o.window_s},
-                       {"max_chamber_rate_c_per_min", o.max_chamber_rate_c_per_min},
-                       {"max_temp_rate_c_per_min", o.max_temp_rate_c_per_min},
-                       {"min_settled_s", o.min_settled_s},
-                       {"tail_fraction", o.tail_fraction}}},
-                     {"k_rough_hz_per_c", run.plateaus.k_rough_hz_per_c},
-                     {"warning", run.plateaus.warning},
-                     {"holds", list}};
+    p.options.emplace_back("window_s", io::format_number(o.window_s));
+    p.options.emplace_back("settle_rate_c_per_min", io::format_number(o.max_temp_rate_c_per_min));
+    p.options.emplace_back("min_settled_s", io::format_number(o.min_settled_s));
+    model::PlateauSummary& ps = m.plateaus.emplace();
+    ps.window_s = o.window_s;
+    ps.max_chamber_rate_c_per_min = o.max_chamber_rate_c_per_min;
+    ps.max_temp_rate_c_per_min = o.max_temp_rate_c_per_min;
+    ps.min_settled_s = o.min_settled_s;
+    ps.tail_fraction = o.tail_fraction;
+    ps.k_rough_hz_per_c = run.plateaus.k_rough_hz_per_c;
+    ps.warning = run.plateaus.warning;
+    for (const auto& h : run.plateaus.holds) ps.holds.push_back(plateau_record(h));
   }
-  const calib::ThermometerFit& t = c.thermometer;
-  x["thermometer"] = {{"model", "f = k_hz_per_c * T + f0_hz (seed paper eq. 13)"},
-                      {"k_std_error_hz_per_c", t.k_std_error},
-                      {"f0_std_error_hz", t.f0_std_error},
-                      {"max_residual_hz", t.max_residual_hz},
-                      {"nonlinearity", t.nonlinearity},
-                      {"nonlinearity_definition", "max |residual| / (f_max - f_min) of the points"},
-                      {"residual_sd_hz", t.residual_sd_hz},
-                      {"r_squared", t.r_squared}};
-  const calib::BiasFit& b = c.bias;
-  nlohmann::json scores = nlohmann::json::array();
-  for (const auto& s : b.scores)
-    scores.push_back({{"order", s.order}, {"score", s.score}, {"residual_sd", s.residual_sd}});
-  x["bias"] = {{"model", "q = sum c_i * That^i, That = (f - f0_hz) / k_hz_per_c in °C (seed paper eqs. 12, 16)"},
-               {"order", b.order},
-               {"order_forced", b.forced},
-               {"order_criterion", b.criterion},
-               {"order_scores", scores},
-               {"std_errors", b.std_errors},
-               {"max_residual", b.max_residual},
-               {"residual_sd", b.residual_sd},
-               {"r_squared", b.r_squared}};
-  x["range"] = {{"temp_hat_min_c", c.temp_hat_min_c},
-                {"temp_hat_max_c", c.temp_hat_max_c},
-                {"widening", run.points_table
-                                 ? "none (a points table carries no scatter)"
-                                 : "each end widened by 3 SD of that plateau's frequency"}};
   return m;
 }
 
@@ -165,7 +159,7 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   CalibrateRun run;
   run.args = args;
   calib::CalibrationOptions options;
-  options.bias_order = parse_bias_order(args.bias_order);
+  options.bias_order = args.bias_order;
 
   // One pass over one reader (stdin works too); its header decides the mode:
   // no time column, a table of pre-averaged points.
@@ -265,4 +259,4 @@ std::string calibration_summary(const CalibrateRun& run) {
   return s;
 }
 
-}  // namespace resotherm::app
+}  // namespace resotherm::workflow

@@ -1,14 +1,14 @@
-#include "sim_output.hpp"
+#include "resotherm/workflow/simulation.hpp"
 
 #include <cmath>
 
-#include "command.hpp"
+#include "resotherm/workflow/request_error.hpp"
 #include "resotherm/io/column_table.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/io/output_file.hpp"
 
-namespace resotherm::app {
+namespace resotherm::workflow {
 
 std::string sim_csv_header() {
   return "time_s,chamber_temp_c,case_temp_c,freq_hz,rate_dph,"
@@ -49,7 +49,7 @@ sim::Scenario resolve_scenario(const std::string& name, const std::string& profi
   if (!found) {
     std::string known;
     for (const auto& n : sim::scenario_names()) known += (known.empty() ? "" : ", ") + n;
-    throw UsageError("unknown scenario '" + name + "' (known: " + known + "; see --list)");
+    throw RequestError("unknown scenario '" + name + "' (known: " + known + ")");
   }
   sim::Scenario s = std::move(*found);
   if (!profile_path.empty()) {
@@ -66,8 +66,8 @@ sim::Scenario resolve_scenario(const std::string& name, const std::string& profi
   if (duration_s > 0.0) s.duration_s = duration_s;
   if (rate_hz > 0.0) s.rate_hz = rate_hz;
   if (!(s.duration_s * s.rate_hz < 1e8))
-    throw UsageError("duration x rate gives more than 1e8 samples");
+    throw RequestError("duration x rate gives more than 1e8 samples");
   return s;
 }
 
-}  // namespace resotherm::app
+}  // namespace resotherm::workflow

@@ -1,4 +1,4 @@
-#include "report_writer.hpp"
+#include "resotherm/workflow/report.hpp"
 
 #include <fmt/core.h>
 #include <unistd.h>
@@ -7,7 +7,6 @@
 #include <cmath>
 #include <optional>
 
-#include "progress_bar.hpp"
 #include "resotherm/analysis/allan_deviation.hpp"
 #include "resotherm/analysis/bias_stability.hpp"
 #include "resotherm/analysis/confidence.hpp"
@@ -23,8 +22,9 @@
 #include "resotherm/report/figures.hpp"
 #include "resotherm/report/gnuplot_figure.hpp"
 #include "resotherm/report/html_report.hpp"
+#include "resotherm/version.hpp"
 
-namespace resotherm::app {
+namespace resotherm::workflow {
 
 namespace fs = std::filesystem;
 
@@ -36,46 +36,6 @@ constexpr std::size_t max_scatter_points = 4000;
 std::string sig(double v, int digits = 4) { return fmt::format("{:.{}g}", v, digits); }
 
 // ---- the calibration side -------------------------------------------------
-
-struct Plateau {
-  double temp_c = 0.0;      // chamber temperature
-  double freq_hz = 0.0;
-  double bias = 0.0;        // mean rate
-  std::optional<double> temp_hat_c;
-};
-
-const nlohmann::json* find_key(const nlohmann::json& obj, std::initializer_list<const char*> keys) {
-  for (const char* k : keys)
-    if (obj.contains(k) && obj[k].is_number()) return &obj[k];
-  return nullptr;
-}
-
-// The calibration points (plateau means) as `calibrate` stores them in
-// MODEL.json: "points": [{temp_c, freq_hz, rate, temp_hat_c, ...}], or, from
-// older or other writers, "plateaus" as a list (or {"holds": [...]}) of
-// objects with chamber_temp_c, freq_hz, rate and "used". Empty when absent.
-std::vector<Plateau> plateaus_from_model(const io::ModelDocument& model) {
-  std::vector<Plateau> out;
-  const nlohmann::json* list = nullptr;
-  const auto& x = model.extra;
-  if (x.contains("points") && x["points"].is_array()) list = &x["points"];
-  else if (x.contains("plateaus") && x["plateaus"].is_array()) list = &x["plateaus"];
-  else if (x.contains("plateaus") && x["plateaus"].is_object() && x["plateaus"].contains("holds"))
-    list = &x["plateaus"]["holds"];
-  if (!list || !list->is_array()) return out;
-  for (const auto& p : *list) {
-    if (!p.is_object()) continue;
-    if (p.contains("used") && p["used"].is_boolean() && !p["used"].get<bool>()) continue;
-    const auto* t = find_key(p, {"temp_c", "chamber_temp_c", "temperature_c"});
-    const auto* f = find_key(p, {"freq_hz", "mean_freq_hz", "frequency_hz"});
-    const auto* b = find_key(p, {"rate", "rate_dph", "bias", "bias_dph", "mean_rate"});
-    if (!t || !f || !b) continue;
-    Plateau pl{t->get<double>(), f->get<double>(), b->get<double>(), std::nullopt};
-    if (const auto* th = find_key(p, {"temp_hat_c"})) pl.temp_hat_c = th->get<double>();
-    out.push_back(pl);
-  }
-  return out;
-}
 
 struct CalibrationFigures {
   report::ThermometerFigureInput thermometer;
@@ -89,29 +49,30 @@ std::size_t samples_per_tau(double tau_s, double tau0_s) {
   return std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(tau_s / tau0_s)));
 }
 
-CalibrationFigures calibration_figures(const io::ModelDocument& model, const ReportRequest& req,
+CalibrationFigures calibration_figures(const model::AxisModel& axis, const ReportRequest& req,
                                        const std::string& unit) {
   CalibrationFigures out;
-  const auto thermometer = io::to_core<double>(model).thermometer;
+  const auto thermometer = io::to_core<double>(axis).thermometer;
   auto& th = out.thermometer;
-  th.k_hz_per_c = model.k_hz_per_c;
-  th.f0_hz = model.f0_hz;
+  th.k_hz_per_c = axis.thermometer.k_hz_per_c;
+  th.f0_hz = axis.thermometer.f0_hz;
   auto& bi = out.bias;
-  bi.coefficients = model.bias_coefficients;
+  bi.coefficients = axis.bias.coefficients;
   bi.rate_unit = unit;
-  if (std::isfinite(model.freq_min_hz) && std::isfinite(model.freq_max_hz) && model.freq_max_hz > model.freq_min_hz) {
-    const double a = thermometer.temperature_c(model.freq_min_hz);
-    const double b = thermometer.temperature_c(model.freq_max_hz);
+  const model::ModelRange& range = axis.range;
+  if (range.recorded() && range.freq_max_hz > range.freq_min_hz) {
+    const double a = thermometer.temperature_c(range.freq_min_hz);
+    const double b = thermometer.temperature_c(range.freq_max_hz);
     bi.range_min_c = std::min(a, b);
     bi.range_max_c = std::max(a, b);
   }
-  const auto plateaus = plateaus_from_model(model);
-  out.plateaus = plateaus.size();
-  for (const auto& p : plateaus) {
+  // The calibration points the model was fitted to.
+  out.plateaus = axis.points.size();
+  for (const auto& p : axis.points) {
     th.plateau_temp_c.push_back(p.temp_c);
     th.plateau_freq_hz.push_back(p.freq_hz);
-    bi.plateau_temp_c.push_back(p.temp_hat_c.value_or(thermometer.temperature_c(p.freq_hz)));
-    bi.plateau_bias.push_back(p.bias);
+    bi.plateau_temp_c.push_back(std::isfinite(p.temp_hat_c) ? p.temp_hat_c : thermometer.temperature_c(p.freq_hz));
+    bi.plateau_bias.push_back(p.rate);
   }
   if (!req.chamber_path.empty()) {
     const auto& c = req.columns;
@@ -159,8 +120,8 @@ std::optional<std::size_t> optional_column(const io::CsvReader& reader, const st
   return std::nullopt;
 }
 
-RunData read_run(const io::ModelDocument& model, const ReportRequest& req) {
-  const auto core_model = io::to_core<double>(model);
+RunData read_run(const model::AxisModel& axis, const ReportRequest& req) {
+  const auto core_model = io::to_core<double>(axis);
   core::Compensator<double> compensate(core_model);
   io::CsvReader reader(req.run_path);
   const auto& c = req.columns;
@@ -185,7 +146,7 @@ RunData read_run(const io::ModelDocument& model, const ReportRequest& req) {
     return v;
   };
   const std::vector<double>& case_coeffs =
-      req.case_bias_coefficients.empty() ? model.bias_coefficients : req.case_bias_coefficients;
+      req.case_bias_coefficients.empty() ? axis.bias.coefficients : req.case_bias_coefficients;
 
   std::uint64_t total_bytes = 0;
   if (req.run_path != "-") {
@@ -193,8 +154,8 @@ RunData read_run(const io::ModelDocument& model, const ReportRequest& req) {
     total_bytes = fs::file_size(req.run_path, ec);
     if (ec) total_bytes = 0;
   }
-  std::optional<ProgressBar> bar;
-  if (req.progress && total_bytes) bar.emplace("reading " + fs::path(req.run_path).filename().string(), total_bytes);
+  const bool progress = req.progress && total_bytes;
+  const std::string progress_label = "reading " + fs::path(req.run_path).filename().string();
   std::uint64_t bytes = 0;
   // Reserved once the first rows tell the bytes per row, instead of
   // doubling (and copying) through 10^7 samples.
@@ -224,7 +185,7 @@ RunData read_run(const io::ModelDocument& model, const ReportRequest& req) {
   double previous_time = 0.0;
   while (reader.next()) {
     bytes += reader.line().size() + 1;
-    if (bar) bar->update(bytes);
+    if (progress) req.progress(progress_label, bytes, total_bytes);
     const double t = reader.number(i_time);
     const double f = reader.number(i_freq);
     const double r = reader.number(i_rate);
@@ -260,7 +221,7 @@ RunData read_run(const io::ModelDocument& model, const ReportRequest& req) {
     if (run.has_ideal) run.ideal_comp.push_back(e.ideal_comp);
     ++run.samples;
   }
-  if (bar) bar->finish();
+  if (progress) req.progress(progress_label, total_bytes, total_bytes);
   if (run.samples < 4) throw io::DataError(reader.path() + ": a run needs at least 4 rows, found " + std::to_string(run.samples));
   run.tau0_s = (run.time_s.back() - run.time_s.front()) / static_cast<double>(run.samples - 1);
   run.out_of_range = compensate.out_of_range();
@@ -313,36 +274,27 @@ report::FigureEntry entry_for(const report::Figure& fig) {
   return e;
 }
 
-const nlohmann::json* object_at(const nlohmann::json& x, const char* key) {
-  return x.contains(key) && x[key].is_object() ? &x[key] : nullptr;
-}
-std::optional<double> number_at(const nlohmann::json* obj, const char* key) {
-  if (obj && obj->contains(key) && (*obj)[key].is_number()) return (*obj)[key].get<double>();
-  return std::nullopt;
-}
+std::optional<double> given(double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; }
 std::string or_blank(std::optional<double> v, int digits = 3) { return v ? sig(*v, digits) : std::string(); }
 
-report::Table model_table(const io::ModelDocument& model, const std::string& unit) {
-  const auto* th = object_at(model.extra, "thermometer");
-  const auto* bi = object_at(model.extra, "bias");
-  std::vector<double> std_errors;
-  if (bi && bi->contains("std_errors") && (*bi)["std_errors"].is_array())
-    for (const auto& v : (*bi)["std_errors"]) std_errors.push_back(v.is_number() ? v.get<double>() : 0.0);
+report::Table model_table(const model::AxisModel& axis, const std::string& unit) {
+  const model::ThermometerModel& th = axis.thermometer;
+  const std::vector<double>& std_errors = axis.bias.std_errors;
+  const std::vector<double>& c = axis.bias.coefficients;
   report::Table t;
   t.caption = "The model (MODEL.json)";
   t.header = {"quantity", "value", "std. error", "unit"};
-  t.rows.push_back({"k, frequency slope", io::format_number(model.k_hz_per_c),
-                    or_blank(number_at(th, "k_std_error_hz_per_c")), "Hz/°C"});
-  t.rows.push_back({"f0, frequency at 0 °C", io::format_number(model.f0_hz), or_blank(number_at(th, "f0_std_error_hz")),
-                    "Hz"});
-  for (std::size_t i = 0; i < model.bias_coefficients.size(); ++i) {
+  t.rows.push_back({"k, frequency slope", io::format_number(th.k_hz_per_c), or_blank(given(th.k_std_error_hz_per_c)),
+                    "Hz/°C"});
+  t.rows.push_back({"f0, frequency at 0 °C", io::format_number(th.f0_hz), or_blank(given(th.f0_std_error_hz)), "Hz"});
+  for (std::size_t i = 0; i < c.size(); ++i) {
     const std::string u = i == 0 ? unit : (i == 1 ? fmt::format("{}/°C", unit) : fmt::format("{}/°C^{}", unit, i));
-    t.rows.push_back({fmt::format("c{} (bias, T̂^{})", i, i), io::format_number(model.bias_coefficients[i]),
+    t.rows.push_back({fmt::format("c{} (bias, T̂^{})", i, i), io::format_number(c[i]),
                       i < std_errors.size() ? sig(std_errors[i], 3) : "", u});
   }
-  if (std::isfinite(model.freq_min_hz) && std::isfinite(model.freq_max_hz) && model.freq_max_hz > model.freq_min_hz) {
-    t.rows.push_back({"calibrated frequency, min", io::format_number(model.freq_min_hz), "", "Hz"});
-    t.rows.push_back({"calibrated frequency, max", io::format_number(model.freq_max_hz), "", "Hz"});
+  if (axis.range.recorded() && axis.range.freq_max_hz > axis.range.freq_min_hz) {
+    t.rows.push_back({"calibrated frequency, min", io::format_number(axis.range.freq_min_hz), "", "Hz"});
+    t.rows.push_back({"calibrated frequency, max", io::format_number(axis.range.freq_max_hz), "", "Hz"});
   }
   t.note = "q(T̂) = Σ cᵢ·T̂ⁱ with T̂ = (f − f0)/k (seed paper eqs. (12)–(16)); compensated rate = rate − q(T̂) (eq. (17)).";
   // No standard errors in the model: no empty column.
@@ -353,10 +305,10 @@ report::Table model_table(const io::ModelDocument& model, const std::string& uni
   return t;
 }
 
-// The fit-quality figures `calibrate` writes into MODEL.json.
-std::optional<report::Table> quality_table(const io::ModelDocument& model, const std::string& unit) {
-  const auto* th = object_at(model.extra, "thermometer");
-  const auto* bi = object_at(model.extra, "bias");
+// The fit-quality figures of the calibration, where the model carries them.
+std::optional<report::Table> quality_table(const model::AxisModel& axis, const std::string& unit) {
+  const model::ThermometerModel& th = axis.thermometer;
+  const model::BiasModel& bi = axis.bias;
   report::Table t;
   t.caption = "Fit quality";
   t.header = {"fit", "figure", "value", "unit"};
@@ -364,27 +316,24 @@ std::optional<report::Table> quality_table(const io::ModelDocument& model, const
                  int digits = 4) {
     if (v) t.rows.push_back({fit, figure, sig(*v * scale, digits), u});
   };
-  add("thermometer", "max |residual|", number_at(th, "max_residual_hz"), "mHz", 1e3);
-  add("thermometer", "residual SD", number_at(th, "residual_sd_hz"), "mHz", 1e3);
-  add("thermometer", "non-linearity (max |residual| / span)", number_at(th, "nonlinearity"), "");
-  add("thermometer", "R²", number_at(th, "r_squared"), "", 1.0, 10);
-  add("bias", "order", number_at(bi, "order"), "");
-  add("bias", "max |residual|", number_at(bi, "max_residual"), unit);
-  add("bias", "residual SD", number_at(bi, "residual_sd"), unit);
-  add("bias", "R²", number_at(bi, "r_squared"), "", 1.0, 10);
+  add("thermometer", "max |residual|", given(th.max_residual_hz), "mHz", 1e3);
+  add("thermometer", "residual SD", given(th.residual_sd_hz), "mHz", 1e3);
+  add("thermometer", "non-linearity (max |residual| / span)", given(th.nonlinearity), "");
+  add("thermometer", "R²", given(th.r_squared), "", 1.0, 10);
+  add("bias", "order", bi.order >= 0 ? std::optional<double>(bi.order) : std::nullopt, "");
+  add("bias", "max |residual|", given(bi.max_residual), unit);
+  add("bias", "residual SD", given(bi.residual_sd), unit);
+  add("bias", "R²", given(bi.r_squared), "", 1.0, 10);
   if (t.rows.empty()) return std::nullopt;
-  if (bi && bi->contains("order_criterion") && (*bi)["order_criterion"].is_string())
-    t.note = "Bias order: " + (*bi)["order_criterion"].get<std::string>() + ".";
+  if (!bi.order_criterion.empty()) t.note = "Bias order: " + bi.order_criterion + ".";
   return t;
 }
 
 // The rate unit for labels: given, else the model's, else from the column name.
-std::string rate_unit_for(const ReportRequest& req, const io::ModelDocument& model) {
+std::string rate_unit_for(const ReportRequest& req, const model::GyroModel& model) {
   if (!req.rate_unit.empty()) return req.rate_unit;
-  if (const auto* u = object_at(model.extra, "units"); u && u->contains("rate") && (*u)["rate"].is_string()) {
-    const std::string r = (*u)["rate"].get<std::string>();
-    if (r.rfind("unit of column", 0) != 0) return r;
-  }
+  const std::string& r = model.units.rate;
+  if (!r.empty() && r.rfind("unit of column", 0) != 0) return r;
   const std::string& col = req.columns.rate;
   if (col.size() >= 4 && col.compare(col.size() - 4, 4, "_dph") == 0) return "°/h";
   return "rate unit";
@@ -502,25 +451,26 @@ report::Table noise_table(const analysis::NoiseParameters& before, const analysi
 ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
   if (!req.model && req.model_path.empty()) throw io::DataError("report: a model (MODEL.json) is required");
   if (!(req.tau_s > 0)) throw io::DataError("report: tau must be positive");
-  const io::ModelDocument model = req.model ? *req.model : io::read_model(req.model_path);
+  const model::GyroModel model = req.model ? *req.model : io::read_model(req.model_path);
+  const model::AxisModel& axis = model.axis();
   const std::string unit = rate_unit_for(req, model);
   ReportSummary summary;
 
   report::HtmlReport html;
   html.title = req.title;
-  html.generator = std::string("resotherm ") + RESOTHERM_VERSION;
+  html.generator = std::string("resotherm ") + resotherm::version;
   html.commands = req.commands;
   std::vector<report::Figure> figures;
   std::vector<report::Section> sections;
   report::Table headline;  // the numbers a reader wants first (run only)
 
   // Calibration: thermometer and bias.
-  const auto calib = calibration_figures(model, req, unit);
+  const auto calib = calibration_figures(axis, req, unit);
   {
     report::Section s;
     s.heading = "Calibration";
-    s.tables.push_back(model_table(model, unit));
-    if (auto q = quality_table(model, unit)) s.tables.push_back(*q);
+    s.tables.push_back(model_table(axis, unit));
+    if (auto q = quality_table(axis, unit)) s.tables.push_back(*q);
     const bool have_data = calib.log_rows > 0 || calib.plateaus > 0;
     if (have_data) {
       s.paragraphs.push_back(
@@ -542,7 +492,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
 
   // The run: before/after, stability, Allan deviation, comparison.
   if (!req.run_path.empty()) {
-    RunData run = read_run(model, req);
+    RunData run = read_run(axis, req);
     summary.run_samples = run.samples;
     const double tau_s = static_cast<double>(run.m) * run.tau0_s;
     summary.tau_s = tau_s;
@@ -675,7 +625,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
   {
     report::Section m;
     m.heading = "Model JSON";
-    m.preformatted = io::to_json(model).dump(2);
+    m.preformatted = io::model_to_json(model);
     sections.push_back(std::move(m));
   }
   if (!headline.rows.empty()) {
@@ -698,4 +648,4 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
   return summary;
 }
 
-}  // namespace resotherm::app
+}  // namespace resotherm::workflow

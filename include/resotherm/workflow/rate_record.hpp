@@ -1,13 +1,11 @@
 #pragma once
-// App helper for adev and stability: one rate column of a CSV file and its
-// sample interval, from a time column (checked regular) or --rate-hz.
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
+// One rate column of a CSV file and its sample interval, from a time column
+// (checked regular) or a given sample rate: what adev and stability read.
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace resotherm::app {
+namespace resotherm::workflow {
 
 struct RateRecord {
   std::string path;
@@ -21,10 +19,6 @@ struct RateRecord {
   std::string unit_label() const { return unit.empty() ? "column unit" : unit; }
 };
 
-// Where the samples came from, for JSON output: input, column, n_samples,
-// tau0_s, tau0_from.
-nlohmann::json provenance_json(const RateRecord& record);
-
 // Where a rate record comes from: the options adev and stability share.
 struct RateSource {
   std::string input;
@@ -34,16 +28,13 @@ struct RateSource {
   std::optional<std::string> unit;  // overrides the unit read off the column name
 };
 
-// --input, --col, --time-col | --rate-hz, --unit on a subcommand.
-void add_rate_source_options(CLI::App& sub, RateSource& source);
-
 // Throws io::DataError for bad data (an irregular or gapped time column names
-// the line), app::UsageError if neither a time column nor a rate is known.
+// the line), RequestError if neither a time column nor a rate is known.
 // With neither option given, a column named time_s is used if present
 // (on stdin, which cannot be read twice, it is assumed).
 RateRecord read_rate_record(const std::string& path, const std::string& column,
                             const std::optional<std::string>& time_col, const std::optional<double>& rate_hz);
-// The same, with --unit applied.
+// The same, with the source's unit applied.
 RateRecord read_rate_record(const RateSource& source);
 
-}  // namespace resotherm::app
+}  // namespace resotherm::workflow

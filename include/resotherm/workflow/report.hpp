@@ -5,14 +5,16 @@
 // deviation, draws the figures with gnuplot and writes DIR/index.html with
 // the SVGs, their data and scripts beside it. Files appear in DIR only when
 // everything succeeded.
+#include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "resotherm/io/model_json.hpp"
+#include "resotherm/model/gyro_model.hpp"
 
-namespace resotherm::app {
+namespace resotherm::workflow {
 
 struct ReportColumns {
   std::string time = "time_s";
@@ -29,7 +31,7 @@ struct ReportColumns {
 
 struct ReportRequest {
   std::string model_path;    // MODEL.json (required unless `model` is given)
-  std::optional<io::ModelDocument> model;  // the model itself (calibrate --report); wins over model_path
+  std::optional<model::GyroModel> model;  // the model itself (calibrate --report); wins over model_path
   std::string chamber_path;  // chamber log: thermometer and bias figures (optional)
   std::string run_path;      // a run to compensate: time series, stability, ADEV (optional)
   ReportColumns columns;
@@ -44,7 +46,9 @@ struct ReportRequest {
   std::string rate_unit;                // unit of the rate column; empty: the model's, or °/h for *_dph
   std::string title = "resotherm report";
   std::vector<std::string> commands;    // shell commands that reproduce the report
-  bool progress = true;                 // progress bar when stderr is a terminal
+  // Called now and then while the run is read (label, bytes done, bytes in
+  // all; done == total at the end), e.g. to draw a progress bar. May be empty.
+  std::function<void(const std::string& label, std::uint64_t done, std::uint64_t total)> progress;
 };
 
 struct ReportSummary {
@@ -59,4 +63,4 @@ struct ReportSummary {
 
 ReportSummary write_report(const ReportRequest& request, const std::filesystem::path& out_dir);
 
-}  // namespace resotherm::app
+}  // namespace resotherm::workflow

@@ -1,4 +1,4 @@
-#include "rate_record.hpp"
+#include "resotherm/workflow/rate_record.hpp"
 
 #include <fmt/core.h>
 
@@ -6,11 +6,11 @@
 #include <cmath>
 #include <filesystem>
 
-#include "command.hpp"
+#include "resotherm/workflow/request_error.hpp"
 #include "resotherm/io/column_scan.hpp"
 #include "resotherm/io/data_error.hpp"
 
-namespace resotherm::app {
+namespace resotherm::workflow {
 namespace {
 
 // The unit a column name ends in, if it is a rate unit we know (rate_dph ->
@@ -63,14 +63,14 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
   r.path = path;
   r.column = column;
   r.unit = unit_of(column);
-  if (time_col && rate_hz) throw UsageError("give either --time-col or --rate-hz, not both");
-  if (rate_hz && !(*rate_hz > 0 && std::isfinite(*rate_hz))) throw UsageError("--rate-hz must be > 0");
+  if (time_col && rate_hz) throw RequestError("give either a time column or a sample rate, not both");
+  if (rate_hz && !(*rate_hz > 0 && std::isfinite(*rate_hz))) throw RequestError("the sample rate must be > 0 Hz");
   std::optional<std::string> tcol = time_col;
   if (!tcol && !rate_hz && path == "-") tcol = "time_s";  // stdin cannot be read twice: assume the default name
   if (!tcol && !rate_hz) {
     const auto header = io::read_header(path);
     if (std::find(header.begin(), header.end(), "time_s") == header.end())
-      throw UsageError("the sample interval is unknown: give --time-col C (a time column in s) or --rate-hz R");
+      throw RequestError(shown(path) + " has no column 'time_s': the sample interval is unknown");
     tcol = "time_s";
   }
   if (rate_hz) {
@@ -103,29 +103,10 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
   return r;
 }
 
-void add_rate_source_options(CLI::App& sub, RateSource& source) {
-  sub.add_option("--input", source.input, "CSV file ('-' = stdin)")->required();
-  sub.add_option("--col", source.column, "rate column")->capture_default_str();
-  auto* t = sub.add_option("--time-col", source.time_col, "time column, s (default: time_s if present)");
-  auto* h = sub.add_option("--rate-hz", source.rate_hz, "sample rate, Hz (instead of a time column)");
-  t->excludes(h);
-  sub.add_option("--unit", source.unit,
-                 "unit of the column, e.g. dph (°/h: noise parameters also in °/√h, °/h/√h); default: the column "
-                 "name's suffix when it is one of dph, dps, radps, mdps");
-}
-
-nlohmann::json provenance_json(const RateRecord& record) {
-  return {{"input", record.path},
-          {"column", record.column},
-          {"n_samples", record.y.size()},
-          {"tau0_s", record.tau0_s},
-          {"tau0_from", record.tau0_source}};
-}
-
 RateRecord read_rate_record(const RateSource& source) {
   RateRecord r = read_rate_record(source.input, source.column, source.time_col, source.rate_hz);
   if (source.unit) r.unit = *source.unit;
   return r;
 }
 
-}  // namespace resotherm::app
+}  // namespace resotherm::workflow

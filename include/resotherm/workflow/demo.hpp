@@ -7,9 +7,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-namespace resotherm::app {
+namespace resotherm::workflow {
 
 struct DemoArgs {
   std::string out_dir = "demo-out";  // summary.json, model.json and the CSVs
@@ -28,11 +26,11 @@ struct ThreeWay {
 };
 
 struct DemoResult {
-  nlohmann::json summary;         // what summary.json holds
+  std::string summary_json;       // what summary.json holds
   std::string table;              // the readable table against the paper
 };
 
 // Runs the demo, writes DIR/summary.json, DIR/model.json and the CSVs.
 DemoResult run_demo(const DemoArgs& args);
 
-}  // namespace resotherm::app
+}  // namespace resotherm::workflow

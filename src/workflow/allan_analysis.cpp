@@ -1,12 +1,17 @@
-#include "adev_uncertainty.hpp"
+#include "resotherm/workflow/allan_analysis.hpp"
 
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 
-namespace resotherm::app {
+#include "record_json.hpp"
+#include "resotherm/io/data_error.hpp"
+#include "resotherm/workflow/request_error.hpp"
+
+namespace resotherm::workflow {
 namespace {
 
 const char* method_name(analysis::NoiseMethod m) {
@@ -103,6 +108,10 @@ AdevUncertainty adev_uncertainty(std::vector<analysis::NoiseEstimate> noise, con
   return u;
 }
 
+namespace {
+
+// Adds alpha, alpha_method, edf, ci_low, ci_high, confidence and
+// noise_parameters to j.
 void add_uncertainty_json(nlohmann::json& j, const AdevUncertainty& u, const std::string& unit) {
   nlohmann::json alpha = nlohmann::json::array(), method = nlohmann::json::array();
   for (const auto& e : u.noise) {
@@ -144,6 +153,8 @@ void add_uncertainty_json(nlohmann::json& j, const AdevUncertainty& u, const std
   j["noise_parameters"] = np;
 }
 
+}  // namespace
+
 std::string noise_parameter_text(const AdevUncertainty& u, const std::string& unit) {
   if (!u.params) return "";
   std::string out = "IEEE Std 952 noise parameters (combined fit; tau range where the slope shows):\n";
@@ -162,4 +173,115 @@ std::string noise_parameter_text(const AdevUncertainty& u, const std::string& un
   return out;
 }
 
-}  // namespace resotherm::app
+const char* long_name(analysis::Statistic s) {
+  switch (s) {
+    case analysis::Statistic::adev: return "Allan deviation (non-overlapping)";
+    case analysis::Statistic::oadev: return "overlapping Allan deviation";
+    case analysis::Statistic::mdev: return "modified Allan deviation";
+    case analysis::Statistic::hdev: return "overlapping Hadamard deviation";
+    case analysis::Statistic::tdev: return "time deviation";
+  }
+  return "";
+}
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string deviation_unit(const RateRecord& r, analysis::Statistic s) {
+  if (s == analysis::Statistic::tdev) return r.unit.empty() ? "s × column unit" : r.unit + "·s";
+  return r.unit_label();
+}
+
+}  // namespace
+
+AllanAnalysis analyse_allan(const AllanRequest& request) {
+  AllanAnalysis a;
+  a.request = request;
+  const analysis::Statistic stat = request.stat;
+  analysis::TauSpec spec;
+  try {
+    spec = analysis::parse_tau_spec(request.taus);
+  } catch (const std::invalid_argument& e) {
+    throw RequestError(std::string("taus: ") + e.what());
+  }
+  const auto t_read = std::chrono::steady_clock::now();
+  a.record = read_rate_record(request.source);
+  a.timings.read_s = seconds_since(t_read);
+  const auto t_compute = std::chrono::steady_clock::now();
+  a.n_samples = a.record.y.size();
+  std::vector<std::size_t> m;
+  try {
+    m = analysis::averaging_factors(spec, stat, a.n_samples, a.record.tau0_s);
+  } catch (const std::invalid_argument& e) {
+    throw io::DataError(request.source.input + ": " + e.what());
+  }
+  if (!(request.confidence > 0 && request.confidence < 1)) throw RequestError("the confidence must be in (0, 1)");
+  auto t_step = std::chrono::steady_clock::now();
+  const auto lap = [&t_step] {
+    const double s = seconds_since(t_step);
+    t_step = std::chrono::steady_clock::now();
+    return s;
+  };
+  // Centring takes the record's storage (the Allan sums reuse it).
+  const analysis::CentredPhase phase = analysis::centred_phase(std::move(a.record.y), a.record.tau0_s);
+  a.record.y = {};
+  a.mean = phase.mean;
+  a.timings.centre_s = lap();
+  a.deviation = analysis::deviation(stat, phase, m);
+  a.timings.deviation_s = lap();
+  // Noise type per τ from block means of the same sums (no copy of the record).
+  std::vector<analysis::NoiseEstimate> noise = identify_adev_noise(phase, stat, m);
+  a.timings.noise_s = lap();
+  a.uncertainty = adev_uncertainty(std::move(noise), a.deviation, a.n_samples, request.confidence);
+  a.timings.intervals_s = lap();
+  a.timings.compute_s = seconds_since(t_compute);
+  return a;
+}
+
+std::string allan_json(const AllanAnalysis& a) {
+  const analysis::DeviationResult& r = a.deviation;
+  const std::string unit = deviation_unit(a.record, a.request.stat);
+  const std::string sname(analysis::name(a.request.stat));
+  nlohmann::json j = provenance_json(a.record, a.n_samples);
+  j["stat"] = sname;
+  j["statistic"] = long_name(a.request.stat);
+  j["mean"] = a.mean;
+  j["taus"] = a.request.taus;
+  j["tau_s"] = r.tau_s;
+  j["m"] = r.m;
+  j["n_terms"] = r.n_terms;
+  j["deviation"] = r.deviation;
+  j[sname] = r.deviation;
+  j["adev"] = r.deviation;  // design §5 contract key: the chosen statistic's σ(τ)
+  j["units"] = {{"tau_s", "s"}, {"deviation", unit}, {"mean", a.record.unit_label()},
+                {"ci_low", unit}, {"ci_high", unit}};
+  add_uncertainty_json(j, a.uncertainty, a.record.unit);
+  return j.dump(2) + "\n";
+}
+
+std::string allan_text(const AllanAnalysis& a) {
+  const analysis::DeviationResult& r = a.deviation;
+  const AdevUncertainty& unc = a.uncertainty;
+  const std::string unit = deviation_unit(a.record, a.request.stat);
+  const std::string sname(analysis::name(a.request.stat));
+  std::string out = fmt::format("{} ({}) of column '{}' in {}\n", long_name(a.request.stat), sname,
+                                a.request.source.column, a.request.source.input);
+  out += fmt::format("{} samples, tau0 = {:.6g} s (from {}), mean = {:.9g} {}\n", a.n_samples, a.record.tau0_s,
+                     a.record.tau0_source, a.mean, a.record.unit);
+  out += fmt::format("{:>14}  {:>10}  {:>12}  {:>14}  {:>5}  {:>10}  {:>12}  {:>12}\n", "tau_s", "m", "n_terms",
+                     sname + (unit.empty() ? "" : "_" + unit), "alpha", "edf", "ci_low", "ci_high");
+  for (std::size_t i = 0; i < r.m.size(); ++i)
+    out += fmt::format("{:>14.6g}  {:>10}  {:>12}  {:>14.6e}  {:>5}  {:>10.4g}  {:>12.5e}  {:>12.5e}\n", r.tau_s[i],
+                       r.m[i], r.n_terms[i], r.deviation[i], unc.noise[i].alpha, unc.ci.edf[i], unc.ci.ci_low[i],
+                       unc.ci.ci_high[i]);
+  out += fmt::format("alpha: noise type S_y ~ f^alpha (lag-1 ACF; B1/R(n) under 30 averages); ci: {:g} confidence "
+                     "(edf by Greenhall & Riley 2003)\n",
+                     unc.ci.confidence);
+  out += noise_parameter_text(unc, a.record.unit);
+  return out;
+}
+
+}  // namespace resotherm::workflow

@@ -25,7 +25,7 @@ TEST(CalibrateCommand, PreAveragedPointsTable) {
   ASSERT_EQ(r.status, 0) << r.err;
   const auto m = nlohmann::json::parse(read_file(dir / "model.json"));
   EXPECT_EQ(m["format"], "resotherm-model");
-  EXPECT_EQ(m["version"], 1);
+  EXPECT_EQ(m["version"], 2);
   // std::to_string keeps 6 decimals: 1e-6 Hz of rounding on each point.
   EXPECT_NEAR(m["thermometer"]["k_hz_per_c"].get<double>(), 0.0536, 1e-7);
   EXPECT_NEAR(m["thermometer"]["f0_hz"].get<double>(), 3837.47, 1e-5);
@@ -34,8 +34,9 @@ TEST(CalibrateCommand, PreAveragedPointsTable) {
   EXPECT_NEAR(c[0].get<double>(), 1469.5, 1e-3);
   EXPECT_NEAR(c[1].get<double>(), -36.92, 1e-4);
   EXPECT_NEAR(c[2].get<double>(), -0.25, 1e-5);
-  EXPECT_EQ(m["source"]["mode"], "points table");
-  EXPECT_EQ(m["points"].size(), 7u);
+  EXPECT_EQ(m["provenance"]["mode"], "points table");
+  EXPECT_EQ(m["method"], "points");
+  EXPECT_EQ(m["axes"][0]["points"].size(), 7u);
   EXPECT_NEAR(m["range"]["freq_min_hz"].get<double>(), 3837.47 - 0.536, 1e-6);  // no widening for a table
   EXPECT_NE(r.out.find("pre-averaged points"), std::string::npos);
   EXPECT_NE(r.out.find("Hz/°C"), std::string::npos);

@@ -1,0 +1,69 @@
+#pragma once
+// The Allan analysis of a rate record in one call, what `resotherm adev`
+// runs: the deviations (NIST SP 1065), the noise type, edf and confidence
+// interval per τ, and the IEEE Std 952 noise parameters; as JSON and as text.
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "resotherm/analysis/confidence.hpp"
+#include "resotherm/analysis/deviation.hpp"
+#include "resotherm/analysis/noise_identification.hpp"
+#include "resotherm/analysis/noise_parameters.hpp"
+#include "resotherm/analysis/allan_deviation.hpp"
+#include "resotherm/analysis/tau_grid.hpp"
+#include "resotherm/workflow/rate_record.hpp"
+#include "resotherm/workflow/request_error.hpp"
+
+namespace resotherm::workflow {
+
+struct AdevUncertainty {
+  std::vector<analysis::NoiseEstimate> noise;       // α per τ
+  analysis::ConfidenceCurve ci;                      // edf, ci_low, ci_high per τ
+  std::optional<analysis::NoiseParameters> params;  // Allan statistics with ≥ 3 τ only
+};
+
+// Noise identification needs the (summed) rate samples, the rest the curve.
+std::vector<analysis::NoiseEstimate> identify_adev_noise(const analysis::CentredPhase& phase, analysis::Statistic stat,
+                                                         std::span<const std::size_t> m);
+AdevUncertainty adev_uncertainty(std::vector<analysis::NoiseEstimate> noise, const analysis::DeviationResult& r,
+                                 std::size_t n_samples, double confidence);
+
+// The noise-parameter lines under the table. unit: the rate's unit ("dph"
+// adds °/h-based units).
+std::string noise_parameter_text(const AdevUncertainty& u, const std::string& unit);
+
+struct AllanRequest {
+  RateSource source;
+  std::string taus = "octave";  // analysis::parse_tau_spec's grammar
+  analysis::Statistic stat = analysis::Statistic::oadev;
+  double confidence = analysis::stable32_confidence;  // of the χ² interval, in (0, 1)
+};
+
+struct AllanTimings {  // wall seconds
+  double read_s = 0, compute_s = 0, centre_s = 0, deviation_s = 0, noise_s = 0, intervals_s = 0;
+};
+
+struct AllanAnalysis {
+  AllanRequest request;
+  RateRecord record;          // without its samples
+  std::size_t n_samples = 0;
+  double mean = 0.0;          // of the record, its unit
+  analysis::DeviationResult deviation;
+  AdevUncertainty uncertainty;
+  AllanTimings timings;
+};
+
+// Throws RequestError for a bad τ list or confidence, io::DataError for bad data.
+AllanAnalysis analyse_allan(const AllanRequest& request);
+
+// The JSON document (keys tau_s, deviation, adev, m, n_terms, alpha, edf,
+// ci_low, ci_high, noise_parameters, ...), newline-terminated.
+std::string allan_json(const AllanAnalysis& a);
+// The readable table and the noise parameters.
+std::string allan_text(const AllanAnalysis& a);
+// "overlapping Allan deviation" and the like.
+const char* long_name(analysis::Statistic s);
+
+}  // namespace resotherm::workflow

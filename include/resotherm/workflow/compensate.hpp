@@ -1,0 +1,30 @@
+#pragma once
+// Compensate a file or stream with a model, sample by sample (seed paper
+// eq. (17)), with bounded memory: every input line is passed through byte for
+// byte and the compensated rate appended in shortest round-trip form
+// (design §5). What `resotherm compensate` runs.
+#include <cstdint>
+#include <string>
+
+namespace resotherm::workflow {
+
+struct CompensateRequest {
+  std::string model_path;             // MODEL.json
+  std::string input;                  // CSV, "-" = stdin
+  std::string out;                    // CSV, "-" = stdout; appears only when complete
+  std::string freq_col = "freq_hz";
+  std::string rate_col = "rate_dph";
+  std::string out_col = "rate_comp";  // the appended column
+  std::string time_col = "time_s";    // checked to increase strictly when the input has it ("" = no check)
+};
+
+struct CompensateSummary {
+  std::uint64_t samples = 0;
+  std::uint64_t out_of_range = 0;  // outside the calibrated frequency range (compensated anyway)
+  double freq_min_hz = 0.0, freq_max_hz = 0.0;  // that range, Hz
+};
+
+// Throws io::DataError for bad data or a bad model.
+CompensateSummary compensate_file(const CompensateRequest& request);
+
+}  // namespace resotherm::workflow

@@ -1,0 +1,15 @@
+#pragma once
+// The workflow layer's one error idiom: bad data (a file, a cell, a model)
+// is an io::DataError; a request the workflow cannot carry out as asked (an
+// unknown scenario, a sample interval that nothing gives) is a RequestError.
+// Neither names command-line flags: the app maps DataError to exit status 1
+// and RequestError to 2 (design §5).
+#include <stdexcept>
+
+namespace resotherm::workflow {
+
+struct RequestError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+}  // namespace resotherm::workflow

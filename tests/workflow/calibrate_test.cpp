@@ -1,0 +1,61 @@
+// workflow::run_calibration: a simulated chamber log in, the typed model out,
+// scored against the simulator's truth; and the model survives MODEL.json.
+#include "resotherm/workflow/calibrate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "resotherm/io/model_json.hpp"
+#include "resotherm/sim/scenario.hpp"
+#include "resotherm/workflow/simulation.hpp"
+#include "support/cli.hpp"
+
+namespace {
+
+using namespace resotherm;
+
+TEST(Calibrate, ChamberLogGivesTheModelWithItsQualityAndProvenance) {
+  const auto dir = test::scratch_dir();
+  const std::string log = (dir / "chamber.csv").string();
+  workflow::write_simulation(*sim::find_scenario("paper-chamber"), 1, log);
+  workflow::CalibrateArgs request;
+  request.input = log;
+  request.unit_id = "SN-7";
+  const workflow::CalibrateRun run = workflow::run_calibration(request);
+  const model::GyroModel& m = run.model;
+  ASSERT_EQ(m.axes.size(), 1u);
+  const model::AxisModel& a = m.axis();
+  // Simulator truth (docs/simulator.md): df/dT = 0.0535 Hz/°C about 20 °C.
+  EXPECT_NEAR(a.thermometer.k_hz_per_c, 0.0535, 0.0535 * 0.01);
+  EXPECT_EQ(a.bias.coefficients.size(), static_cast<std::size_t>(a.bias.order + 1));
+  EXPECT_EQ(a.bias.std_errors.size(), a.bias.coefficients.size());
+  EXPECT_TRUE(std::isfinite(a.thermometer.k_std_error_hz_per_c));
+  EXPECT_TRUE(std::isfinite(a.bias.residual_sd));
+  EXPECT_EQ(a.points.size(), run.points.size());
+  EXPECT_EQ(m.method, "plateaus");
+  EXPECT_EQ(m.units.rate, "°/h");
+  EXPECT_EQ(m.provenance.unit_id, "SN-7");
+  EXPECT_EQ(m.provenance.date.size(), 20u);  // 2026-12-15T16:00:00Z
+  ASSERT_TRUE(m.plateaus);
+  EXPECT_EQ(m.plateaus->holds.size(), run.plateaus.holds.size());
+
+  const model::GyroModel back = io::model_from_json(io::model_to_json(m), "model.json");
+  EXPECT_EQ(io::model_to_json(back), io::model_to_json(m));  // a fixed point: nothing lost or invented
+}
+
+TEST(Calibrate, ABadOrderIsADataErrorNamingTheFile) {
+  const auto dir = test::scratch_dir();
+  test::write_file(dir / "points.csv", "chamber_temp_c,freq_hz,rate_dph\n0,3837,1\n20,3838,2\n");
+  workflow::CalibrateArgs request;
+  request.input = (dir / "points.csv").string();
+  request.bias_order = 3;
+  try {
+    workflow::run_calibration(request);
+    FAIL() << "an order-3 bias from 2 points was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("points.csv"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
