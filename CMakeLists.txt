@@ -102,14 +102,12 @@ endif()
 
 if(RESOTHERM_INSTALL)
   include(CMakePackageConfigHelpers)
-  set(_targets ${RESOTHERM_MODULES} resotherm_all)
-  if(RESOTHERM_BUILD_APP)
-    list(APPEND _targets resotherm)
-  endif()
-  install(TARGETS ${_targets} EXPORT resothermTargets
-    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  install(TARGETS ${RESOTHERM_MODULES} resotherm_all EXPORT resothermTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  if(RESOTHERM_BUILD_APP)
+    install(TARGETS resotherm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
   install(DIRECTORY include/resotherm "${PROJECT_BINARY_DIR}/include/resotherm"
     DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   set(_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/resotherm)

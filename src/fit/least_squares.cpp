@@ -1,5 +1,7 @@
 #include "resotherm/fit/least_squares.hpp"
 
+#include "resotherm/core/polynomial.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -348,9 +350,7 @@ FitResult fit_linear(const std::vector<std::span<const double>>& xs, std::span<c
 }
 
 double evaluate_polynomial(std::span<const double> coefficients, double x) noexcept {
-  double acc = 0.0;
-  for (auto it = coefficients.rbegin(); it != coefficients.rend(); ++it) acc = acc * x + *it;
-  return acc;
+  return core::evaluate_polynomial(coefficients.data(), coefficients.size(), x);
 }
 
 }  // namespace resotherm::fit

@@ -1,5 +1,7 @@
 #include "resotherm/report/figures.hpp"
 
+#include "resotherm/core/polynomial.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -84,11 +86,7 @@ std::string polynomial_function(const std::vector<double>& c) {
   return "q(x) = " + expr + "\n";
 }
 
-double polynomial(const std::vector<double>& c, double x) {
-  double v = 0.0;
-  for (std::size_t i = c.size(); i-- > 0;) v = v * x + c[i];
-  return v;
-}
+double polynomial(const std::vector<double>& c, double x) { return core::evaluate_polynomial(c.data(), c.size(), x); }
 
 void require_same(std::size_t a, std::size_t b, const char* what) {
   if (a != b) throw std::invalid_argument(std::string(what) + ": vectors differ in length");

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <ctime>
 
+#include "resotherm/core/rate_unit.hpp"
 #include "resotherm/io/column_table.hpp"
 #include "resotherm/io/csv_reader.hpp"
 #include "resotherm/io/data_error.hpp"
@@ -145,14 +146,7 @@ model::GyroModel make_model(const CalibrateRun& run) {
 }  // namespace
 
 std::string rate_unit_from_column(const std::string& column) {
-  auto ends_with = [&](const char* s) {
-    const std::string suffix = s;
-    return column.size() >= suffix.size() && column.compare(column.size() - suffix.size(), suffix.size(), suffix) == 0;
-  };
-  if (ends_with("_dph")) return "°/h";
-  if (ends_with("_dps")) return "°/s";
-  if (ends_with("_rad_s") || ends_with("_radps")) return "rad/s";
-  return "";
+  return std::string(core::symbol(core::rate_unit_of_column(column)));
 }
 
 CalibrateRun run_calibration(const CalibrateArgs& args) {

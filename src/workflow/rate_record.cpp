@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "resotherm/workflow/request_error.hpp"
+#include "resotherm/core/rate_unit.hpp"
 #include "resotherm/io/column_scan.hpp"
 #include "resotherm/io/data_error.hpp"
 
@@ -15,14 +16,7 @@ namespace {
 
 // The unit a column name ends in, if it is a rate unit we know (rate_dph ->
 // "dph"); otherwise "" (a suffix like rate_comp's says nothing of the unit).
-std::string unit_of(const std::string& column) {
-  const auto us = column.rfind('_');
-  if (us == std::string::npos) return {};
-  const std::string suffix = column.substr(us + 1);
-  for (const char* known : {"dph", "dps", "radps", "mdps"})
-    if (suffix == known) return suffix;
-  return {};
-}
+std::string unit_of(const std::string& column) { return std::string(core::suffix(core::rate_unit_of_column(column))); }
 
 std::string shown(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 

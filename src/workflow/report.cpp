@@ -18,11 +18,13 @@
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/io/number_text.hpp"
+#include "resotherm/io/staging_directory.hpp"
 #include "resotherm/report/decimation.hpp"
 #include "resotherm/report/figures.hpp"
 #include "resotherm/report/gnuplot_figure.hpp"
 #include "resotherm/report/html_report.hpp"
 #include "resotherm/version.hpp"
+#include "resotherm/workflow/calibrate.hpp"
 
 namespace resotherm::workflow {
 
@@ -141,9 +143,7 @@ RunData read_run(const model::AxisModel& axis, const ReportRequest& req) {
                     : i_true_bias    ? "ideal (true bias removed)"
                                      : "ideal (model at the true resonator temperature)";
   auto polynomial = [](const std::vector<double>& coeffs, double x) {
-    double v = 0.0;
-    for (std::size_t i = coeffs.size(); i-- > 0;) v = v * x + coeffs[i];
-    return v;
+    return core::evaluate_polynomial(coeffs.data(), coeffs.size(), x);
   };
   const std::vector<double>& case_coeffs =
       req.case_bias_coefficients.empty() ? axis.bias.coefficients : req.case_bias_coefficients;
@@ -232,39 +232,6 @@ RunData read_run(const model::AxisModel& axis, const ReportRequest& req) {
 
 // Files are made in DIR/.report-PID and moved into DIR on success (index.html
 // last), so a failed run leaves DIR as it was.
-class Staging {
- public:
-  explicit Staging(const fs::path& out_dir) : out_dir_(out_dir) {
-    created_out_ = !fs::exists(out_dir_);
-    fs::create_directories(out_dir_);
-    dir_ = out_dir_ / (".report-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~Staging() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-    if (!committed_ && created_out_) fs::remove(out_dir_, ec);  // only if still empty
-  }
-  Staging(const Staging&) = delete;
-  Staging& operator=(const Staging&) = delete;
-  const fs::path& dir() const { return dir_; }
-  void commit() {
-    std::vector<fs::path> files;
-    for (const auto& entry : fs::directory_iterator(dir_))
-      if (entry.path().filename() != "index.html") files.push_back(entry.path().filename());
-    files.push_back("index.html");  // last: the report appears whole or not at all
-    for (const auto& f : files) fs::rename(dir_ / f, out_dir_ / f);
-    committed_ = true;
-  }
-
- private:
-  fs::path out_dir_;
-  fs::path dir_;
-  bool created_out_ = false;
-  bool committed_ = false;
-};
-
 report::FigureEntry entry_for(const report::Figure& fig) {
   report::FigureEntry e;
   e.svg_file = fig.name + ".svg";
@@ -334,9 +301,8 @@ std::string rate_unit_for(const ReportRequest& req, const model::GyroModel& mode
   if (!req.rate_unit.empty()) return req.rate_unit;
   const std::string& r = model.units.rate;
   if (!r.empty() && r.rfind("unit of column", 0) != 0) return r;
-  const std::string& col = req.columns.rate;
-  if (col.size() >= 4 && col.compare(col.size() - 4, 4, "_dph") == 0) return "°/h";
-  return "rate unit";
+  const std::string from_column = rate_unit_from_column(req.columns.rate);
+  return from_column.empty() ? "rate unit" : from_column;
 }
 
 // ---- Allan deviation, its confidence band, the noise parameters -------------
@@ -638,7 +604,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
   html.subtitle = "Model " + (req.model_path.empty() ? std::string("from calibrate") : req.model_path) + (req.chamber_path.empty() ? "" : ", chamber log " + req.chamber_path) +
                   (req.run_path.empty() ? "" : ", run " + req.run_path);
 
-  Staging staging(out_dir);
+  io::StagingDirectory staging(out_dir, "index.html");
   report::render_figures(figures, staging.dir());
   report::write_html_report(html, staging.dir());
   staging.commit();

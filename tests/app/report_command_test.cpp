@@ -43,7 +43,7 @@ TEST(ReportCommand, WritesIndexWithEveryFigureAndTheFilesToRestyleThem) {
   EXPECT_NE(html.find("&quot;k_hz_per_c&quot;: 0.0536"), std::string::npos);
   EXPECT_NE(html.find("resotherm report --model"), std::string::npos);
   // No staging folder left behind.
-  for (const auto& e : fs::directory_iterator(out)) EXPECT_NE(e.path().filename().string().rfind(".report-", 0), 0u);
+  for (const auto& e : fs::directory_iterator(out)) EXPECT_NE(e.path().filename().string().rfind(".staging-", 0), 0u);
 }
 
 TEST(ReportCommand, StabilityAfterCompensationMatchesTheNoiseLeftInTheFixture) {

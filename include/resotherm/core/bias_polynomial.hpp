@@ -4,6 +4,8 @@
 // firmware can hold it without allocation.
 #include <cstddef>
 
+#include "resotherm/core/polynomial.hpp"
+
 namespace resotherm::core {
 
 template <typename Scalar, std::size_t Capacity = 8>
@@ -16,9 +18,7 @@ struct BiasPolynomial {
 
   // q(T) by Horner's rule, in the rate's unit (°/h in the paper).
   constexpr Scalar operator()(Scalar temp_c) const noexcept {
-    Scalar q{};
-    for (std::size_t i = count; i-- > 0;) q = q * temp_c + coefficients[i];
-    return q;
+    return evaluate_polynomial(coefficients, count, temp_c);
   }
   constexpr int order() const noexcept { return static_cast<int>(count) - 1; }
 };
