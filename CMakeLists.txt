@@ -62,6 +62,10 @@ resotherm_module(analysis DEPS Eigen3::Eigen Boost::headers PkgConfig::FFTW3 Thr
 resotherm_module(sim DEPS resotherm::core)
 # Figures (gnuplot) and the HTML report, from the results of the others.
 resotherm_module(report DEPS resotherm::io resotherm::analysis)
+# The model as firmware (C99, PX4/ArduPilot parameters); no JSON, no io.
+# No contraction: the host twins of the exported C round like the C does.
+resotherm_module(firmware DEPS fmt::fmt)
+target_compile_options(resotherm_firmware PRIVATE -ffp-contract=off)
 
 file(GLOB _app_src CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/apps/resotherm/*.cpp")
 add_executable(resotherm ${_app_src})
@@ -69,7 +73,7 @@ target_compile_options(resotherm PRIVATE ${RESOTHERM_WARNINGS})
 target_compile_definitions(resotherm PRIVATE RESOTHERM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(resotherm PRIVATE
   resotherm::core resotherm::io resotherm::fit resotherm::calib
-  resotherm::analysis resotherm::sim resotherm::report CLI11::CLI11 fmt::fmt Threads::Threads)
+  resotherm::analysis resotherm::sim resotherm::report resotherm::firmware CLI11::CLI11 fmt::fmt Threads::Threads)
 
 if(RESOTHERM_BUILD_TESTS)
   enable_testing()

@@ -29,5 +29,6 @@ void add_adev_command(CLI::App& app, Runner& run);
 void add_fit_command(CLI::App& app, Runner& run);
 void add_demo_command(CLI::App& app, Runner& run);
 void add_report_command(CLI::App& app, Runner& run);
+void add_export_command(CLI::App& app, Runner& run);
 
 }  // namespace resotherm::app

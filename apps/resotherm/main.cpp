@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   add_fit_command(app, run);
   add_demo_command(app, run);
   add_report_command(app, run);
+  add_export_command(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,54 @@
+#include "resotherm/firmware/autopilot_bias.hpp"
+
+#include <numbers>
+#include <vector>
+
+#include "resotherm/firmware/float_reexpansion.hpp"
+
+namespace resotherm::firmware {
+
+std::optional<double> rad_per_s_per_unit(const std::string& u) {
+  constexpr double deg = std::numbers::pi / 180.0;
+  if (u == "°/h" || u == "deg/h" || u == "dph") return deg / 3600.0;
+  if (u == "°/s" || u == "deg/s" || u == "dps") return deg;
+  if (u == "rad/s") return 1.0;
+  return std::nullopt;
+}
+
+void check_autopilot_representable(const ExportModel& m, const char* stack) {
+  const std::string who = stack;
+  validate(m);
+  if (m.kind != ThermometerKind::sensor)
+    throw ExportError(who + " compensates against its IMU's temperature sensor; this model's thermometer is '" +
+                      kind_name(m.kind) + "' (export it with --format c instead)");
+  if (m.temperature_unit != "°C" && m.temperature_unit != "degC" && m.temperature_unit != "C")
+    throw ExportError(who + " takes temperatures in °C; the model's are in '" + m.temperature_unit + "'");
+  if (m.bias_coefficients.size() > 4)
+    throw ExportError(who + " holds a bias polynomial of order 3 at most; the model's has order " +
+                      std::to_string(m.bias_coefficients.size() - 1));
+  if (!m.scale_factor_ppm.empty())
+    throw ExportError(who + " has no scale factor against temperature; the model has one");
+  if (m.rate_term) throw ExportError(who + " has no dT/dt term; the model has one");
+  if (!rad_per_s_per_unit(m.rate_unit))
+    throw ExportError(who + " takes rad/s; the model's rate unit '" + m.rate_unit +
+                      "' is not one of °/h, °/s, rad/s");
+}
+
+std::array<double, 4> bias_about_rad_s(const ExportModel& m, double t_ref_c) {
+  const long double to_rad_s = *rad_per_s_per_unit(m.rate_unit);
+  std::vector<long double> c;
+  for (double v : m.bias_coefficients) c.push_back(static_cast<long double>(v) * to_rad_s);
+  const std::vector<long double> b = reexpand(c, t_ref_c, 1.0L);
+  std::array<double, 4> out{};
+  for (std::size_t j = 0; j < b.size() && j < 4; ++j) out[j] = static_cast<double>(b[j]);
+  return out;
+}
+
+std::optional<int> parse_axis(const std::string& a) {
+  if (a == "x" || a == "X" || a == "0") return 0;
+  if (a == "y" || a == "Y" || a == "1") return 1;
+  if (a == "z" || a == "Z" || a == "2") return 2;
+  return std::nullopt;
+}
+
+}  // namespace resotherm::firmware
