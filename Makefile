@@ -10,13 +10,17 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 DEB_PACKAGES = g++ cmake make libeigen3-dev libcli11-dev nlohmann-json3-dev \
   libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox chromium \
   libfftw3-dev pkg-config libboost-dev
+# What the firmware tests need besides: the Cortex-M4F cross compiler and
+# QEMU to run the exported C on the target (tests/firmware/cortex_m4_test.cpp
+# skips without them).
+TEST_PACKAGES = gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 
 .PHONY: all deps configure build test demo bench clean fuzz sanitize
 
 all: build
 
 deps:
-	@missing=""; for p in $(DEB_PACKAGES); do \
+	@missing=""; for p in $(DEB_PACKAGES) $(TEST_PACKAGES); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
 	done; \
 	if [ -z "$$missing" ]; then exit 0; fi; \
