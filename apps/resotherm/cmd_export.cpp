@@ -83,8 +83,10 @@ int run_export(const ExportArgs& a) {
       const firmware::CExport c = firmware::export_c(m, o);
       files = {{c.header_name, c.header}, {c.source_name, c.source}};
       summary = fmt::format(
-          "float path: worst |error| over the calibrated range {:.3g} {} (at {:.6f} Hz; {} points, rate 0)",
-          c.float_error.max_abs_error, m.rate_unit, c.float_error.at_input, c.float_error.points);
+          "float path: worst |error| over the calibrated range {:.3g} {} (at {:.6f} {}; {} points, rate 0; "
+          "a nonzero rate adds the result's own rounding, half an ulp of |rate - q|)",
+          c.float_error.max_abs_error, m.rate_unit, c.float_error.at_input,
+          m.kind == firmware::ThermometerKind::sensor ? "°C" : "Hz", c.float_error.points);
     } else if (a.format == "px4-params") {
       firmware::Px4ParamsOptions o;
       o.instance = a.instance < 0 ? 0 : a.instance;

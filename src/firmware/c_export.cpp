@@ -126,7 +126,8 @@ CExport export_c(const ExportModel& m, const CExportOptions& o) {
   h += fmt::format(" *\n * Float path: q{} re-expanded about the reference {} as a polynomial in\n"
                    " * u = {} (long double on the host, rounded to float once), so\n"
                    " * single precision stays well conditioned. Worst |float - exact| over the\n"
-                   " * calibrated range: {:.3g} {} ({} points, rate 0, input offset rounded to float).\n",
+                   " * calibrated range: {:.3g} {} ({} points, rate 0, input offset rounded to float;\n"
+                   " * a nonzero rate adds the result's own rounding, half an ulp of |rate - q|).\n",
                    sf ? " and SF" : "", sensor ? P + "_TEMP_REF_C" : P + "_FREQ_REF_HZ",
                    sensor ? "T_sensor - " + P + "_TEMP_REF_C (in float)" : "f - " + P + "_FREQ_REF_HZ",
                    out.float_error.max_abs_error, ru, out.float_error.points);
