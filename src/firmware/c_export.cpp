@@ -139,11 +139,11 @@ CExport export_c(const ExportModel& m, const CExportOptions& o) {
   if (sf) h += fmt::format("#define {}_HAS_SCALE_FACTOR 1\n", P);
   if (m.rate_term) h += fmt::format("#define {}_HAS_RATE_TERM 1\n", P);
   if (sensor) {
-    h += fmt::format("#define {}_TEMP_REF_C {} /* reference of the float path, °C */\n", P, c_float_literal(static_cast<float>(p.input_ref)));
-    h += fmt::format("#define {}_TEMP_MIN_C {}\n#define {}_TEMP_MAX_C {}\n\n", P, c_double_literal(m.range_min), P, c_double_literal(m.range_max));
+    h += fmt::format("#define {}_TEMP_REF_C {} /* reference of the float path, °C */\n", P, paren(c_float_literal(static_cast<float>(p.input_ref))));
+    h += fmt::format("#define {}_TEMP_MIN_C {}\n#define {}_TEMP_MAX_C {}\n\n", P, paren(c_double_literal(m.range_min)), P, paren(c_double_literal(m.range_max)));
   } else {
-    h += fmt::format("#define {}_FREQ_REF_HZ {} /* centre of the calibrated range, Hz */\n", P, c_double_literal(p.input_ref));
-    h += fmt::format("#define {}_FREQ_MIN_HZ {}\n#define {}_FREQ_MAX_HZ {}\n\n", P, c_double_literal(m.range_min), P, c_double_literal(m.range_max));
+    h += fmt::format("#define {}_FREQ_REF_HZ {} /* centre of the calibrated range, Hz */\n", P, paren(c_double_literal(p.input_ref)));
+    h += fmt::format("#define {}_FREQ_MIN_HZ {}\n#define {}_FREQ_MAX_HZ {}\n\n", P, paren(c_double_literal(m.range_min)), P, paren(c_double_literal(m.range_max)));
   }
   const std::string arg32 = sensor ? "float temp_c" : "float freq_offset_hz";
   const std::string arg64 = sensor ? "double temp_c" : "double freq_hz";

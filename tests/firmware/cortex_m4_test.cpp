@@ -40,7 +40,7 @@ ExportModel sensor_with_everything() {
 // The exported C compiled for the target with the strict flags, as firmware would.
 bool arm_compile_model(const std::string& dir) {
   std::string log;
-  const std::string cmd = std::string(RESOTHERM_ARM_CC) + " " + strict_c_flags() + " " + arm_cpu +
+  const std::string cmd = std::string(RESOTHERM_ARM_CC) + " " + strict_c_flags() + " -Wdouble-promotion -Wfloat-conversion " + arm_cpu +
                           " -O2 -ffp-contract=off -ffunction-sections -c " + q(dir + "/rtm.c") + " -o " +
                           q(dir + "/rtm_arm.o") + " 2>&1";
   if (run(cmd, &log) != 0) {
