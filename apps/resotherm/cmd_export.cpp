@@ -69,6 +69,9 @@ int run_export(const ExportArgs& a) {
   const io::ModelDocument doc = io::read_model(a.model);
   const auto axis = firmware::parse_axis(a.axis);
   if (!axis) throw UsageError("--axis must be x, y or z, not '" + a.axis + "'");
+  if (a.format == "px4-params" && a.instance > 3) throw UsageError("--instance: PX4 has TC_G0 .. TC_G3");
+  if (a.format == "ardupilot-params" && (a.instance == 0 || a.instance > 3))
+    throw UsageError("--instance: ArduPilot has INS_TCAL1 .. INS_TCAL3");
   const std::string gen = std::string("resotherm ") + RESOTHERM_VERSION;
   const std::filesystem::path dir(a.out);
   // Everything is generated before anything is written: a refusal leaves DIR as it was.
@@ -147,7 +150,8 @@ void add_export_command(CLI::App& app, Runner& run) {
       })
       ->capture_default_str();
   sub->add_option("--axis", a->axis, "px4/ardupilot: the gyro axis the model is for (x, y, z)")->capture_default_str();
-  sub->add_option("--instance", a->instance, "px4: n of TC_G{n} (default 0); ardupilot: n of INS_TCAL{n} (default 1)");
+  sub->add_option("--instance", a->instance, "px4: n of TC_G{n} (default 0); ardupilot: n of INS_TCAL{n} (default 1)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--device-id", a->device_id, "px4: TC_G{n}_ID, the gyro's device id")->capture_default_str();
   sub->footer(
       "Examples:\n"

@@ -154,7 +154,7 @@ CExport export_c(const ExportModel& m, const CExportOptions& o) {
   h += fmt::format("float {}_compensate{}_f32({}, float rate);\n", n, mid, arg32);
   h += fmt::format("/* The same in double from the {}. */\n", sensor ? "temperature" : "absolute frequency, Hz");
   h += fmt::format("double {}_compensate{}_f64({}, double rate);\n", n, mid, arg64);
-  h += "/* 1 inside the calibrated range (bounds included), else 0. */\n";
+  h += "/* 1 inside the calibrated range (bounds included; the f32 test's bounds rounded to float), else 0. */\n";
   h += fmt::format("int {}_in_range{}_f32({});\nint {}_in_range{}_f64({});\n", n, mid, arg32, n, mid, arg64);
   if (m.rate_term) {
     h += fmt::format(

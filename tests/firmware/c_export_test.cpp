@@ -145,56 +145,58 @@ TEST(HostC, EmptyBiasCompilesClean) {
 // The CLI end to end: MODEL.json -> `resotherm export` -> gcc -> harness,
 // against `resotherm compensate` on the same samples.
 TEST(HostC, ExportedDoubleEqualsResothermCompensate) {
-  const std::string dir = scratch("cli_compensate");
-  const ExportModel m = paper_gyro();
-  resotherm::io::ModelDocument doc;
-  doc.k_hz_per_c = m.k_hz_per_c;
-  doc.f0_hz = m.f0_hz;
-  doc.bias_coefficients = m.bias_coefficients;
-  doc.freq_min_hz = m.range_min;
-  doc.freq_max_hz = m.range_max;
-  resotherm::io::write_model(dir + "/model.json", doc);
-  std::string log;
-  ASSERT_EQ(run(std::string(RESOTHERM_EXE) + " export --model " + q(dir + "/model.json") + " --format c --prefix rtm --out " +
-                    q(dir) + " 2>&1",
-                &log),
-            0)
-      << log;
-  EXPECT_NE(log.find("float path: worst |error| over the calibrated range"), std::string::npos) << log;
-  const FloatProgram p = make_float_program(m);
-  const Cases c = make_cases(m, p, 5000, 23);
-  write_file(dir + "/cases.h", cases_header(c));
-  std::string csv = "freq_hz,rate_dph\n";
-  char buf[80];
-  for (std::size_t i = 0; i < c.in64.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%.17g,%.17g\n", c.in64[i], static_cast<double>(c.rate[i]));
-    csv += buf;
+  int n = 0;
+  for (const ExportModel& m : {paper_gyro(), five_khz_negative_k()}) {
+    const std::string dir = scratch("cli_compensate_" + std::to_string(n++));
+    resotherm::io::ModelDocument doc;
+    doc.k_hz_per_c = m.k_hz_per_c;
+    doc.f0_hz = m.f0_hz;
+    doc.bias_coefficients = m.bias_coefficients;
+    doc.freq_min_hz = m.range_min;
+    doc.freq_max_hz = m.range_max;
+    resotherm::io::write_model(dir + "/model.json", doc);
+    std::string log;
+    ASSERT_EQ(run(std::string(RESOTHERM_EXE) + " export --model " + q(dir + "/model.json") + " --format c --prefix rtm --out " +
+                      q(dir) + " 2>&1",
+                  &log),
+              0)
+        << log;
+    EXPECT_NE(log.find("float path: worst |error| over the calibrated range"), std::string::npos) << log;
+    const FloatProgram p = make_float_program(m);
+    const Cases c = make_cases(m, p, 5000, 23);
+    write_file(dir + "/cases.h", cases_header(c));
+    std::string csv = "freq_hz,rate_dph\n";
+    char buf[80];
+    for (std::size_t i = 0; i < c.in64.size(); ++i) {
+      std::snprintf(buf, sizeof buf, "%.17g,%.17g\n", c.in64[i], static_cast<double>(c.rate[i]));
+      csv += buf;
+    }
+    write_file(dir + "/in.csv", csv);
+    ASSERT_EQ(run(std::string(RESOTHERM_EXE) + " compensate --model " + q(dir + "/model.json") + " --input " + q(dir + "/in.csv") +
+                      " --out " + q(dir + "/out.csv") + " 2>&1",
+                  &log),
+              0)
+        << log;
+    const auto rows = parse_rows(host_build_and_run(dir), false);
+    ASSERT_EQ(rows.size(), c.in64.size());
+    std::istringstream comp(read_file(dir + "/out.csv"));
+    std::string line;
+    std::getline(comp, line);  // header
+    double worst_rel = 0.0, worst32 = 0.0;
+    std::size_t same_bits = 0;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      ASSERT_TRUE(std::getline(comp, line));
+      const double ref = std::strtod(line.substr(line.rfind(',') + 1).c_str(), nullptr);
+      worst_rel = std::max(worst_rel, std::fabs(rows[i].f64 - ref) / std::max(std::fabs(ref), 1e-300));
+      if (rows[i].f64 == ref) ++same_bits;
+      if (rows[i].in64) worst32 = std::max(worst32, std::fabs(static_cast<double>(rows[i].f32) - ref));
+    }
+    EXPECT_LE(worst_rel, 1e-12);
+    EXPECT_EQ(same_bits, rows.size());  // in fact the same bits
+    EXPECT_LE(worst32, 0.01);
+    std::printf("[measured] model %d vs resotherm compensate: f64 max rel diff %.3g (%zu/%zu identical), f32 max abs in range %.3g °/h\n",
+                n, worst_rel, same_bits, rows.size(), worst32);
   }
-  write_file(dir + "/in.csv", csv);
-  ASSERT_EQ(run(std::string(RESOTHERM_EXE) + " compensate --model " + q(dir + "/model.json") + " --input " + q(dir + "/in.csv") +
-                    " --out " + q(dir + "/out.csv") + " 2>&1",
-                &log),
-            0)
-      << log;
-  const auto rows = parse_rows(host_build_and_run(dir), false);
-  ASSERT_EQ(rows.size(), c.in64.size());
-  std::istringstream comp(read_file(dir + "/out.csv"));
-  std::string line;
-  std::getline(comp, line);  // header
-  double worst_rel = 0.0, worst32 = 0.0;
-  std::size_t same_bits = 0;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    ASSERT_TRUE(std::getline(comp, line));
-    const double ref = std::strtod(line.substr(line.rfind(',') + 1).c_str(), nullptr);
-    worst_rel = std::max(worst_rel, std::fabs(rows[i].f64 - ref) / std::max(std::fabs(ref), 1e-300));
-    if (rows[i].f64 == ref) ++same_bits;
-    if (rows[i].in64) worst32 = std::max(worst32, std::fabs(static_cast<double>(rows[i].f32) - ref));
-  }
-  EXPECT_LE(worst_rel, 1e-12);
-  EXPECT_EQ(same_bits, rows.size());  // in fact the same bits
-  EXPECT_LE(worst32, 0.01);
-  std::printf("[measured] vs resotherm compensate: f64 max rel diff %.3g (%zu/%zu identical), f32 max abs in range %.3g °/h\n",
-              worst_rel, same_bits, rows.size(), worst32);
 }
 
 }  // namespace
