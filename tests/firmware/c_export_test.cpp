@@ -112,6 +112,8 @@ TEST(CExport, HeaderDocumentsModelRangeAndProvenance) {
   EXPECT_NE(e.header.find("°/h"), std::string::npos);
   EXPECT_NE(e.header.find("Calibrated range: 3836.92"), std::string::npos);
   EXPECT_EQ(e.source.find("malloc"), std::string::npos);
+  EXPECT_EQ(e.source.find("#include"), e.source.rfind("#include"));  // its own header only: no libm, no libc
+  EXPECT_NE(e.source.find("#include \"gyro_z.h\""), std::string::npos);
   EXPECT_EQ(e.source.find("static "), std::string::npos);  // no state of its own
 }
 
