@@ -45,6 +45,8 @@ TEST(FloatProgram, PaperGyroFloatErrorIsFarBelowTheIssueBound) {
     naive = std::max(naive, std::fabs(static_cast<double>(-qf) - static_cast<double>(compensate_exact(m, f, 0.0L))));
   }
   EXPECT_GT(naive, 0.05);
+  std::printf("[measured] paper gyro float path: re-expanded %.3g °/h, naive (T from float f) %.3g °/h\n",
+              r.max_abs_error, naive);
 }
 
 TEST(FloatProgram, NegativeKAndScaleFactorAndSensorKinds) {
