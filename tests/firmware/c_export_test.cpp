@@ -38,7 +38,7 @@ ExportModel none_with_rate_term() {
 struct Measured {
   double f32_max_abs_in_range = 0.0;  // |f32 − f64| over the calibrated range, rate unit
   double f32_max_abs_beyond = 0.0;
-  double f64_max_rel_core = 0.0;
+  double step32_max_abs_in_range = 0.0;  // the dT/dt path: |step_f32 − step_f64|
 };
 
 // Runs the model through the host C and checks it against the C++ twins.
@@ -67,6 +67,9 @@ Measured check_host(const std::string& name, const ExportModel& m, bool trajecto
       EXPECT_EQ(r.step32, compensate_step_f32(p, s32, c.in32[i], c.rate[i])) << name << " case " << i;
       EXPECT_EQ(r.step64, compensate_step_f64(m, s64, c.in64[i], c.rate[i])) << name << " case " << i;
     }
+    if (step && r.in64)
+      out.step32_max_abs_in_range =
+          std::max(out.step32_max_abs_in_range, std::fabs(static_cast<double>(r.step32) - r.step64));
     const double d = std::fabs(static_cast<double>(r.f32) - r.f64);
     if (r.in64)
       out.f32_max_abs_in_range = std::max(out.f32_max_abs_in_range, d);
@@ -134,9 +137,18 @@ TEST(HostC, FiveKilohertzNegativeK) {
 TEST(HostC, SensorWithScaleFactorAndRateTerm) {
   const Measured r = check_host("sensor_sf_rate", sensor_with_everything(), true);
   EXPECT_LE(r.f32_max_abs_in_range, 0.01);
+  EXPECT_LE(r.step32_max_abs_in_range, 0.01);
+  std::printf("[measured] sensor + SF + dT/dt, host: f32 %.3g, step f32 %.3g °/h from double\n", r.f32_max_abs_in_range,
+              r.step32_max_abs_in_range);
 }
 
-TEST(HostC, NoThermometerWithRateTerm) { check_host("none_rate", none_with_rate_term(), true); }
+TEST(HostC, NoThermometerWithRateTerm) {
+  const Measured r = check_host("none_rate", none_with_rate_term(), true);
+  EXPECT_LE(r.f32_max_abs_in_range, 0.01);
+  EXPECT_LE(r.step32_max_abs_in_range, 0.01);
+  std::printf("[measured] kind none + dT/dt, host: f32 %.3g, step f32 %.3g from double\n", r.f32_max_abs_in_range,
+              r.step32_max_abs_in_range);
+}
 
 TEST(HostC, EmptyBiasCompilesClean) {
   ExportModel m = paper_gyro();
