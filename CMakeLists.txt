@@ -81,10 +81,14 @@ resotherm_module(analysis DEPS Eigen3::Eigen Boost::headers PkgConfig::FFTW3 Thr
 resotherm_module(sim DEPS resotherm::core)
 # Figures (gnuplot) and the HTML report, from the results of the others.
 resotherm_module(report DEPS resotherm::io resotherm::analysis)
+# The model as firmware (C99, PX4/ArduPilot parameters); no JSON, no io.
+# No contraction: the host twins of the exported C round like the C does.
+resotherm_module(firmware DEPS fmt::fmt)
+target_compile_options(resotherm_firmware PRIVATE -ffp-contract=off)
 # The pipelines a user runs (calibrate, compensate, Allan analysis, report,
 # demo), each one call; the command-line app is argument parsing around them.
 resotherm_module(workflow DEPS resotherm::io resotherm::calib resotherm::analysis resotherm::sim resotherm::report
-  fmt::fmt Threads::Threads)
+  resotherm::firmware fmt::fmt Threads::Threads)
 
 # resotherm::resotherm: every module, for users who want the whole library.
 add_library(resotherm_all INTERFACE)

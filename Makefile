@@ -10,7 +10,11 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 DEB_PACKAGES = g++ cmake make libeigen3-dev libcli11-dev nlohmann-json3-dev \
   libfmt-dev gnuplot-nox libfftw3-dev pkg-config libboost-dev
 # ... and what only the tests and benchmarks need (make test).
-TEST_PACKAGES = libgtest-dev libgmock-dev libbenchmark-dev chromium
+# The firmware tests also need the Cortex-M4F cross compiler and QEMU to run
+# the exported C on the target (tests/firmware/cortex_m4_test.cpp skips
+# without them).
+TEST_PACKAGES = libgtest-dev libgmock-dev libbenchmark-dev chromium \
+  gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
 
 .PHONY: all deps deps-test install-packages configure build test demo bench clean fuzz sanitize
 
