@@ -2,13 +2,18 @@
 
 #include "resotherm/io/csv_reader.hpp"
 #include "resotherm/io/data_error.hpp"
-#include "resotherm/io/number_text.hpp"
+#include "resotherm/io/time_order.hpp"
 
 namespace resotherm::io {
 
 ColumnTable read_columns(const std::string& path, const std::vector<std::string>& names,
                          const ColumnTableOptions& options) {
   CsvReader reader(path);
+  return read_columns(reader, names, options);
+}
+
+ColumnTable read_columns(CsvReader& reader, const std::vector<std::string>& names,
+                         const ColumnTableOptions& options) {
   ColumnTable table;
   table.names = names;
   table.values.resize(names.size());
@@ -18,12 +23,11 @@ ColumnTable read_columns(const std::string& path, const std::vector<std::string>
     index.push_back(reader.column(names[i]));
     if (!options.increasing.empty() && names[i] == options.increasing) increasing = i;
   }
+  TimeOrder order;
   while (reader.next()) {
     for (std::size_t i = 0; i < names.size(); ++i) {
       const double v = reader.number(index[i]);
-      if (i == increasing && !table.values[i].empty() && !(v > table.values[i].back()))
-        reader.fail(index[i], "time does not increase (" + format_number(v) + " after " +
-                                  format_number(table.values[i].back()) + ")");
+      if (i == increasing) order.check(reader, index[i], v);
       table.values[i].push_back(v);
     }
     table.line_numbers.push_back(reader.line_number());

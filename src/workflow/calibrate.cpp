@@ -53,28 +53,6 @@ model::PlateauRecord plateau_record(const calib::Plateau& p) {
   return r;
 }
 
-// The named columns of every row; the first strictly increasing if `timed`
-// (io::read_columns does the same from a path; this reads an open reader).
-io::ColumnTable read_all(io::CsvReader& reader, const std::vector<std::string>& names, bool timed) {
-  io::ColumnTable table;
-  table.names = names;
-  table.values.resize(names.size());
-  std::vector<std::size_t> index;
-  for (const auto& n : names) index.push_back(reader.column(n));
-  while (reader.next()) {
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      const double v = reader.number(index[i]);
-      if (timed && i == 0 && !table.values[0].empty() && !(v > table.values[0].back()))
-        reader.fail(index[0], "time does not increase (" + io::format_number(v) + " after " +
-                                  io::format_number(table.values[0].back()) + ")");
-      table.values[i].push_back(v);
-    }
-    table.line_numbers.push_back(reader.line_number());
-  }
-  if (table.rows() == 0) throw io::DataError(reader.path() + ": header only, no data rows");
-  return table;
-}
-
 model::GyroModel make_model(const CalibrateRun& run) {
   const calib::Calibration& c = run.calibration;
   model::GyroModel m;
@@ -169,7 +147,8 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   }
   std::vector<std::string> names = {args.temp_col, args.freq_col, args.rate_col};
   if (!run.points_table) names.insert(names.begin(), args.time_col);
-  const io::ColumnTable table = read_all(reader, names, !run.points_table);
+  const io::ColumnTable table =
+      io::read_columns(reader, names, {.increasing = run.points_table ? "" : args.time_col, .min_rows = 1});
   run.rows = table.rows();
   if (run.points_table) {
     if (!args.points && run.rows > max_points_rows) reader.column(args.time_col);  // "no column 'time_s' (...)"

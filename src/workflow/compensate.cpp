@@ -8,6 +8,7 @@
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/io/output_file.hpp"
+#include "resotherm/io/time_order.hpp"
 
 namespace resotherm::workflow {
 
@@ -21,7 +22,7 @@ CompensateSummary compensate_file(const CompensateRequest& a) {
     throw io::DataError(reader.path() + ": already has a column '" + a.out_col + "'; name another output column");
   const bool timed = !a.time_col.empty() && reader.has_column(a.time_col);
   const std::size_t time = timed ? reader.column(a.time_col) : 0;
-  double last_time_s = -INFINITY;
+  io::TimeOrder order;
   io::OutputFile out(a.out);
   std::string& buf = out.buffer();
   buf.append(reader.line());  // the header, as it was
@@ -29,13 +30,7 @@ CompensateSummary compensate_file(const CompensateRequest& a) {
   buf += a.out_col;
   buf += '\n';
   while (reader.next()) {
-    if (timed) {
-      const double t = reader.number(time);
-      if (!(t > last_time_s))
-        reader.fail(time, "time does not increase (" + io::format_number(t) + " after " +
-                              io::format_number(last_time_s) + ")");
-      last_time_s = t;
-    }
+    if (timed) order.check(reader, time, reader.number(time));
     const auto sample = compensate(reader.number(freq), reader.number(rate));  // eq. (17)
     buf.append(reader.line());
     buf += ',';

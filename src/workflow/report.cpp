@@ -19,6 +19,7 @@
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/io/staging_directory.hpp"
+#include "resotherm/io/time_order.hpp"
 #include "resotherm/report/decimation.hpp"
 #include "resotherm/report/figures.hpp"
 #include "resotherm/report/gnuplot_figure.hpp"
@@ -182,6 +183,7 @@ RunData read_run(const model::AxisModel& axis, const ReportRequest& req) {
     if (run.has_true_temp) run.true_temp.add(e.t, e.true_temp);
   };
   std::optional<Extras> first;
+  io::TimeOrder order;
   double previous_time = 0.0;
   while (reader.next()) {
     bytes += reader.line().size() + 1;
@@ -189,8 +191,7 @@ RunData read_run(const model::AxisModel& axis, const ReportRequest& req) {
     const double t = reader.number(i_time);
     const double f = reader.number(i_freq);
     const double r = reader.number(i_rate);
-    if (run.samples > 0 && !(t > previous_time))
-      reader.fail(i_time, "time does not increase (previous row: " + io::format_number(previous_time) + ")");
+    order.check(reader, i_time, t);
     const auto out = compensate(f, r);
     Extras e{t, out.temp_c, 0.0, 0.0, 0.0, 0.0};
     if (i_case) {

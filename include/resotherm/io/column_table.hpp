@@ -25,4 +25,10 @@ struct ColumnTableOptions {
 ColumnTable read_columns(const std::string& path, const std::vector<std::string>& names,
                          const ColumnTableOptions& options = {});
 
+class CsvReader;
+// The same from a reader already open (its header read): stdin, or a file
+// whose header decided what to read.
+ColumnTable read_columns(CsvReader& reader, const std::vector<std::string>& names,
+                         const ColumnTableOptions& options = {});
+
 }  // namespace resotherm::io
