@@ -33,6 +33,8 @@ find_package(fmt REQUIRED)
 # Boost.Math (header-only): χ² quantiles for the confidence intervals (analysis).
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
+# OpenSSL's libcrypto (libssl-dev): the SHA-256 of a calibration's input log.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 # FFTW (libfftw3-dev): FFT lag products for `adev --taus all`.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET GLOBAL fftw3)
@@ -74,7 +76,8 @@ endfunction()
 resotherm_module(core)
 # The calibrated model as plain values (header-only; MODEL.json is its serialisation).
 resotherm_module(model)
-resotherm_module(io DEPS resotherm::core resotherm::model nlohmann_json::nlohmann_json Threads::Threads)
+resotherm_module(io DEPS resotherm::core resotherm::model nlohmann_json::nlohmann_json Threads::Threads
+  OpenSSL::Crypto)
 resotherm_module(fit DEPS resotherm::core Eigen3::Eigen)
 resotherm_module(calib DEPS resotherm::fit resotherm::core)
 resotherm_module(analysis DEPS Eigen3::Eigen Boost::headers PkgConfig::FFTW3 Threads::Threads)

@@ -8,7 +8,7 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
 # Debian 12 packages the library, the command and its report need (make demo).
 DEB_PACKAGES = g++ cmake make libeigen3-dev libcli11-dev nlohmann-json3-dev \
-  libfmt-dev gnuplot-nox libfftw3-dev pkg-config libboost-dev
+  libfmt-dev gnuplot-nox libfftw3-dev pkg-config libboost-dev libssl-dev
 # ... and what only the tests and benchmarks need (make test).
 # The firmware tests also need the Cortex-M4F cross compiler and QEMU to run
 # the exported C on the target (tests/firmware/cortex_m4_test.cpp skips

@@ -4,12 +4,14 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <ctime>
 
 #include "resotherm/core/rate_unit.hpp"
 #include "resotherm/io/column_table.hpp"
 #include "resotherm/io/csv_reader.hpp"
 #include "resotherm/io/data_error.hpp"
+#include "resotherm/io/file_digest.hpp"
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/version.hpp"
 
@@ -96,6 +98,8 @@ model::GyroModel make_model(const CalibrateRun& run) {
   p.date = utc_now_iso8601();
   p.resotherm_version = resotherm::version;
   p.input = run.args.input;
+  // A regular file only: a pipe or FIFO cannot be read a second time.
+  if (std::filesystem::is_regular_file(run.args.input)) p.input_sha256 = io::sha256_hex_of_file(run.args.input);
   p.rows = run.rows;
   p.mode = run.points_table ? "points table" : "time series";
   p.columns = {{"time", run.points_table ? "" : run.args.time_col},

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "resotherm/io/file_digest.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/sim/scenario.hpp"
 #include "resotherm/workflow/simulation.hpp"
@@ -37,6 +38,8 @@ TEST(Calibrate, ChamberLogGivesTheModelWithItsQualityAndProvenance) {
   EXPECT_EQ(m.units.rate, "°/h");
   EXPECT_EQ(m.provenance.unit_id, "SN-7");
   EXPECT_EQ(m.provenance.date.size(), 20u);  // 2026-12-15T16:00:00Z
+  EXPECT_EQ(m.provenance.input_sha256, io::sha256_hex_of_file(log));
+  EXPECT_EQ(m.provenance.input_sha256.size(), 64u);
   ASSERT_TRUE(m.plateaus);
   EXPECT_EQ(m.plateaus->holds.size(), run.plateaus.holds.size());
 
