@@ -1,6 +1,8 @@
 #include "resotherm/analysis/noise_identification.hpp"
 
 #include <algorithm>
+#include <map>
+#include <utility>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -107,7 +109,8 @@ double rn_flicker_pm(double m) {
 
 
 // B1 ratio of the block means v, then R(n) (rn_ratio(), computed only when
-// needed) to split white from flicker PM.
+// needed) to split white from flicker PM. rn_ratio() returns R(n) and the
+// factor it was read at (see b1_from_sums).
 template <class RnRatio>
 NoiseEstimate b1_estimate(const std::vector<double>& v, std::size_t m, int alpha_min, const RnRatio& rn_ratio) {
   const auto n = static_cast<double>(v.size());
@@ -136,10 +139,11 @@ NoiseEstimate b1_estimate(const std::vector<double>& v, std::size_t m, int alpha
       break;
     }
   }
-  if (alpha == 1) {  // white or flicker PM: R(n) splits them
-    const auto mm = static_cast<double>(m);
+  if (alpha == 1 && m > 1) {  // white or flicker PM: R(n) splits them
+    const auto [rn, rn_m] = rn_ratio();
+    const auto mm = static_cast<double>(rn_m);
     const double boundary = std::sqrt(rn_white_pm(mm) * rn_flicker_pm(mm));
-    alpha = m > 1 && rn_ratio() < boundary ? 2 : 1;
+    alpha = rn_m > 1 && rn < boundary ? 2 : 1;
   }
   e.alpha = alpha;
   e.alpha_float = alpha;
@@ -154,24 +158,25 @@ NoiseMethod method_for(std::size_t n_samples, std::size_t m, const NoiseIdOption
   return NoiseMethod::neighbour;
 }
 
-// The τ nobody identified take the nearest identified τ's α (prefer the shorter τ).
-void fill_from_neighbours(std::vector<NoiseEstimate>& out, const std::vector<bool>& known,
-                          std::span<const std::size_t> m) {
+// Where too few averaged points remain to identify the noise (fewer than
+// min_b1_points), α is taken from the largest power-of-two factor that still
+// has enough: one fixed reference, so that a τ's α does not depend on which
+// other τ were asked for (on an octave grid it is the nearest shorter τ).
+std::size_t fallback_factor(std::size_t n_samples, const NoiseIdOptions& options) {
+  const std::size_t min_points = std::max<std::size_t>(options.min_b1_points, 4);
+  std::size_t m = 1;
+  while (n_samples / (2 * m) >= min_points) m *= 2;
+  return m;
+}
+
+void fill_from_reference(std::vector<NoiseEstimate>& out, const std::vector<bool>& known,
+                         std::span<const std::size_t> m, const NoiseEstimate& reference) {
   for (std::size_t i = 0; i < m.size(); ++i) {
     if (known[i]) continue;
     out[i].m = m[i];
     out[i].method = NoiseMethod::neighbour;
-    for (std::size_t k = 1; k < m.size(); ++k) {
-      if (i >= k && known[i - k]) {
-        out[i].alpha = out[i - k].alpha;
-        break;
-      }
-      if (i + k < m.size() && known[i + k]) {
-        out[i].alpha = out[i + k].alpha;
-        break;
-      }
-    }
-    out[i].alpha_float = out[i].alpha;
+    out[i].alpha = reference.alpha;
+    out[i].alpha_float = reference.alpha;
   }
 }
 
@@ -424,13 +429,26 @@ NoiseEstimate lag1_from_levels(const Lag1Factor& f, const std::array<SeriesMomen
 }
 
 // B1 / R(n) from the running sums (see identify_noise_b1).
-NoiseEstimate b1_from_sums(std::span<const double> sums, std::size_t m, int alpha_min) {
+// R(n) costs O(N) per factor, B1 only O(N/m): on a dense grid (--taus all:
+// thousands of factors with 8..30 points) R(n) is read at the power-of-two
+// factor at or below m, once each (`rn_cache`). A fixed rule, so a τ's α
+// does not depend on the other τ asked for; on octave grids it is exact.
+NoiseEstimate b1_from_sums(std::span<const double> sums, std::size_t m, int alpha_min,
+                           std::map<std::size_t, double>& rn_cache) {
   const std::size_t points = (sums.size() - 1) / m;
   std::vector<double> v(points);
   for (std::size_t k = 0; k < points; ++k)
     v[k] = (sums[(k + 1) * m] - sums[k * m]) / static_cast<double>(m);
-  const auto second = [&](std::size_t i) { return sums[i + 2 * m] - 2 * sums[i + m] + sums[i]; };
-  return b1_estimate(v, m, alpha_min, [&] { return mod_to_allan_ratio_of(second, sums.size() - 2 * m, m); });
+  std::size_t rn_m = 1;
+  while (2 * rn_m <= m) rn_m *= 2;
+  return b1_estimate(v, m, alpha_min, [&] {
+    auto [it, fresh] = rn_cache.try_emplace(rn_m, 0.0);
+    if (fresh) {
+      const auto second = [&](std::size_t i) { return sums[i + 2 * rn_m] - 2 * sums[i + rn_m] + sums[i]; };
+      it->second = mod_to_allan_ratio_of(second, sums.size() - 2 * rn_m, rn_m);
+    }
+    return std::pair{it->second, rn_m};
+  });
 }
 
 }  // namespace
@@ -456,7 +474,7 @@ NoiseEstimate identify_noise_lag1(std::span<const double> rate, std::size_t m, i
 
 NoiseEstimate identify_noise_b1(std::span<const double> rate, std::size_t m, int alpha_min) {
   if (m < 1 || rate.size() / m < 4) throw std::invalid_argument("identify_noise_b1: fewer than 4 averaged points");
-  return b1_estimate(block_means(rate, m), m, alpha_min, [&] { return mod_to_allan_ratio(rate, m); });
+  return b1_estimate(block_means(rate, m), m, alpha_min, [&] { return std::pair{mod_to_allan_ratio(rate, m), m}; });
 }
 
 std::vector<NoiseEstimate> identify_noise(std::span<const double> rate, std::span<const std::size_t> m,
@@ -471,7 +489,10 @@ std::vector<NoiseEstimate> identify_noise(std::span<const double> rate, std::spa
     }
     known[i] = true;
   }
-  fill_from_neighbours(out, known, m);
+  if (std::find(known.begin(), known.end(), false) != known.end()) {
+    const std::size_t reference[] = {fallback_factor(rate.size(), options)};
+    fill_from_reference(out, known, m, identify_noise(rate, reference, options).front());
+  }
   return out;
 }
 
@@ -484,6 +505,7 @@ std::vector<NoiseEstimate> identify_noise(const CentredPhase& phase, std::span<c
   std::vector<Lag1Factor> lag1;
   std::vector<std::size_t> lag1_index;
   std::optional<CoarseMeans> coarse;
+  std::map<std::size_t, double> rn_cache;
   for (std::size_t i = 0; i < m.size(); ++i) {
     switch (method_for(n, m[i], options)) {
       case NoiseMethod::lag1_acf:
@@ -491,7 +513,7 @@ std::vector<NoiseEstimate> identify_noise(const CentredPhase& phase, std::span<c
         lag1.emplace_back(sums, *coarse, m[i], options.d_max);
         lag1_index.push_back(i);
         break;
-      case NoiseMethod::b1_ratio: out[i] = b1_from_sums(sums, m[i], -2 * options.d_max); break;
+      case NoiseMethod::b1_ratio: out[i] = b1_from_sums(sums, m[i], -2 * options.d_max, rn_cache); break;
       case NoiseMethod::neighbour: continue;
     }
     known[i] = true;
@@ -522,7 +544,10 @@ std::vector<NoiseEstimate> identify_noise(const CentredPhase& phase, std::span<c
     for (unsigned t = 0; t < threads; ++t) ranges[t] = parts[t * f + i];
     out[lag1_index[i]] = lag1_from_levels(lag1[i], combine(lag1[i], ranges), options.d_max);
   }
-  fill_from_neighbours(out, known, m);
+  if (std::find(known.begin(), known.end(), false) != known.end()) {
+    const std::size_t reference[] = {fallback_factor(n, options)};
+    fill_from_reference(out, known, m, identify_noise(phase, reference, options).front());
+  }
   return out;
 }
 

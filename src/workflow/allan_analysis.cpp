@@ -65,26 +65,9 @@ std::vector<std::size_t> octave_subset(const std::vector<double>& tau_s) {
 
 std::vector<analysis::NoiseEstimate> identify_adev_noise(const analysis::CentredPhase& y, analysis::Statistic stat,
                                                          std::span<const std::size_t> m) {
-  const auto options = analysis::noise_id_options(stat);
-  // Each identification is O(N/m): on grids denser than octaves (up to N/4
-  // factors with --taus all) identify at the octaves and give every τ the
-  // α of the nearest octave in log τ.
-  constexpr std::size_t max_direct = 64;
-  if (m.size() <= max_direct) return analysis::identify_noise(y, m, options);
-  std::size_t largest = 1;
-  for (std::size_t k : m) largest = std::max(largest, k);
-  std::vector<std::size_t> octaves;
-  for (std::size_t k = 1; k <= largest; k *= 2) octaves.push_back(k);
-  const auto at_octaves = analysis::identify_noise(y, octaves, options);
-  std::vector<analysis::NoiseEstimate> out;
-  out.reserve(m.size());
-  for (std::size_t k : m) {
-    const auto octave = static_cast<std::size_t>(std::lround(std::log2(static_cast<double>(std::max<std::size_t>(k, 1)))));
-    analysis::NoiseEstimate e = at_octaves[std::min(octave, at_octaves.size() - 1)];
-    e.m = k;
-    out.push_back(e);
-  }
-  return out;
+  // Every τ identified on its own (one sweep over the sums for all of them):
+  // a τ's α, edf and interval do not depend on which other τ were asked for.
+  return analysis::identify_noise(y, m, analysis::noise_id_options(stat));
 }
 
 AdevUncertainty adev_uncertainty(std::vector<analysis::NoiseEstimate> noise, const analysis::DeviationResult& r,

@@ -4,10 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <string>
 
+#include "analysis/support/power_law_noise.hpp"
 #include "resotherm/io/number_text.hpp"
 #include "support/cli.hpp"
 
@@ -47,6 +50,49 @@ TEST(AllanAnalysis, RefusesAnUnknownSampleIntervalAsARequestError) {
   workflow::AllanRequest request;
   request.source.input = (dir / "r.csv").string();
   EXPECT_THROW(workflow::analyse_allan(request), workflow::RequestError);
+}
+
+std::filesystem::path write_record(const std::filesystem::path& dir, const std::vector<double>& y) {
+  std::string text = "rate_dph\n";
+  for (double v : y) {
+    io::append_number(text, v);
+    text += '\n';
+  }
+  test::write_file(dir / "r.csv", text);
+  return dir / "r.csv";
+}
+
+TEST(AllanAnalysis, ATausNoiseTypeAndIntervalDoNotDependOnTheOtherTausAsked) {
+  // Flicker plus white noise: ACF, B1/R(n) and the too-few-points fallback
+  // all occur. Every τ of the octave grid, and of a short list, must get the
+  // same α, edf and interval as in `--taus all` (1000 τ, far above 64).
+  const auto dir = test::scratch_dir();
+  std::mt19937_64 rng(11);
+  auto y = test::kasdin_noise(4000, -1.0, 1.0, rng);
+  test::add_to(y, test::white_noise(4000, 0.5, rng));
+  workflow::AllanRequest request;
+  request.source.input = write_record(dir, y).string();
+  request.source.rate_hz = 1.0;
+  request.taus = "all";
+  const workflow::AllanAnalysis all = workflow::analyse_allan(request);
+  ASSERT_GT(all.deviation.m.size(), 64u);
+  for (const char* taus : {"octave", "3,96,600,999"}) {
+    request.taus = taus;
+    const workflow::AllanAnalysis some = workflow::analyse_allan(request);
+    for (std::size_t i = 0; i < some.deviation.m.size(); ++i) {
+      const std::size_t m = some.deviation.m[i];
+      const auto j = static_cast<std::size_t>(
+          std::find(all.deviation.m.begin(), all.deviation.m.end(), m) - all.deviation.m.begin());
+      ASSERT_LT(j, all.deviation.m.size()) << "m = " << m;
+      EXPECT_EQ(some.uncertainty.noise[i].alpha, all.uncertainty.noise[j].alpha) << taus << ", m = " << m;
+      EXPECT_EQ(some.uncertainty.noise[i].method, all.uncertainty.noise[j].method) << taus << ", m = " << m;
+      EXPECT_EQ(some.uncertainty.ci.edf[i], all.uncertainty.ci.edf[j]) << taus << ", m = " << m;
+      // The interval relative to σ (σ itself differs in the last bits: --taus all sums by FFT).
+      EXPECT_NEAR(some.uncertainty.ci.ci_low[i] / some.deviation.deviation[i],
+                  all.uncertainty.ci.ci_low[j] / all.deviation.deviation[j], 1e-12)
+          << taus << ", m = " << m;
+    }
+  }
 }
 
 }  // namespace

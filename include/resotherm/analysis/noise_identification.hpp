@@ -22,8 +22,10 @@
 // what Stable32 does too (its exact rules there are not published; see the
 // test for how far we agree). Below 8 averaged points the B1 expectations
 // of neighbouring noise types lie within ±30 % of each other, less than the
-// scatter of B1 itself, so nothing is identified: the estimate takes the
-// nearest identified τ's α (method `neighbour`, the shorter τ first).
+// scatter of B1 itself, so nothing is identified: the estimate takes the α
+// identified at the largest power-of-two factor with at least 8 points
+// (method `neighbour`; on an octave grid, the nearest shorter τ). A fixed
+// reference: a τ's α never depends on which other τ were asked for.
 #include "resotherm/analysis/centred_phase.hpp"
 #include "resotherm/analysis/deviation.hpp"
 
@@ -46,7 +48,7 @@ struct NoiseEstimate {
 
 struct NoiseIdOptions {
   std::size_t min_acf_points = 30;  // fewer averaged points: B1 / R(n) instead (Riley & Greenhall §4)
-  std::size_t min_b1_points = 8;    // fewer: the neighbouring τ's α (see above)
+  std::size_t min_b1_points = 8;    // fewer: the α at the largest 2^k factor with this many (see above)
   int d_max = 1;                    // 1: Allan family (α ≥ −2); 2: Hadamard family (α ≥ −4)
 };
 
