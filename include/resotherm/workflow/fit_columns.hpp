@@ -1,0 +1,41 @@
+#pragma once
+// Least squares on CSV columns (design §5): one x gives a polynomial of the
+// given order (or the order chosen by F-tests), several x a linear fit.
+// Coefficients in plain powers / original units, intercept first. What
+// `resotherm fit` runs.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "resotherm/fit/least_squares.hpp"
+#include "resotherm/fit/order_selection.hpp"
+
+namespace resotherm::workflow {
+
+struct FitRequest {
+  std::string input;           // CSV, "-" = stdin
+  std::vector<std::string> x;  // one column: polynomial; several: linear in each
+  std::string y;
+  int order = 1;               // polynomial order (one x); resolved when auto_order
+  bool auto_order = false;     // choose the order 1..4 by nested F-tests (one x, with intercept)
+  bool no_intercept = false;
+};
+
+struct FitReport {
+  FitRequest request;          // order resolved
+  bool polynomial = true;
+  fit::FitResult result;
+  std::vector<std::string> terms;  // "1", "x", "x^2", ... or the x column names
+  std::optional<fit::OrderSelection> selection;
+};
+
+// Throws io::DataError for bad data or a fit that fails (rank deficiency
+// names the dependent terms).
+FitReport fit_columns(const FitRequest& request);
+
+// The JSON document (coefficients, std_errors, residual_sd, r_squared, ...), newline-terminated.
+std::string fit_json(const FitReport& report);
+// The readable table.
+std::string fit_text(const FitReport& report);
+
+}  // namespace resotherm::workflow

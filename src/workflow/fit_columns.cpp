@@ -1,0 +1,139 @@
+#include "resotherm/workflow/fit_columns.hpp"
+
+#include <fmt/core.h>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <span>
+
+#include "resotherm/io/column_table.hpp"
+#include "resotherm/io/data_error.hpp"
+#include "resotherm/io/number_text.hpp"
+
+namespace resotherm::workflow {
+
+namespace {
+
+// Name of each coefficient: "1", "T", "T^2", ... or the x column names.
+std::vector<std::string> term_names(const FitRequest& a, bool polynomial) {
+  std::vector<std::string> names;
+  if (!a.no_intercept) names.emplace_back("1");
+  if (polynomial) {
+    for (int k = 1; k <= a.order; ++k) names.push_back(k == 1 ? a.x[0] : a.x[0] + "^" + std::to_string(k));
+  } else {
+    names.insert(names.end(), a.x.begin(), a.x.end());
+  }
+  return names;
+}
+
+std::string failure_message(const FitRequest& a, const fit::FitResult& r, const std::vector<std::string>& terms) {
+  std::string what = r.message;
+  if (r.status == fit::FitStatus::rank_deficient && !r.dependent_columns.empty()) {
+    std::string cols;
+    for (std::size_t c : r.dependent_columns) cols += (cols.empty() ? "'" : ", '") + terms[c] + "'";
+    what = "rank deficient (rank " + std::to_string(r.rank) + " of " + std::to_string(r.parameters) +
+           " coefficients): " + cols + (r.dependent_columns.size() == 1 ? " depends" : " depend") +
+           " linearly on the other terms";
+  }
+  return (a.input == "-" ? std::string("<stdin>") : a.input) + ": cannot fit '" + a.y + "': " + what;
+}
+
+nlohmann::json to_json(const FitRequest& a, bool polynomial, const fit::FitResult& r,
+                       const std::vector<std::string>& terms, const std::optional<fit::OrderSelection>& sel) {
+  nlohmann::json j;
+  j["model"] = polynomial ? "polynomial" : "linear";
+  j["input"] = a.input;
+  j["x"] = a.x;
+  j["y"] = a.y;
+  if (polynomial) j["order"] = a.order;
+  j["intercept"] = !a.no_intercept;
+  j["terms"] = terms;
+  j["coefficients"] = r.coefficients;  // NaN never occurs here; std errors may be NaN → null
+  j["std_errors"] = nlohmann::json::array();
+  for (double se : r.std_errors) j["std_errors"].push_back(std::isfinite(se) ? nlohmann::json(se) : nlohmann::json());
+  j["residual_sd"] = std::isfinite(r.residual_sd) ? nlohmann::json(r.residual_sd) : nlohmann::json();
+  j["r_squared"] = std::isfinite(r.r_squared) ? nlohmann::json(r.r_squared) : nlohmann::json();
+  j["r_squared_definition"] = a.no_intercept ? "1 - RSS/sum(y^2)" : "1 - RSS/sum((y - mean)^2)";
+  j["n_points"] = r.points;
+  j["n_parameters"] = r.parameters;
+  j["rank"] = r.rank;
+  j["dof"] = r.dof();
+  if (sel) {
+    nlohmann::json scores = nlohmann::json::array();
+    for (const auto& sc : sel->scores)
+      scores.push_back({{"order", sc.order},
+                        {"press_per_point", std::isfinite(sc.score) ? nlohmann::json(sc.score) : nlohmann::json()},
+                        {"residual_sd", sc.residual_sd},
+                        {"p_value", sc.p_value}});
+    j["order_selection"] = {{"criterion", sel->criterion}, {"scores", scores}};
+  }
+  return j;
+}
+
+std::string text_or_dash(double v) { return std::isfinite(v) ? io::format_number(v) : std::string("-"); }
+
+std::string table_text(const FitRequest& a, bool polynomial, const fit::FitResult& r, const std::vector<std::string>& terms,
+                       const std::optional<fit::OrderSelection>& sel) {
+  std::string s;
+  auto out = std::back_inserter(s);
+  if (sel) {
+    fmt::format_to(out, "order chosen by {}\n", sel->criterion);
+    fmt::format_to(out, "  {:>5}  {:>24}  {:>24}  {:>10}\n", "order", "PRESS/n", "residual SD", "p-value");
+    for (const auto& sc : sel->scores)
+      fmt::format_to(out, "  {:>5}  {:>24}  {:>24}  {:>10.3g}{}\n", sc.order, text_or_dash(sc.score),
+                 text_or_dash(sc.residual_sd), sc.p_value, sc.order == sel->order ? "  <- chosen" : "");
+    fmt::format_to(out, "\n");
+  }
+  fmt::format_to(out, "fit of '{}' on {}: {}{}\n", a.y,
+             polynomial ? "'" + a.x[0] + "'" : std::to_string(a.x.size()) + " columns",
+             polynomial ? "polynomial of order " + std::to_string(a.order) : std::string("linear"),
+             a.no_intercept ? ", no intercept" : "");
+  fmt::format_to(out, "{} points, {} coefficients, {} residual degrees of freedom\n\n", r.points, r.parameters, r.dof());
+  std::size_t width = 4;
+  for (const auto& t : terms) width = std::max(width, t.size());
+  fmt::format_to(out, "  {:<{}}  {:>24}  {:>24}\n", "term", width, "coefficient", "std error");
+  for (std::size_t k = 0; k < terms.size(); ++k)
+    fmt::format_to(out, "  {:<{}}  {:>24}  {:>24}\n", terms[k], width, io::format_number(r.coefficients[k]),
+               text_or_dash(r.std_errors[k]));
+  fmt::format_to(out, "\nresidual SD  {}  (units of '{}')\n", text_or_dash(r.residual_sd), a.y);
+  fmt::format_to(out, "R²           {}{}\n", text_or_dash(r.r_squared), a.no_intercept ? "  (1 − RSS/Σy², no intercept)" : "");
+  return s;
+}
+
+}  // namespace
+
+FitReport fit_columns(const FitRequest& request) {
+  FitReport rep;
+  rep.request = request;
+  FitRequest& a = rep.request;
+  rep.polynomial = a.x.size() == 1;
+  std::vector<std::string> names = a.x;
+  names.push_back(a.y);
+  const io::ColumnTable table = io::read_columns(a.input, names);
+  const std::span<const double> y = table.values.back();
+  fit::FitOptions options;
+  options.intercept = !a.no_intercept;
+  if (a.auto_order) {
+    rep.selection = fit::select_polynomial_order(table.values[0], y);
+    a.order = rep.selection->order;
+    rep.result = rep.selection->fit;
+  } else if (rep.polynomial) {
+    rep.result = fit::fit_polynomial(table.values[0], y, a.order, options);
+  } else {
+    std::vector<std::span<const double>> xs(table.values.begin(), table.values.end() - 1);
+    rep.result = fit::fit_linear(xs, y, options);
+  }
+  rep.terms = term_names(a, rep.polynomial);
+  if (!rep.result.ok()) throw io::DataError(failure_message(a, rep.result, rep.terms));
+  return rep;
+}
+
+std::string fit_json(const FitReport& r) {
+  return to_json(r.request, r.polynomial, r.result, r.terms, r.selection).dump(2) + "\n";
+}
+
+std::string fit_text(const FitReport& r) { return table_text(r.request, r.polynomial, r.result, r.terms, r.selection); }
+
+}  // namespace resotherm::workflow
