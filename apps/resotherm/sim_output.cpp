@@ -7,6 +7,7 @@
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/io/output_file.hpp"
+#include "resotherm/sim/sim_table.hpp"
 
 namespace resotherm::app {
 
@@ -28,7 +29,29 @@ void append_sim_row(std::string& out, const sim::SimSample& s) {
   out.push_back('\n');
 }
 
+// Issue-10 scenarios (rate tables, die sensors, °/s, several axes): their
+// columns from sim::simulate_table, the same number format.
+std::size_t write_table(const sim::Scenario& scenario, std::uint64_t seed, const std::string& path) {
+  const sim::SimTable t = sim::simulate_table(scenario, seed);
+  io::OutputFile out(path);
+  std::string header;
+  for (std::size_t c = 0; c < t.names.size(); ++c) header += (c ? "," : "") + t.names[c];
+  out.write(header + "\n");
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    std::string& b = out.buffer();
+    for (std::size_t c = 0; c < t.columns.size(); ++c) {
+      if (c) b.push_back(',');
+      io::append_number(b, t.columns[c][i]);
+    }
+    b.push_back('\n');
+    out.flush_if_large();
+  }
+  out.commit();
+  return t.rows();
+}
+
 std::size_t write_simulation(const sim::Scenario& scenario, std::uint64_t seed, const std::string& path) {
+  if (scenario.extended()) return write_table(scenario, seed, path);
   io::OutputFile out(path);
   out.write(sim_csv_header());
   sim::GyroSimulator simulator(scenario, seed);

@@ -24,7 +24,7 @@ GyroTruth derive_truth(const GyroParameters& gyro) {
 
 namespace {
 // Stream ids: one independent random stream per process.
-enum Stream : std::uint64_t { arw_stream = 1, bi_stream, rrw_stream, pll_stream, sensor_stream };
+enum Stream : std::uint64_t { arw_stream = 1, bi_stream, rrw_stream, pll_stream, sensor_stream, die_stream };
 }  // namespace
 
 GyroSimulator::GyroSimulator(const Scenario& scenario, std::uint64_t seed)
@@ -41,7 +41,10 @@ GyroSimulator::GyroSimulator(const Scenario& scenario, std::uint64_t seed)
       bias_instability_(scenario.gyro.noise.bias_instability, dt_s_, bi_rng_),
       rate_random_walk_(scenario.gyro.noise.rrw_dph_rt_h, dt_s_),
       white_sigma_dph_(white_sample_sigma_dph(scenario.gyro.noise.arw_deg_rt_h, scenario.rate_hz)),
-      previous_chamber_c_(scenario.chamber.temperature_c(0.0)) {}
+      previous_chamber_c_(scenario.chamber.temperature_c(0.0)),
+      die_rng_(RandomSource::stream(seed, die_stream)),
+      die_lag_(scenario.gyro.die_sensor.tau_s, dt_s_, thermal_.state().resonator_temp_c),
+      previous_resonator_c_(thermal_.state().resonator_temp_c) {}
 
 bool GyroSimulator::next(SimSample& out) {
   if (index_ >= count_) return false;
@@ -59,10 +62,31 @@ bool GyroSimulator::next(SimSample& out) {
   out.true_freq_hz = truth_.resonator.frequency_hz(th.resonator_temp_c);
   out.true_bias_dph = truth_.bias.bias_dph(th.resonator_temp_c);
   out.true_rate_dph = scenario_.gyro.input_rate_dph;
+  const GyroParameters& g = scenario_.gyro;
+  // Issue 10 terms, each only when enabled (round-1 samples stay bit-identical).
+  const double u_c = th.case_temp_c + g.thermal.self_heating_c;
+  out.true_temp_rate_c_per_min = 60.0 * (u_c - th.resonator_temp_c) / g.thermal.resonator_tau_s;
+  if (g.gradient_dph_per_c_per_min != 0.0) out.true_bias_dph += g.gradient_dph_per_c_per_min * out.true_temp_rate_c_per_min;
+  if (!scenario_.rate_table.rates_dph.empty()) {
+    out.true_rate_dph = scenario_.rate_table.rate_dph(t);
+    out.ref_rate_dph = out.true_rate_dph;
+  }
+  double sensed_rate_dph = out.true_rate_dph;
+  const auto& sf = g.scale_factor_ppm;
+  if (sf[0] != 0.0 || sf[1] != 0.0 || sf[2] != 0.0) {
+    const double T = th.resonator_temp_c;
+    out.true_scale_factor = 1.0 + 1e-6 * (sf[0] + T * (sf[1] + T * sf[2]));
+    sensed_rate_dph *= out.true_scale_factor;
+  }
+  if (g.die_sensor.enabled) {
+    out.true_die_temp_c = index_ == 0 ? die_lag_.value() : die_lag_.step(previous_resonator_c_, th.resonator_temp_c);
+    out.die_temp_c = quantize(out.true_die_temp_c + g.die_sensor.sigma_c * die_rng_.normal(), g.die_sensor.counts_per_c);
+  }
+  previous_resonator_c_ = th.resonator_temp_c;
 
   const double random_dph = white_sigma_dph_ * arw_rng_.normal() + bias_instability_.step(bi_rng_) +
                             rate_random_walk_.step(rrw_rng_);
-  out.rate_dph = quantize(out.true_rate_dph + out.true_bias_dph + random_dph, noise.rate_counts_per_dph);
+  out.rate_dph = quantize(sensed_rate_dph + out.true_bias_dph + random_dph, noise.rate_counts_per_dph);
   out.freq_hz = quantize(out.true_freq_hz + noise.pll_sigma_hz * pll_rng_.normal(), noise.freq_counts_per_hz);
   out.case_temp_c = quantize(th.case_temp_c + noise.case_sensor_sigma_c * sensor_rng_.normal(),
                              noise.case_sensor_counts_per_c);

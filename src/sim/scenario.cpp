@@ -74,15 +74,130 @@ Scenario power_on() {
   return s;
 }
 
+
+// --- Issue 10: the logs real gyros produce (docs/simulator.md, "Issue-10
+// scenarios"). All assumed, none from the paper.
+
+// The two-stage lag of issue 10's "Must show": chamber → case 8 min, case →
+// resonator 25 min.
+ThermalParameters lag_8_25() {
+  ThermalParameters t;
+  t.case_tau_s = 480.0;
+  t.resonator_tau_s = 1500.0;
+  return t;
+}
+
+// A ramp-only chamber log (what PX4/ArduPilot users record): −10 → 50 °C at
+// 0.5 °C/min, back at 1 °C/min, up at 1 °C/min, down at 0.5 °C/min, no
+// holds; the paper gyro with the 8/25 min lag and a thermal-gradient bias
+// of 20 °/h per °C/min.
+Scenario ramp_chamber() {
+  Scenario s;
+  s.name = "ramp-chamber";
+  s.description = "ramp-only chamber -10..50 degC at 0.5 and 1 degC/min, lags 8 + 25 min, dT/dt bias term";
+  s.rate_hz = 1.0;
+  s.gyro.thermal = lag_8_25();
+  s.gyro.gradient_dph_per_c_per_min = 20.0;
+  s.chamber = ChamberProfile({{0.0, -10.0}, {7200.0, 50.0}, {10800.0, -10.0}, {14400.0, 50.0}, {21600.0, -10.0}});
+  s.duration_s = s.chamber.end_time_s();
+  return s;
+}
+
+// The validation run for ramp-chamber's gyro: a changing ambient 10 → 30 →
+// 5 → 20 °C at 0.25–0.4 °C/min, then held, 4 h at 5 Hz.
+Scenario ramp_validation() {
+  Scenario s = ramp_chamber();
+  s.name = "ramp-validation";
+  s.description = "validation run: ambient 10 -> 30 -> 5 -> 20 degC at 0.25-0.4 degC/min, 4 h at 5 Hz";
+  s.rate_hz = 5.0;
+  s.chamber = ChamberProfile({{0.0, 10.0}, {4800.0, 30.0}, {8550.0, 5.0}, {12150.0, 20.0}, {14400.0, 20.0}});
+  s.duration_s = s.chamber.end_time_s();
+  return s;
+}
+
+// A MEMS IMU (consumer class, °/s output, 16-bit ±250 °/s: 1/131 °/s per
+// count) whose only thermometer is its die sensor. The "resonator" is the
+// MEMS die here: case 5 min, die 2 min behind it, 1.5 °C self-heating; the
+// die sensor lags the die by 20 s, 0.03 °C noise, 1/128 °C resolution.
+// Bias 0.15 °/s + 0.007 °/s/°C − 8e-5 °/s/°C². Chamber −10 → 60 → −10 °C at
+// 1 °C/min with 20 min holds at the ends, 5 Hz.
+Scenario mems_die_sensor() {
+  Scenario s;
+  s.name = "mems-die-sensor";
+  s.description = "MEMS IMU, rate in deg/s, die sensor only: chamber -10..60 degC ramps at 1 degC/min, 5 Hz";
+  s.rate_hz = 5.0;
+  s.rate_unit = "dps";
+  s.frequency_output = false;
+  GyroParameters& g = s.gyro;
+  g.bias_coefficients_dph = {540.0, 25.2, -0.288};
+  g.thermal = {300.0, 120.0, 1.5};
+  g.noise.arw_deg_rt_h = 0.25;
+  g.noise.bias_instability.b_dph = 6.0;
+  g.noise.bias_instability.tc_min_s = 1.0;
+  g.noise.bias_instability.tc_max_s = 300.0;
+  g.noise.rrw_dph_rt_h = 2.0;
+  g.noise.rate_counts_per_dph = 131.0 / 3600.0;
+  g.die_sensor.enabled = true;
+  s.chamber = ChamberProfile({{0.0, -10.0}, {1200.0, -10.0}, {5400.0, 60.0}, {6600.0, 60.0}, {10800.0, -10.0},
+                              {12000.0, -10.0}});
+  s.duration_s = s.chamber.end_time_s();
+  return s;
+}
+
+// A rate table in a chamber: 0, ±10, ±50 °/s, 120 s each, cycled, while the
+// chamber ramps −10 → 50 → −10 °C at 0.25 °C/min (8 h at 1 Hz). The paper
+// gyro with the 8/25 min lag and a scale factor 40 ppm + 1.5 ppm/°C −
+// 0.02 ppm/°C² against its resonator temperature.
+Scenario rate_table() {
+  Scenario s;
+  s.name = "rate-table";
+  s.description = "rate table 0, +-10, +-50 deg/s (120 s each) in a chamber ramping -10..50 degC at 0.25 degC/min";
+  s.rate_hz = 1.0;
+  s.gyro.thermal = lag_8_25();
+  s.gyro.scale_factor_ppm = {40.0, 1.5, -0.02};
+  s.rate_table.rates_dph = {0.0, 36000.0, -36000.0, 180000.0, -180000.0};
+  s.rate_table.segment_s = 120.0;
+  s.chamber = ChamberProfile({{0.0, -10.0}, {14400.0, 50.0}, {28800.0, -10.0}});
+  s.duration_s = s.chamber.end_time_s();
+  return s;
+}
+
+// Three resonator gyros (x, y, z) in one block, one frequency per axis:
+// each its own thermometer and bias polynomial, the same chamber and thermal
+// path; ramp-chamber's profile without the gradient term.
+Scenario three_axis() {
+  Scenario s = ramp_chamber();
+  s.name = "three-axis";
+  s.description = "three resonator axes x, y, z (own k, f0, bias each; freq_x/y/z_hz), ramp-chamber profile";
+  s.gyro.gradient_dph_per_c_per_min = 0.0;
+  GyroParameters y = s.gyro, z = s.gyro;
+  y.k_hz_per_c = 0.0612;
+  y.f0_hz = 3912.806;
+  y.bias_coefficients_dph = {-220.0, 14.5, 0.12};
+  z.k_hz_per_c = -0.0488;
+  z.f0_hz = 3779.12;
+  z.bias_coefficients_dph = {610.0, -8.2, 0.31};
+  s.extra_axes = {y, z};
+  return s;
+}
+
 }  // namespace
 
-std::vector<std::string> scenario_names() { return {"paper-chamber", "paper-static", "ambient-swing", "power-on"}; }
+std::vector<std::string> scenario_names() {
+  return {"paper-chamber", "paper-static",    "ambient-swing", "power-on",
+          "ramp-chamber",  "ramp-validation", "mems-die-sensor", "rate-table", "three-axis"};
+}
 
 std::optional<Scenario> find_scenario(std::string_view name) {
   if (name == "paper-chamber") return paper_chamber();
   if (name == "paper-static") return paper_static();
   if (name == "ambient-swing") return ambient_swing();
   if (name == "power-on") return power_on();
+  if (name == "ramp-chamber") return ramp_chamber();
+  if (name == "ramp-validation") return ramp_validation();
+  if (name == "mems-die-sensor") return mems_die_sensor();
+  if (name == "rate-table") return rate_table();
+  if (name == "three-axis") return three_axis();
   return std::nullopt;
 }
 
@@ -131,6 +246,23 @@ std::vector<ScenarioParameter> describe(const Scenario& s) {
       {"case_sensor_sigma_c", n.case_sensor_sigma_c, "degC", "assumed (digital sensor class)"},
       {"case_sensor_resolution_c", 1.0 / n.case_sensor_counts_per_c, "degC", "assumed (digital sensor class)"},
   };
+  if (s.extended()) {
+    p.push_back({"gradient_dph_per_c_per_min", g.gradient_dph_per_c_per_min, "deg/h per degC/min", "assumed (issue 10)"});
+    p.push_back({"scale_factor_s0_ppm", g.scale_factor_ppm[0], "ppm", "assumed (issue 10)"});
+    p.push_back({"scale_factor_s1_ppm_per_c", g.scale_factor_ppm[1], "ppm/degC", "assumed (issue 10)"});
+    p.push_back({"scale_factor_s2_ppm_per_c2", g.scale_factor_ppm[2], "ppm/degC^2", "assumed (issue 10)"});
+    p.push_back({"die_sensor", g.die_sensor.enabled ? 1.0 : 0.0, "bool", "assumed (issue 10)"});
+    if (g.die_sensor.enabled) {
+      p.push_back({"die_sensor_tau_s", g.die_sensor.tau_s, "s", "assumed (issue 10)"});
+      p.push_back({"die_sensor_sigma_c", g.die_sensor.sigma_c, "degC", "assumed (issue 10)"});
+      p.push_back({"die_sensor_resolution_c", 1.0 / g.die_sensor.counts_per_c, "degC", "assumed (issue 10)"});
+    }
+    p.push_back({"rate_table_levels", static_cast<double>(s.rate_table.rates_dph.size()), "rates", "assumed (issue 10)"});
+    if (!s.rate_table.rates_dph.empty())
+      p.push_back({"rate_table_segment_s", s.rate_table.segment_s, "s", "assumed (issue 10)"});
+    p.push_back({"rate_unit_dps", s.rate_unit == "dps" ? 1.0 : 0.0, "bool (0: deg/h)", "assumed (issue 10)"});
+    p.push_back({"axes", static_cast<double>(1 + s.extra_axes.size()), "axes", "assumed (issue 10)"});
+  }
   return p;
 }
 

@@ -38,6 +38,12 @@ struct SimSample {
   double true_freq_hz = 0.0;      // eq. (6) at the resonator temperature
   double true_bias_dph = 0.0;     // eq. (12) at the resonator temperature
   double true_rate_dph = 0.0;     // input rotation rate
+  // Issue 10 (0 unless the scenario enables them).
+  double die_temp_c = 0.0;            // die sensor reading (die_sensor.enabled)
+  double true_die_temp_c = 0.0;       // the die sensor's lagged truth, before noise
+  double ref_rate_dph = 0.0;          // rate table's reference rate (= true_rate_dph)
+  double true_temp_rate_c_per_min = 0.0;  // dT/dt of the resonator, °C/min
+  double true_scale_factor = 1.0;     // SF(T) at the resonator temperature
 };
 
 class GyroSimulator {
@@ -61,6 +67,9 @@ class GyroSimulator {
   RateRandomWalk rate_random_walk_;
   double white_sigma_dph_;
   double previous_chamber_c_ = 0.0;
+  RandomSource die_rng_;
+  FirstOrderLag die_lag_{};
+  double previous_resonator_c_ = 0.0;
 };
 
 }  // namespace resotherm::sim

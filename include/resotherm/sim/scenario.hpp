@@ -26,6 +26,16 @@ struct NoiseParameters {
   double case_sensor_counts_per_c = 128.0; // case sensor resolution 1/128 °C
 };
 
+// A temperature sensor on the die (MEMS IMUs, PX4/ArduPilot logs): the
+// resonator (die) temperature through a first-order lag, white noise and a
+// resolution. Off unless enabled.
+struct DieSensorParameters {
+  bool enabled = false;
+  double tau_s = 20.0;          // sensor behind the die, s
+  double sigma_c = 0.03;        // noise per sample, °C (1σ)
+  double counts_per_c = 128.0;  // resolution 1/128 °C
+};
+
 // One gyro as a test engineer would specify it. The thermometer and the bias
 // curve are the seed paper's *measured* ones (eqs. 18–19, against the chamber
 // temperature at soak); the simulator derives the resonator's own physics
@@ -38,6 +48,24 @@ struct GyroParameters {
   double input_rate_dph = 0.0;   // true rotation rate (static tests: 0)
   ThermalParameters thermal{};
   NoiseParameters noise{};
+  // Issue 10 (all off by default, so the round-1 scenarios are unchanged):
+  // a bias term proportional to the resonator's rate of temperature change,
+  // g·dT/dt (a thermal gradient across it), °/h per °C/min. For the lag
+  // τ·dT/dt = u − T it is g·60·(u − T)/τ: the gradient between its input
+  // (case + self-heating) and itself, so no numerical derivative is needed.
+  double gradient_dph_per_c_per_min = 0.0;
+  // Scale factor against the resonator temperature: the output carries
+  // SF(T)·Ω with SF = 1 + 1e-6·(s0 + s1·T + s2·T²), ppm, ppm/°C, ppm/°C².
+  std::array<double, 3> scale_factor_ppm{0.0, 0.0, 0.0};
+  DieSensorParameters die_sensor{};
+};
+
+// A rate table stepping through `rates_dph`, each held `segment_s`, cycled
+// for the whole run (the input rate Ω and the reference column).
+struct RateTable {
+  std::vector<double> rates_dph;
+  double segment_s = 120.0;
+  double rate_dph(double time_s) const noexcept;
 };
 
 struct Scenario {
@@ -49,6 +77,20 @@ struct Scenario {
   std::vector<Plateau> plateaus;   // nominal soak plateaus, if the profile is stepped
   bool start_warm = true;          // start in thermal equilibrium, drive already on
   GyroParameters gyro{};
+  // Issue 10 extensions; their defaults leave a scenario as in round 1.
+  RateTable rate_table{};          // non-empty rates: Ω from the table, a reference column
+  std::string rate_unit = "dph";   // "dph" or "dps": the unit of the rate columns written
+  bool frequency_output = true;    // false: no frequency columns (a MEMS IMU has none)
+  // Further axes (y, z, ...) beside `gyro` (x): each its own gyro, same chamber
+  // and thermal path. shared_frequency: one frequency column (axis x's) for all.
+  std::vector<GyroParameters> extra_axes;
+  bool shared_frequency = false;
+  // The writer needs the extended columns (simulate_table) rather than round 1's ten.
+  bool extended() const noexcept {
+    return !rate_table.rates_dph.empty() || rate_unit != "dph" || !frequency_output || !extra_axes.empty() ||
+           gyro.die_sensor.enabled || gyro.gradient_dph_per_c_per_min != 0.0 || gyro.scale_factor_ppm[0] != 0.0 ||
+           gyro.scale_factor_ppm[1] != 0.0 || gyro.scale_factor_ppm[2] != 0.0;
+  }
 };
 
 // A parameter as --list and the docs show it.
