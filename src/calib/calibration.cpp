@@ -73,6 +73,17 @@ bool fit_bias(std::span<const CalibrationPoint> points, const CalibrationOptions
                                 o.bias_order, o.bias_order + 1, n);
       return false;
     }
+    // Issue 10: an order ≥ 2 through exactly order + 1 points interpolates
+    // them (no residual degree of freedom): nothing says the data support it,
+    // and between the points such a polynomial swings freely. A line through
+    // two points stays allowed (the two-point calibration of round 1).
+    if (o.bias_order >= 2 && o.bias_order + 1 == n) {
+      why = detail::format_text("a bias of order %d through %d calibration points interpolates them (no residual "
+                                "degree of freedom), so the data cannot support it: use order %d or less, or add "
+                                "points (order %d needs at least %d)",
+                                o.bias_order, n, n - 2, o.bias_order, o.bias_order + 2);
+      return false;
+    }
     r = fit::fit_polynomial(out.temp_hat_c, rate, o.bias_order);
   } else {
     fit::OrderSelectionOptions search = o.order_selection;

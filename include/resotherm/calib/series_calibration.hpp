@@ -1,0 +1,160 @@
+#pragma once
+// Calibration of a whole log for model v2 (issue 10; notes/model_v2.md):
+// ramps as well as plateaus, the thermometer from a lagged ramp, a
+// temperature-rate term, a sensor or no temperature reference, a scale
+// factor from rate-table segments, the coefficient covariance and a
+// prediction band. One axis per call; calibrate_axes loops over several.
+//
+// Method.
+//  1. Thermometer variable x (core::ThermometerKind):
+//     frequency: T̂ = (f − f0)/k with (k, f0) from plateau means (method
+//       plateaus, round 1) or from fit_thermal_lag over the whole log (ramp);
+//     sensor: x = the temperature column; none: x = f − f_ref, f_ref the
+//       centre of the log's frequency range (no k or f0 claimed).
+//  2. Method: plateaus when detect_plateaus finds ≥ min_plateaus_for_auto
+//     usable plateaus at distinct temperatures (kind frequency with a chamber
+//     column only), else ramp. Plateaus: round 1's calibrate() on the plateau
+//     means, unchanged. Ramp: the binned fit below.
+//  3. Binned fit (the PX4 resampleWithDeltaX lesson: slow stretches must not
+//     dominate). x is cut into `bins` equal intervals over its range; each
+//     bin is split into cells by the direction of the temperature change
+//     (heating r > r_thr, cooling r < −r_thr, steady) and, with a rate table,
+//     by the table rate Ω; a cell is the mean of x, r, Ω and the output over
+//     its samples, and every cell with ≥ min_cell_s of data counts once. The
+//     regressors, r from the causal estimator of core (the same code runtime
+//     runs), skip the first 3 τ of the log (its start-up transient):
+//       y = Σ cᵢ·xⁱ + d·r + Ω + 1e-6·Ω·Σ sⱼ·xʲ
+//     (the output of eq. (17) generalised: out = SF(x)·Ω + q(x) + d·r).
+//     Ordinary least squares on the cells in centred, scaled x by pivoted QR
+//     (Eigen), coefficients and their covariance mapped to plain powers.
+//  4. The order: nested F-tests as fit::select_polynomial_order (lowest
+//     order no higher one beats at p < alpha); the rate term: its F-test at
+//     the chosen order, kept when p < alpha (then the order is re-chosen
+//     with it). A forced order needs order + 2 distinct bins.
+//  5. Never a silent degenerate model: fewer than min_distinct_temperatures
+//     effective distinct temperatures (the perplexity exp(H) of the time
+//     spent per bin: uniform coverage of 40 bins gives 40, two holds give
+//     about 2) is an error; residual drift of the cells far above their
+//     noise (rms of residual / standard error > drift_ratio) is a warning,
+//     an error when strict.
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "resotherm/calib/calibration.hpp"
+#include "resotherm/calib/plateau_detection.hpp"
+#include "resotherm/calib/thermal_lag_fit.hpp"
+#include "resotherm/core/compensator.hpp"
+
+namespace resotherm::calib {
+
+enum class Method { automatic, plateaus, ramp };
+enum class TermChoice { automatic, off, on };
+
+// One axis's log as plain columns of equal length (empty: not in the log).
+struct SeriesInput {
+  std::span<const double> time_s;          // strictly increasing, required
+  std::span<const double> chamber_temp_c;  // reference; kind frequency needs it
+  std::span<const double> sensor_temp_c;   // kind sensor
+  std::span<const double> freq_hz;         // kinds frequency and none
+  std::span<const double> rate;            // gyro output, its unit
+  std::span<const double> ref_rate;        // rate-table reference Ω, the rate's unit (scale factor)
+};
+
+struct SeriesOptions {
+  Method method = Method::automatic;
+  core::ThermometerKind thermometer = core::ThermometerKind::frequency;
+  int bias_order = 0;                               // 0: chosen; N ≥ 1 forced
+  fit::OrderSelectionOptions order_selection{};     // min 1, max 4, alpha 0.01
+  TermChoice rate_term = TermChoice::automatic;
+  double filter_tau_s = 120.0;                      // τ of the causal rate estimator, s
+  int scale_factor_order = 2;                       // with ref_rate: s0..s_order (ppm/°Cʲ)
+  std::size_t bins = 40;
+  double min_cell_s = 30.0;                         // a cell with less data is left out, s
+  double direction_threshold = 0.05;                // |r| below this × the 95th percentile of |r|: steady
+  double min_distinct_temperatures = 5.0;           // effective distinct temperatures (perplexity)
+  double drift_ratio = 10.0;                        // warning (strict: error) above this
+  bool strict = false;
+  std::size_t min_plateaus_for_auto = 3;
+  double table_settle_s = 2.0;                      // samples this soon after Ω changes are left out, s
+  PlateauOptions plateau{};
+  CalibrationOptions plateau_calibration{};         // method plateaus (round 1)
+  ThermalLagOptions lag{};
+  std::size_t band_points = 21;                     // prediction band grid over the range
+};
+
+enum class SeriesStatus { ok, bad_input, too_few_temperatures, thermometer_failed, bias_failed, drift };
+
+// One cell of the binned fit.
+struct BinCell {
+  double x = 0, rate = 0, temp_rate = 0, ref_rate = 0;  // means
+  double duration_s = 0;
+  std::size_t samples = 0, bin = 0;
+  int direction = 0;          // +1 heating, −1 cooling, 0 steady
+  double residual = 0;        // output − model
+  double std_error = 0;       // of the cell's mean output, from the noise estimate
+};
+
+struct DirectionResiduals {
+  std::size_t cells = 0;
+  double mean = 0, sd = 0, max_abs = 0;  // of the cell residuals, rate unit
+};
+
+struct BandPoint {
+  double x = 0, q = 0, q_sigma = 0;      // q(x) and its 1σ from the coefficient covariance
+  double sf_ppm = 0, sf_sigma_ppm = 0;   // SF(x) − 1 in ppm and its 1σ (scale factor only)
+};
+
+struct AxisCalibration {
+  SeriesStatus status = SeriesStatus::ok;
+  std::string message;                  // why, when status != ok
+  std::vector<std::string> warnings;
+  Method method = Method::ramp;         // the one used
+  std::string method_reason;            // why (auto)
+  core::ThermometerKind kind = core::ThermometerKind::frequency;
+  ThermometerFit thermometer;           // kind frequency
+  double lag_tau1_s = 0, lag_tau2_s = 0;  // ramp thermometer only
+  bool has_lag = false;
+  double freq_ref_hz = 0;               // kind none
+  BiasFit bias;                         // coefficients in plain powers of x
+  std::vector<std::vector<double>> bias_covariance;  // of the coefficients (plain powers)
+  bool rate_term = false;
+  double rate_coefficient = 0, rate_std_error = 0;   // rate unit per (x-unit/min)
+  double rate_p_value = 1.0;
+  std::string rate_term_criterion;
+  double filter_tau_s = 0;
+  std::vector<double> scale_factor_ppm, scale_factor_std_error_ppm;  // empty without ref_rate
+  double freq_min_hz = 0, freq_max_hz = 0, x_min = 0, x_max = 0;
+  double temp_hat_min_c = 0, temp_hat_max_c = 0;
+  double distinct_temperatures = 0;     // effective (perplexity of time per bin)
+  double noise_sd = 0;                  // white noise per sample of the output (from differences)
+  double drift = 0;                     // rms(cell residual / cell standard error)
+  DirectionResiduals heating, cooling, steady;
+  std::vector<BinCell> cells;
+  std::vector<BandPoint> band;
+  PlateauDetection plateaus;            // when detection ran
+  std::vector<CalibrationPoint> points; // method plateaus
+  bool ok() const noexcept { return status == SeriesStatus::ok; }
+};
+
+AxisCalibration calibrate_series(const SeriesInput& input, const SeriesOptions& options = {});
+
+// Several axes, one call each (same options).
+std::vector<AxisCalibration> calibrate_axes(std::span<const SeriesInput> axes, const SeriesOptions& options = {});
+
+// The model the core compensator runs (capacity 8 coefficients).
+core::CompensationModel<double> compensation_model(const AxisCalibration& calibration);
+
+// The compensator over a whole log: out[i] = (S − q − d·r)/SF per sample,
+// Δt from time_s. freq_hz or sensor_temp_c may be empty when the kind does
+// not use it. Returns the number of samples out of range.
+std::size_t compensate_series(const core::CompensationModel<double>& model, std::span<const double> time_s,
+                              std::span<const double> freq_hz, std::span<const double> sensor_temp_c,
+                              std::span<const double> rate, std::span<double> out,
+                              core::OutOfRangePolicy policy = core::OutOfRangePolicy::extrapolate);
+
+// The causal temperature-rate r of x (core's estimator), x-unit/min.
+std::vector<double> causal_temperature_rate(std::span<const double> time_s, std::span<const double> x, double tau_s);
+
+}  // namespace resotherm::calib
