@@ -182,18 +182,29 @@ AxisCalibration calibrate_series(const SeriesInput& in, const SeriesOptions& o) 
   a.method = Method::ramp;
   if (a.kind == K::frequency && o.method != Method::ramp && !table) {
     a.plateaus = detect_plateaus({in.time_s, in.chamber_temp_c, in.freq_hz, in.rate}, o.plateau);
-    const std::size_t distinct = a.plateaus.ok() ? a.plateaus.distinct_temperatures : 0;
+    // Only plateaus whose frequency settled count: round 1's fallback to
+    // unsettled holds (soaks shorter than the lag) gives a wrong k, while the
+    // whole log through the lag fit does not.
+    std::vector<double> settled_temps;
+    if (a.plateaus.ok())
+      for (const auto& p : a.plateaus.holds)
+        if (p.used && p.settled) settled_temps.push_back(p.chamber_temp_c);
+    std::sort(settled_temps.begin(), settled_temps.end());
+    std::size_t distinct = 0;
+    for (std::size_t i = 0; i < settled_temps.size(); ++i)
+      if (i == 0 || settled_temps[i] - settled_temps[i - 1] >= o.plateau.distinct_temp_c) ++distinct;
     if (distinct >= o.min_plateaus_for_auto) {
       a.method = Method::plateaus;
-      a.method_reason = detail::format_text("%zu usable plateaus at distinct temperatures", distinct);
+      a.method_reason = detail::format_text("%zu settled plateaus at distinct temperatures", distinct);
     } else if (o.method == Method::plateaus) {
       return failed(a, SeriesStatus::too_few_temperatures,
-                    detail::format_text("found %zu usable plateaus at distinct temperatures; a bias model from "
-                                        "plateaus needs at least %zu (%s); use the ramp method for a continuous log",
+                    detail::format_text("found %zu usable (settled) plateaus at distinct temperatures; a bias "
+                                        "model from plateaus needs at least %zu (%s); use the ramp method for a "
+                                        "continuous log",
                                         distinct, o.min_plateaus_for_auto,
                                         a.plateaus.message.empty() ? "soaks too short or too few" : a.plateaus.message.c_str()));
     } else {
-      a.method_reason = detail::format_text("%zu usable plateaus (fewer than %zu): the whole log, binned in T̂", distinct,
+      a.method_reason = detail::format_text("%zu settled plateaus (fewer than %zu): the whole log, binned in T̂", distinct,
                                             o.min_plateaus_for_auto);
     }
   } else if (o.method == Method::plateaus) {

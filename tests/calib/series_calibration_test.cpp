@@ -240,7 +240,7 @@ TEST(SeriesCalibration, TwoTemperatureLogIsAnErrorWithReason) {
   p.method = calib::Method::plateaus;
   const calib::AxisCalibration cp = calib::calibrate_series(input(t, "rate_dph"), p);
   EXPECT_EQ(cp.status, calib::SeriesStatus::too_few_temperatures);
-  EXPECT_NE(cp.message.find("2 usable plateaus"), std::string::npos) << cp.message;
+  EXPECT_NE(cp.message.find("found 2 usable (settled) plateaus"), std::string::npos) << cp.message;
 }
 
 TEST(SeriesCalibration, OrderSixOnSevenPointsIsAnError) {

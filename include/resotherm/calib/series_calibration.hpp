@@ -12,7 +12,8 @@
 //     sensor: x = the temperature column; none: x = f − f_ref, f_ref the
 //       centre of the log's frequency range (no k or f0 claimed).
 //  2. Method: plateaus when detect_plateaus finds ≥ min_plateaus_for_auto
-//     usable plateaus at distinct temperatures (kind frequency with a chamber
+//     settled plateaus at distinct temperatures (unsettled holds, round 1's
+//     fallback, do not count: their k is off by the lag) (kind frequency with a chamber
 //     column only), else ramp. Plateaus: round 1's calibrate() on the plateau
 //     means, unchanged. Ramp: the binned fit below.
 //  3. Binned fit (the PX4 resampleWithDeltaX lesson: slow stretches must not
