@@ -3,9 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <numeric>
-#include <tuple>
 
 #include "format_text.hpp"
 #include "resotherm/fit/f_distribution.hpp"
@@ -267,15 +265,19 @@ AxisCalibration calibrate_series(const SeriesInput& in, const SeriesOptions& o) 
       if (in.time_s[i] - last_change < o.table_settle_s) use[i] = 0;
     }
   }
+  // Robust statistics from at most ~10⁶ samples (a stride through long logs).
+  const std::size_t stride = std::max<std::size_t>(1, n / 1'000'000);
   double xmin = HUGE_VAL, xmax = -HUGE_VAL, fmin = HUGE_VAL, fmax = -HUGE_VAL;
   std::vector<double> absr;
+  std::size_t used = 0;
   for (std::size_t i = 0; i < n; ++i)
     if (use[i]) {
+      ++used;
       xmin = std::min(xmin, x[i]), xmax = std::max(xmax, x[i]);
       if (!in.freq_hz.empty()) fmin = std::min(fmin, in.freq_hz[i]), fmax = std::max(fmax, in.freq_hz[i]);
-      absr.push_back(std::abs(r[i]));
+      if (i % stride == 0) absr.push_back(std::abs(r[i]));
     }
-  if (absr.size() < 10 || !(xmax > xmin))
+  if (used < 10 || absr.empty() || !(xmax > xmin))
     return failed(a, SeriesStatus::too_few_temperatures, "the thermometer variable does not change over the log");
   a.x_min = xmin, a.x_max = xmax;
   if (a.kind == K::frequency) a.temp_hat_min_c = xmin, a.temp_hat_max_c = xmax;
@@ -287,41 +289,44 @@ AxisCalibration calibrate_series(const SeriesInput& in, const SeriesOptions& o) 
   // table steps left out.
   {
     std::vector<double> d;
-    d.reserve(n);
-    for (std::size_t i = 1; i < n; ++i)
+    for (std::size_t i = 1; i < n; i += stride)
       if (use[i] && use[i - 1] && (!table || in.ref_rate[i] == in.ref_rate[i - 1])) d.push_back(in.rate[i] - in.rate[i - 1]);
     const double med = median(d);
     for (double& v : d) v = std::abs(v - med);
     a.noise_sd = 1.4826 * median(d) / std::sqrt(2.0);
   }
 
-  // 3. Cells.
+  // 3. Cells: a flat accumulator indexed by (bin, direction, table level).
   const std::size_t nb = std::max<std::size_t>(o.bins, 2);
   const double w = (xmax - xmin) / static_cast<double>(nb);
-  struct Acc { double x = 0, y = 0, r = 0, om = 0, dur = 0; std::size_t m = 0; };
-  std::map<std::tuple<std::size_t, int, double>, Acc> acc;
+  std::vector<double> levels{0.0};
+  if (table) {
+    levels.clear();
+    for (std::size_t i = 0; i < n; ++i)
+      if (use[i] && (levels.empty() || in.ref_rate[i] != levels.back())) {
+        if (std::find(levels.begin(), levels.end(), in.ref_rate[i]) == levels.end()) levels.push_back(in.ref_rate[i]);
+        if (levels.size() > 64)
+          return failed(a, SeriesStatus::bad_input,
+                        "the reference rate takes more than 64 values: a rate table holds segments of constant rate");
+      }
+    if (levels.size() < 2) return failed(a, SeriesStatus::bad_input, "the reference rate never changes: no scale factor");
+  }
+  const std::size_t nl = levels.size();
+  struct Acc { double x = 0, y = 0, r = 0, dur = 0; std::size_t m = 0; };
+  std::vector<Acc> acc(nb * 3 * nl);
   std::vector<double> bin_time(nb, 0.0);
+  std::size_t level = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!use[i]) continue;
-    const auto b = std::min(nb - 1, static_cast<std::size_t>((x[i] - xmin) / w));
-    const int dir = r[i] > r_thr ? 1 : (r[i] < -r_thr ? -1 : 0);
-    const double om = table ? in.ref_rate[i] : 0.0;
-    Acc& c = acc[{b, dir, om}];
+    const double xi = x[i];
+    const auto b = std::min(nb - 1, static_cast<std::size_t>((xi - xmin) / w));
+    const std::size_t dir = r[i] > r_thr ? 2 : (r[i] < -r_thr ? 0 : 1);
+    if (table && in.ref_rate[i] != levels[level])
+      level = static_cast<std::size_t>(std::find(levels.begin(), levels.end(), in.ref_rate[i]) - levels.begin());
+    Acc& c = acc[(b * 3 + dir) * nl + level];
     const double dt = i + 1 < n ? in.time_s[i + 1] - in.time_s[i] : in.time_s[i] - in.time_s[i - 1];
-    c.x += x[i], c.y += in.rate[i], c.r += r[i], c.om += om, c.dur += dt, ++c.m;
+    c.x += xi, c.y += in.rate[i], c.r += r[i], c.dur += dt, ++c.m;
     bin_time[b] += dt;
-  }
-  if (table) {
-    std::vector<double> levels;
-    for (const auto& [key, c] : acc) levels.push_back(std::get<2>(key));
-    std::sort(levels.begin(), levels.end());
-    const auto distinct = std::unique(levels.begin(), levels.end()) - levels.begin();
-    if (distinct > 64)
-      return failed(a, SeriesStatus::bad_input,
-                    detail::format_text("the reference rate takes %d values: a rate table holds segments of constant "
-                                        "rate (at most 64 levels)",
-                                        static_cast<int>(distinct)));
-    if (distinct < 2) return failed(a, SeriesStatus::bad_input, "the reference rate never changes: no scale factor");
   }
   // Effective distinct temperatures: perplexity of the time spent per bin.
   {
@@ -332,15 +337,16 @@ AxisCalibration calibrate_series(const SeriesInput& in, const SeriesOptions& o) 
     a.distinct_temperatures = std::exp(h);
   }
   std::vector<char> bin_used(nb, 0);
-  for (const auto& [key, c] : acc) {
-    if (c.dur < o.min_cell_s) continue;
+  for (std::size_t k = 0; k < acc.size(); ++k) {
+    const Acc& c = acc[k];
+    if (c.m == 0 || c.dur < o.min_cell_s) continue;
     BinCell cell;
-    cell.bin = std::get<0>(key);
-    cell.direction = std::get<1>(key);
+    cell.bin = k / (3 * nl);
+    cell.direction = static_cast<int>((k / nl) % 3) - 1;
     const double cm = static_cast<double>(c.m);
-    cell.x = c.x / cm, cell.rate = c.y / cm, cell.temp_rate = c.r / cm, cell.ref_rate = c.om / cm;
+    cell.x = c.x / cm, cell.rate = c.y / cm, cell.temp_rate = c.r / cm, cell.ref_rate = levels[k % nl];
     cell.duration_s = c.dur, cell.samples = c.m;
-    cell.std_error = a.noise_sd / std::sqrt(static_cast<double>(c.m));
+    cell.std_error = a.noise_sd / std::sqrt(cm);
     a.cells.push_back(cell);
     bin_used[cell.bin] = 1;
   }
