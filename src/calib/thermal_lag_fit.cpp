@@ -11,14 +11,6 @@ namespace resotherm::calib {
 
 namespace {
 
-// One first-order lag over a step with linearly varying input (exact):
-//   y1 = u1 − sτ + (y0 − u0 + sτ)·e^(−Δt/τ),  s = (u1 − u0)/Δt.
-inline double lag_step(double y0, double u0, double u1, double dt, double tau) {
-  if (!(tau > 0.0)) return u1;
-  const double st = (u1 - u0) / dt * tau;
-  return u1 - st + (y0 - u0 + st) * std::exp(-dt / tau);
-}
-
 struct Line {
   double k = 0, f0 = 0, rss = 0;
 };
@@ -52,10 +44,22 @@ void two_pole_lag(std::span<const double> t, std::span<const double> u, double t
   if (t.empty()) return;
   double y1 = u[0], y2 = u[0];
   out[0] = u[0];
+  // e^(−Δt/τ) recomputed only when Δt changes (regular logs: once).
+  double last_dt = -1.0, a1 = 0.0, a2 = 0.0;
+  auto step = [](double y0, double u0, double u1, double dt, double tau, double decay) {
+    if (!(tau > 0.0)) return u1;
+    const double st = (u1 - u0) / dt * tau;
+    return u1 - st + (y0 - u0 + st) * decay;
+  };
   for (std::size_t i = 1; i < t.size(); ++i) {
     const double dt = t[i] - t[i - 1];
-    const double y1_new = lag_step(y1, u[i - 1], u[i], dt, tau1_s);
-    y2 = lag_step(y2, y1, y1_new, dt, tau2_s);  // the second stage's input taken as linear over the step
+    if (std::abs(dt - last_dt) > 1e-9 * dt) {  // (a 1e-9 change in Δt changes nothing measurable)
+      last_dt = dt;
+      a1 = tau1_s > 0.0 ? std::exp(-dt / tau1_s) : 0.0;
+      a2 = tau2_s > 0.0 ? std::exp(-dt / tau2_s) : 0.0;
+    }
+    const double y1_new = step(y1, u[i - 1], u[i], dt, tau1_s, a1);
+    y2 = step(y2, y1, y1_new, dt, tau2_s, a2);  // the second stage's input taken as linear over the step
     y1 = y1_new;
     out[i] = y2;
   }
