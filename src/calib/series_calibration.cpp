@@ -518,6 +518,17 @@ std::vector<AxisCalibration> calibrate_axes(std::span<const SeriesInput> axes, c
   return out;
 }
 
+double bias_sigma(const AxisCalibration& c, double x) noexcept {
+  const std::size_t p = c.bias_covariance.size();
+  double var = 0;
+  double xi = 1;
+  for (std::size_t i = 0; i < p; ++i, xi *= x) {
+    double xj = 1;
+    for (std::size_t j = 0; j < p; ++j, xj *= x) var += xi * xj * c.bias_covariance[i][j];
+  }
+  return std::sqrt(std::max(0.0, var));
+}
+
 core::CompensationModel<double> compensation_model(const AxisCalibration& c) {
   core::CompensationModel<double> m;
   m.thermometer.kind = c.kind;

@@ -5,6 +5,7 @@
 // noise floor). Within 1.25× of the floor; the scale factor within 1.5× of
 // its floor in ppm; k within 2 % from a lagged ramp-only log.
 #include "resotherm/calib/series_calibration.hpp"
+#include "resotherm/calib/log_units.hpp"
 
 #include <gtest/gtest.h>
 
@@ -299,12 +300,30 @@ TEST(SeriesCalibration, StaircaseStillGoesToPlateausAndCovarianceBandIsConsisten
     for (std::size_t j = 0; j < cr.bias_covariance.size(); ++j)
       var += std::pow(mid.x, static_cast<double>(i + j)) * cr.bias_covariance[i][j];
   EXPECT_NEAR(mid.q_sigma, std::sqrt(var), 1e-9 * (1 + std::sqrt(var)));
+  EXPECT_NEAR(calib::bias_sigma(cr, mid.x), mid.q_sigma, 1e-9 * (1 + mid.q_sigma));
+  // Wider at the ends of the range than in the middle (a fitted polynomial).
+  EXPECT_GT(cr.band.front().q_sigma, mid.q_sigma);
+  EXPECT_GT(cr.band.back().q_sigma, mid.q_sigma);
   EXPECT_GT(mid.q_sigma, 0.0);
   // Both models at the same frequency (each through its own thermometer: the
   // bias is a function of f, whatever (k, f0) each method found).
   const double f = cr.thermometer.f0_hz + cr.thermometer.k_hz_per_c * mid.x;
   const double q_plateau = fit::evaluate_polynomial(c.bias.coefficients, (f - c.thermometer.f0_hz) / c.thermometer.k_hz_per_c);
   EXPECT_NEAR(mid.q, q_plateau, 2.0);  // °/h, two methods, one gyro
+}
+
+TEST(LogUnits, ConvertToTheBaseUnits) {
+  std::vector<double> t{1500.0, 2500.0}, k{273.15, 300.0};
+  calib::convert(t, *calib::time_unit("ms"));
+  calib::convert(k, *calib::temp_unit("K"));
+  EXPECT_DOUBLE_EQ(t[0], 1.5);
+  EXPECT_DOUBLE_EQ(k[0], 0.0);
+  EXPECT_NEAR(k[1], 26.85, 1e-12);
+  EXPECT_DOUBLE_EQ(calib::freq_unit("kHz")->scale, 1e3);
+  EXPECT_EQ(calib::rate_unit("dps")->label, "°/s");
+  EXPECT_NEAR(calib::rate_unit("radps")->to_dph, 206264.806, 1e-3);  // 3600·180/π
+  EXPECT_FALSE(calib::rate_unit("rpm").has_value());
+  EXPECT_FALSE(calib::time_unit("min").has_value());
 }
 
 }  // namespace

@@ -155,6 +155,11 @@ std::size_t compensate_series(const core::CompensationModel<double>& model, std:
                               std::span<const double> rate, std::span<double> out,
                               core::OutOfRangePolicy policy = core::OutOfRangePolicy::extrapolate);
 
+// The predicted 1σ of the removed bias q(x) at x, from the coefficient
+// covariance (for compensate's optional per-sample column): √(vᵀ·C·v),
+// v = (1, x, x², ...).
+double bias_sigma(const AxisCalibration& calibration, double x) noexcept;
+
 // The causal temperature-rate r of x (core's estimator), x-unit/min.
 std::vector<double> causal_temperature_rate(std::span<const double> time_s, std::span<const double> x, double tau_s);
 

@@ -1,0 +1,59 @@
+#pragma once
+// Units of a log's columns (issue 10: --time-unit, --freq-unit, --temp-unit,
+// --rate-unit), so that logs need no editing. Each converts a column in place
+// to the unit calibration works in (s, Hz, °C) or names the rate unit the
+// model records; the rate itself stays in the log's unit (the model's
+// coefficients are in that unit, and "units.rate" says which).
+// Header-only; names are matched exactly (as the CLI documents them).
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace resotherm::calib {
+
+struct LinearUnit {
+  double scale = 1.0;   // value_in_base = value·scale + offset
+  double offset = 0.0;
+};
+
+// s | ms | us → seconds.
+inline std::optional<LinearUnit> time_unit(std::string_view u) {
+  if (u == "s") return LinearUnit{1.0, 0.0};
+  if (u == "ms") return LinearUnit{1e-3, 0.0};
+  if (u == "us") return LinearUnit{1e-6, 0.0};
+  return std::nullopt;
+}
+// Hz | kHz → Hz.
+inline std::optional<LinearUnit> freq_unit(std::string_view u) {
+  if (u == "Hz") return LinearUnit{1.0, 0.0};
+  if (u == "kHz") return LinearUnit{1e3, 0.0};
+  return std::nullopt;
+}
+// C | K → °C.
+inline std::optional<LinearUnit> temp_unit(std::string_view u) {
+  if (u == "C") return LinearUnit{1.0, 0.0};
+  if (u == "K") return LinearUnit{1.0, -273.15};
+  return std::nullopt;
+}
+// dph | dps | radps | mdps: the label the model and summaries print, and the
+// factor to °/h (for comparisons across units; the fit does not convert).
+struct RateUnit {
+  std::string label;      // "°/h", "°/s", "rad/s", "m°/s"
+  double to_dph = 1.0;    // value·to_dph = °/h
+};
+inline std::optional<RateUnit> rate_unit(std::string_view u) {
+  constexpr double pi = 3.14159265358979323846;
+  if (u == "dph") return RateUnit{"°/h", 1.0};
+  if (u == "dps") return RateUnit{"°/s", 3600.0};
+  if (u == "radps") return RateUnit{"rad/s", 3600.0 * 180.0 / pi};
+  if (u == "mdps") return RateUnit{"m°/s", 3.6};
+  return std::nullopt;
+}
+
+inline void convert(std::span<double> column, const LinearUnit& u) noexcept {
+  if (u.scale == 1.0 && u.offset == 0.0) return;
+  for (double& v : column) v = v * u.scale + u.offset;
+}
+
+}  // namespace resotherm::calib
