@@ -39,12 +39,23 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   sub->add_option("--input", args->input, "Chamber log CSV ('-' = stdin)")->required();
   sub->add_option("--out", *out, "Model file to write (MODEL.json)")->required();
   sub->add_option("--time-col", args->time_col, "Time column, s")->capture_default_str();
-  sub->add_option("--freq-col", args->freq_col, "Resonance frequency column, Hz")->capture_default_str();
-  sub->add_option("--rate-col", args->rate_col, "Gyro rate column (its unit is the bias unit)")->capture_default_str();
+  sub->add_option("--freq-col", args->freq_col, "Resonance frequency column(s): one shared or one per rate column, Hz")->capture_default_str();
+  sub->add_option("--rate-col", args->rate_col, "Gyro rate column(s), comma-separated for several axes (its unit is the bias unit)")->capture_default_str();
   sub->add_option("--temp-col", args->temp_col, "Chamber (reference) temperature column, °C")->capture_default_str();
   sub->add_option("--bias-order", *bias_order, "Bias polynomial order: auto (chosen from the data) or 1..7")
       ->capture_default_str();
   sub->add_option("--unit-id", args->unit_id, "Serial number or name of the unit, recorded in the model");
+  sub->add_option("--method", args->method,
+                  "auto (plateaus when >= 3 settled plateaus, else the whole log), plateaus, or ramp")
+      ->capture_default_str();
+  sub->add_option("--sensor-col", args->sensor_col, "Use this temperature column (°C) as the thermometer (MEMS die sensor)");
+  sub->add_flag("--no-reference", args->no_reference, "No temperature reference: the bias as a function of f − f_ref");
+  sub->add_option("--ref-rate-col", args->ref_rate_col, "Rate-table reference rate column: also fit SF(T) in ppm");
+  sub->add_option("--time-unit", args->time_unit, "Unit of the time column: s, ms, us")->capture_default_str();
+  sub->add_option("--freq-unit", args->freq_unit, "Unit of the frequency column(s): Hz, kHz")->capture_default_str();
+  sub->add_option("--temp-unit", args->temp_unit, "Unit of the temperature column: C, K")->capture_default_str();
+  sub->add_option("--rate-unit", args->rate_unit, "Unit of the rate column(s): dph, dps, radps, mdps (default: from the name)");
+  sub->add_flag("--strict", args->strict, "Warnings (drift far above the noise) are errors");
   sub->add_flag("--points", args->points, "The input is a table of pre-averaged points (one row per temperature)");
   sub->add_option("--window-s", args->plateau.window_s, "Plateau detection: window for the slopes, s")
       ->capture_default_str()->check(CLI::PositiveNumber);
@@ -75,7 +86,7 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
         req.model_path = *out == "-" ? "" : *out;
         // A time series read from a file is drawn too; a points table or
         // stdin leaves the calibration points of the model.
-        if (!result.points_table && args->input != "-") req.chamber_path = args->input;
+        if (!result.points_table && !result.series() && args->input != "-") req.chamber_path = args->input;
         req.columns.time = args->time_col;
         req.columns.freq = args->freq_col;
         req.columns.rate = args->rate_col;
@@ -86,8 +97,11 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
         const auto summary = workflow::write_report(req, *report_dir);
         fmt::print(*out == "-" ? stderr : stdout, "Report written to {}\n", summary.index.string());
       }
-      if (!result.plateaus.warning.empty())
+      if (result.series()) {
+        for (const auto& w : result.warnings) fmt::print(stderr, "resotherm calibrate: warning: {}\n", w);
+      } else if (!result.plateaus.warning.empty()) {
         fmt::print(stderr, "resotherm calibrate: warning: {}\n", result.plateaus.warning);
+      }
       return exit_ok;
     };
   });

@@ -40,7 +40,16 @@ void add_compensate_command(CLI::App& app, Runner& run) {
   sub->add_option("--time-col", a->time_col,
                   "Time column, checked to increase strictly if the input has it ('' = no check)")
       ->capture_default_str();
+  sub->add_option("--sensor-col", a->sensor_col,
+                  "Temperature column for a model whose thermometer is a sensor (default: the model's)");
+  sub->add_option("--out-of-range", a->out_of_range,
+                  "Outside the calibrated range: extrapolate (counted), clamp (hold the end), fail")
+      ->capture_default_str();
+  auto time_unit = std::make_shared<std::string>("s");
+  sub->add_option("--time-unit", *time_unit, "Unit of the time column: s, ms, us")->capture_default_str()
+      ->check(CLI::IsMember({"s", "ms", "us"}));
   sub->footer("Example:\n  resotherm compensate --model model.json --input run.csv --out run_comp.csv");
+  sub->parse_complete_callback([a, time_unit] { a->time_scale_to_s = *time_unit == "ms" ? 1e-3 : *time_unit == "us" ? 1e-6 : 1.0; });
   sub->callback([&run, a] { run = [a] { return run_compensate(*a); }; });
 }
 

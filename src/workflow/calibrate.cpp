@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 
@@ -11,6 +12,8 @@
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/version.hpp"
+#include "resotherm/calib/log_units.hpp"
+#include "resotherm/workflow/request_error.hpp"
 
 namespace resotherm::workflow {
 
@@ -142,6 +145,145 @@ model::GyroModel make_model(const CalibrateRun& run) {
   return m;
 }
 
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    out.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+model::ThermometerKind model_kind(core::ThermometerKind k) {
+  return k == core::ThermometerKind::sensor ? model::ThermometerKind::sensor
+         : k == core::ThermometerKind::none ? model::ThermometerKind::none
+                                            : model::ThermometerKind::frequency;
+}
+
+// The whole-log calibrations as the typed model v2 (one axis per rate column).
+model::GyroModel make_series_model(const CalibrateRun& run, const std::vector<std::string>& rate_cols,
+                                   const std::vector<std::string>& freq_cols, const std::string& rate_unit) {
+  model::GyroModel m;
+  for (std::size_t i = 0; i < run.axes.size(); ++i) {
+    const calib::AxisCalibration& c = run.axes[i];
+    model::AxisModel& a = m.axes.emplace_back();
+    a.name = a.rate_col = rate_cols[i];
+    if (c.kind != core::ThermometerKind::sensor) a.freq_col = freq_cols[freq_cols.size() == 1 ? 0 : i];
+    a.sensor_col = run.args.sensor_col;
+    a.thermometer.kind = model_kind(c.kind);
+    if (c.kind == core::ThermometerKind::frequency) {
+      const calib::ThermometerFit& t = c.thermometer;
+      a.thermometer.k_hz_per_c = t.k_hz_per_c;
+      a.thermometer.f0_hz = t.f0_hz;
+      a.thermometer.k_std_error_hz_per_c = t.k_std_error;
+      a.thermometer.f0_std_error_hz = t.f0_std_error;
+      a.thermometer.max_residual_hz = t.max_residual_hz;
+      a.thermometer.nonlinearity = t.nonlinearity;
+      a.thermometer.residual_sd_hz = t.residual_sd_hz;
+      a.thermometer.r_squared = t.r_squared;
+      if (c.has_lag) a.thermometer.lag_time_constants_s = {c.lag_tau1_s, c.lag_tau2_s};
+    }
+    a.thermometer.freq_ref_hz = c.freq_ref_hz;
+    const calib::BiasFit& b = c.bias;
+    a.bias.coefficients = b.coefficients;
+    a.bias.std_errors = b.std_errors;
+    a.bias.covariance = c.bias_covariance;
+    a.bias.order = b.order;
+    a.bias.order_forced = b.forced;
+    a.bias.order_criterion = b.criterion;
+    for (const auto& sc : b.scores) a.bias.order_scores.push_back({sc.order, sc.p_value, sc.residual_sd});
+    a.bias.max_residual = b.max_residual;
+    a.bias.residual_sd = b.residual_sd;
+    a.bias.r_squared = b.r_squared;
+    if (c.rate_term) a.bias.rate_term = model::RateTerm{c.rate_coefficient, c.filter_tau_s};
+    if (!c.scale_factor_ppm.empty()) a.scale_factor = model::ScaleFactorModel{c.scale_factor_ppm, c.scale_factor_std_error_ppm};
+    if (c.kind != core::ThermometerKind::sensor) {
+      a.range.freq_min_hz = c.freq_min_hz;
+      a.range.freq_max_hz = c.freq_max_hz;
+    }
+    if (c.kind != core::ThermometerKind::none) {
+      a.range.temp_hat_min_c = c.x_min;
+      a.range.temp_hat_max_c = c.x_max;
+    }
+    a.range.widening = "none (the extremes of the log)";
+    for (const auto& p : run.points) a.points.push_back({p.temp_c, p.freq_hz, p.rate});
+  }
+  m.units.rate = rate_unit;
+  if (run.args.temp_unit == "K") m.units.temperature = "°C (read as K)";
+  m.method = run.axes.front().method == calib::Method::plateaus ? "plateaus" : "ramp";
+  model::Provenance& p = m.provenance;
+  p.unit_id = run.args.unit_id;
+  p.date = utc_now_iso8601();
+  p.resotherm_version = resotherm::version;
+  p.input = run.args.input;
+  p.rows = run.rows;
+  p.mode = "time series";
+  p.columns = {{"time", run.args.time_col}, {"freq", run.args.freq_col}, {"rate", run.args.rate_col},
+               {"temp", run.args.temp_col}, {"sensor", run.args.sensor_col}, {"ref_rate", run.args.ref_rate_col}};
+  p.options = {{"bias_order", run.args.bias_order == 0 ? "auto" : std::to_string(run.args.bias_order)},
+               {"method", run.args.method},
+               {"no_reference", run.args.no_reference ? "true" : "false"},
+               {"strict", run.args.strict ? "true" : "false"},
+               {"filter_tau_s", io::format_number(run.args.series.filter_tau_s)},
+               {"bins", std::to_string(run.args.series.bins)},
+               {"time_unit", run.args.time_unit},
+               {"freq_unit", run.args.freq_unit},
+               {"temp_unit", run.args.temp_unit},
+               {"rate_unit", run.args.rate_unit}};
+  return m;
+}
+
+// Issue-10 path: every rate column calibrated over the whole log.
+void run_series(CalibrateRun& run, io::CsvReader& reader, const std::vector<std::string>& rate_cols,
+                const std::vector<std::string>& freq_cols, bool plateaus_tried) {
+  const CalibrateArgs& a = run.args;
+  const bool sensor = !a.sensor_col.empty();
+  const bool freq_kind = !sensor && !a.no_reference;
+  std::vector<std::string> names{a.time_col};
+  if (freq_kind) names.push_back(a.temp_col);
+  if (sensor) names.push_back(a.sensor_col);
+  const std::size_t first_freq = names.size();
+  if (!sensor) names.insert(names.end(), freq_cols.begin(), freq_cols.end());
+  const std::size_t first_rate = names.size();
+  names.insert(names.end(), rate_cols.begin(), rate_cols.end());
+  if (!a.ref_rate_col.empty()) names.push_back(a.ref_rate_col);
+  io::ColumnTable table = read_all(reader, names, true);
+  run.rows = table.rows();
+  calib::convert(table.values[0], *calib::time_unit(a.time_unit));
+  if (freq_kind) calib::convert(table.values[1], *calib::temp_unit(a.temp_unit));
+  if (sensor) calib::convert(table.values[1], *calib::temp_unit(a.temp_unit));
+  if (!sensor)
+    for (std::size_t i = 0; i < freq_cols.size(); ++i) calib::convert(table.values[first_freq + i], *calib::freq_unit(a.freq_unit));
+  calib::SeriesOptions o = a.series;
+  o.method = a.method == "ramp" ? calib::Method::ramp : a.method == "plateaus" ? calib::Method::plateaus
+                                                                               : calib::Method::automatic;
+  if (plateaus_tried && o.method == calib::Method::automatic) o.method = calib::Method::ramp;  // detection decided
+  o.thermometer = sensor ? core::ThermometerKind::sensor
+                  : a.no_reference ? core::ThermometerKind::none
+                                   : core::ThermometerKind::frequency;
+  o.bias_order = a.bias_order;
+  o.strict = a.strict;
+  o.plateau = a.plateau;
+  for (std::size_t i = 0; i < rate_cols.size(); ++i) {
+    calib::SeriesInput in;
+    in.time_s = table.values[0];
+    if (freq_kind) in.chamber_temp_c = table.values[1];
+    if (sensor) in.sensor_temp_c = table.values[1];
+    if (!sensor) in.freq_hz = table.values[first_freq + (freq_cols.size() == 1 ? 0 : i)];
+    in.rate = table.values[first_rate + i];
+    if (!a.ref_rate_col.empty()) in.ref_rate = table.values.back();
+    calib::AxisCalibration c = calib::calibrate_series(in, o);
+    const std::string axis = rate_cols.size() > 1 ? "axis " + rate_cols[i] + ": " : "";
+    if (!c.ok()) throw io::DataError(reader.path() + ": " + axis + c.message);
+    for (const auto& w : c.warnings) run.warnings.push_back(axis + w);
+    run.axes.push_back(std::move(c));
+  }
+}
+
 }  // namespace
 
 std::string rate_unit_from_column(const std::string& column) {
@@ -160,18 +302,40 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   run.args = args;
   calib::CalibrationOptions options;
   options.bias_order = args.bias_order;
+  if (!calib::time_unit(args.time_unit)) throw RequestError("--time-unit: expected s, ms or us, got '" + args.time_unit + "'");
+  if (!calib::freq_unit(args.freq_unit)) throw RequestError("--freq-unit: expected Hz or kHz, got '" + args.freq_unit + "'");
+  if (!calib::temp_unit(args.temp_unit)) throw RequestError("--temp-unit: expected C or K, got '" + args.temp_unit + "'");
+  if (!args.rate_unit.empty() && !calib::rate_unit(args.rate_unit))
+    throw RequestError("--rate-unit: expected dph, dps, radps or mdps, got '" + args.rate_unit + "'");
+  if (args.method != "auto" && args.method != "plateaus" && args.method != "ramp")
+    throw RequestError("--method: expected auto, plateaus or ramp, got '" + args.method + "'");
+  const std::vector<std::string> rate_cols = split_list(args.rate_col), freq_cols = split_list(args.freq_col);
+  if (freq_cols.size() != 1 && freq_cols.size() != rate_cols.size())
+    throw RequestError("--freq-col: give one frequency column for all axes or one per --rate-col (" +
+                        std::to_string(rate_cols.size()) + ")");
+  const std::string rate_unit = !args.rate_unit.empty() ? calib::rate_unit(args.rate_unit)->label
+                                                        : rate_unit_from_column(rate_cols.front());
 
   // One pass over one reader (stdin works too); its header decides the mode:
   // no time column, a table of pre-averaged points.
   io::CsvReader reader(args.input);
-  run.points_table = args.points || !reader.has_column(args.time_col);
-  if (!reader.has_column(args.temp_col)) {
+  const bool sensor = !args.sensor_col.empty();
+  const bool v2 = sensor || args.no_reference || !args.ref_rate_col.empty() || rate_cols.size() > 1 ||
+                  args.method == "ramp" || args.time_unit != "s" || args.freq_unit != "Hz" || args.temp_unit != "C";
+  run.points_table = !v2 && (args.points || !reader.has_column(args.time_col));
+  if (!sensor && !args.no_reference && !reader.has_column(args.temp_col)) {
     try {
       reader.column(args.temp_col);
     } catch (const io::DataError& e) {
       throw io::DataError(std::string(e.what()) +
-                          ": the thermometer f = k·T + f0 needs a reference temperature; name it with --temp-col");
+                          ": the thermometer f = k·T + f0 needs a reference temperature; name it with --temp-col, "
+                          "or use --sensor-col or --no-reference");
     }
+  }
+  if (v2) {
+    run_series(run, reader, rate_cols, freq_cols, false);
+    run.model = make_series_model(run, rate_cols, freq_cols, rate_unit.empty() ? "unit of column '" + rate_cols.front() + "'" : rate_unit);
+    return run;
   }
   std::vector<std::string> names = {args.temp_col, args.freq_col, args.rate_col};
   if (!run.points_table) names.insert(names.begin(), args.time_col);
@@ -185,6 +349,47 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   } else {
     calib::ChamberSeries series{table.values[0], table.values[1], table.values[2], table.values[3]};
     run.plateaus = calib::detect_plateaus(series, args.plateau);
+    // Method auto (issue 10): plateaus when at least 3 settled plateaus at
+    // distinct temperatures; otherwise the whole log (ramp method).
+    std::size_t settled = 0;
+    {
+      std::vector<double> temps;
+      if (run.plateaus.ok())
+        for (const auto& p : run.plateaus.holds)
+          if (p.used && p.settled) temps.push_back(p.chamber_temp_c);
+      std::sort(temps.begin(), temps.end());
+      for (std::size_t i = 0; i < temps.size(); ++i)
+        if (i == 0 || temps[i] - temps[i - 1] >= args.plateau.distinct_temp_c) ++settled;
+    }
+    if (args.method == "auto" && settled < args.series.min_plateaus_for_auto) {
+      calib::SeriesOptions o = args.series;
+      calib::SeriesInput in{table.values[0], table.values[1], {}, table.values[2], table.values[3], {}};
+      CalibrateRun& r = run;
+      o.method = calib::Method::ramp;
+      o.bias_order = args.bias_order;
+      o.strict = args.strict;
+      calib::AxisCalibration c = calib::calibrate_series(in, o);
+      if (!c.ok()) {
+        // Neither method works: say why for both (plateaus first, as round 1 did).
+        std::string plateau_why = run.plateaus.message;
+        if (run.plateaus.ok()) {
+          plateau_why = calib::calibrate(calib::calibration_points(run.plateaus), options).message;
+          if (plateau_why.empty())
+            plateau_why = fmt::format("only {} settled plateaus at distinct temperatures (a model from plateaus needs {})",
+                                      settled, args.series.min_plateaus_for_auto);
+        }
+        throw io::DataError(reader.path() + ": " + plateau_why + "; the whole log by the ramp method: " + c.message);
+      }
+      c.method_reason = fmt::format("{} settled plateaus at distinct temperatures (fewer than {}): the whole log, "
+                                    "binned in T̂",
+                                    settled, args.series.min_plateaus_for_auto);
+      if (!r.plateaus.warning.empty())
+        r.warnings.push_back(r.plateaus.warning + "; so the whole log was calibrated by the ramp method instead");
+      for (const auto& w : c.warnings) r.warnings.push_back(w);
+      r.axes.push_back(std::move(c));
+      run.model = make_series_model(run, rate_cols, freq_cols, rate_unit.empty() ? "unit of column '" + rate_cols.front() + "'" : rate_unit);
+      return run;
+    }
     if (!run.plateaus.ok()) throw io::DataError(reader.path() + ": " + run.plateaus.message);
     run.points = calib::calibration_points(run.plateaus);
   }
@@ -194,7 +399,70 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   return run;
 }
 
+namespace {
+
+// The summary of a whole-log calibration, one block per axis.
+std::string series_summary(const CalibrateRun& run) {
+  std::string s;
+  auto out = std::back_inserter(s);
+  const std::string unit = run.model.units.rate;
+  for (std::size_t i = 0; i < run.axes.size(); ++i) {
+    const calib::AxisCalibration& c = run.axes[i];
+    const model::AxisModel& a = run.model.axes[i];
+    const bool none = c.kind == core::ThermometerKind::none;
+    const std::string xu = none ? "Hz" : "°C";
+    const std::string xn = c.kind == core::ThermometerKind::frequency ? "T̂" : c.kind == core::ThermometerKind::sensor ? "T_sensor" : "(f − f_ref)";
+    fmt::format_to(out, "Axis {} ({} rows of {}): method {} ({})\n", a.name, run.rows, run.args.input,
+                   c.method == calib::Method::plateaus ? "plateaus" : "ramp", c.method_reason);
+    if (c.kind == core::ThermometerKind::frequency) {
+      const calib::ThermometerFit& t = c.thermometer;
+      fmt::format_to(out, "  Thermometer f = k·T_res + f0, T_res = chamber through two lags:\n");
+      fmt::format_to(out, "    k  = {:.8g} ± {:.2g} Hz/°C\n    f0 = {:.10g} ± {:.2g} Hz\n", t.k_hz_per_c, t.k_std_error,
+                     t.f0_hz, t.f0_std_error);
+      if (c.has_lag) fmt::format_to(out, "    lag time constants = {:.0f} s and {:.0f} s\n", c.lag_tau1_s, c.lag_tau2_s);
+      fmt::format_to(out, "    max |residual| = {:.3g} Hz, residual SD = {:.3g} Hz, R² = {:.8f}\n", t.max_residual_hz,
+                     t.residual_sd_hz, t.r_squared);
+    } else if (none) {
+      fmt::format_to(out, "  No temperature reference: the bias against f − f_ref, f_ref = {:.6f} Hz (no k, f0)\n", c.freq_ref_hz);
+    } else {
+      fmt::format_to(out, "  Thermometer: the sensor column '{}' (°C)\n", run.args.sensor_col);
+    }
+    fmt::format_to(out, "  Bias q(x) = Σ cᵢ·xⁱ, x = {}, order {} ({}), {} cells in {} bins, ~{:.1f} distinct temperatures:\n",
+                   xn, c.bias.order, c.bias.criterion, c.cells.size(), run.args.series.bins, c.distinct_temperatures);
+    for (std::size_t k = 0; k < c.bias.coefficients.size(); ++k)
+      fmt::format_to(out, "    c{} = {:.8g} ± {:.2g} {}{}\n", k, c.bias.coefficients[k], c.bias.std_errors[k], unit,
+                     k == 0 ? "" : k == 1 ? "/" + xu : fmt::format("/{}^{}", xu, k));
+    if (c.rate_term)
+      fmt::format_to(out, "  Rate term d = {:.6g} ± {:.2g} {} per {}/min (causal estimator, τ = {:g} s; {})\n",
+                     c.rate_coefficient, c.rate_std_error, unit, xu, c.filter_tau_s, c.rate_term_criterion);
+    else
+      fmt::format_to(out, "  Rate term: none ({})\n", c.rate_term_criterion);
+    for (std::size_t k = 0; k < c.scale_factor_ppm.size(); ++k)
+      fmt::format_to(out, "  Scale factor s{} = {:.6g} ± {:.2g} ppm{}\n", k, c.scale_factor_ppm[k],
+                     c.scale_factor_std_error_ppm[k], k == 0 ? "" : k == 1 ? "/" + xu : fmt::format("/{}^{}", xu, k));
+    fmt::format_to(out, "  Residuals of the cells: SD {:.3g} {}, max |residual| {:.3g} {}, drift {:.2f}× the noise\n",
+                   c.bias.residual_sd, unit, c.bias.max_residual, unit, c.drift);
+    fmt::format_to(out, "    heating: {} cells, mean {:.3g}, SD {:.3g}; cooling: {} cells, mean {:.3g}, SD {:.3g}; steady: {} cells, mean {:.3g}, SD {:.3g} ({})\n",
+                   c.heating.cells, c.heating.mean, c.heating.sd, c.cooling.cells, c.cooling.mean, c.cooling.sd,
+                   c.steady.cells, c.steady.mean, c.steady.sd, unit);
+    fmt::format_to(out, "  Prediction band of q (1σ from the coefficient covariance):\n");
+    for (std::size_t k = 0; k < c.band.size(); k += std::max<std::size_t>(1, c.band.size() / 5))
+      fmt::format_to(out, "    x = {:9.4f} {}: q = {:.6g} ± {:.2g} {}{}\n", c.band[k].x, xu, c.band[k].q, c.band[k].q_sigma,
+                     unit, c.scale_factor_ppm.empty() ? "" : fmt::format(", SF − 1 = {:.4g} ± {:.2g} ppm", c.band[k].sf_ppm, c.band[k].sf_sigma_ppm));
+    if (c.kind != core::ThermometerKind::sensor)
+      fmt::format_to(out, "Calibrated range: {:.6f} .. {:.6f} Hz (x {:.4g} .. {:.4g} {})\n", c.freq_min_hz, c.freq_max_hz,
+                     c.x_min, c.x_max, xu);
+    else
+      fmt::format_to(out, "Calibrated range: {:.4g} .. {:.4g} °C (sensor)\n", c.x_min, c.x_max);
+  }
+  for (const auto& w : run.warnings) fmt::format_to(out, "  WARNING: {}\n", w);
+  return s;
+}
+
+}  // namespace
+
 std::string calibration_summary(const CalibrateRun& run) {
+  if (run.series()) return series_summary(run);
   const calib::Calibration& c = run.calibration;
   std::string unit = rate_unit_from_column(run.args.rate_col);
   if (unit.empty()) unit = "(" + run.args.rate_col + " unit)";

@@ -8,44 +8,88 @@
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/io/output_file.hpp"
+#include "resotherm/workflow/request_error.hpp"
+
+#include <vector>
 
 namespace resotherm::workflow {
 
 CompensateSummary compensate_file(const CompensateRequest& a) {
   const model::GyroModel model = io::read_model(a.model_path);
-  core::Compensator<double> compensate(io::to_core<double>(model.axis()));
+  core::OutOfRangePolicy policy = core::OutOfRangePolicy::extrapolate;
+  if (a.out_of_range == "clamp") policy = core::OutOfRangePolicy::clamp;
+  else if (a.out_of_range != "extrapolate" && a.out_of_range != "fail")
+    throw RequestError("--out-of-range: expected extrapolate, clamp or fail, got '" + a.out_of_range + "'");
   io::CsvReader reader(a.input);
-  const std::size_t freq = reader.column(a.freq_col);
-  const std::size_t rate = reader.column(a.rate_col);
-  if (reader.has_column(a.out_col))
-    throw io::DataError(reader.path() + ": already has a column '" + a.out_col + "'; name another output column");
+  struct Axis {
+    core::Compensator<double> comp;
+    std::size_t freq = 0, sensor = 0, rate = 0;
+    bool uses_freq = true, uses_sensor = false, rate_term = false;
+    std::string out_col;
+  };
+  std::vector<Axis> axes;
+  const bool several = model.axes.size() > 1;
+  for (const model::AxisModel& m : model.axes) {
+    Axis ax{core::Compensator<double>(io::to_core<double>(m), policy)};
+    const bool sensor = m.thermometer.kind == model::ThermometerKind::sensor;
+    ax.uses_freq = !sensor;
+    ax.uses_sensor = sensor;
+    ax.rate_term = m.bias.rate_term.has_value();
+    if (ax.uses_freq) ax.freq = reader.column(several && !m.freq_col.empty() ? m.freq_col : a.freq_col);
+    if (sensor) {
+      const std::string col = !a.sensor_col.empty() ? a.sensor_col : m.sensor_col;
+      if (col.empty()) throw RequestError("the model's thermometer is a sensor: name its column with --sensor-col");
+      ax.sensor = reader.column(col);
+    }
+    ax.rate = reader.column(several ? m.rate_col : a.rate_col);
+    ax.out_col = several ? m.rate_col + "_comp" : a.out_col;
+    if (reader.has_column(ax.out_col))
+      throw io::DataError(reader.path() + ": already has a column '" + ax.out_col + "'; name another output column");
+    axes.push_back(std::move(ax));
+  }
   const bool timed = !a.time_col.empty() && reader.has_column(a.time_col);
+  for (const Axis& ax : axes)
+    if (ax.rate_term && !timed)
+      throw io::DataError(reader.path() + ": the model has a temperature-rate term, which needs the time column '" +
+                          a.time_col + "' (name it with --time-col)");
   const std::size_t time = timed ? reader.column(a.time_col) : 0;
   double last_time_s = -INFINITY;
   io::OutputFile out(a.out);
   std::string& buf = out.buffer();
   buf.append(reader.line());  // the header, as it was
-  buf += ',';
-  buf += a.out_col;
+  for (const Axis& ax : axes) {
+    buf += ',';
+    buf += ax.out_col;
+  }
   buf += '\n';
+  bool first = true;
   while (reader.next()) {
+    double dt_s = 0.0;
     if (timed) {
-      const double t = reader.number(time);
+      const double t = reader.number(time) * a.time_scale_to_s;
       if (!(t > last_time_s))
         reader.fail(time, "time does not increase (" + io::format_number(t) + " after " +
                               io::format_number(last_time_s) + ")");
+      dt_s = first ? 0.0 : t - last_time_s;
       last_time_s = t;
     }
-    const auto sample = compensate(reader.number(freq), reader.number(rate));  // eq. (17)
+    first = false;
     buf.append(reader.line());
-    buf += ',';
-    io::append_number(buf, sample.rate);
+    for (Axis& ax : axes) {
+      const double f = ax.uses_freq ? reader.number(ax.freq) : 0.0;
+      const double ts = ax.uses_sensor ? reader.number(ax.sensor) : 0.0;
+      const auto sample = ax.comp.apply(f, ts, reader.number(ax.rate), dt_s);  // eq. (17), model v2
+      if (!sample.in_range && a.out_of_range == "fail")
+        reader.fail(ax.uses_freq ? ax.freq : ax.sensor, "outside the calibrated range (--out-of-range fail)");
+      buf += ',';
+      io::append_number(buf, sample.rate);
+    }
     buf += '\n';
     out.flush_if_large();
   }
-  if (compensate.samples() == 0) throw io::DataError(reader.path() + ": header only, no data rows");
+  if (axes.front().comp.samples() == 0) throw io::DataError(reader.path() + ": header only, no data rows");
   out.commit();
-  return {compensate.samples(), compensate.out_of_range(), model.axis().range.freq_min_hz,
+  return {axes.front().comp.samples(), axes.front().comp.out_of_range(), model.axis().range.freq_min_hz,
           model.axis().range.freq_max_hz};
 }
 

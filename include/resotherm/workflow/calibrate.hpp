@@ -6,6 +6,7 @@
 
 #include "resotherm/calib/calibration.hpp"
 #include "resotherm/calib/plateau_detection.hpp"
+#include "resotherm/calib/series_calibration.hpp"
 #include "resotherm/model/gyro_model.hpp"
 
 namespace resotherm::workflow {
@@ -20,6 +21,16 @@ struct CalibrateArgs {
   bool points = false;              // the input is a table of pre-averaged points
   calib::PlateauOptions plateau{};
   std::string unit_id;              // recorded in the model's provenance
+  // Issue 10 (model v2). rate_col may list several axes, comma-separated;
+  // freq_col then one per axis or one shared.
+  std::string method = "auto";      // auto | plateaus | ramp
+  std::string sensor_col;           // non-empty: the bias against this temperature column (kind sensor)
+  bool no_reference = false;        // kind none: the bias against f − f_ref, no temperature column
+  std::string ref_rate_col;         // rate-table reference rate: a scale factor is fitted
+  std::string time_unit = "s", freq_unit = "Hz", temp_unit = "C";
+  std::string rate_unit;            // dph | dps | radps | mdps; empty: from the column name
+  bool strict = false;              // warnings (drift above the noise) become errors
+  calib::SeriesOptions series{};    // the whole-log calibration's options (method/kind/order set from the above)
 };
 
 struct CalibrateRun {
@@ -30,6 +41,11 @@ struct CalibrateRun {
   std::vector<calib::CalibrationPoint> points;
   calib::Calibration calibration;
   model::GyroModel model;            // what MODEL.json holds
+  // Whole-log calibration (ramp, sensor, no reference, scale factor, axes):
+  // one per rate column; empty when the round-1 plateau/points path ran.
+  std::vector<calib::AxisCalibration> axes;
+  std::vector<std::string> warnings;
+  bool series() const noexcept { return !axes.empty(); }
 };
 
 // Reads, detects plateaus, fits. Throws io::DataError for bad data.

@@ -16,11 +16,17 @@ struct CompensateRequest {
   std::string rate_col = "rate_dph";
   std::string out_col = "rate_comp";  // the appended column
   std::string time_col = "time_s";    // checked to increase strictly when the input has it ("" = no check)
+  // Model v2 (issue 10).
+  std::string sensor_col;             // kind sensor: the temperature column (default: the model's sensor_col)
+  std::string out_of_range = "extrapolate";  // extrapolate | clamp | fail
+  double time_scale_to_s = 1.0;       // time column unit → s (the rate term's Δt)
+  // Several axes in the model: each axis reads the model's rate_col/freq_col
+  // and writes <rate_col>_comp; freq_col/rate_col/out_col above serve one axis.
 };
 
 struct CompensateSummary {
   std::uint64_t samples = 0;
-  std::uint64_t out_of_range = 0;  // outside the calibrated frequency range (compensated anyway)
+  std::uint64_t out_of_range = 0;  // outside the calibrated range (compensated anyway; axis 0 for several)
   double freq_min_hz = 0.0, freq_max_hz = 0.0;  // that range, Hz
 };
 
