@@ -13,6 +13,7 @@ set(_module_libs
   analysis resotherm::analysis
   sim      resotherm::sim
   report   resotherm::report
+  firmware resotherm::firmware
   workflow resotherm::workflow
   app      resotherm::io)
 list(LENGTH _module_libs _n)
@@ -46,5 +47,31 @@ add_executable(test_core_no_exceptions core/no_exceptions_check.cpp)
 target_link_libraries(test_core_no_exceptions PRIVATE resotherm::core)
 target_compile_options(test_core_no_exceptions PRIVATE -fno-exceptions -fno-rtti ${RESOTHERM_WARNINGS} -Werror)
 add_test(NAME core.compiles_without_exceptions COMMAND test_core_no_exceptions)
+
+# The exported C is compiled and run by the firmware tests: the host C
+# compiler, and the Cortex-M4F toolchain and QEMU when present (tests that
+# need them skip, saying so, when they are not).
+if(TARGET test_firmware)
+  # They also write models (io) and compare with the core compensator.
+  target_link_libraries(test_firmware PRIVATE resotherm::io resotherm::core)
+  find_program(RESOTHERM_HOST_CC NAMES gcc cc)
+  find_program(RESOTHERM_ARM_CC arm-none-eabi-gcc)
+  find_program(RESOTHERM_ARM_OBJDUMP arm-none-eabi-objdump)
+  find_program(RESOTHERM_ARM_SIZE arm-none-eabi-size)
+  find_program(RESOTHERM_QEMU_ARM qemu-system-arm)
+  foreach(tool RESOTHERM_HOST_CC RESOTHERM_ARM_CC RESOTHERM_ARM_OBJDUMP RESOTHERM_ARM_SIZE RESOTHERM_QEMU_ARM)
+    if(NOT ${tool})
+      set(${tool} "")
+    endif()
+  endforeach()
+  target_compile_definitions(test_firmware PRIVATE
+    RESOTHERM_HOST_CC="${RESOTHERM_HOST_CC}"
+    RESOTHERM_ARM_CC="${RESOTHERM_ARM_CC}"
+    RESOTHERM_ARM_OBJDUMP="${RESOTHERM_ARM_OBJDUMP}"
+    RESOTHERM_ARM_SIZE="${RESOTHERM_ARM_SIZE}"
+    RESOTHERM_QEMU_ARM="${RESOTHERM_QEMU_ARM}"
+    RESOTHERM_FIRMWARE_TARGET_DIR="${CMAKE_CURRENT_SOURCE_DIR}/firmware/target")
+  target_compile_options(test_firmware PRIVATE -ffp-contract=off)
+endif()
 
 add_subdirectory(package)
