@@ -281,7 +281,7 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   if (!calib::time_unit(args.time_unit)) throw RequestError("--time-unit: expected s, ms or us, got '" + args.time_unit + "'");
   if (!calib::freq_unit(args.freq_unit)) throw RequestError("--freq-unit: expected Hz or kHz, got '" + args.freq_unit + "'");
   if (!calib::temp_unit(args.temp_unit)) throw RequestError("--temp-unit: expected C or K, got '" + args.temp_unit + "'");
-  if (!args.rate_unit.empty() && !calib::rate_unit(args.rate_unit))
+  if (!args.rate_unit.empty() && core::rate_unit_from_suffix(args.rate_unit) == core::RateUnit::unknown)
     throw RequestError("--rate-unit: expected dph, dps, radps or mdps, got '" + args.rate_unit + "'");
   if (args.method != "auto" && args.method != "plateaus" && args.method != "ramp")
     throw RequestError("--method: expected auto, plateaus or ramp, got '" + args.method + "'");
@@ -289,7 +289,7 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   if (freq_cols.size() != 1 && freq_cols.size() != rate_cols.size())
     throw RequestError("--freq-col: give one frequency column for all axes or one per --rate-col (" +
                         std::to_string(rate_cols.size()) + ")");
-  const std::string rate_unit = !args.rate_unit.empty() ? calib::rate_unit(args.rate_unit)->label
+  const std::string rate_unit = !args.rate_unit.empty() ? std::string(core::symbol(core::rate_unit_from_suffix(args.rate_unit)))
                                                         : rate_unit_from_column(rate_cols.front());
 
   // One pass over one reader (stdin works too); its header decides the mode:

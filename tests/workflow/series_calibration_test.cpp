@@ -321,9 +321,7 @@ TEST(LogUnits, ConvertToTheBaseUnits) {
   EXPECT_DOUBLE_EQ(k[0], 0.0);
   EXPECT_NEAR(k[1], 26.85, 1e-12);
   EXPECT_DOUBLE_EQ(calib::freq_unit("kHz")->scale, 1e3);
-  EXPECT_EQ(calib::rate_unit("dps")->label, "°/s");
-  EXPECT_NEAR(calib::rate_unit("radps")->to_dph, 206264.806, 1e-3);  // 3600·180/π
-  EXPECT_FALSE(calib::rate_unit("rpm").has_value());
+  // The rate units are core/rate_unit.hpp's (tests/core/rate_unit_test.cpp).
   EXPECT_FALSE(calib::time_unit("min").has_value());
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// Units of a log's columns (issue 10: --time-unit, --freq-unit, --temp-unit,
-// --rate-unit), so that logs need no editing. Each converts a column in place
+// Units of a log's columns (issue 10: --time-unit, --freq-unit, --temp-unit;
+// the rate units are core/rate_unit.hpp's), so that logs need no editing. Each converts a column in place
 // to the unit calibration works in (s, Hz, °C) or names the rate unit the
 // model records; the rate itself stays in the log's unit (the model's
 // coefficients are in that unit, and "units.rate" says which).
@@ -36,21 +36,6 @@ inline std::optional<LinearUnit> temp_unit(std::string_view u) {
   if (u == "K") return LinearUnit{1.0, -273.15};
   return std::nullopt;
 }
-// dph | dps | radps | mdps: the label the model and summaries print, and the
-// factor to °/h (for comparisons across units; the fit does not convert).
-struct RateUnit {
-  std::string label;      // "°/h", "°/s", "rad/s", "m°/s"
-  double to_dph = 1.0;    // value·to_dph = °/h
-};
-inline std::optional<RateUnit> rate_unit(std::string_view u) {
-  constexpr double pi = 3.14159265358979323846;
-  if (u == "dph") return RateUnit{"°/h", 1.0};
-  if (u == "dps") return RateUnit{"°/s", 3600.0};
-  if (u == "radps") return RateUnit{"rad/s", 3600.0 * 180.0 / pi};
-  if (u == "mdps") return RateUnit{"m°/s", 3.6};
-  return std::nullopt;
-}
-
 inline void convert(std::span<double> column, const LinearUnit& u) noexcept {
   if (u.scale == 1.0 && u.offset == 0.0) return;
   for (double& v : column) v = v * u.scale + u.offset;
