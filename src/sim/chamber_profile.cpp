@@ -31,7 +31,7 @@ const char* ChamberProfile::problem() const noexcept {
 }
 
 ChamberProfile stepped_profile(double start_c, const std::vector<double>& setpoints_c, double ramp_c_per_min,
-                               double soak_s, std::vector<Plateau>* plateaus) {
+                               double soak_s, std::vector<Soak>* plateaus) {
   std::vector<ProfilePoint> points{{0.0, start_c}};
   double t = 0.0, temp = start_c;
   for (double sp : setpoints_c) {

@@ -213,7 +213,7 @@ Scenario with_profile(Scenario base, ChamberProfile profile, std::string profile
 std::vector<ScenarioParameter> describe(const Scenario& s) {
   const GyroParameters& g = s.gyro;
   const GyroTruth truth = derive_truth(g);
-  const NoiseParameters& n = g.noise;
+  const NoiseSettings& n = g.noise;
   std::vector<ScenarioParameter> p{
       {"duration_s", s.duration_s, "s", s.name.rfind("paper", 0) == 0 ? "paper" : "assumed"},
       {"rate_hz", s.rate_hz, "Hz", "assumed"},

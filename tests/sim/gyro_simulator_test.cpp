@@ -67,7 +67,7 @@ TEST(GyroSimulator, PaperPlateausSettleAsTheTwoLagsPredict) {
   std::size_t p = 0;
   double previous_c = s.chamber.temperature_c(0.0);
   while (sim.next(x) && p < s.plateaus.size()) {
-    const Plateau& pl = s.plateaus[p];
+    const Soak& pl = s.plateaus[p];
     if (x.time_s + 0.5 >= pl.end_s) {
       const double step = pl.setpoint_c - previous_c;
       if (step == 0.0) {  // the log starts soaked at the first setpoint

@@ -49,7 +49,7 @@ TEST(Issue10Scenarios, TwoStageLagOfTheRampIsTheSumOfTheTimeConstants) {
 TEST(Issue10Scenarios, RateTableScaleFactorAndReferenceColumn) {
   Scenario s = *find_scenario("rate-table");
   s.duration_s = 1200.0;
-  s.gyro.noise = NoiseParameters{};
+  s.gyro.noise = NoiseSettings{};
   const SimTable t = simulate_table(s, 3);
   const auto ref = t.column("ref_rate_dph"), rate = t.column("rate_dph"), bias = t.column("true_bias_dph");
   const auto sf = t.column("true_scale_factor_ppm"), T = t.column("resonator_temp_c");

@@ -11,7 +11,7 @@ struct ProfilePoint {
 };
 
 // A soak plateau of a stepped profile: the setpoint and the time it is held.
-struct Plateau {
+struct Soak {
   double setpoint_c = 0.0;
   double start_s = 0.0;  // the chamber reaches the setpoint
   double end_s = 0.0;    // the chamber leaves it
@@ -38,6 +38,6 @@ class ChamberProfile {
 // setpoint in turn and hold it for soak_s (the seed paper §3.1: −10…50 °C
 // every 10 °C, 1.5 h each). The plateaus are returned through `plateaus`.
 ChamberProfile stepped_profile(double start_c, const std::vector<double>& setpoints_c,
-                               double ramp_c_per_min, double soak_s, std::vector<Plateau>* plateaus = nullptr);
+                               double ramp_c_per_min, double soak_s, std::vector<Soak>* plateaus = nullptr);
 
 }  // namespace resotherm::sim

@@ -15,7 +15,7 @@
 namespace resotherm::sim {
 
 // Random processes and readout of one gyro. Rates in °/h.
-struct NoiseParameters {
+struct NoiseSettings {
   double arw_deg_rt_h = 0.04;              // angle random walk N, °/√h
   BiasInstabilityParameters bias_instability{};
   double rrw_dph_rt_h = 0.1;               // rate random walk K, °/h/√h
@@ -47,7 +47,7 @@ struct GyroParameters {
   std::array<double, 3> bias_coefficients_dph{1469.5, -36.92, -0.25};  // eq. (19): c0, c1, c2
   double input_rate_dph = 0.0;   // true rotation rate (static tests: 0)
   ThermalParameters thermal{};
-  NoiseParameters noise{};
+  NoiseSettings noise{};
   // Issue 10 (all off by default, so the round-1 scenarios are unchanged):
   // a bias term proportional to the resonator's rate of temperature change,
   // g·dT/dt (a thermal gradient across it), °/h per °C/min. For the lag
@@ -74,7 +74,7 @@ struct Scenario {
   double duration_s = 0.0;
   double rate_hz = 10.0;           // samples per second
   ChamberProfile chamber;
-  std::vector<Plateau> plateaus;   // nominal soak plateaus, if the profile is stepped
+  std::vector<Soak> plateaus;   // nominal soak plateaus, if the profile is stepped
   bool start_warm = true;          // start in thermal equilibrium, drive already on
   GyroParameters gyro{};
   // Issue 10 extensions; their defaults leave a scenario as in round 1.
