@@ -252,8 +252,8 @@ Figure time_series_figure(const TimeSeriesFigureInput& in) {
   Figure fig;
   fig.name = "run";
   fig.caption = "The run before and after compensation: raw samples as min/max bands, τ = " + tau_text(in.tau_s) +
-                " averages as lines; below, the temperature.";
-  fig.height_px = 560;
+                " averages as lines; in the middle, the compensated averages on their own scale; below, the "
+                "temperature.";
   Range t;
   t.add(in.raw.x);
   t.add(in.compensated.x);
@@ -301,25 +301,68 @@ Figure time_series_figure(const TimeSeriesFigureInput& in) {
     bottom.push_back(q(data_file_name(fig.name, name)) + " using 1:2 with lines " + style + " lc rgb '" +
                      palette[(i + 1) % palette.size()] + "' title " + q(in.temperatures[i].label));
   }
+  // The compensated τ-averages on their own axis, scaled to them: on the raw
+  // rate's axis (hundreds of °/h) the drift left after compensation (the
+  // paper's ~1 °/h) is a flat line. The sample band is left to the panel
+  // above, where it fits; here it would only be clipped.
+  Range comp;
+  comp.add(in.compensated_averages.y);
+  std::string comp_clause;
+  if (!comp.empty())
+    comp_clause = q(data_file_name(fig.name, "comp_avg")) + " using 1:2 with lines lw 2 lc rgb '" + colour_comp +
+                  "' title " + q("compensated, " + avg + " (own scale)");
+  const int panels = 1 + (comp_clause.empty() ? 0 : 1) + (bottom.empty() ? 0 : 1);
+  fig.height_px = panels == 3 ? 760 : (panels == 2 ? 560 : 450);
+  const std::string rate_label = q("Rate (" + in.rate_unit + ")");
+  const std::string time_label = q("Time (" + axis.unit + ")");
   std::string s = preamble();
   s += "set xrange " + shown.gnuplot(0.0) + "\n";
-  if (bottom.empty()) {
+  if (panels == 1) {
     s += "set title 'Rate before and after compensation'\n";
-    s += "set xlabel " + q("Time (" + axis.unit + ")") + "\nset ylabel " + q("Rate (" + in.rate_unit + ")") + "\n";
+    s += "set xlabel " + time_label + "\nset ylabel " + rate_label + "\n";
     s += "set key top right\n" + key_headroom(top.size(), 0.75 * fig.height_px) + join_plot(top);
-  } else {
-    s += "set multiplot\n";
-    s += upper_panel;
-    s += "set title 'Rate before and after compensation'\n";
-    s += "set ylabel " + q("Rate (" + in.rate_unit + ")") + "\nset format x ''\nset key top right\n";
-    s += key_headroom(top.size(), 0.48 * fig.height_px) + join_plot(top);
-    s += "unset title\n";
-    s += lower_panel;
-    s += "set format x '%g'\nset xlabel " + q("Time (" + axis.unit + ")") +
-         "\nset ylabel 'Temperature (°C)'\nset key top right\n";
-    s += key_headroom(bottom.size(), 0.25 * fig.height_px) + join_plot(bottom);
-    s += "unset multiplot\n";
+    fig.body = s;
+    return fig;
   }
+  // Panels stacked from the top of the canvas, each `height` of it, sharing x.
+  const double top_margin = 0.94, bottom_margin = 0.1, gap = panels == 3 ? 0.055 : 0.07;
+  const double height = (top_margin - bottom_margin - gap * (panels - 1)) / panels;
+  int panel = 0;
+  // The next panel's margins; the last one carries the time labels.
+  auto place = [&] {
+    const double panel_top = top_margin - panel * (height + gap);
+    ++panel;
+    return "set tmargin at screen " + num(std::round(panel_top * 1000) / 1000) + "\nset bmargin at screen " +
+           num(std::round((panel_top - height) * 1000) / 1000) + "\n" +
+           (panel == panels ? "set format x '%g'\nset xlabel " + time_label + "\n"
+                            : std::string("set format x ''\nunset xlabel\n"));
+  };
+  const double panel_px = height * fig.height_px;
+  s += "set multiplot\nset lmargin at screen 0.13\nset rmargin at screen 0.97\n";
+  s += place();
+  s += "set title 'Rate before and after compensation'\n";
+  s += "set ylabel " + rate_label + "\nset key top right\n";
+  s += key_headroom(top.size(), panel_px) + join_plot(top);
+  s += "unset title\n";
+  if (!comp_clause.empty()) {
+    // τ-averages padded by a quarter of their spread each side, plus room
+    // at the top for the key: the spread fills over a third of the axis.
+    const double span = comp.hi > comp.lo ? comp.hi - comp.lo : std::max(1.0, std::abs(comp.lo) * 0.01);
+    const double key_fraction = std::min(0.4, (22.0 + 12.0) / panel_px);
+    const double lo = comp.lo - 0.25 * span;
+    const double hi = lo + 1.5 * span / (1.0 - key_fraction);
+    s += place();
+    s += "set ylabel " + q("Compensated (" + in.rate_unit + ")") + "\nset key top right\nset offsets 0, 0, 0, 0\n";
+    s += "set yrange [" + num(lo) + ":" + num(hi) + "]  # compensated panel\n";
+    s += join_plot({comp_clause});
+    s += "set autoscale y\n";
+  }
+  if (!bottom.empty()) {
+    s += place();
+    s += "set ylabel 'Temperature (°C)'\nset key top right\n";
+    s += key_headroom(bottom.size(), panel_px) + join_plot(bottom);
+  }
+  s += "unset multiplot\n";
   fig.body = s;
   return fig;
 }
@@ -342,7 +385,6 @@ Figure deviation_figure(const DeviationFigureInput& in) {
   fig.name = "adev";
   fig.caption = "The " + in.statistic + " before and after compensation with confidence bands, and the noise "
                 "parameters where they were read (IEEE Std 952 Annex C).";
-  fig.height_px = 600;
   Range x, y;
   std::vector<std::string> bands, lines, slopes;
   for (std::size_t i = 0; i < in.curves.size(); ++i) {
@@ -390,12 +432,24 @@ Figure deviation_figure(const DeviationFigureInput& in) {
   s += "set grid noxtics nomxtics noytics nomytics\nset grid xtics ytics lc rgb '#cccccc' lw 1 dt 1\n";
   s += "set lmargin 11\nset rmargin 4\n";
   s += "set title " + q("Stability: " + in.statistic) + "\n";
+  // Below the axes (curves run to every corner of a deviation plot), two
+  // entries a row (before | after), placed at fixed pixels under the x
+  // label so that neither covers the other: key rows of ~18 px, the tic
+  // labels and the x label ~62 px above the key.
   s += "set xlabel 'Averaging time τ (s)'\nset ylabel " + q("σ(τ) (" + in.rate_unit + ")") + "\n";
-  // Below the axes: curves run to every corner of a deviation plot.
-  s += "set key outside below center maxrows 4 width 2\nset bmargin 9\n";
   std::vector<std::string> all = bands;
   all.insert(all.end(), lines.begin(), lines.end());
   all.insert(all.end(), slopes.begin(), slopes.end());
+  std::size_t entries = 0;
+  for (const auto& clause : all) entries += clause.find(" notitle") == std::string::npos;
+  const std::size_t rows = std::max<std::size_t>(1, (entries + 1) / 2);
+  const double key_px = 18.5 * static_cast<double>(rows) + 10.0;
+  const double key_bottom_px = 12.0, plot_bottom_px = key_bottom_px + key_px + 62.0;
+  fig.height_px = static_cast<int>(std::lround(450.0 + plot_bottom_px));
+  const double h = fig.height_px;
+  s += "set bmargin at screen " + num(std::round(plot_bottom_px / h * 1000) / 1000) + "\n";
+  s += "set key at screen 0.5, screen " + num(std::round((key_bottom_px + key_px / 2) / h * 1000) / 1000) +
+       " center center horizontal maxcols 2 maxrows " + std::to_string(rows) + " width -4\n";
   s += join_plot(all);
   fig.body = s;
   return fig;

@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <regex>
 
 #include "support/cli.hpp"
+#include "support/svg_text.hpp"
 
 using namespace resotherm::report;
 using resotherm::test::read_file;
@@ -135,4 +138,111 @@ TEST(TimeAxis, ChoosesSecondsMinutesOrHoursBySpan) {
   EXPECT_EQ(choose_time_axis(3600).unit, "min");
   EXPECT_EQ(choose_time_axis(6 * 3600).unit, "h");
   EXPECT_EQ(choose_time_axis(6 * 3600).divisor, 3600.0);
+}
+
+namespace {
+
+// The demo's shape: a raw rate of ~627 °/h swinging by tens of °/h with the
+// temperature, compensated to a ~1 °/h drift, 6 h at 1 Hz.
+TimeSeriesFigureInput paper_like_run() {
+  std::vector<double> t, raw, comp, temp;
+  for (int i = 0; i < 21600; ++i) {
+    t.push_back(i);
+    const double drift = std::sin(2 * M_PI * i / 21600.0);
+    raw.push_back(627 + 40 * drift + 5 * std::sin(i * 1.7));
+    comp.push_back(0.8 * drift + 5 * std::sin(i * 1.7));
+    temp.push_back(25 + 3 * drift);
+  }
+  TimeSeriesFigureInput in;
+  in.raw = min_max_envelope(t, raw, 2000);
+  in.compensated = min_max_envelope(t, comp, 2000);
+  in.raw_averages = block_averages(t, raw, 10);
+  in.compensated_averages = block_averages(t, comp, 10);
+  in.temperatures.push_back({"T̂ from the resonance frequency", block_averages(t, temp, 10)});
+  in.tau_s = 10;
+  return in;
+}
+
+}  // namespace
+
+TEST(TimeSeriesFigure, TheCompensatedAveragesHaveTheirOwnAxisAndFillAThirdOfIt) {
+  const TimeSeriesFigureInput in = paper_like_run();
+  const Figure f = time_series_figure(in);
+  // The compensated panel's y range, and the τ-averages it shows.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(f.body, m, std::regex(R"(set yrange \[([-0-9.e+]+):([-0-9.e+]+)\]  # compensated panel\n(plot [^\n]*))")))
+      << "no compensated panel in:\n" << f.body;
+  const double lo = std::stod(m[1]), hi = std::stod(m[2]);
+  EXPECT_NE(m[3].str().find("run_comp_avg.dat"), std::string::npos) << m[3];
+  const auto& y = in.compensated_averages.y;
+  const auto [min, max] = std::minmax_element(y.begin(), y.end());
+  ASSERT_GT(hi, lo);
+  EXPECT_LE(hi, 10.0) << "the compensated panel is not on the raw rate's scale";
+  EXPECT_GE((*max - *min) / (hi - lo), 1.0 / 3.0) << "spread " << *max - *min << " on an axis of " << hi - lo;
+  EXPECT_LE(lo, *min);
+  EXPECT_GE(hi, *max);
+  const std::string svg = render_one(f);
+  EXPECT_TRUE(has(svg, "Compensated (°/h)"));
+  EXPECT_TRUE(keyed(svg, "compensated, τ = 10 s averages (own scale)"));
+}
+
+// Keys sit where no title, axis label or tic label is (approximate text
+// boxes from the SVG's text positions, font size and length).
+TEST(FigureKeys, NeverCoverALabelInAnyFigureKind) {
+  using resotherm::test::key_label_overlaps;
+  using resotherm::test::svg_text_boxes;
+  std::vector<Figure> figures;
+  {
+    ThermometerFigureInput in{0.0536, 3837.47, {}, {}, {}, {}};
+    for (int t = -10; t <= 50; t += 10) {
+      in.plateau_temp_c.push_back(t);
+      in.plateau_freq_hz.push_back(3837.47 + 0.0536 * t);
+      in.log_temp_c.push_back(t + 0.3);
+      in.log_freq_hz.push_back(3837.47 + 0.0536 * t + 0.001);
+    }
+    figures.push_back(thermometer_figure(in));
+    BiasFigureInput b;
+    b.coefficients = {1469.5, -36.92, -0.25};
+    b.range_min_c = -10;
+    b.range_max_c = 50;
+    b.plateau_temp_c = in.plateau_temp_c;
+    for (double t : b.plateau_temp_c) b.plateau_bias.push_back(1469.5 - 36.92 * t - 0.25 * t * t);
+    b.log_temp_c = b.plateau_temp_c;
+    b.log_bias = b.plateau_bias;
+    figures.push_back(bias_figure(b));
+  }
+  figures.push_back(time_series_figure(paper_like_run()));
+  {
+    // The demo's Allan figure: two curves with bands and four slope lines.
+    DeviationFigureInput in;
+    std::vector<double> tau, dev, lo, hi;
+    for (double t = 1; t <= 4096; t *= 2) {
+      tau.push_back(t);
+      dev.push_back(5 / std::sqrt(t) + 0.01 * t);
+      lo.push_back(0.9 * dev.back());
+      hi.push_back(1.1 * dev.back());
+    }
+    in.curves.push_back({"before compensation", tau, dev, lo, hi});
+    in.curves.push_back({"after compensation", tau, dev, lo, hi});
+    in.slopes.push_back({"after: N, slope −1/2 (read at τ = 1 s)", {1, 64}, {5, 5 / 8.0}, 1.0, 5.0});
+    in.slopes.push_back({"after: B, flat floor 0.664·B", {64, 512}, {0.5, 0.5}, 0, 0});
+    in.slopes.push_back({"after: K, slope +1/2 (read at τ = 3 s)", {512, 4096}, {1, 2.8}, 0, 0});
+    in.slopes.push_back({"after: R, slope +1", {1024, 4096}, {10, 40}, 0, 0});
+    figures.push_back(deviation_figure(in));
+    Series a{{0, 3600, 7200}, {1, 2, 3}}, c{{0, 3600, 7200}, {2, 3, 1}}, ideal{{0, 3600, 7200}, {1, 1, 1}};
+    figures.push_back(comparison_figure({{{"sensorless (resonance frequency)", a}, {"case sensor", c},
+                                          {"ideal (true bias removed)", ideal}},
+                                         2, 10.0, "°/h"}));
+  }
+  for (const auto& f : figures) {
+    const std::string svg = render_one(f);
+    const auto boxes = svg_text_boxes(svg);
+    const auto keys = std::count_if(boxes.begin(), boxes.end(), [](const auto& b) { return b.in_key; });
+    EXPECT_GE(keys, 2) << f.name << ": key entries not found in the SVG";
+    EXPECT_GE(boxes.size() - keys, 4u) << f.name << ": axis labels not found in the SVG";
+    for (const auto& hit : key_label_overlaps(svg)) ADD_FAILURE() << f.name << ": " << hit;
+    for (const auto& b : boxes)
+      EXPECT_TRUE(b.x0 >= 0 && b.x1 <= f.width_px && b.y0 >= 0 && b.y1 <= f.height_px)
+          << f.name << ": '" << b.text << "' outside the canvas";
+  }
 }
