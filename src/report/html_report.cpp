@@ -60,22 +60,42 @@ namespace {
 
 constexpr const char* style = R"(
 body { font-family: system-ui, 'DejaVu Sans', sans-serif; color: #1a1a1a; margin: 0 auto; max-width: 1060px;
-       padding: 1.5em 2em 4em; line-height: 1.45; }
+       padding: 1.5em 2em 4em; line-height: 1.45; overflow-wrap: anywhere; }
 h1 { font-size: 1.7em; margin-bottom: 0.1em; }
 h2 { font-size: 1.3em; border-bottom: 1px solid #ccc; padding-bottom: 0.2em; margin-top: 1.8em; }
 .subtitle { color: #555; margin-top: 0; }
+dl.facts { display: grid; grid-template-columns: max-content 1fr; gap: 0.1em 1em; margin: 0.6em 0; font-size: 0.92em; }
+dl.facts dt { color: #555; }
+dl.facts dd { margin: 0; font-family: 'DejaVu Sans Mono', monospace; font-size: 0.95em; }
 figure { margin: 1.2em 0; }
-figure img { width: 100%; max-width: 1000px; height: auto; border: 1px solid #ddd; display: block; }
+figure img { width: 100%; max-width: 100%; height: auto; border: 1px solid #ddd; display: block; }
 figcaption { font-size: 0.92em; color: #333; margin-top: 0.3em; }
 figcaption .files { color: #666; font-family: 'DejaVu Sans Mono', monospace; font-size: 0.9em; }
-table { border-collapse: collapse; margin: 0.8em 0 0.3em; font-variant-numeric: tabular-nums; }
+a { color: #1f5fa8; }
+.table-wrap { overflow-x: auto; max-width: 100%; margin: 0.8em 0 0.3em; }
+table { border-collapse: collapse; font-variant-numeric: tabular-nums; overflow-wrap: normal; }
 caption { text-align: left; font-weight: 600; padding-bottom: 0.3em; }
 th, td { border: 1px solid #ccc; padding: 0.25em 0.7em; text-align: left; }
-td.num { text-align: right; }
+td.num { text-align: right; white-space: nowrap; }
 th { background: #f2f4f7; }
 .note { font-size: 0.9em; color: #444; margin-top: 0.2em; }
-pre { background: #f6f8fa; border: 1px solid #ddd; padding: 0.8em; overflow-x: auto; font-size: 0.88em; }
+pre { background: #f6f8fa; border: 1px solid #ddd; padding: 0.8em; overflow-x: auto; font-size: 0.88em; overflow-wrap: normal; }
 footer { margin-top: 3em; color: #666; font-size: 0.85em; }
+@media (max-width: 600px) {
+  body { padding: 0.8em 0.7em 3em; font-size: 16px; }
+  h1 { font-size: 1.4em; }
+  th, td { padding: 0.2em 0.45em; }
+}
+@page { size: A4; margin: 15mm 14mm; }
+@media print {
+  body { max-width: none; padding: 0; font-size: 10pt; color: #000; }
+  h2 { break-after: avoid; page-break-after: avoid; }
+  figure, .table-wrap, tr { break-inside: avoid; page-break-inside: avoid; }
+  figure img { max-height: 24cm; width: auto; max-width: 100%; border: none; }
+  .table-wrap { overflow: visible; }
+  pre { white-space: pre-wrap; font-size: 7.5pt; }
+  a { color: inherit; text-decoration: none; }
+}
 )";
 
 // Marks each figure once it has decoded: data-loaded="yes", its natural
@@ -104,6 +124,10 @@ window.addEventListener('load', function () {
   imgs.forEach(function (img) { markFigure(img); if (img.dataset.loaded === 'yes') ok++; });
   document.body.dataset.figures = imgs.length;
   document.body.dataset.figuresLoaded = ok;
+  // The page's width as laid out, against the window's (a page wider than
+  // its window scrolls sideways).
+  document.body.dataset.scrollWidth = document.documentElement.scrollWidth;
+  document.body.dataset.windowWidth = window.innerWidth;
 });
 )";
 
@@ -123,7 +147,8 @@ bool looks_numeric(const std::string& cell) {
 }
 
 void render_table(std::string& out, const Table& t) {
-  out += "<table>\n";
+  // In its own box: a table wider than a narrow window scrolls there, not the page.
+  out += "<div class=\"table-wrap\"><table>\n";
   if (!t.caption.empty()) out += "<caption>" + html_escape(t.caption) + "</caption>\n";
   out += "<tr>";
   for (const auto& h : t.header) out += "<th>" + html_escape(h) + "</th>";
@@ -134,17 +159,23 @@ void render_table(std::string& out, const Table& t) {
       out += (looks_numeric(cell) ? "<td class=\"num\">" : "<td>") + html_escape(cell) + "</td>";
     out += "</tr>\n";
   }
-  out += "</table>\n";
+  out += "</table></div>\n";
   if (!t.note.empty()) out += "<p class=\"note\">" + html_escape(t.note) + "</p>\n";
+}
+
+std::string link(const std::string& href, const std::string& text) {
+  return "<a href=\"" + html_escape(href) + "\">" + html_escape(text) + "</a>";
 }
 
 void render_figure(std::string& out, const FigureEntry& f, const fs::path& dir) {
   const std::string svg = read_svg(dir / f.svg_file);
-  out += "<figure>\n<img class=\"figure\" alt=\"" + html_escape(f.caption) + "\" src=\"data:image/svg+xml;base64," +
-         base64(svg) + "\">\n<figcaption>" + html_escape(f.caption);
-  out += "<br><span class=\"files\">" + html_escape(f.svg_file);
-  if (!f.script_file.empty()) out += " · restyle: " + html_escape(f.script_file);
-  for (const auto& d : f.data_files) out += " · " + html_escape(d);
+  // Inlined, so the page stands alone; a tap opens the SVG beside it full size.
+  out += "<figure>\n<a href=\"" + html_escape(f.svg_file) + "\"><img class=\"figure\" alt=\"" +
+         html_escape(f.caption) + "\" src=\"data:image/svg+xml;base64," + base64(svg) + "\"></a>\n<figcaption>" +
+         html_escape(f.caption);
+  out += "<br><span class=\"files\">" + link(f.svg_file, f.svg_file);
+  if (!f.script_file.empty()) out += " · restyle: " + link(f.script_file, f.script_file);
+  for (const auto& d : f.data_files) out += " · " + link(d, d);
   out += "</span></figcaption>\n</figure>\n";
 }
 
@@ -157,6 +188,15 @@ std::string render_html(const HtmlReport& report, const fs::path& dir) {
   out += "<title>" + html_escape(report.title) + "</title>\n<style>" + style + "</style>\n</head>\n<body>\n";
   out += "<h1>" + html_escape(report.title) + "</h1>\n";
   if (!report.subtitle.empty()) out += "<p class=\"subtitle\">" + html_escape(report.subtitle) + "</p>\n";
+  if (!report.facts.empty() || !report.files.empty()) {
+    out += "<dl class=\"facts\">\n";
+    for (const auto& [label, value] : report.facts)
+      out += "<dt>" + html_escape(label) + "</dt><dd>" + html_escape(value) + "</dd>\n";
+    for (const auto& f : report.files)
+      out += "<dt>" + html_escape(f.label) + "</dt><dd>" + (f.href.empty() ? html_escape(f.text) : link(f.href, f.text)) +
+             "</dd>\n";
+    out += "</dl>\n";
+  }
   for (const auto& section : report.sections) {
     out += "<h2>" + html_escape(section.heading) + "</h2>\n";
     for (const auto& p : section.paragraphs) out += "<p>" + html_escape(p) + "</p>\n";

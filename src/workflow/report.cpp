@@ -4,7 +4,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <iterator>
 #include <optional>
 
 #include "resotherm/analysis/allan_deviation.hpp"
@@ -412,6 +414,53 @@ report::Table noise_table(const analysis::NoiseParameters& before, const analysi
   return t;
 }
 
+// A URL path: unreserved characters and '/' as they are, the rest %XX.
+std::string url_path(const std::string& path) {
+  std::string out;
+  for (unsigned char c : path) {
+    if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~' || c == '/') out += static_cast<char>(c);
+    else out += fmt::format("%{:02X}", c);
+  }
+  return out;
+}
+
+// The relative href from DIR to `file` when the file is beside the report
+// (in DIR, below it, or in the folder that holds DIR), else empty: a link
+// that leaves the report's folder would break when the folder is sent on.
+std::string href_beside(const fs::path& out_dir, const std::string& file) {
+  if (file.empty() || file == "-") return "";
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return "";
+  const fs::path f = fs::weakly_canonical(fs::absolute(file), ec);
+  if (ec) return "";
+  const fs::path d = fs::weakly_canonical(fs::absolute(out_dir), ec);
+  if (ec) return "";
+  const fs::path rel = f.lexically_relative(d);
+  if (rel.empty()) return "";
+  int ups = 0;
+  for (const auto& part : rel) ups += part == "..";
+  if (ups > 1 || (ups == 1 && std::distance(rel.begin(), rel.end()) != 2)) return "";
+  return url_path(rel.generic_string());
+}
+
+// The header: where the model came from (model::Provenance, where recorded).
+std::vector<std::pair<std::string, std::string>> provenance_facts(const model::GyroModel& m) {
+  const model::Provenance& p = m.provenance;
+  std::vector<std::pair<std::string, std::string>> facts;
+  auto add = [&](const char* label, const std::string& value) {
+    if (!value.empty()) facts.emplace_back(label, value);
+  };
+  add("unit", p.unit_id);
+  add("calibrated", p.date);
+  add("calibrated by", p.resotherm_version.empty() ? p.made_by
+                       : p.made_by.empty()          ? "resotherm " + p.resotherm_version
+                                                    : p.made_by + " (resotherm " + p.resotherm_version + ")");
+  add("method", m.method);
+  add("calibration input", p.input.empty() ? "" : p.input + (p.rows ? fmt::format(" ({} rows)", p.rows) : ""));
+  add("input SHA-256", p.input_sha256);
+  return facts;
+}
+
 }  // namespace
 
 ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
@@ -521,7 +570,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
       }
     }
     st.note = "Bias: mean of all samples. Bias stability: 1σ (n−1) of the means of non-overlapping τ windows "
-              "(GJB 2426A style, design §5).";
+              "(GJB 2426A-2004 bias stability; seed paper Zheng et al. 2017, § 4).";
 
     // Allan deviation before and after, with χ² confidence bands and the
     // noise parameters of IEEE Std 952 Annex C.
@@ -601,6 +650,14 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
     sections.insert(sections.begin(), std::move(top));
   }
   html.sections = std::move(sections);
+  html.facts = provenance_facts(model);
+  html.facts.emplace_back("report by", std::string("resotherm ") + resotherm::version);
+  auto file_link = [&](const char* label, const std::string& path) {
+    if (!path.empty()) html.files.push_back({label, path, href_beside(out_dir, path)});
+  };
+  file_link("model", req.model_path);
+  file_link("chamber log", req.chamber_path);
+  file_link("run", req.run_path);
   html.subtitle = "Model " + (req.model_path.empty() ? std::string("from calibrate") : req.model_path) + (req.chamber_path.empty() ? "" : ", chamber log " + req.chamber_path) +
                   (req.run_path.empty() ? "" : ", run " + req.run_path);
 

@@ -14,7 +14,7 @@ TEST(CalibrateReport, WritesTheThermometerAndBiasFiguresWithThePlateausUsed) {
   const auto chamber = dir / "chamber.csv";
   ASSERT_EQ(run_resotherm("simulate --scenario paper-chamber --seed 1 --out '" + chamber.string() + "'").status, 0);
   const auto r = run_resotherm("calibrate --input '" + chamber.string() + "' --out '" + (dir / "model.json").string() +
-                               "' --report '" + (dir / "rep").string() + "'");
+                               "' --report '" + (dir / "rep").string() + "' --unit-id SN-0042");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("Report written to"), std::string::npos) << r.out;
   const std::string html = read_file(dir / "rep" / "index.html");
@@ -30,4 +30,11 @@ TEST(CalibrateReport, WritesTheThermometerAndBiasFiguresWithThePlateausUsed) {
   EXPECT_NE(html.find("7 soaked plateaus"), std::string::npos);
   EXPECT_NE(html.find("Fit quality"), std::string::npos);
   EXPECT_NE(html.find("resotherm calibrate --input"), std::string::npos);
+  // The header: the model's provenance, and links to the model and the log beside the report.
+  EXPECT_NE(html.find("<dt>unit</dt><dd>SN-0042</dd>"), std::string::npos);
+  EXPECT_NE(html.find("<dt>calibrated</dt><dd>20"), std::string::npos);
+  EXPECT_NE(html.find("<dt>calibrated by</dt><dd>resotherm "), std::string::npos);
+  EXPECT_NE(html.find("<dt>calibration input</dt>"), std::string::npos);
+  EXPECT_NE(html.find("<dt>model</dt><dd><a href=\"../model.json\">"), std::string::npos);
+  EXPECT_NE(html.find("<dt>chamber log</dt><dd><a href=\"../chamber.csv\">"), std::string::npos);
 }

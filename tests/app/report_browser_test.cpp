@@ -5,6 +5,9 @@
 // and its share of coloured (data) pixels. A missing chromium fails the test.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <vector>
+
 
 #include "support/cli.hpp"
 
@@ -30,6 +33,44 @@ BrowserRun open_in_chromium(const fs::path& html, const fs::path& png, const fs:
       "--disable-component-update --disable-sync --disable-extensions --hide-scrollbars --user-data-dir='" +
       profile.string() + "' --screenshot='" + png.string() + "' --window-size=1280,2400 --dump-dom 'file://" +
       fs::absolute(html).string() + "' >'" + dom.string() + "' 2>'" + (work / "chromium.err").string() + "'";
+  BrowserRun r;
+  const int raw = std::system(cmd.c_str());
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.dom = read_file(dom);
+  fs::remove_all(profile);
+  return r;
+}
+
+// Headless Chromium will not make its window narrower than 500 px, so the
+// page is laid out in iframes of the widths under test (media queries and
+// the viewport follow the iframe's width), inside a harness page that
+// copies each frame's layout width into its own DOM.
+BrowserRun open_at_widths(const fs::path& html, const std::vector<int>& widths, const fs::path& png,
+                          const fs::path& work) {
+  std::string frames, total;
+  int window = 20;
+  for (int w : widths) {
+    frames += "<iframe data-width=\"" + std::to_string(w) + "\" src=\"file://" + fs::absolute(html).string() +
+              "\" style=\"width:" + std::to_string(w) + "px;height:900px;border:0;margin-right:10px\"></iframe>";
+    window += w + 14;
+  }
+  write_file(work / "harness.html",
+             "<!DOCTYPE html><html><body style=\"margin:0;white-space:nowrap\">" + frames +
+                 "<script>document.querySelectorAll('iframe').forEach(function (f) {"
+                 "f.addEventListener('load', function () {"
+                 "var d = f.contentDocument, b = d.body.dataset;"
+                 "f.dataset.scrollWidth = d.documentElement.scrollWidth;"
+                 "f.dataset.innerWidth = f.contentWindow.innerWidth;"
+                 "f.dataset.figuresLoaded = b.figuresLoaded + '/' + b.figures; }); });</script></body></html>");
+  const fs::path profile = work / "chromium-profile";
+  fs::remove_all(profile);
+  const fs::path dom = work / "harness-dom.html";
+  const std::string cmd =
+      "chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking "
+      "--disable-component-update --disable-sync --disable-extensions --hide-scrollbars --allow-file-access-from-files "
+      "--user-data-dir='" + profile.string() + "' --screenshot='" + png.string() + "' --window-size=" +
+      std::to_string(window) + ",900 --dump-dom 'file://" + fs::absolute(work / "harness.html").string() + "' >'" +
+      dom.string() + "' 2>'" + (work / "chromium.err").string() + "'";
   BrowserRun r;
   const int raw = std::system(cmd.c_str());
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -99,4 +140,28 @@ TEST(ReportInBrowser, EveryFigureLoadsWithDataAndTheScreenshotIsTaken) {
   EXPECT_EQ(be32(16), 1280u);  // IHDR width
   EXPECT_EQ(be32(20), 2400u);  // IHDR height
   EXPECT_GT(shot.size(), 100'000u);
+}
+
+TEST(ReportInBrowser, ThePageIsNoWiderThanTheWindowAt400And1280Px) {
+  ASSERT_TRUE(chromium_installed()) << "chromium is not installed: run `make deps` (Debian package chromium)";
+  const auto dir = scratch_dir();
+  const auto out = dir / "demo";
+  const auto r = run_resotherm("demo --out '" + out.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  // Kept as the test's artefact: the page at 400 px beside the page at 1280 px.
+  const auto browser = open_at_widths(out / "index.html", {400, 1280}, dir / "report-400-1280.png", dir);
+  ASSERT_EQ(browser.status, 0) << read_file(dir / "chromium.err");
+  std::size_t frames = 0;
+  for (auto at = browser.dom.find("<iframe"); at != std::string::npos; at = browser.dom.find("<iframe", at + 1)) {
+    ++frames;
+    const std::string width = attribute(browser.dom, at, "data-width");
+    const std::string inner = attribute(browser.dom, at, "data-inner-width");
+    const std::string scroll = attribute(browser.dom, at, "data-scroll-width");
+    ASSERT_FALSE(scroll.empty()) << "frame " << width << " px: the page did not load";
+    EXPECT_EQ(inner, width) << "the frame is not the width under test";
+    EXPECT_LE(std::stoi(scroll), std::stoi(width)) << "at " << width << " px the page is " << scroll << " px wide";
+    EXPECT_EQ(attribute(browser.dom, at, "data-figures-loaded"), "5/5") << width << " px";
+    std::printf("[ width    ] window %s px: page %s px\n", width.c_str(), scroll.c_str());
+  }
+  EXPECT_EQ(frames, 2u);
 }

@@ -2,10 +2,13 @@
 // against the fixture's truth, and the contract for bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
 #include <regex>
 
 #include "report_fixture.hpp"
 #include "support/cli.hpp"
+#include "support/svg_text.hpp"
 
 using namespace resotherm::test;
 namespace fs = std::filesystem;
@@ -19,6 +22,40 @@ std::size_t count(const std::string& text, const std::string& part) {
   std::size_t n = 0;
   for (auto p = text.find(part); p != std::string::npos; p = text.find(part, p + 1)) ++n;
   return n;
+}
+// Every href="…" of the page, %XX decoded.
+std::vector<std::string> hrefs(const std::string& html) {
+  std::vector<std::string> out;
+  for (auto p = html.find("href=\""); p != std::string::npos; p = html.find("href=\"", p + 1)) {
+    const auto begin = p + 6;
+    const std::string raw = html.substr(begin, html.find('"', begin) - begin);
+    std::string decoded;
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+      if (raw[i] == '%' && i + 2 < raw.size()) {
+        decoded += static_cast<char>(std::stoi(raw.substr(i + 1, 2), nullptr, 16));
+        i += 2;
+      } else {
+        decoded += raw[i];
+      }
+    }
+    out.push_back(decoded);
+  }
+  return out;
+}
+// The rows of a .dat file, column `c`.
+std::vector<double> dat_column(const fs::path& path, std::size_t c) {
+  std::ifstream in(path);
+  std::vector<double> v;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream row(line);
+    double x = 0;
+    for (std::size_t i = 0; i <= c && row >> x; ++i) {
+    }
+    v.push_back(x);
+  }
+  return v;
 }
 }  // namespace
 
@@ -122,4 +159,48 @@ TEST(ReportCommand, UsageErrorsExitWithTwo) {
   const auto help = run_resotherm("report --help");
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("Example:"), std::string::npos);
+}
+
+TEST(ReportCommand, TheRunFigureGivesTheCompensatedAveragesAnAxisTheyFillAThirdOf) {
+  const auto dir = scratch_dir();
+  const auto f = write_fixture(dir);
+  const auto out = dir / "rep";
+  ASSERT_EQ(run_resotherm(report_args(f, out)).status, 0);
+  const std::string gp = read_file(out / "run.gp");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(gp, m, std::regex(R"(set yrange \[([-0-9.e+]+):([-0-9.e+]+)\]  # compensated panel\nplot 'run_comp_avg.dat')")))
+      << gp;
+  const double lo = std::stod(m[1]), hi = std::stod(m[2]);
+  const auto y = dat_column(out / "run_comp_avg.dat", 1);
+  ASSERT_GT(y.size(), 100u);
+  const auto [min, max] = std::minmax_element(y.begin(), y.end());
+  EXPECT_GE((*max - *min) / (hi - lo), 1.0 / 3.0) << "spread " << *max - *min << " on " << lo << "…" << hi;
+  EXPECT_TRUE(lo <= *min && *max <= hi);
+}
+
+TEST(ReportCommand, EveryLinkResolvesNoKeyCoversALabelAndOnlyPublicSourcesAreCited) {
+  const auto dir = scratch_dir();
+  const auto f = write_fixture(dir);
+  const auto out = dir / "rep";
+  ASSERT_EQ(run_resotherm(report_args(f, out)).status, 0);
+  const std::string html = read_file(out / "index.html");
+  const auto links = hrefs(html);
+  // The three inputs (one folder up), and each figure's SVG, script and data.
+  EXPECT_GE(links.size(), 3u + 5u * 3u);
+  for (const char* want : {"../model.json", "../chamber.csv", "../run.csv", "run.svg", "run.gp", "run_comp_avg.dat"})
+    EXPECT_NE(std::find(links.begin(), links.end(), want), links.end()) << want;
+  for (const auto& href : links) {
+    EXPECT_EQ(href.find(':'), std::string::npos) << "not a relative link: " << href;
+    EXPECT_TRUE(fs::is_regular_file(out / href)) << "broken link: " << href;
+  }
+  // A reader has the paper and the standards, not the project's design notes.
+  EXPECT_EQ(html.find("design §"), std::string::npos);
+  EXPECT_NE(html.find("GJB 2426A"), std::string::npos);
+  EXPECT_NE(html.find("IEEE Std 952"), std::string::npos);
+  EXPECT_NE(html.find("NIST SP 1065"), std::string::npos);
+  EXPECT_NE(html.find("<dt>report by</dt><dd>resotherm "), std::string::npos);
+  for (const char* name : {"thermometer", "bias", "run", "adev", "comparison"}) {
+    const std::string svg = read_file(out / (std::string(name) + ".svg"));
+    for (const auto& hit : key_label_overlaps(svg)) ADD_FAILURE() << name << ".svg: " << hit;
+  }
 }

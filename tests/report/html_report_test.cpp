@@ -73,3 +73,43 @@ TEST(HtmlReport, AMissingFigureFileIsADataError) {
   r.sections.push_back(s);
   EXPECT_THROW(render_html(r, dir), resotherm::io::DataError);
 }
+
+TEST(HtmlReport, TablesScrollInTheirOwnBoxFiguresScaleAndThePagePrintsOnA4) {
+  const auto dir = scratch_dir();
+  write_file(dir / "a.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\"><path d='M0,0 L1,1'/></svg>");
+  HtmlReport r;
+  Section s;
+  s.tables.push_back({"t1", {"a"}, {{"1"}}, ""});
+  s.tables.push_back({"t2", {"b"}, {{"2"}}, ""});
+  s.figures.push_back({"a.svg", "Allan deviation", "a.gp", {"a_curve1.dat"}});
+  r.sections.push_back(s);
+  const std::string html = render_html(r, dir);
+  // Every table inside a scrolling box.
+  std::size_t tables = 0, wrapped = 0;
+  for (auto p = html.find("<table>"); p != std::string::npos; p = html.find("<table>", p + 1)) {
+    ++tables;
+    wrapped += html.rfind("<div class=\"table-wrap\">", p) == p - 24;
+  }
+  EXPECT_EQ(tables, 2u);
+  EXPECT_EQ(wrapped, 2u);
+  EXPECT_TRUE(std::regex_search(html, std::regex(R"(\.table-wrap \{[^}]*overflow-x: auto)")));
+  EXPECT_TRUE(std::regex_search(html, std::regex(R"(figure img \{[^}]*max-width: 100%[^}]*height: auto)")));
+  EXPECT_NE(html.find("@media print"), std::string::npos);
+  EXPECT_NE(html.find("@page { size: A4"), std::string::npos);
+  // A tap on a figure opens its SVG; its script and data are links too.
+  EXPECT_NE(html.find("<a href=\"a.svg\"><img class=\"figure\""), std::string::npos);
+  EXPECT_NE(html.find("<a href=\"a.gp\">a.gp</a>"), std::string::npos);
+  EXPECT_NE(html.find("<a href=\"a_curve1.dat\">a_curve1.dat</a>"), std::string::npos);
+}
+
+TEST(HtmlReport, TheHeaderHoldsTheProvenanceAndLinksOnlyFilesBesideTheReport) {
+  const auto dir = scratch_dir();
+  HtmlReport r;
+  r.facts = {{"unit", "SN-0042"}, {"calibrated", "2026-12-15T10:00:00Z"}};
+  r.files = {{"model", "../model.json", "../model.json"}, {"run", "/elsewhere/run.csv", ""}};
+  const std::string html = render_html(r, dir);
+  EXPECT_NE(html.find("<dt>unit</dt><dd>SN-0042</dd>"), std::string::npos);
+  EXPECT_NE(html.find("<dt>calibrated</dt><dd>2026-12-15T10:00:00Z</dd>"), std::string::npos);
+  EXPECT_NE(html.find("<dt>model</dt><dd><a href=\"../model.json\">../model.json</a></dd>"), std::string::npos);
+  EXPECT_NE(html.find("<dt>run</dt><dd>/elsewhere/run.csv</dd>"), std::string::npos);
+}

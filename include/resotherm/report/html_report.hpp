@@ -5,6 +5,7 @@
 // reads). The SVGs, their data and gnuplot scripts stay beside it.
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace resotherm::report {
@@ -31,9 +32,21 @@ struct Section {
   std::string preformatted;             // e.g. the model JSON (empty: none)
 };
 
+// A file the report names: linked (relative href) when it is beside the
+// report, else named only.
+struct FileLink {
+  std::string label;  // "model", "chamber log", "run"
+  std::string text;   // the name shown
+  std::string href;   // relative to DIR (empty: not beside the report, no link)
+};
+
 struct HtmlReport {
   std::string title = "resotherm report";
   std::string subtitle;
+  // The header under the title: provenance (unit id, date, resotherm
+  // version, input and its SHA-256), label → value, in order.
+  std::vector<std::pair<std::string, std::string>> facts;
+  std::vector<FileLink> files;          // the inputs, in the header
   std::vector<Section> sections;
   std::vector<std::string> commands;    // shell commands that reproduce the report
   std::string generator;                // "resotherm 0.1.0"
