@@ -11,7 +11,7 @@ DEB_PACKAGES = g++ cmake make libeigen3-dev libcli11-dev nlohmann-json3-dev \
   libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox chromium \
   libfftw3-dev pkg-config libboost-dev
 
-.PHONY: all deps configure build test demo bench clean fuzz sanitize
+.PHONY: all deps configure build test demo bench clean fuzz fuzz-build fuzz-ci sanitize
 
 all: build
 
@@ -51,14 +51,34 @@ bench: build
 clean:
 	rm -rf $(BUILD)
 
-# Fuzz the parsers for FUZZ_SECONDS with libFuzzer (needs clang; not part of CI).
+# libFuzzer targets (clang, ASan + UBSan; see docs/fuzzing.md): the CSV
+# reader against the scanner, the model reader, the analysis entry points.
+# Each runs FUZZ_SECONDS from its seed corpus fuzz/corpus/<target>/ (new
+# inputs go to $(BUILD)/fuzz/corpus/<target>/). A crash, a sanitizer report
+# or a disagreement stops the run with a non-zero status and a crash-* file.
 FUZZ_SECONDS ?= 60
-fuzz:
-	mkdir -p $(BUILD)/fuzz/corpus
-	clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -Iinclude \
-	  fuzz/csv_reader_fuzz.cpp src/io/*.cpp -o $(BUILD)/fuzz/csv_reader_fuzz
-	printf 'time_s,freq_hz\n0,3837.47\n1,1e-3\n' > $(BUILD)/fuzz/corpus/seed.csv
-	$(BUILD)/fuzz/csv_reader_fuzz -max_total_time=$(FUZZ_SECONDS) -max_len=4096 $(BUILD)/fuzz/corpus
+FUZZ_TARGETS = csv_reader_fuzz model_reader_fuzz analysis_fuzz
+FUZZ_CXX = clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -Iinclude
+FUZZ_BIN = $(BUILD)/fuzz
+
+fuzz-build:
+	mkdir -p $(FUZZ_BIN)
+	$(FUZZ_CXX) fuzz/csv_reader_fuzz.cpp src/io/*.cpp -o $(FUZZ_BIN)/csv_reader_fuzz
+	$(FUZZ_CXX) fuzz/model_reader_fuzz.cpp src/io/*.cpp -o $(FUZZ_BIN)/model_reader_fuzz
+	$(FUZZ_CXX) -Iapps/resotherm -I/usr/include/eigen3 fuzz/analysis_fuzz.cpp src/analysis/*.cpp \
+	  apps/resotherm/adev_uncertainty.cpp -lfftw3 -lfmt -lpthread -o $(FUZZ_BIN)/analysis_fuzz
+
+fuzz: fuzz-build
+	@for t in $(FUZZ_TARGETS); do \
+	  mkdir -p $(FUZZ_BIN)/corpus/$$t; \
+	  echo "== $$t for $(FUZZ_SECONDS) s"; \
+	  (cd $(FUZZ_BIN) && ./$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 -print_final_stats=1 \
+	    corpus/$$t $(CURDIR)/fuzz/corpus/$$t) || exit 1; \
+	done
+
+# CI: every target for 30 s (about 2 minutes with the build).
+fuzz-ci:
+	$(MAKE) fuzz FUZZ_SECONDS=30
 
 # The test suite under AddressSanitizer and UndefinedBehaviorSanitizer.
 sanitize: deps

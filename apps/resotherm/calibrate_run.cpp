@@ -62,6 +62,10 @@ io::ColumnTable read_all(io::CsvReader& reader, const std::vector<std::string>& 
   while (reader.next()) {
     for (std::size_t i = 0; i < names.size(); ++i) {
       const double v = reader.number(index[i]);
+      // Fits and plateau slopes square the values: beyond 1e150 they overflow
+      // (a frequency of 1e300 made the plateau search meaningless).
+      if (!(std::abs(v) <= 1e150))
+        reader.fail(index[i], io::format_number(v) + " is too large for a calibration (|value| > 1e150)");
       if (timed && i == 0 && !table.values[0].empty() && !(v > table.values[0].back()))
         reader.fail(index[0], "time does not increase (" + io::format_number(v) + " after " +
                                   io::format_number(table.values[0].back()) + ")");

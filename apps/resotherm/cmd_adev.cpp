@@ -8,6 +8,7 @@
 #include "adev_uncertainty.hpp"
 #include "command.hpp"
 #include "rate_record.hpp"
+#include "resotherm/io/json_text.hpp"
 #include "resotherm/analysis/allan_deviation.hpp"
 #include "resotherm/io/data_error.hpp"
 
@@ -52,6 +53,7 @@ std::string deviation_unit(const RateRecord& r, analysis::Statistic s) {
 
 int run_adev(const AdevArgs& a) {
   const analysis::Statistic stat = parse_stat(a.stat);
+  if (!(a.confidence > 0 && a.confidence < 1)) throw UsageError("--confidence must be in (0, 1)");
   analysis::TauSpec spec;
   try {
     spec = analysis::parse_tau_spec(a.taus);
@@ -60,6 +62,7 @@ int run_adev(const AdevArgs& a) {
   }
   const auto t_read = std::chrono::steady_clock::now();
   RateRecord rec = read_rate_record(a.source);  // not const: centring takes rec.y's storage
+  require_varying(rec);
   const double read_s = seconds_since(t_read);
   const nlohmann::json provenance = provenance_json(rec);  // while rec.y still holds the samples
   const auto t_compute = std::chrono::steady_clock::now();
@@ -70,7 +73,6 @@ int run_adev(const AdevArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw io::DataError(a.source.input + ": " + e.what());
   }
-  if (!(a.confidence > 0 && a.confidence < 1)) throw UsageError("--confidence must be in (0, 1)");
   auto t_step = std::chrono::steady_clock::now();
   const auto lap = [&t_step] {
     const double s = seconds_since(t_step);
@@ -109,7 +111,7 @@ int run_adev(const AdevArgs& a) {
     j["units"] = {{"tau_s", "s"}, {"deviation", unit}, {"mean", rec.unit_label()},
                   {"ci_low", unit}, {"ci_high", unit}};
     add_uncertainty_json(j, unc, rec.unit);
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", io::json_text(j));
     return exit_ok;
   }
   fmt::print("{} ({}) of column '{}' in {}\n", long_name(stat), sname, a.source.column, a.source.input);

@@ -6,7 +6,9 @@
 
 #include "calibrate_run.hpp"
 #include "command.hpp"
+#include "finite_option.hpp"
 #include "report_writer.hpp"
+#include "resotherm/io/output_file.hpp"
 
 namespace resotherm::app {
 
@@ -29,12 +31,12 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
       ->capture_default_str();
   sub->add_flag("--points", args->points, "The input is a table of pre-averaged points (one row per temperature)");
   sub->add_option("--window-s", args->plateau.window_s, "Plateau detection: window for the slopes, s")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(finite_positive);
   sub->add_option("--settle-rate", args->plateau.max_temp_rate_c_per_min,
                   "Plateau detection: settled when |dT̂/dt| <= this, °C/min")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(finite_positive);
   sub->add_option("--min-settled-s", args->plateau.min_settled_s, "Plateau detection: shortest settled stretch, s")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(finite_non_negative);
   auto report_dir = std::make_shared<std::string>();
   sub->add_option("--report", *report_dir,
                   "Also write an HTML report with the thermometer and bias figures to this folder (DIR/index.html)");
@@ -45,6 +47,7 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
       "  resotherm calibrate --input points.csv --out model.json --bias-order 2 --rate-col bias_dph");
   sub->callback([&run, args, out, report_dir] {
     run = [args, out, report_dir] {
+      io::check_output_not_input(*out, {args->input});
       const CalibrateRun result = run_calibration(*args);
       io::write_model(*out, result.model);
       // With --out - the model goes to stdout, so the summary moves to stderr.

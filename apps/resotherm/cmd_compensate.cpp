@@ -26,12 +26,15 @@ struct CompensateArgs {
   std::string rate_col = "rate_dph";
   std::string out_col = "rate_comp";
   std::string time_col = "time_s";  // checked to increase when the input has it
+  std::string delimiter;            // of the input: "" detected, or , ; tab
 };
 
 int run_compensate(const CompensateArgs& a) {
+  if (const char* why = io::column_name_problem(a.out_col)) throw UsageError("--out-col: " + std::string(why));
+  io::check_output_not_input(a.out, {a.model, a.input});
   const io::ModelDocument doc = io::read_model(a.model);
   core::Compensator<double> compensate(io::to_core<double>(doc));
-  io::CsvReader reader(a.input);
+  io::CsvReader reader(a.input, {.delimiter = io::delimiter_option(a.delimiter)});
   const std::size_t freq = reader.column(a.freq_col);
   const std::size_t rate = reader.column(a.rate_col);
   if (reader.has_column(a.out_col))
@@ -41,7 +44,7 @@ int run_compensate(const CompensateArgs& a) {
   double last_time_s = -INFINITY;
   io::OutputFile out(a.out);
   std::string& buf = out.buffer();
-  buf.append(reader.line());  // the header, as it was
+  reader.append_plain(buf);  // the header, as it was (plain comma-separated CSV)
   buf += ',';
   buf += a.out_col;
   buf += '\n';
@@ -54,7 +57,8 @@ int run_compensate(const CompensateArgs& a) {
       last_time_s = t;
     }
     const auto sample = compensate(reader.number(freq), reader.number(rate));
-    buf.append(reader.line());
+    if (!std::isfinite(sample.rate)) reader.fail(std::isfinite(sample.bias) ? rate : freq, "compensated rate is not finite");
+    reader.append_plain(buf);
     buf += ',';
     io::append_number(buf, sample.rate);
     buf += '\n';
@@ -89,6 +93,7 @@ void add_compensate_command(CLI::App& app, Runner& run) {
   sub->add_option("--time-col", a->time_col,
                   "Time column, checked to increase strictly if the input has it ('' = no check)")
       ->capture_default_str();
+  sub->add_option("--delimiter", a->delimiter, "Input delimiter: ',', ';' or 'tab' (default: from a sep= line, else detected from the header)");
   sub->footer("Example:\n  resotherm compensate --model model.json --input run.csv --out run_comp.csv");
   sub->callback([&run, a] { run = [a] { return run_compensate(*a); }; });
 }

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "finite_option.hpp"
 #include "demo_run.hpp"
 
 namespace resotherm::app {
@@ -21,7 +22,7 @@ void add_demo_command(CLI::App& app, Runner& run) {
   sub->add_option("--out", args->out_dir, "Output folder")->capture_default_str();
   sub->add_option("--seed", args->seed, "Seed of the first scenario (the others use seed+1, +2, +3)")
       ->capture_default_str();
-  sub->add_option("--tau", args->tau_s, "Bias stability window, s")->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--tau", args->tau_s, "Bias stability window, s")->capture_default_str()->check(finite_positive);
   sub->add_option("--bias-order", args->bias_order, "Bias polynomial order (the paper's is 2)")
       ->capture_default_str()
       ->check(CLI::Range(1, 4));

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "resotherm/io/json_text.hpp"
 #include "resotherm/fit/least_squares.hpp"
 #include "resotherm/fit/order_selection.hpp"
 #include "resotherm/io/column_table.hpp"
@@ -156,7 +157,7 @@ int run_fit(FitArgs a) {
   if (!r.ok()) throw io::DataError(failure_message(a, r, term_names(a, polynomial)));
   const auto terms = term_names(a, polynomial);
   if (a.json) {
-    fmt::print("{}\n", to_json(a, polynomial, r, terms, sel).dump(2));
+    fmt::print("{}\n", io::json_text(to_json(a, polynomial, r, terms, sel)));
   } else {
     print_table(a, polynomial, r, terms, sel);
   }

@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include "command.hpp"
+#include "finite_option.hpp"
 #include "report_writer.hpp"
 
 namespace resotherm::app {
@@ -46,7 +47,7 @@ void add_report_command(CLI::App& app, Runner& run) {
   sub->add_option("--true-temp-col", req->columns.true_temp, "true resonator temperature column of a simulated run, °C");
   sub->add_option("--true-bias-col", req->columns.true_bias, "true bias column of a simulated run");
   sub->add_option("--tau", req->tau_s, "τ of the averages and of bias stability, s")->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive);
   sub->add_option("--rate-unit", req->rate_unit, "unit of the rate column, for labels (default: the model's; °/h for *_dph)");
   sub->add_option("--title", req->title, "report title")->capture_default_str();
   sub->callback([&run, sub, req, out_dir] {

@@ -5,7 +5,9 @@
 #include <string>
 
 #include "command.hpp"
+#include "finite_option.hpp"
 #include "resotherm/io/number_text.hpp"
+#include "resotherm/io/output_file.hpp"
 #include "resotherm/sim/scenario.hpp"
 #include "sim_output.hpp"
 
@@ -53,8 +55,8 @@ void add_simulate_command(CLI::App& app, Runner& run) {
   sub->add_option("--profile", opt->profile,
                   "Chamber profile CSV with columns time_s,temp_c (starting at 0, linear between rows); "
                   "replaces the scenario's profile and sets the duration");
-  sub->add_option("--duration", opt->duration_s, "Override the duration, s")->check(CLI::PositiveNumber);
-  sub->add_option("--rate-hz", opt->rate_hz, "Override the sample rate, Hz")->check(CLI::PositiveNumber);
+  sub->add_option("--duration", opt->duration_s, "Override the duration, s")->check(finite_positive);
+  sub->add_option("--rate-hz", opt->rate_hz, "Override the sample rate, Hz")->check(finite_positive);
   sub->add_flag("--list", opt->list, "List the scenarios and their parameters (value, unit, source)");
   sub->footer(
       "Examples:\n"
@@ -69,6 +71,7 @@ void add_simulate_command(CLI::App& app, Runner& run) {
       }
       if (opt->scenario.empty()) throw UsageError("simulate: --scenario is required (see --list)");
       if (opt->out.empty()) throw UsageError("simulate: --out is required");
+      io::check_output_not_input(opt->out, {opt->profile});
       const sim::Scenario s = resolve_scenario(opt->scenario, opt->profile, opt->duration_s, opt->rate_hz);
       const std::size_t rows = write_simulation(s, opt->seed, opt->out);
       if (opt->out != "-")

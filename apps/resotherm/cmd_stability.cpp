@@ -6,6 +6,7 @@
 
 #include "command.hpp"
 #include "rate_record.hpp"
+#include "resotherm/io/json_text.hpp"
 #include "resotherm/analysis/bias_stability.hpp"
 #include "resotherm/io/data_error.hpp"
 
@@ -37,7 +38,7 @@ int run_stability(const StabilityArgs& a) {
     j["samples_per_window"] = b.samples_per_window;
     j["units"] = {{"mean", unit}, {"stability", unit}, {"tau_s", "s"}};
     j["definition"] = "1 sigma (n-1) of the means of consecutive non-overlapping tau windows";
-    fmt::print("{}\n", j.dump(2));
+    fmt::print("{}\n", io::json_text(j));
     return exit_ok;
   }
   fmt::print("bias stability of column '{}' in {}\n", a.source.column, a.source.input);

@@ -8,6 +8,7 @@
 
 #include "calibrate_run.hpp"
 #include "report_writer.hpp"
+#include "resotherm/io/json_text.hpp"
 #include "resotherm/analysis/bias_stability.hpp"
 #include "resotherm/calib/calibration.hpp"
 #include "resotherm/calib/plateau_detection.hpp"
@@ -252,7 +253,7 @@ DemoResult run_demo(const DemoArgs& args) {
   for (std::size_t i = 0; i <= runs.size(); ++i)
     scen.push_back({{"name", i == 0 ? "paper-chamber" : runs[i - 1].first}, {"seed", args.seed + i}});
   s["scenarios"] = scen;
-  io::write_text_file((dir / "summary.json").string(), s.dump(2) + "\n");
+  io::write_text_file((dir / "summary.json").string(), io::json_text(s) + "\n");
 
   // 3b. DIR/index.html, the report of the paper's static test (issue 5); the
   // model given with the plateau points it was fitted to.

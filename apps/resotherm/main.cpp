@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "command.hpp"
+#include "resotherm/io/output_file.hpp"
 
 int main(int argc, char** argv) {
   using namespace resotherm::app;
@@ -35,7 +36,9 @@ int main(int argc, char** argv) {
     return code == 0 ? exit_ok : exit_usage;
   }
   try {
-    return run ? run() : exit_usage;
+    const int status = run ? run() : exit_usage;
+    resotherm::io::finish_stdout();  // a full disk loses printed results: an error, not exit 0
+    return status;
   } catch (const UsageError& e) {
     fmt::print(stderr, "resotherm: {}\n", e.what());
     return exit_usage;

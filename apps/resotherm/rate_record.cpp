@@ -55,7 +55,28 @@ void check_regular_steps(const std::vector<double>& t, const std::vector<std::si
   }
 }
 
+// Squares of differences of samples beyond 1e150 overflow: the deviations
+// would be inf (written as null). Refused up front, naming the first such
+// sample's line.
+void check_magnitudes(const std::vector<double>& y, const std::vector<std::size_t>& lines, const std::string& path,
+                      const std::string& column) {
+  for (std::size_t i = 0; i < y.size(); ++i)
+    if (!(std::abs(y[i]) <= 1e150)) {
+      const std::size_t line = lines.size() == y.size() ? lines[i] : io::data_row_line(path, i);
+      throw io::DataError(fmt::format("{}:{}: column '{}': {} is too large for the statistics (|value| > 1e150: its "
+                                      "squares overflow)",
+                                      shown(path), line, column, y[i]));
+    }
+}
+
 }  // namespace
+
+void require_varying(const RateRecord& r) {
+  if (r.y.size() > 1 && std::all_of(r.y.begin(), r.y.end(), [&](double v) { return v == r.y.front(); }))
+    throw io::DataError(fmt::format("{}: column '{}': every sample is {}: a constant record has no deviation, "
+                                    "noise type or confidence interval to give",
+                                    shown(r.path), r.column, r.y.front()));
+}
 
 RateRecord read_rate_record(const std::string& path, const std::string& column,
                             const std::optional<std::string>& time_col, const std::optional<double>& rate_hz) {
@@ -66,7 +87,8 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
   if (time_col && rate_hz) throw UsageError("give either --time-col or --rate-hz, not both");
   if (rate_hz && !(*rate_hz > 0 && std::isfinite(*rate_hz))) throw UsageError("--rate-hz must be > 0");
   std::optional<std::string> tcol = time_col;
-  if (!tcol && !rate_hz && path == "-") tcol = "time_s";  // stdin cannot be read twice: assume the default name
+  // stdin or a pipe given by path cannot be read twice: assume the default name
+  if (!tcol && !rate_hz && (path == "-" || !std::filesystem::is_regular_file(path))) tcol = "time_s";
   if (!tcol && !rate_hz) {
     const auto header = io::read_header(path);
     if (std::find(header.begin(), header.end(), "time_s") == header.end())
@@ -76,6 +98,7 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
   if (rate_hz) {
     auto cols = io::scan_columns(path, {column});
     r.y = std::move(cols.values[0]);
+    check_magnitudes(r.y, cols.line_numbers, path, column);
     r.tau0_s = 1.0 / *rate_hz;
     r.tau0_source = fmt::format("--rate-hz {}", *rate_hz);
   } else {
@@ -89,6 +112,7 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
     if (twice) options.summarise = {*tcol};
     auto cols = io::scan_columns(path, {*tcol, column}, options);
     r.y = std::move(cols.values[1]);
+    check_magnitudes(r.y, cols.line_numbers, path, column);
     io::StepSummary steps = cols.steps[0];
     for (double t : cols.values[0]) steps.add(t);  // when not summarised
     if (steps.count < 2)

@@ -46,4 +46,8 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
 // The same, with --unit applied.
 RateRecord read_rate_record(const RateSource& source);
 
+// A DataError if every sample is the same (adev: nothing to identify, no
+// interval; refused before the work rather than failing after it).
+void require_varying(const RateRecord& record);
+
 }  // namespace resotherm::app

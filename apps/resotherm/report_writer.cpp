@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "progress_bar.hpp"
+#include "resotherm/io/json_text.hpp"
 #include "resotherm/analysis/allan_deviation.hpp"
 #include "resotherm/analysis/bias_stability.hpp"
 #include "resotherm/analysis/confidence.hpp"
@@ -675,7 +676,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
   {
     report::Section m;
     m.heading = "Model JSON";
-    m.preformatted = io::to_json(model).dump(2);
+    m.preformatted = io::json_text(io::to_json(model));
     sections.push_back(std::move(m));
   }
   if (!headline.rows.empty()) {

@@ -1,6 +1,7 @@
 #include "resotherm/analysis/bias_stability.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -15,6 +16,15 @@ BiasStability bias_stability(std::span<const double> y, double tau0_s, const Bia
   if (ratio < 1.0)
     throw std::invalid_argument("tau = " + std::to_string(options.tau_s) + " s is shorter than the sample interval " +
                                 std::to_string(tau0_s) + " s");
+  // Checked as a double first: a huge tau does not fit a size_t (the cast
+  // was undefined and the division then died of SIGFPE).
+  if (!(ratio <= static_cast<double>(y.size()) / 2.0)) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "bias stability at tau = %.6g s needs at least 2 windows; the record has %zu samples at tau0 = %.6g s",
+                  options.tau_s, y.size(), tau0_s);
+    throw std::invalid_argument(text);
+  }
   BiasStability b;
   b.n_samples = y.size();
   b.samples_per_window = static_cast<std::size_t>(ratio);

@@ -1,7 +1,7 @@
 #include "resotherm/io/column_scan.hpp"
 
 #include <fcntl.h>
-#include <sys/mman.h>
+#include <sys/mman.h>  // madvise of the columns
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -25,38 +25,56 @@
 namespace resotherm::io {
 namespace {
 
-class MappedFile {
+// The input file, read with pread only: a memory map died of SIGBUS when
+// the file shrank while it was read (issue 11); pread then reports a short
+// read, which is a DataError.
+class InputFile {
  public:
-  explicit MappedFile(const std::string& path) {
+  explicit InputFile(const std::string& path) {
     fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd_ < 0) throw DataError(path + ": cannot open: " + std::strerror(errno));
     struct stat st {};
-    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) return;
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd_);
+      throw DataError(path + ": changed while being read (no longer a regular file)");
+    }
     size_ = static_cast<std::size_t>(st.st_size);
-    regular_ = true;
-    if (size_ == 0) return;
-    void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
-    if (p == MAP_FAILED) throw DataError(path + ": cannot map: " + std::strerror(errno));
-    data_ = static_cast<const char*>(p);
-    ::madvise(p, size_, MADV_SEQUENTIAL);
   }
-  ~MappedFile() {
-    if (data_) ::munmap(const_cast<char*>(data_), size_);
-    if (fd_ >= 0) ::close(fd_);
-  }
-  MappedFile(const MappedFile&) = delete;
-  MappedFile& operator=(const MappedFile&) = delete;
-  bool regular() const { return regular_; }
+  ~InputFile() { ::close(fd_); }
+  InputFile(const InputFile&) = delete;
+  InputFile& operator=(const InputFile&) = delete;
   int fd() const { return fd_; }
-  const char* data() const { return data_; }
   std::size_t size() const { return size_; }
 
  private:
   int fd_ = -1;
-  bool regular_ = false;
-  const char* data_ = nullptr;
   std::size_t size_ = 0;
 };
+
+// Bytes [from, from + n) of the file; fewer if it ends (or shrank) sooner.
+std::vector<char> read_at(int fd, std::size_t from, std::size_t n) {
+  std::vector<char> buf(n);
+  std::size_t got = 0;
+  while (got < n) {
+    const ssize_t r = ::pread(fd, buf.data() + got, n - got, static_cast<off_t>(from + got));
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) break;
+    got += static_cast<std::size_t>(r);
+  }
+  buf.resize(got);
+  return buf;
+}
+
+// Calls f(block, bytes) over the file's first `bytes` bytes, 64 KiB at a
+// time, until f returns false.
+template <typename F>
+void for_each_block(int fd, std::size_t bytes, F f) {
+  constexpr std::size_t block = 1 << 16;
+  for (std::size_t at = 0; at < bytes; at += block) {
+    const std::vector<char> b = read_at(fd, at, std::min(block, bytes - at));
+    if (b.empty() || !f(b.data(), b.size())) return;
+  }
+}
 
 // A fault found by a worker: byte offset of the line and of the cell.
 struct Fault {
@@ -112,8 +130,43 @@ const char* delimiter_at_or_after(const char* p, const char* end) {
   return p;
 }
 
-std::size_t line_number_of(const char* base, std::size_t pos) {
-  return static_cast<std::size_t>(std::count(base, base + pos, '\n')) + 1;
+// No quote and no CR that does not start a CRLF: what the parser below reads.
+bool plain_text(const char* b, std::size_t n) {
+  if (std::memchr(b, '"', n) != nullptr) return false;
+  const char* const e = b + n;
+  for (const char* p = b; (p = static_cast<const char*>(std::memchr(p, '\r', static_cast<std::size_t>(e - p))));) {
+    if (p + 1 == e || p[1] != '\n') return false;
+    p += 2;
+  }
+  return true;
+}
+
+std::size_t line_number_of(int fd, std::size_t pos) {
+  std::size_t lines = 1;
+  for_each_block(fd, pos, [&](const char* b, std::size_t n) {
+    lines += static_cast<std::size_t>(std::count(b, b + n, '\n'));
+    return true;
+  });
+  return lines;
+}
+
+// The offset just after the first `lines` line ends (size if fewer).
+std::size_t offset_after_lines(int fd, std::size_t lines, std::size_t size) {
+  std::size_t at = 0, left = lines;
+  if (left == 0) return 0;
+  std::size_t found = size;
+  for_each_block(fd, size, [&](const char* b, std::size_t n) {
+    for (const char* p = b; (p = static_cast<const char*>(std::memchr(p, '\n', n - static_cast<std::size_t>(p - b))));) {
+      ++p;
+      if (--left == 0) {
+        found = at + static_cast<std::size_t>(p - b);
+        return false;
+      }
+    }
+    at += n;
+    return true;
+  });
+  return found;
 }
 
 }  // namespace
@@ -132,8 +185,10 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   for (std::size_t i = 0; i < names.size(); ++i)
     summarised[i] = std::find(options.summarise.begin(), options.summarise.end(), names[i]) != options.summarise.end();
   out.steps.resize(names.size());
-  auto stream = [&] {  // stdin, a pipe, an empty file: the streaming reader
-    ColumnTable t = read_columns(path, names);
+  auto stream = [&] {  // stdin, a pipe, an empty file, CSV beyond plain: the streaming reader
+    ColumnTableOptions table_options;
+    table_options.delimiter = options.delimiter;
+    ColumnTable t = read_columns(path, names, table_options);
     out.header = names;
     out.values = std::move(t.values);
     out.row_count = t.rows();
@@ -149,26 +204,26 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
     }
     return out;
   };
-  if (path == "-") return stream();
-  MappedFile file(path);
-  if (!file.regular() || file.size() == 0) return stream();
+  // A pipe or device is opened once, by the streaming reader: opening it
+  // here as well took the data from the writer (adev read a FIFO twice).
+  struct stat st {};
+  if (path == "-" || ::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) || st.st_size == 0) return stream();
+  const InputFile file(path);
   const int fd = file.fd();
-  const char* base = file.data();
   const std::size_t size = file.size();
   // The header by the streaming reader, so that it follows the same rules
   // (comments, blanks trimmed, empty or duplicate names, binary data); the
   // data start on the physical line after it.
   std::size_t header_lines = 0;
   {
-    CsvReader reader(path);
+    CsvReader reader(path, {.delimiter = options.delimiter});
+    // Another delimiter, a quoted line break or a CR-only line end in the
+    // header: the streaming reader's rules, by the streaming reader.
+    if (!reader.plain()) return stream();
     out.header = reader.header();
     header_lines = reader.line_number();
   }
-  std::size_t next = 0;
-  for (std::size_t l = 0; l < header_lines && next < size; ++l) {
-    const void* nl = std::memchr(base + next, '\n', size - next);
-    next = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - base) + 1 : size;
-  }
+  const std::size_t next = offset_after_lines(fd, header_lines, size);
   const std::size_t ncols = out.header.size();
   std::vector<int> slot(ncols, -1);
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -196,8 +251,9 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   const std::size_t chunks = cut.size() - 1;
   unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
   threads = static_cast<unsigned>(std::clamp<std::size_t>(chunks, 1, threads));
-  const std::size_t sample = std::min<std::size_t>(size - data_begin, 1 << 16);
-  const auto sample_lines = static_cast<std::size_t>(std::count(base + data_begin, base + data_begin + sample, '\n'));
+  const std::vector<char> head = read_at(fd, data_begin, std::min<std::size_t>(size - data_begin, 1 << 16));
+  const std::size_t sample = head.size();
+  const auto sample_lines = static_cast<std::size_t>(std::count(head.begin(), head.end(), '\n'));
   const std::size_t line_bytes = sample_lines ? std::max<std::size_t>(1, sample / sample_lines) : 1;
   const auto rows_in = [line_bytes](std::size_t bytes) {  // estimated, with 1/16 to spare
     const std::size_t rows = bytes / line_bytes;
@@ -226,6 +282,10 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   std::size_t appended = 0;               // batches [0, appended) are in out
   std::atomic<std::size_t> next_chunk{0};
   std::atomic<bool> stop{false};
+  // A quote or a CR-only line end in the data: the file is read again by the
+  // streaming reader, which has the rules for them (identical results by
+  // construction; plain files, the large ones, stay on this path).
+  std::atomic<bool> irregular{false};
 
   // Called with `lock` held after a batch is done: moves every finished
   // batch that is next in file order into the columns.
@@ -384,6 +444,10 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
       for (std::size_t k = 0; k < names.size(); ++k)
         if (!summarised[k]) batch->values[k].reserve(chunk_rows);
       bool ok = read_chunk(cut[i], cut[i + 1]);
+      if (ok && !plain_text(buf.data(), buf.size())) {
+        irregular = true;
+        ok = false;
+      }
       if (ok) {
         // A NUL byte anywhere, comment lines included, is binary data, as
         // for the streaming reader; the lines before it are parsed first,
@@ -414,10 +478,16 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
     work();
     for (auto& th : pool_threads) th.join();
   }
+  if (irregular) {
+    out = ScannedColumns{};
+    out.names = names;
+    out.steps.resize(names.size());
+    return stream();
+  }
   for (const Batch& b : batches) {  // in file order: the first fault is the earliest
     const Fault& f = b.fault;
     if (f.line_pos != static_cast<std::size_t>(-1)) {
-      const std::size_t line = line_number_of(base, f.line_pos);
+      const std::size_t line = line_number_of(fd, f.line_pos);
       throw DataError(path + ":" + std::to_string(line) +
                       (f.whole_line ? "" : ":" + std::to_string(f.cell_pos - f.line_pos + 1)) + ": " + f.what);
     }

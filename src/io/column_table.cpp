@@ -8,7 +8,7 @@ namespace resotherm::io {
 
 ColumnTable read_columns(const std::string& path, const std::vector<std::string>& names,
                          const ColumnTableOptions& options) {
-  CsvReader reader(path);
+  CsvReader reader(path, {.delimiter = options.delimiter});
   ColumnTable table;
   table.names = names;
   table.values.resize(names.size());

@@ -12,6 +12,18 @@
 
 namespace resotherm::io {
 
+namespace {
+// A decimal comma as a point: one comma and no point, else unchanged (and
+// then refused by parse_number).
+std::string decimal_point(std::string_view text) {
+  std::string s(text);
+  const auto comma = s.find(',');
+  if (comma != std::string::npos && s.find(',', comma + 1) == std::string::npos && s.find('.') == std::string::npos)
+    s[comma] = '.';
+  return s;
+}
+}  // namespace
+
 // A file descriptor and a growable buffer of unread bytes.
 struct CsvReader::Source {
   int fd = -1;
@@ -47,7 +59,7 @@ struct CsvReader::Source {
   }
 };
 
-CsvReader::CsvReader(const std::string& path)
+CsvReader::CsvReader(const std::string& path, const CsvOptions& options)
     : source_(std::make_unique<Source>()), display_path_(path == "-" ? "<stdin>" : path) {
   if (path == "-") {
     source_->fd = STDIN_FILENO;
@@ -56,7 +68,30 @@ CsvReader::CsvReader(const std::string& path)
     if (source_->fd < 0) throw DataError(path + ": cannot open: " + std::strerror(errno));
     source_->own_fd = true;
   }
-  if (!read_line()) throw DataError(display_path_ + ": empty file: no header row");
+  if (options.delimiter != 0) {
+    if (options.delimiter == '"' || options.delimiter == '\n' || options.delimiter == '\r' || options.delimiter == '#')
+      throw DataError(display_path_ + ": the delimiter cannot be a quote, '#' or a line break");
+    delimiter_ = options.delimiter;
+    forced_ = true;
+  }
+  // A UTF-8 byte order mark (Excel's "CSV UTF-8") is not part of the first name.
+  Source& s = *source_;
+  while (s.end - s.begin < 3 && s.fill(display_path_)) {
+  }
+  if (s.end - s.begin >= 3 && std::memcmp(s.buf.data() + s.begin, "\xEF\xBB\xBF", 3) == 0) s.begin += 3;
+  bool first = true;
+  for (;;) {
+    if (!read_line()) throw DataError(display_path_ + ": empty file: no header row");
+    // Excel's `sep=;` first line names the delimiter.
+    if (first && line_.size() == 5 && line_.substr(0, 4) == "sep=" && line_[4] != '"') {
+      if (!forced_) delimiter_ = line_[4];
+      forced_ = true;
+      first = false;
+      continue;
+    }
+    break;
+  }
+  if (!forced_) detect_delimiter();
   split();
   header_.reserve(cells_.size());
   for (std::size_t i = 0; i < cells_.size(); ++i) {
@@ -70,6 +105,23 @@ CsvReader::CsvReader(const std::string& path)
   for (std::size_t i = 0; i < header_.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (header_[i] == header_[j]) fail(i, "duplicate column name");
+}
+
+// The most frequent of ',', ';' and tab outside quotes in the header line
+// (ties in that order; none: ',').
+void CsvReader::detect_delimiter() {
+  std::size_t comma = 0, semicolon = 0, tab = 0;
+  bool quoted = false;
+  for (char c : line_) {
+    if (c == '"') quoted = !quoted;
+    if (quoted) continue;
+    comma += c == ',';
+    semicolon += c == ';';
+    tab += c == '\t';
+  }
+  delimiter_ = ',';
+  if (semicolon > comma && semicolon >= tab) delimiter_ = ';';
+  if (tab > comma && tab > semicolon) delimiter_ = '\t';
 }
 
 CsvReader::~CsvReader() = default;
@@ -90,21 +142,68 @@ bool CsvReader::read_line() {
   Source& s = *source_;
   for (;;) {
     const char* base = s.buf.data();
-    const void* nl = std::memchr(base + s.begin, '\n', s.end - s.begin);
-    std::size_t stop;
-    std::size_t next;
-    if (nl != nullptr) {
-      stop = static_cast<std::size_t>(static_cast<const char*>(nl) - base);
-      next = stop + 1;
-    } else if (s.fill(display_path_)) {
-      continue;
-    } else if (s.begin < s.end) {
-      stop = s.end;  // last line without a newline
-      next = s.end;
-    } else {
-      return false;
+    const char* const p = base + s.begin;
+    const char* const e = base + s.end;
+    std::size_t stop = 0, next = 0, breaks = 0;  // breaks: line ends inside quotes
+    bool found = false;
+    // Fast path: a LF within the next 4 KiB, no quote and no other CR
+    // before it (the CR of a CRLF is stripped below).
+    const auto window = static_cast<std::size_t>(std::min<std::ptrdiff_t>(e - p, 4096));
+    if (const auto* nl = static_cast<const char*>(std::memchr(p, '\n', window))) {
+      const auto len = static_cast<std::size_t>(nl - p);
+      if (std::memchr(p, '"', len) == nullptr && (len < 2 || std::memchr(p, '\r', len - 1) == nullptr)) {
+        stop = static_cast<std::size_t>(nl - base);
+        next = stop + 1;
+        found = true;
+        any_quote_ = false;
+      }
     }
-    ++line_number_;
+    if (!found) {
+      // Byte by byte: quotes (not in a comment line), CR-only line ends.
+      const bool comment = p < e && *p == '#';
+      bool quoted = false, quote_seen = false, need_more = false;
+      const char* q = p;
+      for (; q < e; ++q) {
+        const char c = *q;
+        if (c == '"' && !comment) {
+          quoted = !quoted;
+          quote_seen = true;
+        } else if (c == '\n' || c == '\r') {
+          if (c == '\r' && q + 1 == e && !s.eof) {  // a LF may follow
+            need_more = true;
+            break;
+          }
+          if (!quoted) break;
+          if (c == '\n' || q + 1 == e || q[1] != '\n') ++breaks;
+        }
+      }
+      // More bytes, then scan again (fill() may move the buffer, even when
+      // it finds the end of the file).
+      if ((need_more || q == e) && !s.eof) {
+        s.fill(display_path_);
+        continue;
+      }
+      if (p == e) return false;
+      if (q == e) {
+        stop = s.end;  // last line without an end of line
+        next = s.end;
+      } else {
+        stop = static_cast<std::size_t>(q - base);
+        next = stop + 1;
+        if (*q == '\r') {
+          if (q + 1 < e && q[1] == '\n') {
+            ++next;
+          } else {
+            irregular_ = true;  // a CR-only line end
+          }
+        }
+      }
+      if (breaks > 0) irregular_ = true;
+      any_quote_ = quote_seen;
+    }
+    base = s.buf.data();
+    line_number_ = physical_ + 1;
+    physical_ += 1 + breaks;
     std::size_t len = stop - s.begin;
     if (len > 0 && base[s.begin + len - 1] == '\r') --len;
     line_ = std::string_view(base + s.begin, len);
@@ -119,15 +218,116 @@ bool CsvReader::read_line() {
 
 void CsvReader::split() {
   cells_.clear();
-  std::size_t start = 0;
-  for (;;) {
-    std::size_t comma = line_.find(',', start);
-    if (comma == std::string_view::npos) {
-      cells_.push_back(line_.substr(start));
-      return;
+  cell_pos_.clear();
+  const char d = delimiter_;
+  if (!any_quote_) {
+    std::size_t start = 0;
+    for (;;) {
+      cell_pos_.push_back(start);
+      const std::size_t at = line_.find(d, start);
+      if (at == std::string_view::npos) {
+        cells_.push_back(line_.substr(start));
+        return;
+      }
+      cells_.push_back(line_.substr(start, at - start));
+      start = at + 1;
     }
-    cells_.push_back(line_.substr(start, comma - start));
-    start = comma + 1;
+  }
+  // RFC 4180: a cell that starts with '"' runs to the matching '"', with
+  // "" for a quote; only blanks may follow it before the delimiter. The
+  // spans are found first, then the text stored, then the views taken
+  // (storage that grows would move the text under earlier views).
+  struct Span {
+    std::size_t pos, begin, end;
+    bool quoted;
+  };
+  std::vector<Span> spans;
+  std::size_t i = 0;
+  const std::size_t n = line_.size();
+  for (;;) {
+    Span sp{i, i, i, false};
+    if (i < n && line_[i] == '"') {
+      sp.quoted = true;
+      sp.begin = ++i;
+      for (;;) {
+        if (i >= n) {
+          cell_pos_.push_back(sp.pos);
+          cells_.push_back(line_.substr(sp.pos));
+          throw DataError(display_path_ + ":" + std::to_string(line_number_) + ":" + std::to_string(sp.pos + 1) +
+                          ": a quoted cell has no closing quote");
+        }
+        if (line_[i] == '"') {
+          if (i + 1 < n && line_[i + 1] == '"') {
+            i += 2;
+            continue;
+          }
+          break;
+        }
+        ++i;
+      }
+      sp.end = i++;
+      while (i < n && (line_[i] == ' ' || line_[i] == '\t') && line_[i] != d) ++i;
+      if (i < n && line_[i] != d)
+        throw DataError(display_path_ + ":" + std::to_string(line_number_) + ":" + std::to_string(i + 1) +
+                        ": text after the closing quote of a cell");
+    } else {
+      const std::size_t at = line_.find(d, i);
+      i = at == std::string_view::npos ? n : at;
+      sp.end = i;
+    }
+    spans.push_back(sp);
+    if (i >= n) break;
+    ++i;  // the delimiter
+  }
+  std::size_t quoted = 0;
+  for (const Span& sp : spans) quoted += sp.quoted;
+  if (unquoted_.size() < quoted) unquoted_.resize(quoted);
+  std::size_t k = 0;
+  for (const Span& sp : spans) {
+    cell_pos_.push_back(sp.pos);
+    if (!sp.quoted) {
+      cells_.push_back(line_.substr(sp.begin, sp.end - sp.begin));
+      continue;
+    }
+    std::string& text = unquoted_[k++];
+    text.clear();
+    for (std::size_t c = sp.begin; c < sp.end; ++c) {
+      text += line_[c];
+      if (line_[c] == '"') ++c;  // "" is one quote
+    }
+    cells_.emplace_back();
+  }
+  k = 0;
+  for (std::size_t c = 0; c < spans.size(); ++c)
+    if (spans[c].quoted) cells_[c] = unquoted_[k++];
+}
+
+void CsvReader::append_plain(std::string& out) const {
+  if (delimiter_ == ',' && !any_quote_) {
+    out.append(line_);
+    return;
+  }
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    if (i > 0) out += ',';
+    std::string_view cell = cells_[i];
+    if (delimiter_ == ';' && cell.find(',') != std::string_view::npos) {
+      // A decimal comma: the number in shortest round-trip form.
+      const ParsedNumber p = parse_number(decimal_point(cell));
+      if (p.problem == NumberProblem::none) {
+        append_number(out, p.value);
+        continue;
+      }
+    }
+    if (cell.find_first_of(",\"\r\n") == std::string_view::npos && (cell.empty() || cell.front() != '#' || i > 0)) {
+      out.append(cell);
+      continue;
+    }
+    out += '"';
+    for (char c : cell) {
+      if (c == '"') out += '"';
+      out += c;
+    }
+    out += '"';
   }
 }
 
@@ -141,7 +341,10 @@ bool CsvReader::next() {
 }
 
 double CsvReader::number(std::size_t index) const {
-  ParsedNumber p = parse_number(cells_[index]);
+  // With ';' as delimiter, "1,5" is 1.5 (spreadsheets of many locales).
+  const std::string_view text = cells_[index];
+  ParsedNumber p = delimiter_ == ';' && text.find(',') != std::string_view::npos ? parse_number(decimal_point(text))
+                                                                                  : parse_number(text);
   if (p.problem != NumberProblem::none) {
     std::string what;
     if (p.problem == NumberProblem::empty) {
@@ -157,10 +360,27 @@ double CsvReader::number(std::size_t index) const {
 
 void CsvReader::fail(std::size_t index, std::string_view what) const {
   std::size_t col = 1;
-  if (index < cells_.size()) col = static_cast<std::size_t>(cells_[index].data() - line_.data()) + 1;
+  if (index < cell_pos_.size()) col = cell_pos_[index] + 1;
   std::string name = index < header_.size() ? " column '" + header_[index] + "':" : "";
   throw DataError(display_path_ + ":" + std::to_string(line_number_) + ":" + std::to_string(col) + ":" +
                   name + " " + std::string(what));
+}
+
+char delimiter_option(std::string_view text) {
+  if (text.empty()) return 0;
+  if (text == "tab" || text == "\\t" || text == "\t") return '\t';
+  if (text == "," || text == ";" || text == "|") return text[0];
+  throw DataError("--delimiter must be ',', ';', 'tab' or '|', not '" + printable(text) + "'");
+}
+
+const char* column_name_problem(std::string_view name) noexcept {
+  if (name.empty()) return "a column name cannot be empty";
+  if (name.find_first_of(",;\t\"") != std::string_view::npos) return "a column name cannot hold a comma, semicolon, tab or quote";
+  if (name.find_first_of("\r\n") != std::string_view::npos) return "a column name cannot hold a line break";
+  if (name.front() == ' ' || name.back() == ' ' || name.front() == '#') return "a column name cannot start with '#' or a blank, nor end with a blank";
+  for (char c : name)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return "a column name cannot hold control characters";
+  return nullptr;
 }
 
 void CsvReader::fail_row(std::string_view what) const {

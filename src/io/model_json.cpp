@@ -1,10 +1,12 @@
 #include "resotherm/io/model_json.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 
 #include "resotherm/io/data_error.hpp"
+#include "resotherm/io/json_text.hpp"
 #include "resotherm/io/output_file.hpp"
 
 namespace resotherm::io {
@@ -43,12 +45,16 @@ ModelDocument model_from_json(const nlohmann::json& doc, const std::string& sour
     throw DataError(source + ": not a resotherm model (expected \"format\": \"" + model_format + "\")");
   if (!doc.contains("version") || !doc["version"].is_number_integer())
     throw DataError(source + ": model has no integer \"version\"");
-  const int version = doc["version"].get<int>();
-  if (version > model_version)
-    throw DataError(source + ": model version " + std::to_string(version) +
-                    " is newer than this resotherm reads (" + std::to_string(model_version) +
-                    "); upgrade resotherm");
-  if (version < 1) throw DataError(source + ": invalid model version " + std::to_string(version));
+  // Read at full width: get<int>() truncated 4294967297 to 1.
+  const nlohmann::json& jv = doc["version"];
+  const bool newer = jv.is_number_unsigned() ? jv.get<std::uint64_t>() > static_cast<std::uint64_t>(model_version)
+                                             : jv.get<std::int64_t>() > model_version;
+  const std::string version_text = jv.dump();
+  if (newer)
+    throw DataError(source + ": model version " + version_text + " is newer than this resotherm reads (" +
+                    std::to_string(model_version) + "); upgrade resotherm");
+  if (!jv.is_number_unsigned() && jv.get<std::int64_t>() < 1)
+    throw DataError(source + ": invalid model version " + version_text);
   ModelDocument m;
   if (!doc.contains("thermometer") || !doc["thermometer"].is_object())
     throw DataError(source + ": model has no \"thermometer\" object");
@@ -71,7 +77,33 @@ ModelDocument model_from_json(const nlohmann::json& doc, const std::string& sour
     m.freq_max_hz = INFINITY;
   }
   m.extra = doc;
+  check_model_finite(m, source);
   return m;
+}
+
+void check_model_finite(const ModelDocument& m, const std::string& source) {
+  const auto fail = [&](const std::string& what) {
+    throw DataError(source + ": model " + what + " over its calibrated range: results would not be finite");
+  };
+  if (!std::isfinite(m.k_hz_per_c) || m.k_hz_per_c == 0.0 || !std::isfinite(m.f0_hz)) fail("thermometer");
+  for (double c : m.bias_coefficients)
+    if (!std::isfinite(c)) fail("bias coefficients");
+  // T̂ = (f − f0)/k is linear in f, so its ends are those of the range; q
+  // is checked on a grid of T̂ (Horner, as the compensator does). Without a
+  // recorded range, at f0 (T̂ = 0).
+  const bool ranged = std::isfinite(m.freq_min_hz) && std::isfinite(m.freq_max_hz);
+  const double t_lo = ranged ? (m.freq_min_hz - m.f0_hz) / m.k_hz_per_c : 0.0;
+  const double t_hi = ranged ? (m.freq_max_hz - m.f0_hz) / m.k_hz_per_c : 0.0;
+  if (!std::isfinite(t_lo) || !std::isfinite(t_hi)) fail("thermometer T = (f - f0)/k");
+  constexpr int steps = 64;
+  for (int i = 0; i <= steps; ++i) {
+    const double t = t_lo + (t_hi - t_lo) * (static_cast<double>(i) / steps);
+    double q = 0.0;
+    for (auto c = m.bias_coefficients.rbegin(); c != m.bias_coefficients.rend(); ++c) q = q * t + *c;
+    // Finite with room to spare: rate − q must stay finite for any finite
+    // rate a gyro reports.
+    if (!std::isfinite(t) || !(std::abs(q) < 1e300)) fail("bias q(T)");
+  }
 }
 
 ModelDocument read_model(const std::string& path) {
@@ -99,7 +131,8 @@ ModelDocument read_model(const std::string& path) {
 }
 
 void write_model(const std::string& path, const ModelDocument& model) {
-  write_text_file(path, to_json(model).dump(2) + "\n");
+  check_model_finite(model, path == "-" ? "<stdout>" : path);
+  write_text_file(path, json_text(to_json(model)) + "\n");
 }
 
 }  // namespace resotherm::io

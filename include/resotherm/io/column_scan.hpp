@@ -8,8 +8,9 @@
 // and messages as CsvReader / read_columns: header after `#` comment lines,
 // blank and `#` lines skipped, LF or CRLF, every row as many cells as the
 // header, every cell a finite number, no NUL byte anywhere, else a DataError
-// "file:line:col: column 'x': ...". "-" or a non-regular file falls back to
-// read_columns.
+// "file:line:col: column 'x': ...". "-", a non-regular file, and CSV beyond
+// plain comma-separated lines (another delimiter, quotes, CR-only line ends:
+// see CsvReader) fall back to read_columns, which gives the same answer.
 #include <cstddef>
 #include <limits>
 #include <string>
@@ -44,6 +45,7 @@ struct ColumnScanOptions {
   std::size_t reserve_extra = 1;       // spare capacity per column (the Allan sums need N + 1)
   std::vector<std::string> summarise;  // of the names: read as a StepSummary, values not kept
   std::size_t chunk_bytes = std::size_t{1} << 20;  // the data are parsed in chunks of whole lines of about this size
+  char delimiter = 0;  // CsvOptions::delimiter (0: detected); not ',' means the streaming reader
 };
 
 ScannedColumns scan_columns(const std::string& path, const std::vector<std::string>& names,

@@ -20,6 +20,7 @@ struct ColumnTableOptions {
   std::string increasing;
   // Fewer data rows than this is a DataError ("header only" for 0 rows).
   std::size_t min_rows = 1;
+  char delimiter = 0;  // CsvOptions::delimiter (0: detected)
 };
 
 ColumnTable read_columns(const std::string& path, const std::vector<std::string>& names,

@@ -1,8 +1,13 @@
 #pragma once
-// Streaming CSV reader: a header row, comma-separated cells, `#` comment
-// lines and blank lines skipped, LF or CRLF. Memory is bounded by the longest
-// line, whatever the file size. Every fault is a DataError whose message
-// reads "file:line:column: ...".
+// Streaming CSV reader: a header row, delimited cells, `#` comment lines and
+// blank lines skipped. CSV as spreadsheets write it: a UTF-8 byte order mark
+// skipped; Excel's `sep=X` first line; the delimiter (comma, semicolon or
+// tab) detected from the header unless forced; decimal commas in numbers
+// where the delimiter is a semicolon; RFC 4180 quoted cells ("a,b", "say
+// ""hi""", line breaks inside quotes); LF, CRLF or CR-only line ends.
+// Memory is bounded by the longest record, whatever the file size. Every
+// fault is a DataError whose message reads "file:line:column: ..." (the
+// line where the record starts).
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -11,10 +16,14 @@
 
 namespace resotherm::io {
 
+struct CsvOptions {
+  char delimiter = 0;  // 0: from a `sep=` line, else detected from the header
+};
+
 class CsvReader {
  public:
   // `path` "-" reads stdin. Reads up to and including the header row.
-  explicit CsvReader(const std::string& path);
+  explicit CsvReader(const std::string& path, const CsvOptions& options = {});
   ~CsvReader();
   CsvReader(const CsvReader&) = delete;
   CsvReader& operator=(const CsvReader&) = delete;
@@ -31,9 +40,19 @@ class CsvReader {
   // fewer or more cells than the header is a DataError.
   bool next();
 
-  // The current row: raw text (without end of line) and its cells.
+  // The current row: raw text (without end of line) and its cells
+  // (unquoted).
   std::string_view line() const noexcept { return line_; }
   std::string_view cell(std::size_t index) const noexcept { return cells_[index]; }
+  char delimiter() const noexcept { return delimiter_; }
+  // True while every line so far ended in LF or CRLF and held no line break
+  // in quotes, with ',' as delimiter: what the fast scanner reads.
+  bool plain() const noexcept { return delimiter_ == ',' && !irregular_; }
+  // The current row (or the header, before next()) as plain comma-separated
+  // CSV: the line as it was where it already is; else cells joined by ','
+  // and quoted where needed (RFC 4180), decimal-comma numbers rewritten in
+  // shortest round-trip form. No end of line.
+  void append_plain(std::string& out) const;
   std::size_t line_number() const noexcept { return line_number_; }
 
   // The cell as a finite double, or a DataError naming file, line, column.
@@ -45,16 +64,32 @@ class CsvReader {
   [[noreturn]] void fail_row(std::string_view what) const;
 
  private:
-  bool read_line();  // next physical line into line_, false at EOF
+  bool read_line();  // next record into line_, false at EOF
   void split();      // line_ into cells_
+  void detect_delimiter();
 
   struct Source;
   std::unique_ptr<Source> source_;
   std::string display_path_;
   std::vector<std::string> header_;
   std::vector<std::string_view> cells_;
+  std::vector<std::size_t> cell_pos_;  // byte offset of each cell in line_
+  std::vector<std::string> unquoted_;  // storage of quoted cells' text
   std::string_view line_;
-  std::size_t line_number_ = 0;
+  std::size_t line_number_ = 0;  // first physical line of the record
+  std::size_t physical_ = 0;     // physical lines consumed
+  char delimiter_ = ',';
+  bool forced_ = false;
+  bool irregular_ = false;
+  bool any_quote_ = false;  // the current record holds a '"'
 };
+
+// A --delimiter option's text as CsvOptions::delimiter: "" (detect) is 0;
+// ",", ";", "tab" or a tab, "|" as themselves; anything else a DataError.
+char delimiter_option(std::string_view text);
+
+// Why `name` cannot be a column of a written CSV (empty, a comma, a quote,
+// a line break, surrounding blanks), or nullptr if it can.
+const char* column_name_problem(std::string_view name) noexcept;
 
 }  // namespace resotherm::io

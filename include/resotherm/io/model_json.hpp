@@ -31,6 +31,10 @@ nlohmann::json to_json(const ModelDocument& model);
 // Validates format, version and values; `source` names the file in errors.
 ModelDocument model_from_json(const nlohmann::json& doc, const std::string& source);
 
+// A DataError unless the thermometer and the bias give finite results over
+// the calibrated frequency range (k = 1e-300 makes T̂ infinite, say).
+void check_model_finite(const ModelDocument& model, const std::string& source);
+
 ModelDocument read_model(const std::string& path);
 void write_model(const std::string& path, const ModelDocument& model);
 

@@ -1,0 +1,25 @@
+#pragma once
+// Option checks that refuse NaN: CLI11's PositiveNumber and
+// NonNegativeNumber are ranges, and NaN compares false with both ends, so
+// `--duration nan` passed them and was then silently ignored (issue 11).
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <string>
+
+namespace resotherm::app {
+
+inline CLI::Validator finite_number(bool allow_zero) {
+  return CLI::Validator(
+      [allow_zero](std::string& text) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v < 0 || (!allow_zero && v == 0))
+          return "must be a finite number " + std::string(allow_zero ? ">= 0" : "> 0") + ", not '" + text + "'";
+        return {};
+      },
+      allow_zero ? "NONNEGATIVE" : "POSITIVE");
+}
+
+inline const CLI::Validator finite_positive = finite_number(false);
+inline const CLI::Validator finite_non_negative = finite_number(true);
+
+}  // namespace resotherm::app

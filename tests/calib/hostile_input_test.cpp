@@ -1,0 +1,258 @@
+// Hostile input to the commands (issue 11): nothing lost, nothing crashes.
+// Every refusal is one line on stderr and a non-zero exit (1 bad data, 2 bad
+// usage), and a file already at the output stays as it was.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <string>
+
+#include "support/cli.hpp"
+#include "support/gyro_generator.hpp"
+
+namespace resotherm::test {
+namespace {
+
+const std::string previous = "previous contents, must survive\n";
+const std::string model_text =
+    R"({"format": "resotherm-model", "version": 1, "thermometer": {"k_hz_per_c": 0.0536, "f0_hz": 3837.47},
+        "bias": {"coefficients": [1469.5, -36.92, -0.25]}})";
+
+std::string valid_log() {
+  GyroTruth g;
+  const Staircase chamber{{0, 20, 40}, 3600.0, 1.0};
+  return gyro_csv(simulate_gyro(g, chamber, chamber.duration_s(), 0.2, 11));
+}
+
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+// Runs a shell command line with RESOTHERM for the binary; the exit status
+// (-1 if killed by a signal).
+int shell(const std::string& line) {
+  const std::string cmd = "RESOTHERM='" + std::string(RESOTHERM_EXE) + "'; " + line;
+  const int raw = std::system(cmd.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+void expect_one_line_failure(const RunResult& r, int status, const std::string& expect) {
+  EXPECT_EQ(r.status, status) << r.err;
+  EXPECT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "not one line: " << r.err;
+  EXPECT_NE(r.err.find(expect), std::string::npos) << "message: " << r.err;
+}
+
+TEST(HostileOutputs, CalibrateRefusesToWriteItsInput) {
+  const auto dir = scratch_dir();
+  const std::string log = valid_log();
+  write_file(dir / "in.csv", log);
+  const RunResult r = run_resotherm("calibrate --input " + q(dir / "in.csv") + " --out " + q(dir / "in.csv"));
+  expect_one_line_failure(r, 1, "is the input");
+  EXPECT_EQ(read_file(dir / "in.csv"), log);
+}
+
+TEST(HostileOutputs, CompensateRefusesToWriteItsModelOrInput) {
+  const auto dir = scratch_dir();
+  write_file(dir / "model.json", model_text);
+  write_file(dir / "in.csv", valid_log());
+  for (const char* target : {"model.json", "in.csv"}) {
+    const RunResult r = run_resotherm("compensate --model " + q(dir / "model.json") + " --input " + q(dir / "in.csv") +
+                                      " --out " + q(dir / target));
+    expect_one_line_failure(r, 1, "is the input");
+  }
+  EXPECT_EQ(read_file(dir / "model.json"), model_text);
+}
+
+TEST(HostileOutputs, JsonOnAFullDiskIsAnError) {
+  const auto dir = scratch_dir();
+  write_file(dir / "in.csv", valid_log());
+  EXPECT_EQ(shell("\"$RESOTHERM\" adev --input " + q(dir / "in.csv") + " --col rate_dph --json >/dev/full 2>/dev/null"), 1);
+  EXPECT_EQ(shell("\"$RESOTHERM\" stability --input " + q(dir / "in.csv") + " --col rate_dph --json >/dev/full 2>/dev/null"),
+            1);
+  write_file(dir / "model.json", model_text);
+  EXPECT_EQ(shell("\"$RESOTHERM\" compensate --model " + q(dir / "model.json") + " --input " + q(dir / "in.csv") +
+                  " --out - >/dev/full 2>/dev/null"),
+            1);
+  EXPECT_EQ(shell("\"$RESOTHERM\" compensate --model " + q(dir / "model.json") + " --input " + q(dir / "in.csv") +
+                  " --out /dev/full 2>/dev/null"),
+            1);
+}
+
+TEST(HostileOutputs, DevStdoutIsWrittenNotReplaced) {
+  const auto dir = scratch_dir();
+  write_file(dir / "model.json", model_text);
+  write_file(dir / "in.csv", valid_log());
+  const RunResult r = run_resotherm("compensate --model " + q(dir / "model.json") + " --input " + q(dir / "in.csv") +
+                                    " --out /dev/stdout");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("time_s,", 0), 0u);
+  struct stat st {};
+  ASSERT_EQ(::lstat("/dev/stdout", &st), 0);
+  EXPECT_TRUE(S_ISLNK(st.st_mode));
+}
+
+TEST(HostileNumbers, CompensateRefusesANonFiniteResult) {
+  const auto dir = scratch_dir();
+  std::string log = valid_log();
+  // Line 7's frequency cell becomes 1e300: T̂ and q(T̂) overflow.
+  std::size_t begin = 0;
+  for (int i = 1; i < 7; ++i) begin = log.find('\n', begin) + 1;
+  std::size_t a = log.find(',', log.find(',', begin) + 1) + 1;
+  log.replace(a, log.find(',', a) - a, "1e300");
+  write_file(dir / "in.csv", log);
+  write_file(dir / "model.json", model_text);
+  write_file(dir / "out.csv", previous);
+  const RunResult r = run_resotherm("compensate --model " + q(dir / "model.json") + " --input " + q(dir / "in.csv") +
+                                    " --out " + q(dir / "out.csv"));
+  expect_one_line_failure(r, 1, ":7:");
+  EXPECT_NE(r.err.find("not finite"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(dir / "out.csv"), previous);
+}
+
+TEST(HostileNumbers, CalibrateRefusesAFrequencyThatOverflows) {
+  const auto dir = scratch_dir();
+  std::string log = valid_log();
+  std::size_t begin = 0;
+  for (int i = 1; i < 9; ++i) begin = log.find('\n', begin) + 1;
+  std::size_t a = log.find(',', log.find(',', begin) + 1) + 1;
+  log.replace(a, log.find(',', a) - a, "1e300");
+  write_file(dir / "in.csv", log);
+  write_file(dir / "model.json", previous);
+  const RunResult r = run_resotherm("calibrate --input " + q(dir / "in.csv") + " --out " + q(dir / "model.json"));
+  expect_one_line_failure(r, 1, ":9:");
+  EXPECT_EQ(read_file(dir / "model.json"), previous);
+}
+
+TEST(HostileNumbers, AModelWhoseResultsOverflowIsRefused) {
+  const auto dir = scratch_dir();
+  write_file(dir / "in.csv", valid_log());
+  write_file(dir / "out.csv", previous);
+  for (const std::string& m : {
+           std::string(R"({"format": "resotherm-model", "version": 1, "thermometer": {"k_hz_per_c": 1e-300, "f0_hz": 3837.47},
+               "bias": {"coefficients": [1, 1]}, "range": {"freq_min_hz": 3836, "freq_max_hz": 3840}})"),
+           std::string(R"({"format": "resotherm-model", "version": 1, "thermometer": {"k_hz_per_c": 0.05, "f0_hz": 3837.47},
+               "bias": {"coefficients": [1, 1e308, 1e308]}, "range": {"freq_min_hz": 3836, "freq_max_hz": 3840}})")}) {
+    write_file(dir / "model.json", m);
+    const RunResult r = run_resotherm("compensate --model " + q(dir / "model.json") + " --input " + q(dir / "in.csv") +
+                                      " --out " + q(dir / "out.csv"));
+    expect_one_line_failure(r, 1, "not be finite");
+    EXPECT_EQ(read_file(dir / "out.csv"), previous);
+  }
+}
+
+TEST(HostileNumbers, AHugeModelVersionIsNotTruncated) {
+  const auto dir = scratch_dir();
+  write_file(dir / "in.csv", valid_log());
+  write_file(dir / "model.json",  // 2^32 + 1: get<int>() made it 1
+             R"({"format": "resotherm-model", "version": 4294967297, "thermometer": {"k_hz_per_c": 0.0536, "f0_hz": 3837.47},
+                 "bias": {"coefficients": [1469.5]}})");
+  const RunResult r = run_resotherm("compensate --model " + q(dir / "model.json") + " --input " + q(dir / "in.csv") +
+                                    " --out " + q(dir / "out.csv"));
+  expect_one_line_failure(r, 1, "newer");
+}
+
+TEST(HostileOptions, StabilityWithAHugeTauFailsCleanly) {
+  const auto dir = scratch_dir();
+  write_file(dir / "in.csv", valid_log());
+  for (const char* tau : {"1e300", "1e19", "1e308"}) {
+    const RunResult r = run_resotherm("stability --input " + q(dir / "in.csv") + " --col rate_dph --tau " + tau);
+    expect_one_line_failure(r, 1, "2 windows");
+  }
+  const RunResult nan = run_resotherm("stability --input " + q(dir / "in.csv") + " --col rate_dph --tau nan");
+  EXPECT_EQ(nan.status, 2) << nan.err;
+}
+
+TEST(HostileOptions, SimulateRefusesNonFiniteOverrides) {
+  const auto dir = scratch_dir();
+  for (const std::string opt : {"--duration nan", "--duration inf", "--rate-hz nan", "--rate-hz inf",
+                                "--duration 1e300", "--rate-hz 1e300"}) {
+    const RunResult r =
+        run_resotherm("simulate --scenario paper-static --out " + q(dir / "out.csv") + " " + opt);
+    EXPECT_EQ(r.status, 2) << opt << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out.csv")) << opt;
+  }
+}
+
+TEST(HostileOptions, OutColNamesAreValidated) {
+  const auto dir = scratch_dir();
+  write_file(dir / "model.json", model_text);
+  write_file(dir / "in.csv", valid_log());
+  for (const std::string name : {"'a,b'", "'a\"b'", "\"$(printf 'a\\nb')\"", "''", "rate_dph"}) {
+    const RunResult r = run_resotherm("compensate --model " + q(dir / "model.json") + " --input " +
+                                      q(dir / "in.csv") + " --out " + q(dir / "out.csv") + " --out-col " + name);
+    EXPECT_NE(r.status, 0) << name;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out.csv")) << name;
+  }
+}
+
+TEST(HostileFiles, ANonUtf8FileNameIsCarriedThrough) {
+  const auto dir = scratch_dir();
+  const std::filesystem::path in = dir / "chamber\xff\xfe.csv";
+  write_file(in, valid_log());
+  const RunResult r = run_resotherm("calibrate --input " + q(in) + " --out " + q(dir / "model.json"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "model.json"));
+  const RunResult j = run_resotherm("adev --input " + q(in) + " --col rate_dph --json");
+  EXPECT_EQ(j.status, 0) << j.err;
+  EXPECT_NE(j.out.find("chamber\xef\xbf\xbd"), std::string::npos);  // U+FFFD
+}
+
+TEST(HostileFiles, AFifoGivenByPathIsReadOnce) {
+  const auto dir = scratch_dir();
+  write_file(dir / "in.csv", valid_log());
+  const RunResult file = run_resotherm("adev --input " + q(dir / "in.csv") + " --col rate_dph --json");
+  ASSERT_EQ(file.status, 0) << file.err;
+  const std::string fifo = q(dir / "pipe");
+  const std::string out = q(dir / "fifo.out");
+  const int status = shell("mkfifo " + fifo + " && (cat " + q(dir / "in.csv") + " > " + fifo + " &) && \"$RESOTHERM\" adev --input " +
+                           fifo + " --col rate_dph --json > " + out + " 2>" + q(dir / "fifo.err"));
+  EXPECT_EQ(status, 0) << read_file(dir / "fifo.err");
+  // Same numbers; only the input's name differs.
+  std::string got = read_file(dir / "fifo.out");
+  std::string want = file.out;
+  const auto strip = [](std::string s, const std::string& name) {
+    for (std::size_t p; (p = s.find(name)) != std::string::npos;) s.erase(p, name.size());
+    return s;
+  };
+  EXPECT_EQ(strip(got, (dir / "pipe").string()), strip(want, (dir / "in.csv").string()));
+}
+
+
+TEST(HostileNumbers, AdevRefusesAConstantRecordUpFront) {
+  const auto dir = scratch_dir();
+  std::string csv = "time_s,rate_dph\n";
+  for (int i = 0; i < 1000; ++i) csv += std::to_string(i) + ",5\n";
+  write_file(dir / "in.csv", csv);
+  const RunResult r = run_resotherm("adev --input " + q(dir / "in.csv") + " --col rate_dph --json");
+  expect_one_line_failure(r, 1, "constant");
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST(HostileNumbers, AdevAndStabilityRefuseRatesWhoseSquaresOverflow) {
+  const auto dir = scratch_dir();
+  std::string csv = "time_s,rate_dph\n";
+  for (int i = 0; i < 1000; ++i) csv += std::to_string(i) + "," + (i == 500 ? "1e300" : std::to_string(i % 7)) + "\n";
+  write_file(dir / "in.csv", csv);
+  for (const char* cmd : {"adev", "stability"}) {
+    const RunResult r = run_resotherm(std::string(cmd) + " --input " + q(dir / "in.csv") + " --col rate_dph --json");
+    expect_one_line_failure(r, 1, ":502: column 'rate_dph'");
+    EXPECT_TRUE(r.out.empty());
+  }
+}
+
+TEST(HostileCsv, CompensateReadsASpreadsheetsCsvAndWritesPlainCsv) {
+  const auto dir = scratch_dir();
+  write_file(dir / "model.json", model_text);
+  // Excel, German locale: BOM, sep= line, semicolons, decimal commas, CRLF.
+  write_file(dir / "in.csv",
+             "\xEF\xBB\xBFsep=;\r\ntime_s;freq_hz;rate_dph;\"note\"\r\n0;3837,47;1469,5;\"a;b\"\r\n1;3837,5;1469;x\r\n");
+  const RunResult r = run_resotherm("compensate --model " + q(dir / "model.json") + " --input " + q(dir / "in.csv") +
+                                    " --out " + q(dir / "out.csv"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string out = read_file(dir / "out.csv");
+  EXPECT_EQ(out.substr(0, out.find('\n')), "time_s,freq_hz,rate_dph,note,rate_comp");
+  EXPECT_NE(out.find("\n0,3837.47,1469.5,a;b,0\n"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace resotherm::test
