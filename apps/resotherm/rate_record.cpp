@@ -8,6 +8,7 @@
 
 #include "command.hpp"
 #include "resotherm/io/column_scan.hpp"
+#include "resotherm/io/csv_reader.hpp"
 #include "resotherm/io/data_error.hpp"
 
 namespace resotherm::app {
@@ -79,7 +80,8 @@ void require_varying(const RateRecord& r) {
 }
 
 RateRecord read_rate_record(const std::string& path, const std::string& column,
-                            const std::optional<std::string>& time_col, const std::optional<double>& rate_hz) {
+                            const std::optional<std::string>& time_col, const std::optional<double>& rate_hz,
+                            char delimiter) {
   RateRecord r;
   r.path = path;
   r.column = column;
@@ -90,13 +92,15 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
   // stdin or a pipe given by path cannot be read twice: assume the default name
   if (!tcol && !rate_hz && (path == "-" || !std::filesystem::is_regular_file(path))) tcol = "time_s";
   if (!tcol && !rate_hz) {
-    const auto header = io::read_header(path);
+    const auto header = io::CsvReader(path, {.delimiter = delimiter}).header();
     if (std::find(header.begin(), header.end(), "time_s") == header.end())
       throw UsageError("the sample interval is unknown: give --time-col C (a time column in s) or --rate-hz R");
     tcol = "time_s";
   }
   if (rate_hz) {
-    auto cols = io::scan_columns(path, {column});
+    io::ColumnScanOptions options;
+    options.delimiter = delimiter;
+    auto cols = io::scan_columns(path, {column}, options);
     r.y = std::move(cols.values[0]);
     check_magnitudes(r.y, cols.line_numbers, path, column);
     r.tau0_s = 1.0 / *rate_hz;
@@ -109,6 +113,8 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
     // the column is read again and checked row by row.
     const bool twice = std::filesystem::is_regular_file(path);
     io::ColumnScanOptions options;
+    options.delimiter = delimiter;
+    const io::ColumnScanOptions plain = options;  // without the summary
     if (twice) options.summarise = {*tcol};
     auto cols = io::scan_columns(path, {*tcol, column}, options);
     r.y = std::move(cols.values[1]);
@@ -118,7 +124,8 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
     if (steps.count < 2)
       throw io::DataError(shown(path) + ": one row: a time column needs at least 2 to give the sample interval");
     if (!(steps.min_step > 0 && steps.max_step <= 1.009 * steps.min_step))
-      check_regular_steps(twice ? io::scan_columns(path, {*tcol}).values[0] : cols.values[0], cols.line_numbers, path,
+      check_regular_steps(twice ? io::scan_columns(path, {*tcol}, plain).values[0] : cols.values[0],
+                          cols.line_numbers, path,
                           *tcol);
     // The mean step over the whole record: more digits than the median.
     r.tau0_s = (steps.last - steps.first) / static_cast<double>(steps.count - 1);
@@ -133,6 +140,8 @@ void add_rate_source_options(CLI::App& sub, RateSource& source) {
   auto* t = sub.add_option("--time-col", source.time_col, "time column, s (default: time_s if present)");
   auto* h = sub.add_option("--rate-hz", source.rate_hz, "sample rate, Hz (instead of a time column)");
   t->excludes(h);
+  sub.add_option("--delimiter", source.delimiter,
+                 "CSV delimiter: ',', ';', 'tab' or '|' (default: from a sep= line, else detected from the header)");
   sub.add_option("--unit", source.unit,
                  "unit of the column, e.g. dph (°/h: noise parameters also in °/√h, °/h/√h); default: the column "
                  "name's suffix when it is one of dph, dps, radps, mdps");
@@ -147,7 +156,8 @@ nlohmann::json provenance_json(const RateRecord& record) {
 }
 
 RateRecord read_rate_record(const RateSource& source) {
-  RateRecord r = read_rate_record(source.input, source.column, source.time_col, source.rate_hz);
+  RateRecord r = read_rate_record(source.input, source.column, source.time_col, source.rate_hz,
+                                  io::delimiter_option(source.delimiter));
   if (source.unit) r.unit = *source.unit;
   return r;
 }

@@ -32,6 +32,7 @@ struct RateSource {
   std::optional<std::string> time_col;
   std::optional<double> rate_hz;
   std::optional<std::string> unit;  // overrides the unit read off the column name
+  std::string delimiter;            // --delimiter: "" detected, or , ; tab |
 };
 
 // --input, --col, --time-col | --rate-hz, --unit on a subcommand.
@@ -42,7 +43,8 @@ void add_rate_source_options(CLI::App& sub, RateSource& source);
 // With neither option given, a column named time_s is used if present
 // (on stdin, which cannot be read twice, it is assumed).
 RateRecord read_rate_record(const std::string& path, const std::string& column,
-                            const std::optional<std::string>& time_col, const std::optional<double>& rate_hz);
+                            const std::optional<std::string>& time_col, const std::optional<double>& rate_hz,
+                            char delimiter = 0);
 // The same, with --unit applied.
 RateRecord read_rate_record(const RateSource& source);
 

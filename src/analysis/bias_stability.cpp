@@ -13,9 +13,11 @@ BiasStability bias_stability(std::span<const double> y, double tau0_s, const Bia
   if (!(options.tau_s > 0.0) || !std::isfinite(options.tau_s))
     throw std::invalid_argument("tau must be > 0 s");
   const double ratio = std::round(options.tau_s / tau0_s);
-  if (ratio < 1.0)
-    throw std::invalid_argument("tau = " + std::to_string(options.tau_s) + " s is shorter than the sample interval " +
-                                std::to_string(tau0_s) + " s");
+  if (ratio < 1.0) {
+    char text[160];
+    std::snprintf(text, sizeof text, "tau = %.6g s is shorter than the sample interval %.6g s", options.tau_s, tau0_s);
+    throw std::invalid_argument(text);
+  }
   // Checked as a double first: a huge tau does not fit a size_t (the cast
   // was undefined and the division then died of SIGFPE).
   if (!(ratio <= static_cast<double>(y.size()) / 2.0)) {

@@ -1,6 +1,7 @@
 #include "resotherm/io/csv_reader.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -29,9 +30,11 @@ struct CsvReader::Source {
   int fd = -1;
   bool own_fd = false;
   bool eof = false;
-  std::vector<char> buf = std::vector<char>(1 << 20);
+  std::vector<char> buf = std::vector<char>(1 << 16);  // grows to the longest record
   std::size_t begin = 0;  // first unread byte
   std::size_t end = 0;    // one past the last byte read
+  std::size_t total = 0;  // bytes read so far
+  std::size_t regular_size = 0;  // a regular file's size at open (0: not regular)
 
   ~Source() {
     if (own_fd && fd >= 0) ::close(fd);
@@ -51,9 +54,14 @@ struct CsvReader::Source {
       if (n < 0) throw DataError(path + ": cannot read: " + std::strerror(errno));
       if (n == 0) {
         eof = true;
+        // Cut short while read: what was read is not the file.
+        if (total < regular_size)
+          throw DataError(path + ": shrank while being read (" + std::to_string(total) + " of " +
+                          std::to_string(regular_size) + " bytes)");
         return false;
       }
       end += static_cast<std::size_t>(n);
+      total += static_cast<std::size_t>(n);
       return true;
     }
   }
@@ -67,6 +75,8 @@ CsvReader::CsvReader(const std::string& path, const CsvOptions& options)
     source_->fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (source_->fd < 0) throw DataError(path + ": cannot open: " + std::strerror(errno));
     source_->own_fd = true;
+    struct stat st {};
+    if (::fstat(source_->fd, &st) == 0 && S_ISREG(st.st_mode)) source_->regular_size = static_cast<std::size_t>(st.st_size);
   }
   if (options.delimiter != 0) {
     if (options.delimiter == '"' || options.delimiter == '\n' || options.delimiter == '\r' || options.delimiter == '#')

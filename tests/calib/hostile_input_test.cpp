@@ -254,5 +254,28 @@ TEST(HostileCsv, CompensateReadsASpreadsheetsCsvAndWritesPlainCsv) {
   EXPECT_NE(out.find("\n0,3837.47,1469.5,a;b,0\n"), std::string::npos) << out;
 }
 
+TEST(HostileCsv, AdevReadsSemicolonsAndDecimalCommasLikePlainCsv) {
+  const auto dir = scratch_dir();
+  std::string plain = "time_s,rate_dph\n", excel = "\xEF\xBB\xBFtime_s;rate_dph\r\n", tabbed = "time_s\trate_dph\n";
+  for (int i = 0; i < 2000; ++i) {
+    const std::string v = std::to_string((i * 7919) % 113) + ".25";
+    plain += std::to_string(i) + "," + v + "\n";
+    excel += std::to_string(i) + ";" + v.substr(0, v.find('.')) + ",25\r\n";
+    tabbed += std::to_string(i) + "\t" + v + "\n";
+  }
+  write_file(dir / "plain.csv", plain);
+  write_file(dir / "excel.csv", excel);
+  write_file(dir / "tabbed.csv", tabbed);
+  const RunResult a = run_resotherm("adev --input " + q(dir / "plain.csv") + " --col rate_dph");
+  const RunResult b = run_resotherm("adev --input " + q(dir / "excel.csv") + " --col rate_dph");
+  const RunResult c = run_resotherm("adev --input " + q(dir / "tabbed.csv") + " --col rate_dph --delimiter tab");
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto table = [](const std::string& s) { return s.substr(s.find('\n')); };  // after the line naming the file
+  EXPECT_EQ(table(a.out), table(b.out));
+  EXPECT_EQ(table(a.out), table(c.out));
+}
+
 }  // namespace
 }  // namespace resotherm::test

@@ -190,3 +190,28 @@ TEST(SpreadsheetCsv, AFileThatShrinksWhileReadIsAnErrorNotASignal) {
 
 }  // namespace
 }  // namespace resotherm::io
+
+namespace resotherm::io {
+namespace {
+
+// The streaming reader, too: a file cut short while read is an error, not a
+// shorter result.
+TEST(SpreadsheetCsv, TheStreamingReaderReportsAFileThatShrank) {
+  const auto p = test::scratch_dir() / "in.csv";
+  std::string text = "time_s,x\n";
+  for (int i = 0; i < 200000; ++i) text += std::to_string(i) + ",0.125\n";
+  test::write_file(p, text);
+  CsvReader r(p.string());
+  ASSERT_TRUE(r.next());
+  ASSERT_EQ(::truncate(p.c_str(), static_cast<off_t>(text.size() / 2)), 0);
+  try {
+    while (r.next()) {
+    }
+    ADD_FAILURE() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("shrank while being read"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace resotherm::io
