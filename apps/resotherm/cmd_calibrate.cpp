@@ -2,6 +2,7 @@
 // a readable summary (design §5).
 #include <fmt/core.h>
 
+#include <filesystem>
 #include <memory>
 
 #include "calibrate_run.hpp"
@@ -58,8 +59,8 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
         req.model = result.model;
         req.model_path = *out == "-" ? "" : *out;
         // A time series read from a file is drawn too; a points table or
-        // stdin leaves the calibration points of the model.
-        if (!result.points_table && args->input != "-") req.chamber_path = args->input;
+        // stdin or a pipe (read once) leaves the calibration points of the model.
+        if (!result.points_table && std::filesystem::is_regular_file(args->input)) req.chamber_path = args->input;
         req.columns.time = args->time_col;
         req.columns.freq = args->freq_col;
         req.columns.rate = args->rate_col;

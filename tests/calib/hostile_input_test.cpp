@@ -128,7 +128,7 @@ TEST(HostileNumbers, AModelWhoseResultsOverflowIsRefused) {
   write_file(dir / "out.csv", previous);
   for (const std::string& m : {
            std::string(R"({"format": "resotherm-model", "version": 1, "thermometer": {"k_hz_per_c": 1e-300, "f0_hz": 3837.47},
-               "bias": {"coefficients": [1, 1]}, "range": {"freq_min_hz": 3836, "freq_max_hz": 3840}})"),
+               "bias": {"coefficients": [1, 1, 1]}, "range": {"freq_min_hz": 3836, "freq_max_hz": 3840}})"),
            std::string(R"({"format": "resotherm-model", "version": 1, "thermometer": {"k_hz_per_c": 0.05, "f0_hz": 3837.47},
                "bias": {"coefficients": [1, 1e308, 1e308]}, "range": {"freq_min_hz": 3836, "freq_max_hz": 3840}})")}) {
     write_file(dir / "model.json", m);
@@ -275,6 +275,19 @@ TEST(HostileCsv, AdevReadsSemicolonsAndDecimalCommasLikePlainCsv) {
   const auto table = [](const std::string& s) { return s.substr(s.find('\n')); };  // after the line naming the file
   EXPECT_EQ(table(a.out), table(b.out));
   EXPECT_EQ(table(a.out), table(c.out));
+}
+
+TEST(HostileFiles, CalibrateWithAReportReadsAFifoOnce) {
+  const auto dir = scratch_dir();
+  write_file(dir / "in.csv", valid_log());
+  const std::string fifo = q(dir / "pipe");
+  // Before, the report opened the FIFO a second time and waited for a
+  // writer for ever (timeout: status 124).
+  const int status = shell("mkfifo " + fifo + " && (cat " + q(dir / "in.csv") + " > " + fifo +
+                           " &) && timeout 120 \"$RESOTHERM\" calibrate --input " + fifo + " --out " +
+                           q(dir / "model.json") + " --report " + q(dir / "report") + " >/dev/null 2>" + q(dir / "err"));
+  EXPECT_EQ(status, 0) << read_file(dir / "err");
+  EXPECT_TRUE(std::filesystem::exists(dir / "model.json"));
 }
 
 }  // namespace
