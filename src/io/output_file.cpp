@@ -242,10 +242,13 @@ void check_output_not_input(const std::string& output, std::initializer_list<std
   if (::stat(output.c_str(), &out) != 0) return;
   if (!S_ISREG(out.st_mode)) return;  // a device or FIFO is no input file to lose
   for (const std::string& input : inputs) {
-    if (input.empty() || input == "-") continue;
+    if (input.empty()) continue;
     struct stat in {};
-    if (::stat(input.c_str(), &in) == 0 && in.st_dev == out.st_dev && in.st_ino == out.st_ino)
-      throw DataError(output + ": is the input " + input + "; writing it would destroy the input (choose another output)");
+    // "-": whatever stdin is (`--input - --out X < X`).
+    const bool found = input == "-" ? ::fstat(STDIN_FILENO, &in) == 0 : ::stat(input.c_str(), &in) == 0;
+    if (found && S_ISREG(in.st_mode) && in.st_dev == out.st_dev && in.st_ino == out.st_ino)
+      throw DataError(output + ": is the input " + (input == "-" ? std::string("(stdin)") : input) +
+                      "; writing it would destroy the input (choose another output)");
   }
 }
 

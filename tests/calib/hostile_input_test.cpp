@@ -60,6 +60,12 @@ TEST(HostileOutputs, CompensateRefusesToWriteItsModelOrInput) {
     expect_one_line_failure(r, 1, "is the input");
   }
   EXPECT_EQ(read_file(dir / "model.json"), model_text);
+  // The input as stdin, redirected from the output.
+  const std::string log = read_file(dir / "in.csv");
+  const int status = shell("\"$RESOTHERM\" compensate --model " + q(dir / "model.json") + " --input - --out " +
+                           q(dir / "in.csv") + " < " + q(dir / "in.csv") + " 2>/dev/null");
+  EXPECT_EQ(status, 1);
+  EXPECT_EQ(read_file(dir / "in.csv"), log);
 }
 
 TEST(HostileOutputs, JsonOnAFullDiskIsAnError) {

@@ -48,8 +48,9 @@ class OutputFile {
 void write_text_file(const std::string& path, std::string_view text);
 
 // A DataError if `output` is the same file (device and inode) as one of the
-// inputs: writing it would destroy the input ("--input X --out X"). Paths
-// that do not exist yet, "" and "-" never match.
+// inputs: writing it would destroy the input ("--input X --out X"; an input
+// "-" is whatever stdin is: "--input - --out X < X"). An output that does
+// not exist yet, "" and "-" never match.
 void check_output_not_input(const std::string& output, std::initializer_list<std::string> inputs);
 
 // Flushes and checks stdout (a full disk, a closed pipe): a DataError if any
