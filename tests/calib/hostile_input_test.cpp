@@ -296,5 +296,44 @@ TEST(HostileFiles, CalibrateWithAReportReadsAFifoOnce) {
   EXPECT_TRUE(std::filesystem::exists(dir / "model.json"));
 }
 
+// Every numeric option of every command given hostile values: never a
+// signal, always 0, 1 or 2, and a message when not 0 (found: --tau 1e300
+// died of SIGFPE, --duration nan was ignored).
+TEST(HostileOptions, NoOptionValueCrashesACommand) {
+  const auto dir = scratch_dir();
+  std::string csv = "time_s,rate_dph,freq_hz\n";
+  for (int i = 0; i < 400; ++i) csv += std::to_string(i) + "," + std::to_string((i * 37) % 11) + ",3837.5\n";
+  write_file(dir / "in.csv", csv);
+  write_file(dir / "model.json", model_text);
+  const std::string in = q(dir / "in.csv");
+  const std::vector<std::string> commands = {
+      "stability --input " + in + " --col rate_dph --tau ",
+      "stability --input " + in + " --col rate_dph --rate-hz ",
+      "adev --input " + in + " --col rate_dph --confidence ",
+      "adev --input " + in + " --col rate_dph --rate-hz ",
+      "adev --input " + in + " --col rate_dph --taus ",
+      "simulate --scenario paper-static --out " + q(dir / "sim.csv") + " --duration ",
+      "simulate --scenario paper-static --out " + q(dir / "sim.csv") + " --rate-hz ",
+      "simulate --scenario paper-static --out " + q(dir / "sim.csv") + " --duration 10 --seed ",
+      "fit --input " + in + " --x time_s --y rate_dph --order ",
+      "calibrate --input " + in + " --out " + q(dir / "m.json") + " --window-s ",
+      "calibrate --input " + in + " --out " + q(dir / "m.json") + " --bias-order ",
+  };
+  const std::vector<std::string> values = {"nan", "inf", "-inf", "-1", "0", "1e308", "1e-308", "''", "abc",
+                                           "18446744073709551616", "-0", "1e300"};
+  for (const auto& c : commands)
+    for (const auto& v : values) {
+      const RunResult r = run_resotherm(c + v);
+      EXPECT_TRUE(r.status == 0 || r.status == 1 || r.status == 2) << c << v << ": status " << r.status << " " << r.err;
+      if (r.status != 0) {
+        EXPECT_FALSE(r.err.empty()) << c << v;
+      }
+      if (r.status == 1) {
+        EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << c << v << ": " << r.err;
+      }
+      std::filesystem::remove(dir / "sim.csv");
+    }
+}
+
 }  // namespace
 }  // namespace resotherm::test
