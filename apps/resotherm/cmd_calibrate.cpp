@@ -3,13 +3,16 @@
 #include <fmt/core.h>
 
 #include <charconv>
+#include <filesystem>
 #include <memory>
 
 #include "command.hpp"
+#include "finite_option.hpp"
 #include "progress_bar.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/workflow/calibrate.hpp"
 #include "resotherm/workflow/report.hpp"
+#include "resotherm/io/output_file.hpp"
 
 namespace resotherm::app {
 
@@ -58,12 +61,12 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   sub->add_flag("--strict", args->strict, "Warnings (drift far above the noise) are errors");
   sub->add_flag("--points", args->points, "The input is a table of pre-averaged points (one row per temperature)");
   sub->add_option("--window-s", args->plateau.window_s, "Plateau detection: window for the slopes, s")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(finite_positive);
   sub->add_option("--settle-rate", args->plateau.max_temp_rate_c_per_min,
                   "Plateau detection: settled when |dT̂/dt| <= this, °C/min")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(finite_positive);
   sub->add_option("--min-settled-s", args->plateau.min_settled_s, "Plateau detection: shortest settled stretch, s")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(finite_non_negative);
   auto report_dir = std::make_shared<std::string>();
   sub->add_option("--report", *report_dir,
                   "Also write an HTML report with the thermometer and bias figures to this folder (DIR/index.html)");
@@ -75,6 +78,7 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   sub->callback([&run, args, bias_order, out, report_dir] {
     run = [args, bias_order, out, report_dir] {
       args->bias_order = parse_bias_order(*bias_order);
+      io::check_output_not_input(*out, {args->input});
       const workflow::CalibrateRun result = workflow::run_calibration(*args);
       io::write_model(*out, result.model);
       // With --out - the model goes to stdout, so the summary moves to stderr.
@@ -85,8 +89,9 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
         req.model = result.model;
         req.model_path = *out == "-" ? "" : *out;
         // A time series read from a file is drawn too; a points table or
-        // stdin leaves the calibration points of the model.
-        if (!result.points_table && !result.series() && args->input != "-") req.chamber_path = args->input;
+        // stdin or a pipe (read once) leaves the calibration points of the model.
+        if (!result.points_table && !result.series() && std::filesystem::is_regular_file(args->input))
+          req.chamber_path = args->input;
         req.columns.time = args->time_col;
         req.columns.freq = args->freq_col;
         req.columns.rate = args->rate_col;

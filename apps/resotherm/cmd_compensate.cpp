@@ -5,6 +5,8 @@
 #include <memory>
 
 #include "command.hpp"
+#include "resotherm/io/csv_reader.hpp"
+#include "resotherm/io/output_file.hpp"
 #include "resotherm/workflow/compensate.hpp"
 
 namespace resotherm::app {
@@ -12,6 +14,8 @@ namespace resotherm::app {
 namespace {
 
 int run_compensate(const workflow::CompensateRequest& a) {
+  if (const char* why = io::column_name_problem(a.out_col)) throw UsageError("--out-col: " + std::string(why));
+  io::check_output_not_input(a.out, {a.model_path, a.input});
   const workflow::CompensateSummary s = workflow::compensate_file(a);
   fmt::print(stderr,
              "resotherm compensate: {} samples, {} out of the calibrated range {:.6f} .. {:.6f} Hz ({:.3g} %), "
@@ -48,6 +52,8 @@ void add_compensate_command(CLI::App& app, Runner& run) {
   auto time_unit = std::make_shared<std::string>("s");
   sub->add_option("--time-unit", *time_unit, "Unit of the time column: s, ms, us")->capture_default_str()
       ->check(CLI::IsMember({"s", "ms", "us"}));
+  sub->add_option("--delimiter", a->delimiter,
+                  "Input delimiter: ',', ';' or 'tab' (default: from a sep= line, else detected from the header)");
   sub->footer("Example:\n  resotherm compensate --model model.json --input run.csv --out run_comp.csv");
   sub->parse_complete_callback([a, time_unit] { a->time_scale_to_s = *time_unit == "ms" ? 1e-3 : *time_unit == "us" ? 1e-6 : 1.0; });
   sub->callback([&run, a] { run = [a] { return run_compensate(*a); }; });

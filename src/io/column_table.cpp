@@ -2,13 +2,14 @@
 
 #include "resotherm/io/csv_reader.hpp"
 #include "resotherm/io/data_error.hpp"
+#include "resotherm/io/number_text.hpp"
 #include "resotherm/io/time_order.hpp"
 
 namespace resotherm::io {
 
 ColumnTable read_columns(const std::string& path, const std::vector<std::string>& names,
                          const ColumnTableOptions& options) {
-  CsvReader reader(path);
+  CsvReader reader(path, {.delimiter = options.delimiter});
   return read_columns(reader, names, options);
 }
 
@@ -27,6 +28,8 @@ ColumnTable read_columns(CsvReader& reader, const std::vector<std::string>& name
   while (reader.next()) {
     for (std::size_t i = 0; i < names.size(); ++i) {
       const double v = reader.number(index[i]);
+      if (!(std::abs(v) <= options.max_abs))
+        reader.fail(index[i], format_number(v) + " is too large (|value| > " + format_number(options.max_abs) + ")");
       if (i == increasing) order.check(reader, index[i], v);
       table.values[i].push_back(v);
     }

@@ -8,7 +8,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "resotherm/core/polynomial.hpp"
 #include "resotherm/io/data_error.hpp"
+#include "resotherm/io/json_text.hpp"
 #include "resotherm/io/output_file.hpp"
 
 namespace resotherm::io {
@@ -448,7 +450,7 @@ std::string model_to_json(const GyroModel& m) {
                        {"holds", holds}};
   }
   // Names that are not UTF-8 are written with U+FFFD rather than aborting.
-  return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+  return json_text(doc) + "\n";
 }
 
 GyroModel model_from_json(std::string_view text, const std::string& source) {
@@ -495,7 +497,54 @@ GyroModel model_from_json(std::string_view text, const std::string& source) {
   m.method = r.text(doc, "method");
   if (doc.contains("provenance") && doc["provenance"].is_object()) m.provenance = read_provenance(r, doc["provenance"]);
   m.plateaus = read_plateaus(r, doc);
+  check_model_finite(m, source);
   return m;
+}
+
+void check_model_finite(const GyroModel& m, const std::string& source) {
+  for (const AxisModel& a : m.axes) {
+    const auto fail = [&](const std::string& what) {
+      throw DataError(source + ": model " + (a.name.empty() ? std::string() : "axis '" + a.name + "' ") + what +
+                      " over its calibrated range: results would not be finite");
+    };
+    const ThermometerModel& t = a.thermometer;
+    // The thermometer variable x at the ends of the range (linear in f or
+    // T_sensor); without a recorded range, x = 0.
+    double x_lo = 0.0, x_hi = 0.0;
+    switch (t.kind) {
+      case ThermometerKind::frequency:
+        if (!std::isfinite(t.k_hz_per_c) || t.k_hz_per_c == 0.0 || !std::isfinite(t.f0_hz)) fail("thermometer");
+        if (a.range.recorded()) {
+          x_lo = (a.range.freq_min_hz - t.f0_hz) / t.k_hz_per_c;
+          x_hi = (a.range.freq_max_hz - t.f0_hz) / t.k_hz_per_c;
+        }
+        break;
+      case ThermometerKind::sensor:
+        if (std::isfinite(a.range.temp_hat_min_c) && std::isfinite(a.range.temp_hat_max_c)) {
+          x_lo = a.range.temp_hat_min_c;
+          x_hi = a.range.temp_hat_max_c;
+        }
+        break;
+      case ThermometerKind::none:
+        if (a.range.recorded()) {
+          x_lo = a.range.freq_min_hz - t.freq_ref_hz;
+          x_hi = a.range.freq_max_hz - t.freq_ref_hz;
+        }
+        break;
+    }
+    if (!std::isfinite(x_lo) || !std::isfinite(x_hi)) fail("thermometer");
+    const auto& c = a.bias.coefficients;
+    const std::vector<double> no_sf;
+    const auto& s = a.scale_factor ? a.scale_factor->coefficients_ppm : no_sf;
+    constexpr int steps = 64;
+    for (int i = 0; i <= steps; ++i) {
+      const double x = x_lo + (x_hi - x_lo) * (static_cast<double>(i) / steps);
+      // Finite with room to spare: rate − q must stay finite for any finite rate a gyro reports.
+      if (!(std::abs(core::evaluate_polynomial(c.data(), c.size(), x)) < 1e300)) fail("bias q(x)");
+      const double sf = 1.0 + 1e-6 * core::evaluate_polynomial(s.data(), s.size(), x);
+      if (!std::isfinite(sf) || sf == 0.0) fail("scale factor");
+    }
+  }
 }
 
 GyroModel read_model(const std::string& path) {
@@ -506,6 +555,9 @@ GyroModel read_model(const std::string& path) {
   return model_from_json(ss.str(), path);
 }
 
-void write_model(const std::string& path, const GyroModel& model) { write_text_file(path, model_to_json(model)); }
+void write_model(const std::string& path, const GyroModel& model) {
+  check_model_finite(model, path == "-" ? "<stdout>" : path);
+  write_text_file(path, model_to_json(model));
+}
 
 }  // namespace resotherm::io

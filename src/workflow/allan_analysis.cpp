@@ -9,6 +9,7 @@
 
 #include "record_json.hpp"
 #include "resotherm/io/data_error.hpp"
+#include "resotherm/io/json_text.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
 namespace resotherm::workflow {
@@ -192,6 +193,7 @@ AllanAnalysis analyse_allan(const AllanRequest& request) {
   }
   const auto t_read = std::chrono::steady_clock::now();
   a.record = read_rate_record(request.source);
+  require_varying(a.record);
   a.timings.read_s = seconds_since(t_read);
   const auto t_compute = std::chrono::steady_clock::now();
   a.n_samples = a.record.y.size();
@@ -242,7 +244,7 @@ std::string allan_json(const AllanAnalysis& a) {
   j["units"] = {{"tau_s", "s"}, {"deviation", unit}, {"mean", a.record.unit_label()},
                 {"ci_low", unit}, {"ci_high", unit}};
   add_uncertainty_json(j, a.uncertainty, a.record.unit);
-  return j.dump(2) + "\n";
+  return io::json_text(j) + "\n";
 }
 
 std::string allan_text(const AllanAnalysis& a) {

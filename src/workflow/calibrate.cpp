@@ -234,7 +234,7 @@ void run_series(CalibrateRun& run, io::CsvReader& reader, const std::vector<std:
   const std::size_t first_rate = names.size();
   names.insert(names.end(), rate_cols.begin(), rate_cols.end());
   if (!a.ref_rate_col.empty()) names.push_back(a.ref_rate_col);
-  io::ColumnTable table = io::read_columns(reader, names, {.increasing = a.time_col, .min_rows = 1});
+  io::ColumnTable table = io::read_columns(reader, names, {.increasing = a.time_col, .min_rows = 1, .delimiter = 0, .max_abs = 1e150});
   run.rows = table.rows();
   calib::convert(table.values[0], *calib::time_unit(a.time_unit));
   if (freq_kind) calib::convert(table.values[1], *calib::temp_unit(a.temp_unit));
@@ -316,7 +316,7 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   std::vector<std::string> names = {args.temp_col, args.freq_col, args.rate_col};
   if (!run.points_table) names.insert(names.begin(), args.time_col);
   const io::ColumnTable table =
-      io::read_columns(reader, names, {.increasing = run.points_table ? "" : args.time_col, .min_rows = 1});
+      io::read_columns(reader, names, {.increasing = run.points_table ? "" : args.time_col, .min_rows = 1, .delimiter = 0, .max_abs = 1e150});
   run.rows = table.rows();
   if (run.points_table) {
     if (!args.points && run.rows > max_points_rows) reader.column(args.time_col);  // "no column 'time_s' (...)"

@@ -21,7 +21,7 @@ CompensateSummary compensate_file(const CompensateRequest& a) {
   if (a.out_of_range == "clamp") policy = core::OutOfRangePolicy::clamp;
   else if (a.out_of_range != "extrapolate" && a.out_of_range != "fail")
     throw RequestError("--out-of-range: expected extrapolate, clamp or fail, got '" + a.out_of_range + "'");
-  io::CsvReader reader(a.input);
+  io::CsvReader reader(a.input, {.delimiter = io::delimiter_option(a.delimiter)});
   struct Axis {
     core::Compensator<double> comp;
     std::size_t freq = 0, sensor = 0, rate = 0;
@@ -58,7 +58,7 @@ CompensateSummary compensate_file(const CompensateRequest& a) {
   double last_time_s = 0.0;
   io::OutputFile out(a.out);
   std::string& buf = out.buffer();
-  buf.append(reader.line());  // the header, as it was
+  reader.append_plain(buf);  // the header, as it was (plain comma-separated CSV)
   for (const Axis& ax : axes) {
     buf += ',';
     buf += ax.out_col;
@@ -74,13 +74,16 @@ CompensateSummary compensate_file(const CompensateRequest& a) {
       last_time_s = t;
     }
     first = false;
-    buf.append(reader.line());
+    reader.append_plain(buf);
     for (Axis& ax : axes) {
       const double f = ax.uses_freq ? reader.number(ax.freq) : 0.0;
       const double ts = ax.uses_sensor ? reader.number(ax.sensor) : 0.0;
       const auto sample = ax.comp.apply(f, ts, reader.number(ax.rate), dt_s);  // eq. (17), model v2
       if (!sample.in_range && a.out_of_range == "fail")
         reader.fail(ax.uses_freq ? ax.freq : ax.sensor, "outside the calibrated range (--out-of-range fail)");
+      if (!std::isfinite(sample.rate))
+        reader.fail(std::isfinite(sample.bias) ? ax.rate : (ax.uses_freq ? ax.freq : ax.sensor),
+                    "compensated rate is not finite");
       buf += ',';
       io::append_number(buf, sample.rate);
     }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <span>
 
+#include "resotherm/io/json_text.hpp"
 #include "resotherm/analysis/bias_stability.hpp"
 #include "resotherm/calib/calibration.hpp"
 #include "resotherm/calib/plateau_detection.hpp"
@@ -249,7 +250,7 @@ DemoResult run_demo(const DemoArgs& args) {
   for (std::size_t i = 0; i <= runs.size(); ++i)
     scen.push_back({{"name", i == 0 ? "paper-chamber" : runs[i - 1].first}, {"seed", args.seed + i}});
   s["scenarios"] = scen;
-  const std::string summary = s.dump(2) + "\n";
+  const std::string summary = io::json_text(s) + "\n";
   io::write_text_file((dir / "summary.json").string(), summary);
 
   // 3b. DIR/index.html, the report of the paper's static test (issue 5); the

@@ -10,6 +10,7 @@
 
 #include "resotherm/io/column_table.hpp"
 #include "resotherm/io/data_error.hpp"
+#include "resotherm/io/json_text.hpp"
 #include "resotherm/io/number_text.hpp"
 
 namespace resotherm::workflow {
@@ -131,7 +132,7 @@ FitReport fit_columns(const FitRequest& request) {
 }
 
 std::string fit_json(const FitReport& r) {
-  return to_json(r.request, r.polynomial, r.result, r.terms, r.selection).dump(2) + "\n";
+  return io::json_text(to_json(r.request, r.polynomial, r.result, r.terms, r.selection)) + "\n";
 }
 
 std::string fit_text(const FitReport& r) { return table_text(r.request, r.polynomial, r.result, r.terms, r.selection); }

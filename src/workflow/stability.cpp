@@ -6,6 +6,7 @@
 
 #include "record_json.hpp"
 #include "resotherm/io/data_error.hpp"
+#include "resotherm/io/json_text.hpp"
 
 namespace resotherm::workflow {
 
@@ -32,7 +33,7 @@ std::string stability_json(const StabilityAssessment& s) {
   j["samples_per_window"] = b.samples_per_window;
   j["units"] = {{"mean", unit}, {"stability", unit}, {"tau_s", "s"}};
   j["definition"] = "1 sigma (n-1) of the means of consecutive non-overlapping tau windows";
-  return j.dump(2) + "\n";
+  return io::json_text(j) + "\n";
 }
 
 std::string stability_text(const StabilityAssessment& s) {

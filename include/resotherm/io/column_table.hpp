@@ -2,6 +2,7 @@
 // Whole columns of a CSV file read into memory by name, for the commands
 // that need every sample at once (fit, calibrate, stability, adev).
 // compensate streams instead (csv_reader.hpp).
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,10 @@ struct ColumnTableOptions {
   std::string increasing;
   // Fewer data rows than this is a DataError ("header only" for 0 rows).
   std::size_t min_rows = 1;
+  char delimiter = 0;  // CsvOptions::delimiter (0: detected)
+  // A cell of larger magnitude is a DataError naming its line and column
+  // (calibration squares the values: beyond 1e150 they overflow).
+  double max_abs = INFINITY;
 };
 
 ColumnTable read_columns(const std::string& path, const std::vector<std::string>& names,

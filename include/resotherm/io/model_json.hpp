@@ -27,6 +27,10 @@ model::GyroModel model_from_json(std::string_view text, const std::string& sourc
 model::GyroModel read_model(const std::string& path);
 void write_model(const std::string& path, const model::GyroModel& model);
 
+// A DataError unless every axis gives finite results over its calibrated
+// range (k = 1e-300 makes T̂ infinite, say); read_model and write_model check.
+void check_model_finite(const model::GyroModel& model, const std::string& source);
+
 // One axis as the embeddable core holds it; DataError if it has more
 // coefficients than the capacity or terms the core does not evaluate.
 template <typename Scalar, std::size_t Capacity = 8>

@@ -26,6 +26,7 @@ struct RateSource {
   std::optional<std::string> time_col;
   std::optional<double> rate_hz;
   std::optional<std::string> unit;  // overrides the unit read off the column name
+  std::string delimiter;            // --delimiter: "" detected, or , ; tab |
 };
 
 // Throws io::DataError for bad data (an irregular or gapped time column names
@@ -33,8 +34,13 @@ struct RateSource {
 // With neither option given, a column named time_s is used if present
 // (on stdin, which cannot be read twice, it is assumed).
 RateRecord read_rate_record(const std::string& path, const std::string& column,
-                            const std::optional<std::string>& time_col, const std::optional<double>& rate_hz);
+                            const std::optional<std::string>& time_col, const std::optional<double>& rate_hz,
+                            char delimiter = 0);
 // The same, with the source's unit applied.
 RateRecord read_rate_record(const RateSource& source);
+
+// A DataError if every sample is the same (adev: nothing to identify, no
+// interval; refused before the work rather than failing after it).
+void require_varying(const RateRecord& record);
 
 }  // namespace resotherm::workflow
