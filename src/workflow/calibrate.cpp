@@ -36,6 +36,30 @@ std::string utc_now_iso8601() {
   return text;
 }
 
+// The thermometer's and the bias fit's figures as the model records them
+// (the order scores differ by method and are added by the caller).
+void set_thermometer(model::ThermometerModel& m, const calib::ThermometerFit& t) {
+  m.k_hz_per_c = t.k_hz_per_c;
+  m.f0_hz = t.f0_hz;
+  m.k_std_error_hz_per_c = t.k_std_error;
+  m.f0_std_error_hz = t.f0_std_error;
+  m.max_residual_hz = t.max_residual_hz;
+  m.nonlinearity = t.nonlinearity;
+  m.residual_sd_hz = t.residual_sd_hz;
+  m.r_squared = t.r_squared;
+}
+
+void set_bias(model::BiasModel& m, const calib::BiasFit& b) {
+  m.coefficients = b.coefficients;
+  m.std_errors = b.std_errors;
+  m.order = b.order;
+  m.order_forced = b.forced;
+  m.order_criterion = b.criterion;
+  m.max_residual = b.max_residual;
+  m.residual_sd = b.residual_sd;
+  m.r_squared = b.r_squared;
+}
+
 model::PlateauRecord plateau_record(const calib::Plateau& p) {
   model::PlateauRecord r;
   r.used = p.used;
@@ -66,24 +90,10 @@ model::GyroModel make_model(const CalibrateRun& run) {
   a.freq_col = run.args.freq_col;
   const calib::ThermometerFit& t = c.thermometer;
   a.thermometer.kind = model::ThermometerKind::frequency;
-  a.thermometer.k_hz_per_c = t.k_hz_per_c;
-  a.thermometer.f0_hz = t.f0_hz;
-  a.thermometer.k_std_error_hz_per_c = t.k_std_error;
-  a.thermometer.f0_std_error_hz = t.f0_std_error;
-  a.thermometer.max_residual_hz = t.max_residual_hz;
-  a.thermometer.nonlinearity = t.nonlinearity;
-  a.thermometer.residual_sd_hz = t.residual_sd_hz;
-  a.thermometer.r_squared = t.r_squared;
+  set_thermometer(a.thermometer, t);
   const calib::BiasFit& b = c.bias;
-  a.bias.coefficients = b.coefficients;
-  a.bias.std_errors = b.std_errors;
-  a.bias.order = b.order;
-  a.bias.order_forced = b.forced;
-  a.bias.order_criterion = b.criterion;
+  set_bias(a.bias, b);
   for (const auto& s : b.scores) a.bias.order_scores.push_back({s.order, s.score, s.residual_sd});
-  a.bias.max_residual = b.max_residual;
-  a.bias.residual_sd = b.residual_sd;
-  a.bias.r_squared = b.r_squared;
   a.range.freq_min_hz = c.freq_min_hz;
   a.range.freq_max_hz = c.freq_max_hz;
   a.range.temp_hat_min_c = c.temp_hat_min_c;
@@ -160,28 +170,14 @@ model::GyroModel make_series_model(const CalibrateRun& run, const std::vector<st
     a.thermometer.kind = model_kind(c.kind);
     if (c.kind == core::ThermometerKind::frequency) {
       const calib::ThermometerFit& t = c.thermometer;
-      a.thermometer.k_hz_per_c = t.k_hz_per_c;
-      a.thermometer.f0_hz = t.f0_hz;
-      a.thermometer.k_std_error_hz_per_c = t.k_std_error;
-      a.thermometer.f0_std_error_hz = t.f0_std_error;
-      a.thermometer.max_residual_hz = t.max_residual_hz;
-      a.thermometer.nonlinearity = t.nonlinearity;
-      a.thermometer.residual_sd_hz = t.residual_sd_hz;
-      a.thermometer.r_squared = t.r_squared;
+      set_thermometer(a.thermometer, t);
       if (c.has_lag) a.thermometer.lag_time_constants_s = {c.lag_tau1_s, c.lag_tau2_s};
     }
     a.thermometer.freq_ref_hz = c.freq_ref_hz;
     const calib::BiasFit& b = c.bias;
-    a.bias.coefficients = b.coefficients;
-    a.bias.std_errors = b.std_errors;
+    set_bias(a.bias, b);
     a.bias.covariance = c.bias_covariance;
-    a.bias.order = b.order;
-    a.bias.order_forced = b.forced;
-    a.bias.order_criterion = b.criterion;
     for (const auto& sc : b.scores) a.bias.order_scores.push_back({sc.order, sc.p_value, sc.residual_sd});
-    a.bias.max_residual = b.max_residual;
-    a.bias.residual_sd = b.residual_sd;
-    a.bias.r_squared = b.r_squared;
     if (c.rate_term) a.bias.rate_term = model::RateTerm{c.rate_coefficient, c.filter_tau_s};
     if (!c.scale_factor_ppm.empty()) a.scale_factor = model::ScaleFactorModel{c.scale_factor_ppm, c.scale_factor_std_error_ppm};
     if (c.kind != core::ThermometerKind::sensor) {
