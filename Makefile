@@ -77,10 +77,10 @@ FUZZ_BIN = $(BUILD)/fuzz
 
 fuzz-build:
 	mkdir -p $(FUZZ_BIN)
-	$(FUZZ_CXX) fuzz/csv_reader_fuzz.cpp src/io/*.cpp -o $(FUZZ_BIN)/csv_reader_fuzz
-	$(FUZZ_CXX) fuzz/model_reader_fuzz.cpp src/io/*.cpp -o $(FUZZ_BIN)/model_reader_fuzz
-	$(FUZZ_CXX) -Iapps/resotherm -I/usr/include/eigen3 fuzz/analysis_fuzz.cpp src/analysis/*.cpp \
-	  apps/resotherm/adev_uncertainty.cpp -lfftw3 -lfmt -lpthread -o $(FUZZ_BIN)/analysis_fuzz
+	$(FUZZ_CXX) fuzz/csv_reader_fuzz.cpp src/io/*.cpp -lcrypto -o $(FUZZ_BIN)/csv_reader_fuzz
+	$(FUZZ_CXX) fuzz/model_reader_fuzz.cpp src/io/*.cpp -lcrypto -o $(FUZZ_BIN)/model_reader_fuzz
+	$(FUZZ_CXX) -I/usr/include/eigen3 fuzz/analysis_fuzz.cpp src/analysis/*.cpp src/io/*.cpp \
+	  src/workflow/allan_analysis.cpp src/workflow/rate_record.cpp -lfftw3 -lfmt -lcrypto -lpthread -o $(FUZZ_BIN)/analysis_fuzz
 
 fuzz: fuzz-build
 	@for t in $(FUZZ_TARGETS); do \

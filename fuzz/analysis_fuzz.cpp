@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "adev_uncertainty.hpp"
+#include "resotherm/workflow/allan_analysis.hpp"
 #include "resotherm/analysis/allan_deviation.hpp"
 #include "resotherm/analysis/bias_stability.hpp"
 #include "resotherm/analysis/centred_phase.hpp"
@@ -51,8 +51,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const analysis::DeviationResult r = analysis::deviation(stat, phase, m);
     for (double d : r.deviation)
       if (!std::isfinite(d)) std::abort();
-    std::vector<analysis::NoiseEstimate> noise = app::identify_adev_noise(phase, stat, m);
-    (void)app::adev_uncertainty(std::move(noise), r, y.size(), 0.683);
+    std::vector<analysis::NoiseEstimate> noise = workflow::identify_adev_noise(phase, stat, m);
+    (void)workflow::adev_uncertainty(std::move(noise), r, y.size(), 0.683);
   } catch (const std::invalid_argument&) {
   }
   return 0;

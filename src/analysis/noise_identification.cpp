@@ -491,7 +491,9 @@ std::vector<NoiseEstimate> identify_noise(std::span<const double> rate, std::spa
   }
   if (std::find(known.begin(), known.end(), false) != known.end()) {
     const std::size_t reference[] = {fallback_factor(rate.size(), options)};
-    fill_from_reference(out, known, m, identify_noise(rate, reference, options).front());
+    // Too short a record for even the reference: α = 0 (white FM), as before.
+    const bool identifiable = method_for(rate.size(), reference[0], options) != NoiseMethod::neighbour;
+    fill_from_reference(out, known, m, identifiable ? identify_noise(rate, reference, options).front() : NoiseEstimate{});
   }
   return out;
 }
@@ -546,7 +548,8 @@ std::vector<NoiseEstimate> identify_noise(const CentredPhase& phase, std::span<c
   }
   if (std::find(known.begin(), known.end(), false) != known.end()) {
     const std::size_t reference[] = {fallback_factor(n, options)};
-    fill_from_reference(out, known, m, identify_noise(phase, reference, options).front());
+    const bool identifiable = method_for(n, reference[0], options) != NoiseMethod::neighbour;
+    fill_from_reference(out, known, m, identifiable ? identify_noise(phase, reference, options).front() : NoiseEstimate{});
   }
   return out;
 }

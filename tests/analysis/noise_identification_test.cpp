@@ -119,6 +119,19 @@ TEST(NoiseIdentification, FallsBackToB1AndThenToTheNeighbour) {
   EXPECT_THROW(ra::identify_noise_b1(white, 200), std::invalid_argument);
 }
 
+TEST(NoiseIdentification, ARecordTooShortForAnyReferenceGivesWhiteNoiseNotARecursion) {
+  // Found by fuzz/analysis_fuzz: with fewer than 8 samples even the fallback
+  // factor (m = 1) has too few points; it recursed without end.
+  const std::vector<double> y = {1.0, 3.0, 2.0, 5.0, 4.0};
+  const std::vector<std::size_t> m = {1, 2};
+  for (const auto& est : {ra::identify_noise(y, m), ra::identify_noise(ra::centred_phase(y, 1.0), m)}) {
+    ASSERT_EQ(est.size(), 2u);
+    EXPECT_EQ(est[0].method, ra::NoiseMethod::neighbour);
+    EXPECT_EQ(est[0].alpha, 0);
+    EXPECT_EQ(est[1].alpha, 0);
+  }
+}
+
 TEST(NoiseIdentification, B1SeparatesWhiteFromRandomWalkFm) {
   std::mt19937_64 rng(3);
   EXPECT_EQ(ra::identify_noise_b1(rt::white_noise(4096, 1.0, rng), 256).alpha, 0);
