@@ -12,18 +12,6 @@ namespace {
 
 using namespace fwtest;
 
-ExportModel sensor_with_everything() {
-  ExportModel m;
-  m.kind = ThermometerKind::sensor;
-  m.bias_coefficients = {35.0, -2.1, 0.012, 1.5e-4};
-  m.scale_factor_ppm = {150.0, -22.0, 0.35};
-  m.rate_term = RateTerm{8.5, 40.0};
-  m.range_min = -30.0;
-  m.range_max = 75.0;
-  m.provenance = {"synthetic: sensor, scale factor, dT/dt term", "a comment closer */ in the text"};
-  return m;
-}
-
 ExportModel none_with_rate_term() {
   ExportModel m;
   m.kind = ThermometerKind::none;

@@ -26,17 +26,6 @@ const std::string arm_cpu = "-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4
       GTEST_SKIP() << "qemu-system-arm not found at configure time (apt-get install qemu-system-arm)";  \
   } while (0)
 
-ExportModel sensor_with_everything() {
-  ExportModel m;
-  m.kind = ThermometerKind::sensor;
-  m.bias_coefficients = {35.0, -2.1, 0.012, 1.5e-4};
-  m.scale_factor_ppm = {150.0, -22.0, 0.35};
-  m.rate_term = RateTerm{8.5, 40.0};
-  m.range_min = -30.0;
-  m.range_max = 75.0;
-  return m;
-}
-
 // The exported C compiled for the target with the strict flags, as firmware would.
 bool arm_compile_model(const std::string& dir) {
   std::string log;

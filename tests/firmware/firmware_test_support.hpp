@@ -51,6 +51,20 @@ inline ExportModel five_khz_negative_k() {
   return m;
 }
 
+// A sensor model with every optional term (scale factor, dT/dt), and a
+// provenance line that would close a C comment.
+inline ExportModel sensor_with_everything() {
+  ExportModel m;
+  m.kind = ThermometerKind::sensor;
+  m.bias_coefficients = {35.0, -2.1, 0.012, 1.5e-4};
+  m.scale_factor_ppm = {150.0, -22.0, 0.35};
+  m.rate_term = RateTerm{8.5, 40.0};
+  m.range_min = -30.0;
+  m.range_max = 75.0;
+  m.provenance = {"synthetic: sensor, scale factor, dT/dt term", "a comment closer */ in the text"};
+  return m;
+}
+
 inline std::string scratch(const std::string& name) {
   const char* env = std::getenv("RESOTHERM_TEST_TMP");
   std::filesystem::path dir = std::filesystem::path(env ? env : RESOTHERM_TEST_TMP) / "firmware" / name;
