@@ -469,6 +469,13 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
   if (!(req.tau_s > 0)) throw io::DataError("report: tau must be positive");
   const model::GyroModel model = req.model ? *req.model : io::read_model(req.model_path);
   const model::AxisModel& axis = model.axis();
+  // The run is compensated from its frequency column sample by sample, with
+  // no sensor column and no sample interval: a model that needs either would
+  // be drawn wrongly, so it is refused rather than shown.
+  if (!req.run_path.empty() && (axis.thermometer.kind == model::ThermometerKind::sensor || axis.bias.rate_term))
+    throw io::DataError(req.run_path + ": the report compensates runs with frequency-thermometer models without a "
+                        "temperature-rate term; compensate this run with `resotherm compensate` and assess it with "
+                        "`stability` and `adev`");
   const std::string unit = rate_unit_for(req, model);
   ReportSummary summary;
 

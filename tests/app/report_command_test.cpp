@@ -116,6 +116,24 @@ TEST(ReportCommand, AModelAloneWithAChamberLogGivesTheCalibrationFigures) {
   EXPECT_FALSE(fs::exists(dir / "rep" / "adev.svg"));
 }
 
+TEST(ReportCommand, RefusesToCompensateARunWithAModelItWouldDrawWrongly) {
+  // A sensor-thermometer model needs the sensor column, which the report's
+  // run does not read: refused, not drawn from the frequency.
+  const auto dir = scratch_dir();
+  const auto f = write_fixture(dir, 100);
+  write_file(f.model, R"({"format": "resotherm-model", "version": 2, "axes": [{"name": "rate_dph",
+    "thermometer": {"kind": "sensor"}, "bias": {"coefficients": [600.0, 2.0]}}]})");
+  const auto out = dir / "rep";
+  fs::create_directories(out);
+  write_file(out / "index.html", "old report");
+  const auto r = run_resotherm("report --model '" + f.model.string() + "' --run '" + f.run.string() + "' --out '" +
+                               out.string() + "'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("frequency-thermometer models"), std::string::npos) << r.err;
+  EXPECT_EQ(count(r.err, "\n"), 1u) << r.err;
+  EXPECT_EQ(read_file(out / "index.html"), "old report");
+}
+
 TEST(ReportCommand, ABadCellIsOneLineNamingFileLineColumnAndLeavesOutUntouched) {
   const auto dir = scratch_dir();
   const auto f = write_fixture(dir, 100);
