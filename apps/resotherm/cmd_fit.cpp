@@ -15,6 +15,8 @@
 namespace resotherm::app {
 namespace {
 
+constexpr int max_fit_order = 20;
+
 struct FitArgs {
   workflow::FitRequest request;
   std::string order_text = "1";  // N or "auto"
@@ -40,6 +42,10 @@ int run_fit(FitArgs args) {
       throw UsageError("fit: several --x columns give a linear fit; --order applies to one x");
     if (a.order < (a.no_intercept ? 1 : 0))
       throw UsageError("fit: --order must be at least " + std::string(a.no_intercept ? "1 with --no-intercept" : "0"));
+    // Checked before any work: a huge order would size the design matrix
+    // first (issue 11). NIST's hardest polynomial (Filip) is order 10.
+    if (a.order > max_fit_order)
+      throw UsageError("fit: --order must be at most " + std::to_string(max_fit_order) + ", not " + args.order_text);
   }
 
   const workflow::FitReport report = workflow::fit_columns(a);

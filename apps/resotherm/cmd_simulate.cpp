@@ -56,7 +56,8 @@ void add_simulate_command(CLI::App& app, Runner& run) {
                                  "(resonator_temp_c, true_case_temp_c, true_freq_hz, true_bias_dph, "
                                  "true_rate_dph). Seeded: the same seed gives the same bytes.");
   sub->add_option("--scenario", opt->scenario, "Scenario name (see --list)");
-  sub->add_option("--seed", opt->seed, "Random seed")->capture_default_str();
+  // NonNegativeNumber: CLI11 would wrap "-1" to 2^64 - 1 in a uint64.
+  sub->add_option("--seed", opt->seed, "Random seed (0 .. 2^64 - 1)")->check(CLI::NonNegativeNumber)->capture_default_str();
   sub->add_option("--out", opt->out, "Output CSV (- for stdout)");
   sub->add_option("--profile", opt->profile,
                   "Chamber profile CSV with columns time_s,temp_c (starting at 0, linear between rows); "

@@ -28,6 +28,7 @@ std::string decimal_point(std::string_view text) {
 
 // A file descriptor and a growable buffer of unread bytes.
 struct CsvReader::Source {
+  static constexpr std::size_t max_record_bytes = std::size_t{64} << 20;
   int fd = -1;
   bool own_fd = false;
   bool eof = false;
@@ -41,14 +42,22 @@ struct CsvReader::Source {
     if (own_fd && fd >= 0) ::close(fd);
   }
   // Reads more bytes behind the unread ones; false if nothing more came.
-  bool fill(const std::string& path) {
+  // `line` (1-based) is the record being read, for the error.
+  bool fill(const std::string& path, std::size_t line) {
     if (eof) return false;
     if (begin > 0) {
       std::memmove(buf.data(), buf.data() + begin, end - begin);
       end -= begin;
       begin = 0;
     }
-    if (end == buf.size()) buf.resize(buf.size() * 2);
+    if (end == buf.size()) {
+      // One record filled the buffer: past the cap, stop instead of growing
+      // without bound (/dev/zero, a binary file, a pipe that never ends a line).
+      if (buf.size() >= max_record_bytes)
+        throw DataError(path + ":" + std::to_string(line) + ":1: a line longer than " +
+                        std::to_string(max_record_bytes >> 20) + " MiB: not a CSV log");
+      buf.resize(buf.size() * 2);
+    }
     for (;;) {
       ssize_t n = ::read(fd, buf.data() + end, buf.size() - end);
       if (n < 0 && errno == EINTR) continue;
@@ -87,7 +96,7 @@ CsvReader::CsvReader(const std::string& path, const CsvOptions& options)
   }
   // A UTF-8 byte order mark (Excel's "CSV UTF-8") is not part of the first name.
   Source& s = *source_;
-  while (s.end - s.begin < 3 && s.fill(display_path_)) {
+  while (s.end - s.begin < 3 && s.fill(display_path_, 1)) {
   }
   if (s.end - s.begin >= 3 && std::memcmp(s.buf.data() + s.begin, "\xEF\xBB\xBF", 3) == 0) s.begin += 3;
   bool first = true;
@@ -189,7 +198,7 @@ bool CsvReader::read_line() {
       // More bytes, then scan again (fill() may move the buffer, even when
       // it finds the end of the file).
       if ((need_more || q == e) && !s.eof) {
-        s.fill(display_path_);
+        s.fill(display_path_, physical_ + 1);
         continue;
       }
       if (p == e) return false;

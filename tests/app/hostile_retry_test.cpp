@@ -105,3 +105,25 @@ TEST(HostileFiles, ANoColumnMessageStaysShortWhateverTheHeaderHolds) {
     }
   }
 }
+
+// `--seed -1` wrapped to 2^64 - 1 and ran; `fit --order 1000000` sized a
+// million-column design matrix before failing as bad data (exit 1). Both
+// are bad usage now, refused before any work.
+TEST(HostileOptions, ANegativeSeedAndAHugeFitOrderAreBadUsage) {
+  const auto dir = scratch_dir();
+  write_file(dir / "chamber.csv", fixture_chamber_csv());
+  const fs::path out = dir / "sim.csv";
+  write_file(out, "kept\n");
+  const RunResult seed = run_resotherm("simulate --scenario paper-static --duration 10 --seed -1 --out " + q(out));
+  EXPECT_EQ(seed.status, 2) << seed.err;
+  expect_one_line_refusal(seed, "--seed -1");
+  EXPECT_EQ(read_file(out), "kept\n");
+  for (const char* order : {"21", "1000000", "99999999999"}) {
+    const RunResult r = run_resotherm("fit --input " + q(dir / "chamber.csv") +
+                                      " --x chamber_temp_c --y freq_hz --order " + order);
+    EXPECT_EQ(r.status, 2) << order << ": " << r.err;
+    expect_one_line_refusal(r, std::string("--order ") + order);
+  }
+  const RunResult ok = run_resotherm("fit --input " + q(dir / "chamber.csv") + " --x chamber_temp_c --y freq_hz --order 2");
+  EXPECT_EQ(ok.status, 0) << ok.err;
+}

@@ -82,3 +82,14 @@ TEST(CsvReader, MissingFileIsAnError) {
 }
 
 }  // namespace
+
+// A record that never ends (/dev/zero, a binary file, a pipe without line
+// ends) grew the buffer until memory ran out: past 64 MiB it is an error
+// naming the line, and the lines before it were read.
+TEST(CsvReader, ALineLongerThan64MiBIsAnErrorNotUnboundedMemory) {
+  EXPECT_EQ(error_of("a,b\n1,2\n" + std::string((std::size_t{64} << 20) + 10, '7')),
+            ":3:1: a line longer than 64 MiB: not a CSV log");
+  EXPECT_EQ(error_of(std::string((std::size_t{64} << 20) + 10, 'a')), ":1:1: a line longer than 64 MiB: not a CSV log");
+  // 60 MiB is long, but a line.
+  EXPECT_EQ(error_of("a,b\n1," + std::string(std::size_t{60} << 20, '7') + "\n", "a"), "no error");
+}
