@@ -3,6 +3,8 @@
 #include <fmt/core.h>
 
 #include <cctype>
+#include <cstdint>
+#include <limits>
 #include <memory>
 
 #include "command.hpp"
@@ -59,7 +61,11 @@ void add_export_command(CLI::App& app, Runner& run) {
   sub->add_option("--axis", a->axis, "px4/ardupilot: the gyro axis the model is for (x, y, z)")->capture_default_str();
   sub->add_option("--instance", a->request.instance, "px4: n of TC_G{n} (default 0); ardupilot: n of INS_TCAL{n} (default 1)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--device-id", a->request.device_id, "px4: TC_G{n}_ID, the gyro's device id")->capture_default_str();
+  // TC_G{n}_ID is an INT32 parameter: a value outside it would be written and never match.
+  sub->add_option("--device-id", a->request.device_id, "px4: TC_G{n}_ID, the gyro's device id (a 32-bit integer)")
+      ->check(CLI::Range(std::int64_t{std::numeric_limits<std::int32_t>::min()},
+                         std::int64_t{std::numeric_limits<std::int32_t>::max()}))
+      ->capture_default_str();
   sub->footer(
       "Examples:\n"
       "  resotherm export --model model.json --format c --out fw --prefix gyro_z\n"

@@ -127,3 +127,17 @@ TEST(HostileOptions, ANegativeSeedAndAHugeFitOrderAreBadUsage) {
   const RunResult ok = run_resotherm("fit --input " + q(dir / "chamber.csv") + " --x chamber_temp_c --y freq_hz --order 2");
   EXPECT_EQ(ok.status, 0) << ok.err;
 }
+
+// PX4's TC_G{n}_ID is an INT32 parameter: a device id outside it was
+// written into the parameter file (exit 0) and could never match a sensor.
+TEST(HostileOptions, APx4DeviceIdOutsideInt32IsBadUsage) {
+  const auto dir = scratch_dir();
+  write_file(dir / "model.json", fixture_model_json());
+  for (const char* id : {"2147483648", "-2147483649", "99999999999999999999"}) {
+    const RunResult r = run_resotherm("export --model " + q(dir / "model.json") + " --format px4-params --out " +
+                                      q(dir / "params") + " --device-id " + id);
+    EXPECT_EQ(r.status, 2) << id << ": " << r.err;
+    expect_one_line_refusal(r, std::string("--device-id ") + id);
+    EXPECT_FALSE(fs::exists(dir / "params")) << id;
+  }
+}
