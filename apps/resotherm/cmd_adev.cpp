@@ -12,18 +12,19 @@ struct AdevArgs {
   workflow::AllanRequest request;  // --input, --col, --time-col | --rate-hz, --unit, --taus, --confidence
   std::string stat = "oadev";
   std::string kind = "rate";
+  std::string missing = "error";
   bool timings = false;
   bool json = false;
 };
 
 constexpr const char* stat_list =
-    "oadev, adev, mdev, tdev, hdev, ohdev, pdev, mtie, tierms, totdev, mtotdev, ttotdev, htotdev or theo1";
+    "oadev, adev, mdev, tdev, hdev, ohdev, pdev, mtie, tierms, totdev, mtotdev, ttotdev, htotdev, theo1 or gradev";
 
 analysis::Statistic parse_stat(const std::string& s) {
   using analysis::Statistic;
   for (Statistic st : {Statistic::adev, Statistic::oadev, Statistic::mdev, Statistic::hdev, Statistic::tdev,
                        Statistic::ohdev, Statistic::pdev, Statistic::mtie, Statistic::tierms, Statistic::totdev,
-                       Statistic::mtotdev, Statistic::ttotdev, Statistic::htotdev, Statistic::theo1})
+                       Statistic::mtotdev, Statistic::ttotdev, Statistic::htotdev, Statistic::theo1, Statistic::gradev})
     if (analysis::name(st) == s) return st;
   throw UsageError(std::string("--stat must be ") + stat_list + ", not '" + s + "'");
 }
@@ -40,6 +41,8 @@ int run_adev(AdevArgs a) {
   if (a.kind == "rate") a.request.kind = workflow::InputKind::rate;
   else if (a.kind == "angle") a.request.kind = workflow::InputKind::angle;
   else throw UsageError("--kind must be rate or angle, not '" + a.kind + "'");
+  if (a.missing != "error" && a.missing != "skip") throw UsageError("--missing must be error or skip, not '" + a.missing + "'");
+  a.request.source.skip_missing = a.missing == "skip";
   if (!(a.request.confidence > 0 && a.request.confidence < 1)) throw UsageError("--confidence must be in (0, 1)");
   try {
     analysis::parse_tau_spec(a.request.taus);
@@ -83,7 +86,13 @@ void add_adev_command(CLI::App& app, Runner& run) {
   sub->add_flag("--timings", args->timings, "print the read and compute times (wall) on stderr");
   sub->add_option("--stat", args->stat,
                   "oadev | adev | mdev | tdev | hdev (non-overlapping) | ohdev (overlapping) | pdev | mtie | tierms | "
-                  "totdev | mtotdev | ttotdev | htotdev | theo1 (theo1: tau = 0.75 m tau0)")
+                  "totdev | mtotdev | ttotdev | htotdev | theo1 (theo1: tau = 0.75 m tau0) | gradev (gap-resistant "
+                  "oadev: the one statistic for a record with missing samples, see --missing)")
+      ->capture_default_str();
+  sub->add_option("--missing", args->missing,
+                  "error: an empty or NaN cell in the column is an error (file:line:column), as is a gap in the time "
+                  "column; skip: both are missing samples (a time step of k tau0, k >= 2 within 1 % of tau0, the "
+                  "median step, is k - 1 of them) and only --stat gradev takes the record")
       ->capture_default_str();
   sub->add_option("--kind", args->kind,
                   "rate: the column is the rate (fractional frequency, deg/h, ...); angle: its integral, the phase "
@@ -99,11 +108,17 @@ void add_adev_command(CLI::App& app, Runner& run) {
       "Grids go to m = N/4 (totdev N/2, mtotdev/ttotdev/htotdev N/3, theo1 N: as Stable32). pdev, mtie, tierms\n"
       "and theo1 have no edf: edf, ci_low, ci_high are nan (null in JSON). The total family (totdev O(N) per\n"
       "tau; mtotdev, ttotdev, htotdev and theo1 O(N*m) per tau) follows NIST SP 1065 5.2.11-15.\n"
+      "Gaps (--missing skip): gradev (allantools' gradev) averages the overlapping Allan terms whose inputs are\n"
+      "all present: with --kind rate the 2m samples a term spans, with --kind angle its three angle points;\n"
+      "n_terms counts them (a tau without one: deviation nan). Without gaps gradev is oadev. alpha comes from\n"
+      "the longest stretch without a gap; edf and intervals are nan (Greenhall & Riley's edf is a gap-free\n"
+      "record's). Every other statistic refuses a record with a missing sample (exit 1), naming the first.\n"
       "Examples:\n"
       "  resotherm adev --input run.csv --col rate_dph --time-col time_s --json\n"
       "  resotherm adev --input run.csv --col rate_dph --rate-hz 100 --stat mdev --taus dense:20\n"
       "  resotherm adev --input run.csv --col rate_dph --rate-hz 100 --stat totdev --taus decade\n"
-      "  resotherm adev --input clock.csv --col phase_s --rate-hz 1 --kind angle --stat mtie");
+      "  resotherm adev --input clock.csv --col phase_s --rate-hz 1 --kind angle --stat mtie\n"
+      "  resotherm adev --input gappy.csv --col rate_dph --time-col time_s --missing skip --stat gradev");
   sub->callback([&run, args] { run = [args] { return run_adev(*args); }; });
 }
 

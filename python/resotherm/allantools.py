@@ -13,7 +13,10 @@ dropped); errs = dev/√n and ns as allantools computes them.
 
 Where allantools departs from NIST SP 1065 / Stable32 this module follows
 allantools (see each docstring): its τ grids run to m < len(phase) (Stable32
-stops at N/4 or N/5); the total deviations carry no bias correction.
+stops at N/4 or N/5), and a τ off the sample grid is rounded to the nearest
+m; totdev goes to m = len(phase) − 1 (SP 1065/Stable32: N/2) and theo1
+takes every even m ≥ 2 (SP 1065: m ≥ 10) — the library's extended reach
+(analysis::Reach); the total deviations carry no bias correction.
 
 The functions come from a table keyed by the library's statistic names
 (analysis::name(Statistic), listed by resotherm.statistics()): a statistic
@@ -35,7 +38,7 @@ __all__ = ["adev", "oadev", "mdev", "hdev", "ohdev", "tdev", "totdev", "mtotdev"
            "phase2frequency", "available"]
 
 # Library statistic (analysis::name) -> the allantools function it computes.
-# One entry per statistic (gradev: not in the library yet).
+# One entry per statistic.
 _LIBRARY_PROVIDES = {
     "adev": "adev",
     "oadev": "oadev",
@@ -219,7 +222,8 @@ def _compute(function: str, data, rate, data_type, taus):
     ns = np.array([ns[i] for i in keep], dtype=float)
     rate = float(rate)
     if ms:
-        _, devs, _ = _c.allan_at(stat, data, rate, ms, "phase" if data_type == "phase" else "rate")
+        _, devs, _ = _c.allan_at(stat, data, rate, ms, "phase" if data_type == "phase" else "rate",
+                                 reach="extended")
     else:
         devs = np.zeros(0)
     taus_used = np.array(ms, dtype=float) / rate
@@ -255,12 +259,76 @@ tierms = _make("tierms")
 pdev = _make("pdev")
 
 
+# allantools' gradev: noisetype -> α of its simple edf ('fp' is −2 there,
+# not +1; any other name: N − 1 degrees of freedom).
+_GRADEV_ALPHA = {"wp": 2, "wf": 0, "fp": -2}
+
+
+def _edf_simple(n_points, m, alpha):
+    """NIST SP 1065 Table 5 as allantools' ci.edf_simple: N phase points
+    (gradev: the non-NaN ones), factor m; α outside Table 5's: N − 1."""
+    n, m = float(n_points), float(m)
+    if alpha == 2:
+        return (n + 1) * (n - 2 * m) / (2 * (n - m))
+    if alpha == 0:
+        return (3 * (n - 1) / (2 * m) - 2 * (n - 2) / n) * (4 * m * m) / (4 * m * m + 5)
+    if alpha == -2:
+        return (n - 2) / (m * (n - 3) ** 2) * ((n - 1) ** 2 - 3 * m * (n - 1) + 4 * m * m)
+    return n - 1
+
+
+def _chi2_bounds(dev, edf, ci):
+    """(low, high) of σ at two-sided confidence ci with edf degrees of
+    freedom, SP 1065 eq. (45), as allantools' ci.confidence_interval; NaN
+    where the edf is not a positive number."""
+    if not (edf > 0):
+        return (float("nan"), float("nan"))
+    tail = min(abs(ci), abs(ci - 1)) / 2
+    return (dev * np.sqrt(edf / _c.chi2_quantile(1 - tail, edf)), dev * np.sqrt(edf / _c.chi2_quantile(tail, edf)))
+
+
 def gradev(data, rate=1.0, data_type="phase", taus=None, ci=0.9, noisetype="wp"):
-    """Gap-resistant overlapping Allan deviation, as allantools.gradev:
-    (taus, devs, [err_lo, err_hi], ns)."""
+    """Gap-resistant overlapping Allan deviation (allantools' gradev, after
+    Sesia et al.): NaN samples are missing, and σ² is the mean of the squared
+    overlapping second differences x[i+2m] − 2x[i+m] + x[i] that are not NaN,
+    over 2τ²; ns counts them. Without NaN it is oadev.
+
+    gradev(data, rate=1.0, data_type="phase", taus=None, ci=0.9, noisetype="wp")
+    -> (taus, devs, [err_lo, err_hi], ns), as allantools.gradev; the grid is
+    allantools' (tau_generator on the phase, results with ns ≤ 1 dropped).
+
+    As allantools: frequency data are integrated by cumsum first, so a NaN
+    makes every later phase point NaN and only the terms before the first
+    gap count (give phase data; `resotherm adev --missing skip --stat
+    gradev` takes a gapped rate record, each term needing only its own 2m
+    samples).
+
+    err_lo, err_hi are the bounds (not distances) of the χ² interval at
+    confidence ci with allantools' simple edf (NIST SP 1065 Table 5 with N
+    the non-NaN phase points; noisetype 'wp' α = 2, 'wf' 0, 'fp' −2 as
+    allantools maps it, otherwise N − 1 degrees of freedom). allantools'
+    own gradev passes ci and edf to ci.confidence_interval in swapped order
+    (its source as read for issue 14), which makes its bounds NaN for
+    edf > 3; here they are the interval its code means to compute."""
     _check_data_type(data_type)
     if _provider("gradev") is None:
         raise NotImplementedError("resotherm.allantools.gradev: the resotherm library has no statistic "
                                   "gradev yet (analysis::Statistic)")
-    raise NotImplementedError("resotherm.allantools.gradev: the library's gradev is not wired here yet "
-                              "(its χ² error bars need the library's interval at `ci`)")
+    data = np.asarray(data, dtype=float)
+    phase = data if data_type == "phase" else frequency2phase(data, rate)
+    _, ms, _ = tau_generator(phase, rate, taus)
+    rate = float(rate)
+    ms = [int(m) for m in ms if 2 * int(m) <= len(phase) - 1]  # larger m: no term (allantools: n = 1, dropped)
+    if ms:
+        _, devs, ns = _c.gradev_at(phase, rate, ms, "phase")
+        ns = np.asarray(ns, dtype=float)
+    else:
+        devs, ns = np.zeros(0), np.zeros(0)
+    keep = ns > 1
+    ms, devs, ns = np.asarray(ms, dtype=float)[keep], np.asarray(devs)[keep], ns[keep]
+    n_points = int(np.count_nonzero(~np.isnan(phase)))
+    alpha = _GRADEV_ALPHA.get(noisetype)
+    bounds = [_chi2_bounds(d, _edf_simple(n_points, m, alpha), ci) for d, m in zip(devs, ms)]
+    err_lo = np.array([b[0] for b in bounds], dtype=float)
+    err_hi = np.array([b[1] for b in bounds], dtype=float)
+    return ms / rate, devs, [err_lo, err_hi], ns

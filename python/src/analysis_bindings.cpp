@@ -16,6 +16,7 @@
 #include "resotherm/analysis/allan_deviation.hpp"
 #include "resotherm/analysis/bias_stability.hpp"
 #include "resotherm/analysis/confidence.hpp"
+#include "resotherm/analysis/gap_resistant_deviation.hpp"
 #include "resotherm/analysis/noise_parameters.hpp"
 #include "resotherm/analysis/tau_grid.hpp"
 #include "resotherm/io/data_error.hpp"
@@ -37,7 +38,7 @@ constexpr Statistic library_statistics[] = {Statistic::adev,  Statistic::oadev, 
                                             Statistic::hdev,  Statistic::ohdev, Statistic::tdev,
                                             Statistic::pdev,  Statistic::mtie,  Statistic::tierms,
                                             Statistic::totdev, Statistic::mtotdev, Statistic::ttotdev,
-                                            Statistic::htotdev, Statistic::theo1};
+                                            Statistic::htotdev, Statistic::theo1, Statistic::gradev};
 
 Statistic parse_statistic(const std::string& text) {
   std::string known;
@@ -109,23 +110,60 @@ double rate_at(const Samples& s, std::size_t i, double rate_hz) {
   return s.phase ? (s.x[i + 1] - s.x[i]) * rate_hz : s.rate[i];
 }
 
-// σ at the given averaging factors: (tau_s, deviation, n_terms).
-py::tuple allan_at(const std::string& stat_name, const InArray& data, double rate_hz,
-                   const std::vector<std::int64_t>& m_in, const std::string& data_type, unsigned threads) {
-  const Statistic stat = parse_statistic(stat_name);
-  Samples s = samples(data, rate_hz, is_phase(data_type), "data");
+std::vector<std::size_t> averaging_factors(const std::vector<std::int64_t>& m_in) {
   std::vector<std::size_t> m;
   for (std::int64_t v : m_in) {
     if (v < 1) throw py::value_error("averaging factors must be ≥ 1, got " + std::to_string(v));
     m.push_back(static_cast<std::size_t>(v));
   }
+  return m;
+}
+
+analysis::Reach parse_reach(const std::string& text) {
+  if (text == "standard") return analysis::Reach::standard;
+  if (text == "extended") return analysis::Reach::extended;
+  throw py::value_error("reach must be 'standard' or 'extended', not '" + text + "'");
+}
+
+py::tuple result_tuple(const analysis::DeviationResult& r) {
+  return py::make_tuple(to_numpy(r.tau_s), to_numpy(r.deviation), to_numpy_i64(r.n_terms));
+}
+
+// σ at the given averaging factors: (tau_s, deviation, n_terms).
+py::tuple allan_at(const std::string& stat_name, const InArray& data, double rate_hz,
+                   const std::vector<std::int64_t>& m_in, const std::string& data_type, unsigned threads,
+                   const std::string& reach) {
+  const Statistic stat = parse_statistic(stat_name);
+  Samples s = samples(data, rate_hz, is_phase(data_type), "data");
+  const std::vector<std::size_t> m = averaging_factors(m_in);
+  const analysis::DeviationOptions options{.threads = threads, .reach = parse_reach(reach)};
   analysis::DeviationResult r;
   {
     py::gil_scoped_release release;
     const analysis::CentredPhase phase = centre(s, 1.0 / rate_hz);
-    r = analysis::deviation(stat, phase, m, {.threads = threads});
+    r = analysis::deviation(stat, phase, m, options);
   }
-  return py::make_tuple(to_numpy(r.tau_s), to_numpy(r.deviation), to_numpy_i64(r.n_terms));
+  return result_tuple(r);
+}
+
+// gradev of a record with NaN as missing values (gap_resistant_deviation.hpp).
+py::tuple gradev_at(const InArray& data, double rate_hz, const std::vector<std::int64_t>& m_in,
+                    const std::string& data_type, unsigned threads) {
+  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw py::value_error("rate_hz must be a finite number > 0");
+  const bool phase = is_phase(data_type);
+  const std::span<const double> v = view(data, "data");
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (std::isinf(v[i]))
+      throw io::DataError(fmt::format("data: sample {} is {}: gradev reads NaN as missing, an infinity is an error", i,
+                                      io::format_number(v[i])));
+  const std::vector<std::size_t> m = averaging_factors(m_in);
+  analysis::DeviationResult r;
+  {
+    py::gil_scoped_release release;
+    r = analysis::gap_resistant_deviation(phase ? analysis::GapInput::phase : analysis::GapInput::rate, v,
+                                          1.0 / rate_hz, m, threads);
+  }
+  return result_tuple(r);
 }
 
 py::dict reading_dict(const analysis::ParameterReading& r) {
@@ -327,9 +365,16 @@ void add_analysis(py::module_& m) {
         },
         py::arg("stat"), py::arg("n_samples"), py::arg("m"));
   m.def("allan_at", &allan_at, py::arg("stat"), py::arg("data"), py::arg("rate_hz"), py::arg("m"),
-        py::arg("data_type") = "rate", py::arg("threads") = 0u,
+        py::arg("data_type") = "rate", py::arg("threads") = 0u, py::arg("reach") = "standard",
         "σ(τ) of `stat` at averaging factors m: (tau_s, deviation, n_terms). data_type 'rate' (or 'freq') or "
-        "'phase' (then rates are (x[i+1] − x[i])·rate_hz).");
+        "'phase' (then rates are (x[i+1] − x[i])·rate_hz). reach 'extended': totdev to m = N, theo1 from m = 2 "
+        "(allantools' ranges; analysis::Reach).");
+  m.def("gradev_at", &gradev_at, py::arg("data"), py::arg("rate_hz"), py::arg("m"), py::arg("data_type") = "rate",
+        py::arg("threads") = 0u,
+        "gradev with NaN as missing: (tau_s, deviation, n_terms), n_terms the terms whose inputs are present "
+        "(phase: the three points; rate: the 2m samples spanned).");
+  m.def("chi2_quantile", &analysis::chi2_quantile, py::arg("p"), py::arg("dof"),
+        "Quantile of chi-squared(dof) at probability p (Boost.Math).");
   m.def("deviation_analysis", &deviation_analysis, py::arg("data"), py::arg("rate_hz"), py::arg("stat"),
         py::arg("taus"), py::arg("data_type"), py::arg("confidence"), py::arg("unit"), py::arg("label"));
   m.def("stability", &stability, py::arg("rate"), py::arg("rate_hz"), py::arg("tau_s"), py::arg("unit"),

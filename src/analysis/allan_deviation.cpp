@@ -105,7 +105,8 @@ void overlapping_range(Statistic stat, const double* s, std::span<TauSum> taus, 
         case Statistic::hdev: break;  // not overlapping: see below
         case Statistic::pdev:
         case Statistic::mtie:
-        case Statistic::tierms: break;  // own files
+        case Statistic::tierms:
+        case Statistic::gradev: break;  // own files (gradev: oadev's, see deviation())
         case Statistic::totdev:
         case Statistic::mtotdev:
         case Statistic::ttotdev:
@@ -147,7 +148,8 @@ double deviation_at(Statistic stat, const CentredPhase& p, std::size_t m, long d
     case Statistic::tdev: var = sum / (2.0L * mm * mm * mm * mm * n); break;
     case Statistic::pdev:
     case Statistic::mtie:
-    case Statistic::tierms: break;  // not from these sums
+    case Statistic::tierms:
+    case Statistic::gradev: break;  // not from these sums
     case Statistic::totdev:
     case Statistic::mtotdev:
     case Statistic::ttotdev:
@@ -171,14 +173,24 @@ using detail::parallel_for;
 DeviationResult deviation(Statistic stat, const CentredPhase& phase, std::span<const std::size_t> m,
                           const DeviationOptions& options) {
   const std::size_t n = phase.n_samples();
-  const std::size_t m_top = max_averaging_factor(stat, n);
+  const std::size_t m_top = max_averaging_factor(stat, n, options.reach);
   for (std::size_t v : m)
-    if (v < 1 || v > m_top || n_terms(stat, n, v) == 0)  // (theo1: m even, ≥ 10)
+    if (v < 1 || v > m_top || n_terms(stat, n, v, options.reach) == 0)  // (theo1: m even, ≥ 10 or 2)
       throw std::invalid_argument("averaging factor " + std::to_string(v) + " outside 1.." +
                                   std::to_string(m_top) + " for " + std::string(name(stat)) + " of " +
                                   std::to_string(n) + " samples");
-  if (is_total(stat)) return total_deviation(stat, phase, m, options.threads);
-  if (stat == Statistic::theo1) return theo1_deviation(phase, m, options.threads);
+  if (stat == Statistic::gradev) {  // without gaps: oadev's terms, one by one
+    DeviationResult r = deviation(Statistic::oadev, phase, m, options);
+    r.statistic = Statistic::gradev;
+    return r;
+  }
+  if (is_total(stat) || stat == Statistic::theo1) {
+    // Their sums do not depend on the reach; their term counts do.
+    DeviationResult r = is_total(stat) ? total_deviation(stat, phase, m, options.threads)
+                                       : theo1_deviation(phase, m, options.threads);
+    for (std::size_t i = 0; i < m.size(); ++i) r.n_terms[i] = n_terms(stat, n, m[i], options.reach);
+    return r;
+  }
   DeviationResult r = detail::result_frame(stat, phase, m);
 
   if (stat == Statistic::pdev) {

@@ -123,6 +123,7 @@ VarianceKind variance_kind(Statistic stat) noexcept {
     case Statistic::ttotdev: return {2, true, true};
     case Statistic::htotdev: return {3, true, false};
     case Statistic::theo1: return {2, true, false};
+    case Statistic::gradev: return {2, true, false};  // gap-free it is oadev
   }
   return {};
 }

@@ -18,6 +18,7 @@ std::string_view name(Statistic stat) noexcept {
     case Statistic::ttotdev: return "ttotdev";
     case Statistic::htotdev: return "htotdev";
     case Statistic::theo1: return "theo1";
+    case Statistic::gradev: return "gradev";
   }
   return "?";
 }

@@ -54,8 +54,9 @@ TauSpec parse_tau_spec(std::string_view text) {
   return spec;
 }
 
-std::size_t n_terms(Statistic stat, std::size_t n, std::size_t m) noexcept {
+std::size_t n_terms(Statistic stat, std::size_t n, std::size_t m, Reach reach) noexcept {
   if (m == 0) return 0;
+  const bool extended = reach == Reach::extended;
   switch (stat) {
     case Statistic::adev: return n / m >= 2 ? n / m - 1 : 0;
     case Statistic::oadev: return n + 1 > 2 * m ? n + 1 - 2 * m : 0;
@@ -66,19 +67,23 @@ std::size_t n_terms(Statistic stat, std::size_t n, std::size_t m) noexcept {
     case Statistic::pdev: return n + 1 > 2 * m ? n + 1 - 2 * m : 0;
     case Statistic::mtie:
     case Statistic::tierms: return n + 1 > m ? n + 1 - m : 0;
-    case Statistic::totdev: return n >= 2 && 2 * m <= n ? n - 1 : 0;  // every interior phase point (eq. (25))
+    case Statistic::totdev:  // every interior phase point (eq. (25))
+      return n >= 2 && (extended ? m <= n : 2 * m <= n) ? n - 1 : 0;
     case Statistic::mtotdev:
     case Statistic::ttotdev: return n + 2 > 3 * m ? n + 2 - 3 * m : 0;  // 3m-point phase subsequences
     case Statistic::htotdev: return n + 1 > 3 * m ? n + 1 - 3 * m : 0;  // 3m-point rate subsequences
-    case Statistic::theo1: return m % 2 == 0 && m >= 10 && m <= n ? (n + 1 - m) * (m / 2) : 0;
+    case Statistic::theo1: return m % 2 == 0 && m >= (extended ? 2 : 10) && m <= n ? (n + 1 - m) * (m / 2) : 0;
+    case Statistic::gradev: return n + 1 > 2 * m ? n + 1 - 2 * m : 0;  // gap-free: oadev's
   }
   return 0;
 }
 
-std::size_t max_averaging_factor(Statistic stat, std::size_t n) noexcept {
+std::size_t max_averaging_factor(Statistic stat, std::size_t n, Reach reach) noexcept {
+  const bool extended = reach == Reach::extended;
   switch (stat) {
     case Statistic::adev:
-    case Statistic::oadev: return n / 2;
+    case Statistic::oadev:
+    case Statistic::gradev: return n / 2;
     case Statistic::mdev:
     case Statistic::tdev: return (n + 1) / 3;
     case Statistic::hdev:
@@ -86,11 +91,11 @@ std::size_t max_averaging_factor(Statistic stat, std::size_t n) noexcept {
     case Statistic::pdev: return n / 2;
     case Statistic::mtie:
     case Statistic::tierms: return n;
-    case Statistic::totdev: return n >= 2 ? n / 2 : 0;
+    case Statistic::totdev: return n >= 2 ? (extended ? n : n / 2) : 0;
     case Statistic::mtotdev:
     case Statistic::ttotdev: return (n + 1) / 3;
     case Statistic::htotdev: return n / 3;
-    case Statistic::theo1: return n >= 10 ? n - n % 2 : 0;
+    case Statistic::theo1: return n >= (extended ? 2 : 10) ? n - n % 2 : 0;
   }
   return 0;
 }

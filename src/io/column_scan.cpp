@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <string_view>
 #include <thread>
@@ -182,13 +183,16 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   if (names.empty()) throw DataError(path + ": no columns asked for");
   ScannedColumns out;
   out.names = names;
-  std::vector<char> summarised(names.size(), 0);
-  for (std::size_t i = 0; i < names.size(); ++i)
+  std::vector<char> summarised(names.size(), 0), may_miss(names.size(), 0);
+  for (std::size_t i = 0; i < names.size(); ++i) {
     summarised[i] = std::find(options.summarise.begin(), options.summarise.end(), names[i]) != options.summarise.end();
+    may_miss[i] = std::find(options.missing.begin(), options.missing.end(), names[i]) != options.missing.end();
+  }
   out.steps.resize(names.size());
   auto stream = [&] {  // stdin, a pipe, an empty file, CSV beyond plain: the streaming reader
     ColumnTableOptions table_options;
     table_options.delimiter = options.delimiter;
+    table_options.missing = options.missing;
     ColumnTable t = read_columns(path, names, table_options);
     out.header = names;
     out.values = std::move(t.values);
@@ -375,7 +379,10 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
             const char* cell_end = p;
             if (cell_end > cell && cell_end[-1] == '\r' && (p == end || *p == '\n')) --cell_end;
             const std::string_view text(cell, static_cast<std::size_t>(cell_end - cell));
-            const ParsedNumber n = parse_number(text);
+            ParsedNumber n = parse_number(text);
+            if (may_miss[static_cast<std::size_t>(target)] &&
+                (n.problem == NumberProblem::empty || n.problem == NumberProblem::nan))
+              n = {std::numeric_limits<double>::quiet_NaN(), NumberProblem::none};  // a missing sample
             if (n.problem != NumberProblem::none && (bad_target < 0 || target < bad_target)) {
               const std::string shown = printable(text);
               batch->fault = {at(line), at(cell),

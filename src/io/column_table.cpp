@@ -1,5 +1,7 @@
 #include "resotherm/io/column_table.hpp"
 
+#include <algorithm>
+
 #include "resotherm/io/csv_reader.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/number_text.hpp"
@@ -20,13 +22,24 @@ ColumnTable read_columns(CsvReader& reader, const std::vector<std::string>& name
   table.values.resize(names.size());
   std::vector<std::size_t> index;
   std::size_t increasing = names.size();
+  std::vector<char> may_miss(names.size(), 0);
   for (std::size_t i = 0; i < names.size(); ++i) {
     index.push_back(reader.column(names[i]));
     if (!options.increasing.empty() && names[i] == options.increasing) increasing = i;
+    may_miss[i] = std::find(options.missing.begin(), options.missing.end(), names[i]) != options.missing.end();
   }
   TimeOrder order;
+  const auto missing_cell = [&](std::size_t i) {
+    if (!may_miss[i]) return false;
+    const NumberProblem p = parse_number(reader.cell(index[i])).problem;
+    return p == NumberProblem::empty || p == NumberProblem::nan;
+  };
   while (reader.next()) {
     for (std::size_t i = 0; i < names.size(); ++i) {
+      if (missing_cell(i)) {
+        table.values[i].push_back(NAN);
+        continue;
+      }
       const double v = reader.number(index[i]);
       if (!(std::abs(v) <= options.max_abs))
         reader.fail(index[i], format_number(v) + " is too large (|value| > " + format_number(options.max_abs) + ")");

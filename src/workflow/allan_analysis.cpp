@@ -6,10 +6,12 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "record_json.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/json_text.hpp"
+#include "resotherm/analysis/gap_resistant_deviation.hpp"
 #include "resotherm/analysis/time_interval_error.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
@@ -79,17 +81,24 @@ std::vector<analysis::NoiseEstimate> identify_adev_noise(const analysis::Centred
 }
 
 AdevUncertainty adev_uncertainty(std::vector<analysis::NoiseEstimate> noise, const analysis::DeviationResult& r,
-                                 std::size_t n_samples, double confidence) {
+                                 std::size_t n_samples, double confidence, bool gapped) {
   AdevUncertainty u;
   u.noise = std::move(noise);
-  u.ci = analysis::confidence_intervals(r, analysis::alphas(u.noise), n_samples, confidence);
-  // IEEE 952's formulas are those of the Allan variance.
-  const bool allan = r.statistic == analysis::Statistic::oadev || r.statistic == analysis::Statistic::adev;
+  if (gapped) {
+    const std::vector<double> none(r.m.size(), std::numeric_limits<double>::quiet_NaN());
+    u.ci = {confidence, none, none, none};
+  } else {
+    u.ci = analysis::confidence_intervals(r, analysis::alphas(u.noise), n_samples, confidence);
+  }
+  // IEEE 952's formulas are those of the Allan variance (gradev's too).
+  const bool allan = r.statistic == analysis::Statistic::oadev || r.statistic == analysis::Statistic::adev ||
+                     r.statistic == analysis::Statistic::gradev;
   if (!allan) return u;
   analysis::DeviationResult curve;
   curve.statistic = r.statistic;
   curve.tau0_s = r.tau0_s;
   for (std::size_t i : octave_subset(r.tau_s)) {
+    if (std::isnan(r.deviation[i])) continue;  // a gapped record's τ without a term
     curve.m.push_back(r.m[i]);
     curve.tau_s.push_back(r.tau_s[i]);
     curve.deviation.push_back(r.deviation[i]);
@@ -180,6 +189,7 @@ const char* long_name(analysis::Statistic s) {
     case analysis::Statistic::ttotdev: return "time total deviation";
     case analysis::Statistic::htotdev: return "Hadamard total deviation";
     case analysis::Statistic::theo1: return "Theo1 deviation";
+    case analysis::Statistic::gradev: return "gap-resistant overlapping Allan deviation";
   }
   return "";
 }
@@ -202,6 +212,57 @@ void angle_to_rate(std::vector<double>& x, double tau0_s) {
   if (x.size() < 2) throw std::invalid_argument("an angle column needs at least 2 points");
   for (std::size_t i = 0; i + 1 < x.size(); ++i) x[i] = (x[i + 1] - x[i]) / tau0_s;
   x.pop_back();
+}
+
+std::string shown(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+
+// A record with missing samples: gradev only (see GapSummary). The angle
+// points or the rates as read, NaN where missing, in a.record.y.
+void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec) {
+  const std::vector<double>& v = a.record.y;
+  const bool angle = a.request.kind == InputKind::angle;
+  GapSummary& g = a.gaps;
+  g.missing = analysis::count_missing(v);
+  g.missing_cells = a.record.missing_cells;
+  g.filled_samples = a.record.filled_samples;
+  g.first_line = a.record.first_missing_line;
+  if (a.request.stat != analysis::Statistic::gradev)
+    throw io::DataError(fmt::format(
+        "{}:{}: column '{}': {} missing {} ({} empty or NaN cells, {} filled in for gaps of the time column), the "
+        "first on this line: only --stat gradev takes a gapped record; {} needs every sample",
+        shown(a.request.source.input), g.first_line, a.record.column, g.missing, angle ? "angles" : "samples",
+        g.missing_cells, g.filled_samples, analysis::name(a.request.stat)));
+  if (angle && v.size() < 3) throw io::DataError(a.request.source.input + ": an angle column needs at least 3 points");
+  a.n_samples = angle ? v.size() - 1 : v.size();
+  const double tau0 = a.record.tau0_s;
+  std::vector<std::size_t> m;
+  try {
+    m = analysis::averaging_factors(spec, analysis::Statistic::gradev, a.n_samples, tau0);
+  } catch (const std::invalid_argument& e) {
+    throw io::DataError(a.request.source.input + ": " + e.what());
+  }
+  if (!(a.request.confidence > 0 && a.request.confidence < 1))
+    throw RequestError("the confidence must be in (0, 1)");
+  a.deviation = analysis::gap_resistant_deviation(angle ? analysis::GapInput::phase : analysis::GapInput::rate, v,
+                                                  tau0, m);
+  // The rates (NaN where a sample or either angle is missing): their mean,
+  // and the noise type from the longest stretch without a gap.
+  std::vector<double> rates(v);
+  if (angle) angle_to_rate(rates, tau0);
+  long double total = 0.0L;
+  for (double r : rates)
+    if (!std::isnan(r)) total += r;
+  a.mean = static_cast<double>(total / static_cast<long double>(rates.size() - analysis::count_missing(rates)));
+  const analysis::Stretch s = analysis::longest_present_stretch(rates);
+  g.stretch_begin = s.begin;
+  g.stretch_end = s.end;
+  if (s.end - s.begin < 2)
+    throw io::DataError(shown(a.request.source.input) + ": column '" + a.record.column +
+                        "': no two consecutive samples present: no noise type to identify");
+  const analysis::CentredPhase run = analysis::centred_phase(
+      std::span<const double>(rates).subspan(s.begin, s.end - s.begin), tau0);
+  a.uncertainty = adev_uncertainty(identify_adev_noise(run, analysis::Statistic::gradev, m), a.deviation, a.n_samples,
+                                   a.request.confidence, true);
 }
 
 }  // namespace
@@ -230,6 +291,12 @@ AllanAnalysis analyse_allan(const AllanRequest& request) {
   const auto t_compute = std::chrono::steady_clock::now();
   const bool angle = request.kind == InputKind::angle;
   assign_units(a);
+  if (analysis::count_missing(a.record.y) > 0) {
+    analyse_gapped(a, spec);
+    a.record.y = {};
+    a.timings.compute_s = seconds_since(t_compute);
+    return a;
+  }
   // mtie and tierms are of the phase itself: the angles as read, or τ0·Σy.
   std::vector<double> phase_points;
   if (analysis::is_time_interval_error(stat) && angle) phase_points = a.record.y;
@@ -294,6 +361,14 @@ std::string allan_json(const AllanAnalysis& a) {
   j["units"] = {{"tau_s", "s"}, {"deviation", unit}, {"mean", a.rate_unit},
                 {"ci_low", unit}, {"ci_high", unit}};
   add_uncertainty_json(j, a.uncertainty, a.request.kind == InputKind::angle ? a.rate_unit : a.record.unit);
+  if (a.gaps.missing > 0)
+    j["missing"] = {{"count", a.gaps.missing},
+                    {"empty_or_nan_cells", a.gaps.missing_cells},
+                    {"filled_for_time_gaps", a.gaps.filled_samples},
+                    {"first_line", a.gaps.first_line},
+                    {"noise_id_samples", {a.gaps.stretch_begin, a.gaps.stretch_end}},
+                    {"note", "gradev over the terms whose samples are all present; alpha from the longest stretch "
+                             "without a gap (noise_id_samples: [begin, end) rate samples); no edf: nan"}};
   return io::json_text(j) + "\n";
 }
 
@@ -307,6 +382,12 @@ std::string allan_text(const AllanAnalysis& a) {
   out += fmt::format("{} rate samples{}, tau0 = {:.6g} s (from {}), mean rate = {:.9g} {}\n", a.n_samples,
                      a.request.kind == InputKind::angle ? fmt::format(" from {} angles", a.n_samples + 1) : "",
                      a.record.tau0_s, a.record.tau0_source, a.mean, a.rate_unit);
+  if (a.gaps.missing > 0)
+    out += fmt::format("missing: {} {} ({} empty or NaN cells, {} filled in for time gaps; first on line {}): gradev "
+                       "over the terms whose {} are present, n_terms counts them\n",
+                       a.gaps.missing, a.request.kind == InputKind::angle ? "angles" : "samples", a.gaps.missing_cells,
+                       a.gaps.filled_samples, a.gaps.first_line,
+                       a.request.kind == InputKind::angle ? "three angles" : "2m samples");
   out += fmt::format("{:>14}  {:>10}  {:>12}  {:>14}  {:>5}  {:>10}  {:>12}  {:>12}\n", "tau_s", "m", "n_terms",
                      sname + (unit.empty() ? "" : "_" + unit), "alpha", "edf", "ci_low", "ci_high");
   for (std::size_t i = 0; i < r.m.size(); ++i)
@@ -320,7 +401,11 @@ std::string allan_text(const AllanAnalysis& a) {
   out += fmt::format("alpha: noise type S_y ~ f^alpha (lag-1 ACF; B1/R(n) under 30 averages); ci: {:g} confidence "
                      "({})\n",
                      unc.ci.confidence,
-                     st == analysis::Statistic::theo1 ? std::string("edf of Theo1 not implemented: nan")
+                     a.gaps.missing > 0
+                         ? fmt::format("no edf for a gapped record, Greenhall & Riley's is a gap-free one's: nan; alpha "
+                                       "from the longest gap-free stretch, rate samples {}..{}",
+                                       a.gaps.stretch_begin, a.gaps.stretch_end - 1)
+                     : st == analysis::Statistic::theo1 ? std::string("edf of Theo1 not implemented: nan")
                      : own_edf ? std::string("edf of the total family, NIST SP 1065 5.2.11-14; see analysis/total_edf.hpp")
                      : analysis::variance_kind(st).d == 0 ? "no edf for " + sname + ": nan"
                                                           : std::string("edf by Greenhall & Riley 2003"));

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "resotherm/workflow/request_error.hpp"
 #include "resotherm/core/rate_unit.hpp"
@@ -31,23 +32,70 @@ double median_step(const std::vector<double>& t) {
   return d[d.size() / 2];
 }
 
+// Where a time column skips whole steps: before data row `row`, `missing`
+// samples.
+struct TimeGap {
+  std::size_t row = 0;
+  std::size_t missing = 0;
+};
+
 // Regular sampling is what every statistic here assumes: a step more than
 // 1 % off the median is a gap or jitter, refused with the line it is on
 // (from `lines` when the input was streamed, else by rescanning the file).
-void check_regular_steps(const std::vector<double>& t, const std::vector<std::size_t>& lines, const std::string& path,
-                         const std::string& tcol) {
+// With fill_gaps a step of k·τ0 (k ≥ 2, within 1 % of τ0) is a gap of
+// k − 1 samples, returned; anything else is still refused.
+std::vector<TimeGap> check_regular_steps(const std::vector<double>& t, const std::vector<std::size_t>& lines,
+                                         const std::string& path, const std::string& tcol, bool fill_gaps) {
   const double tau0 = median_step(t);
+  std::vector<TimeGap> gaps;
+  std::size_t filled = 0;
   for (std::size_t i = 0; i + 1 < t.size(); ++i) {
     const double step = t[i + 1] - t[i];
-    if (!(tau0 > 0) || !(std::abs(step - tau0) <= 0.01 * tau0)) {
-      const std::size_t line = lines.empty() ? io::data_row_line(path, i + 1) : lines[i + 1];
-      throw io::DataError(
-          fmt::format("{}:{}: column '{}': time step {} s after the previous row differs from the median step {} s by "
-                      "more than 1 %: irregular or gapped sampling; give a gap-free, regularly sampled record (or "
-                      "--rate-hz to ignore the time column)",
-                      shown(path), line, tcol, step, tau0));
+    if (tau0 > 0 && std::abs(step - tau0) <= 0.01 * tau0) continue;
+    const double k = tau0 > 0 ? std::round(step / tau0) : 0.0;
+    // (More missing than 9 times the samples read: not a record worth filling.)
+    if (fill_gaps && k >= 2 && std::abs(step - k * tau0) <= 0.01 * tau0 &&
+        k - 1 <= 9.0 * static_cast<double>(t.size()) - static_cast<double>(filled)) {
+      gaps.push_back({i + 1, static_cast<std::size_t>(k) - 1});
+      filled += gaps.back().missing;
+      continue;
     }
+    const std::size_t line = lines.empty() ? io::data_row_line(path, i + 1) : lines[i + 1];
+    throw io::DataError(
+        fill_gaps
+            ? fmt::format("{}:{}: column '{}': time step {} s after the previous row is not a whole number of median "
+                          "steps {} s (within 1 % of one step), or fills more than 9 samples per sample read: "
+                          "irregular sampling",
+                          shown(path), line, tcol, step, tau0)
+            : fmt::format("{}:{}: column '{}': time step {} s after the previous row differs from the median step {} s "
+                          "by more than 1 %: irregular or gapped sampling; give a gap-free, regularly sampled record "
+                          "(or --rate-hz to ignore the time column; adev --missing skip fills gaps of whole steps)",
+                          shown(path), line, tcol, step, tau0));
   }
+  return gaps;
+}
+
+// The missing samples of r.y (NaN cells) counted, the time gaps filled
+// with NaN, and the line of the first of either.
+void record_missing(RateRecord& r, const std::vector<TimeGap>& gaps, const std::vector<std::size_t>& lines) {
+  const auto nan_cell = std::find_if(r.y.begin(), r.y.end(), [](double v) { return std::isnan(v); });
+  r.missing_cells = static_cast<std::size_t>(std::count_if(nan_cell, r.y.end(), [](double v) { return std::isnan(v); }));
+  const std::size_t cell_row = static_cast<std::size_t>(nan_cell - r.y.begin());
+  const std::size_t first_row = std::min(cell_row, gaps.empty() ? r.y.size() : gaps.front().row);
+  if (first_row < r.y.size())
+    r.first_missing_line = lines.size() == r.y.size() ? lines[first_row] : io::data_row_line(r.path, first_row);
+  if (gaps.empty()) return;
+  for (const TimeGap& g : gaps) r.filled_samples += g.missing;
+  std::vector<double> y;
+  y.reserve(r.y.size() + r.filled_samples + 1);
+  std::size_t from = 0;
+  for (const TimeGap& g : gaps) {
+    y.insert(y.end(), r.y.begin() + static_cast<std::ptrdiff_t>(from), r.y.begin() + static_cast<std::ptrdiff_t>(g.row));
+    y.insert(y.end(), g.missing, std::numeric_limits<double>::quiet_NaN());
+    from = g.row;
+  }
+  y.insert(y.end(), r.y.begin() + static_cast<std::ptrdiff_t>(from), r.y.end());
+  r.y = std::move(y);
 }
 
 // Squares of differences of samples beyond 1e150 overflow: the deviations
@@ -56,7 +104,7 @@ void check_regular_steps(const std::vector<double>& t, const std::vector<std::si
 void check_magnitudes(const std::vector<double>& y, const std::vector<std::size_t>& lines, const std::string& path,
                       const std::string& column) {
   for (std::size_t i = 0; i < y.size(); ++i)
-    if (!(std::abs(y[i]) <= 1e150)) {
+    if (std::abs(y[i]) > 1e150) {  // (NaN: a missing sample, read only when allowed)
       const std::size_t line = lines.size() == y.size() ? lines[i] : io::data_row_line(path, i);
       throw io::DataError(fmt::format("{}:{}: column '{}': {} is too large for the statistics (|value| > 1e150: its "
                                       "squares overflow)",
@@ -67,15 +115,22 @@ void check_magnitudes(const std::vector<double>& y, const std::vector<std::size_
 }  // namespace
 
 void require_varying(const RateRecord& r) {
-  if (r.y.size() > 1 && std::all_of(r.y.begin(), r.y.end(), [&](double v) { return v == r.y.front(); }))
+  const auto first = std::find_if(r.y.begin(), r.y.end(), [](double v) { return !std::isnan(v); });
+  if (first == r.y.end()) {
+    if (!r.y.empty())
+      throw io::DataError(fmt::format("{}: column '{}': every sample is missing", shown(r.path), r.column));
+    return;
+  }
+  const std::size_t present = r.y.size() - r.missing_cells - r.filled_samples;
+  if (present > 1 && std::all_of(first, r.y.end(), [&](double v) { return std::isnan(v) || v == *first; }))
     throw io::DataError(fmt::format("{}: column '{}': every sample is {}: a constant record has no deviation, "
                                     "noise type or confidence interval to give",
-                                    shown(r.path), r.column, r.y.front()));
+                                    shown(r.path), r.column, *first));
 }
 
 RateRecord read_rate_record(const std::string& path, const std::string& column,
                             const std::optional<std::string>& time_col, const std::optional<double>& rate_hz,
-                            char delimiter) {
+                            char delimiter, bool skip_missing) {
   RateRecord r;
   r.path = path;
   r.column = column;
@@ -94,9 +149,11 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
   if (rate_hz) {
     io::ColumnScanOptions options;
     options.delimiter = delimiter;
+    if (skip_missing) options.missing = {column};
     auto cols = io::scan_columns(path, {column}, options);
     r.y = std::move(cols.values[0]);
     check_magnitudes(r.y, cols.line_numbers, path, column);
+    if (skip_missing) record_missing(r, {}, cols.line_numbers);
     r.tau0_s = 1.0 / *rate_hz;
     r.tau0_source = fmt::format("--rate-hz {}", *rate_hz);
   } else {
@@ -110,6 +167,7 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
     options.delimiter = delimiter;
     const io::ColumnScanOptions plain = options;  // without the summary
     if (twice) options.summarise = {*tcol};
+    if (skip_missing) options.missing = {column};
     auto cols = io::scan_columns(path, {*tcol, column}, options);
     r.y = std::move(cols.values[1]);
     check_magnitudes(r.y, cols.line_numbers, path, column);
@@ -117,12 +175,13 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
     for (double t : cols.values[0]) steps.add(t);  // when not summarised
     if (steps.count < 2)
       throw io::DataError(shown(path) + ": one row: a time column needs at least 2 to give the sample interval");
+    std::vector<TimeGap> gaps;
     if (!(steps.min_step > 0 && steps.max_step <= 1.009 * steps.min_step))
-      check_regular_steps(twice ? io::scan_columns(path, {*tcol}, plain).values[0] : cols.values[0],
-                          cols.line_numbers, path,
-                          *tcol);
-    // The mean step over the whole record: more digits than the median.
-    r.tau0_s = (steps.last - steps.first) / static_cast<double>(steps.count - 1);
+      gaps = check_regular_steps(twice ? io::scan_columns(path, {*tcol}, plain).values[0] : cols.values[0],
+                                 cols.line_numbers, path, *tcol, skip_missing);
+    if (skip_missing) record_missing(r, gaps, cols.line_numbers);
+    // The mean step over the whole record (gaps filled): more digits than the median.
+    r.tau0_s = (steps.last - steps.first) / static_cast<double>(steps.count + r.filled_samples - 1);
     r.tau0_source = fmt::format("time column '{}'", *tcol);
   }
   return r;
@@ -130,7 +189,7 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
 
 RateRecord read_rate_record(const RateSource& source) {
   RateRecord r = read_rate_record(source.input, source.column, source.time_col, source.rate_hz,
-                                  io::delimiter_option(source.delimiter));
+                                  io::delimiter_option(source.delimiter), source.skip_missing);
   if (source.unit) r.unit = *source.unit;
   return r;
 }

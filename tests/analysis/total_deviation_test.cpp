@@ -460,6 +460,41 @@ TEST(TotalFamilyDirect, OddLengthsAndTheLongestFactors) {
   EXPECT_EQ(n_terms(Statistic::htotdev, 301, 100), 2u);
 }
 
+TEST(TotalFamilyDirect, ExtendedReachTakesTotdevToNAndTheo1DownToTwo) {
+  // allantools' ranges (Reach::extended): the same formulas, further out;
+  // the standard reach (Stable32's, the default) still refuses them.
+  const auto y = white_plus_random_walk(301, 5);
+  const auto phase = centred_phase(y, 1.0);
+  const DeviationOptions wide{.reach = Reach::extended};
+  EXPECT_EQ(max_averaging_factor(Statistic::totdev, 301, Reach::extended), 301u);
+  EXPECT_EQ(max_averaging_factor(Statistic::theo1, 301, Reach::extended), 300u);
+  EXPECT_EQ(max_averaging_factor(Statistic::theo1, 9, Reach::extended), 8u);
+  for (std::size_t k : {151, 200, 300, 301}) {
+    SCOPED_TRACE("totdev m = " + std::to_string(k));
+    const std::size_t one[] = {k};
+    const auto r = deviation(Statistic::totdev, phase, one, wide);
+    EXPECT_EQ(r.n_terms[0], 300u);
+    EXPECT_LT(std::abs(r.deviation[0] / static_cast<double>(direct_totdev(y, k)) - 1), 1e-9);
+    EXPECT_THROW(deviation(Statistic::totdev, phase, one), std::invalid_argument);
+  }
+  for (std::size_t k : {2, 4, 6, 8}) {
+    SCOPED_TRACE("theo1 m = " + std::to_string(k));
+    const std::size_t one[] = {k};
+    const auto r = deviation(Statistic::theo1, phase, one, wide);
+    EXPECT_EQ(r.n_terms[0], (301 + 1 - k) * (k / 2));
+    EXPECT_EQ(r.tau_s[0], 0.75 * static_cast<double>(k));
+    EXPECT_LT(std::abs(r.deviation[0] / static_cast<double>(direct_theo1(y, k)) - 1), 1e-9);
+    EXPECT_THROW(deviation(Statistic::theo1, phase, one), std::invalid_argument);
+    EXPECT_EQ(n_terms(Statistic::theo1, 301, k), 0u);
+  }
+  const std::size_t odd[] = {7};
+  EXPECT_THROW(deviation(Statistic::theo1, phase, odd, wide), std::invalid_argument);
+  // Inside the standard range both reaches give the same bits.
+  const std::vector<std::size_t> inside = {10, 64, 150};
+  EXPECT_EQ(deviation(Statistic::totdev, phase, inside).deviation, deviation(Statistic::totdev, phase, inside, wide).deviation);
+  EXPECT_EQ(deviation(Statistic::theo1, phase, inside).deviation, deviation(Statistic::theo1, phase, inside, wide).deviation);
+}
+
 TEST(TotalFamilyDirect, ThreadCountDoesNotChangeABit) {
   const auto y = white_plus_random_walk(5000, 3);
   const auto phase = centred_phase(y, 1.0);

@@ -14,15 +14,11 @@ import resotherm.allantools as at
 ALL = list(ref.FUNCTIONS)
 RTOL = 1e-9
 
-# Where the library follows SP 1065 and allantools goes further: totdev stops
-# at m = N/2 (SP 1065 §5.2.11; allantools: m ≤ len(phase) − 2) and Thêo1
-# starts at m = 10 (§5.2.15; allantools: every even m). allantools' grids
-# then ask for m the library refuses (ValueError). Not followed yet (issue 14);
-# test_totdev_and_theo1_match_inside_the_sp1065_range checks the values.
+# Where SP 1065 and Stable32 stop and allantools goes further: totdev to
+# m = len(phase) − 1 (SP 1065 §5.2.11: N/2) and Thêo1 from m = 2 (§5.2.15:
+# m ≥ 10). resotherm.allantools asks the library for its extended reach
+# (analysis::Reach), so allantools' grids are computed whole.
 BEYOND_SP1065 = {"totdev", "theo1"}
-ALL_GRIDS = [pytest.param(f, marks=pytest.mark.xfail(strict=True, raises=ValueError,
-                                                     reason="library range is SP 1065's, allantools' is wider"))
-             if f in BEYOND_SP1065 else f for f in ALL]
 
 
 def noise(n, kind, seed=7):
@@ -53,7 +49,7 @@ def same(got, want, rtol=RTOL):
     assert len(t) > 0
 
 
-@pytest.mark.parametrize("function", ALL_GRIDS)
+@pytest.mark.parametrize("function", ALL)
 @pytest.mark.parametrize("kind", ["white_fm", "random_walk", "white_pm_offset"])
 @pytest.mark.parametrize("data_type", ["freq", "phase"])
 def test_matches_the_numpy_definition_on_octave_and_decade_grids(function, kind, data_type):
@@ -65,7 +61,7 @@ def test_matches_the_numpy_definition_on_octave_and_decade_grids(function, kind,
         same(got, ref.FUNCTIONS[function](data, rate=10.0, data_type=data_type, taus=taus))
 
 
-@pytest.mark.parametrize("function", ALL_GRIDS)
+@pytest.mark.parametrize("function", ALL)
 def test_matches_on_every_tau_and_on_a_list(function):
     need(function)
     x = ref.to_phase(noise(400, "white_fm"), 1.0, "freq")
@@ -77,10 +73,11 @@ def test_matches_on_every_tau_and_on_a_list(function):
 
 @pytest.mark.parametrize("function", sorted(BEYOND_SP1065))
 @pytest.mark.parametrize("data_type", ["freq", "phase"])
-def test_totdev_and_theo1_match_inside_the_sp1065_range(function, data_type):
+def test_totdev_and_theo1_match_inside_and_beyond_the_sp1065_range(function, data_type):
     y = noise(3000, "random_walk")
     data = y if data_type == "freq" else ref.to_phase(y, 10.0, "freq")
-    m = [10, 20, 40, 100, 200, 400, 1000, 1500] if function == "theo1" else [1, 2, 4, 10, 100, 1000, 1500]
+    m = ([2, 4, 6, 8, 10, 20, 40, 100, 200, 400, 1000, 1500, 2998, 3000] if function == "theo1"
+         else [1, 2, 4, 10, 100, 1000, 1500, 1501, 2500, 3000])
     taus = [k / 10.0 for k in m]
     got = getattr(at, function)(data, rate=10.0, data_type=data_type, taus=taus)
     assert len(got[0]) == len(m)

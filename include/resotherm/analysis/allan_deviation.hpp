@@ -27,10 +27,13 @@ struct DeviationOptions {
   // sum is kept: the FFT's rounding, relative to the result, grows like N/m.
   std::size_t fast_above_count = 64;
   std::size_t fft_from_m = 256;
+  // totdev and theo1 beyond SP 1065's factors, as allantools (tau_grid.hpp).
+  Reach reach = Reach::standard;
 };
 
-// σ(τ) at the given averaging factors (each 1 ≤ m ≤ max_averaging_factor;
-// std::invalid_argument otherwise).
+// σ(τ) at the given averaging factors (each 1 ≤ m ≤ max_averaging_factor at
+// options.reach, with terms; std::invalid_argument otherwise). gradev of a
+// CentredPhase (which has no gaps) is oadev, labelled gradev.
 DeviationResult deviation(Statistic stat, const CentredPhase& phase,
                           std::span<const std::size_t> m, const DeviationOptions& options = {});
 

@@ -24,7 +24,9 @@ enum class Statistic {
   ohdev,  // overlapping Hadamard deviation, SP 1065 eq. (18) (before issue 13: `hdev`)
   pdev,   // parabolic deviation (Vernotte et al. 2015; allantools pdev); = mdev at m = 1
   mtie,   // maximum time interval error, SP 1065 §5.2.16 (unit: the rate's unit × s)
-  tierms  // time interval error, rms, SP 1065 §5.2.17 (unit: the rate's unit × s)
+  tierms,  // time interval error, rms, SP 1065 §5.2.17 (unit: the rate's unit × s)
+  gradev   // gap-resistant overlapping Allan deviation (allantools' gradev): oadev over the terms
+           // whose samples are all present (gap_resistant_deviation.hpp); = oadev without gaps
 };
 
 std::string_view name(Statistic stat) noexcept;

@@ -27,16 +27,28 @@ struct TauSpec {
 // with a readable message otherwise.
 TauSpec parse_tau_spec(std::string_view text);
 
+// How far the averaging factors go where NIST SP 1065 / Stable32 and
+// allantools part ways (every other statistic is the same under both):
+//   standard  totdev m ≤ N/2 (SP 1065 §5.2.11, Stable32's stop ratio 2),
+//             theo1 even m ≥ 10 (§5.2.15, Stable32);
+//   extended  as far as the estimators are defined (allantools): totdev
+//             m ≤ N (the reflections of eq. (25) have N points each side),
+//             theo1 every even m ≥ 2.
+// The generated grids (grid_limit, averaging_factors) are the standard ones.
+enum class Reach { standard, extended };
+
 // Terms the statistic sums at averaging factor m for N rate samples
 // (Stable32's '#'); 0 where it cannot be computed:
 //   adev ⌊N/m⌋ − 1, oadev N − 2m + 1, mdev/tdev N − 3m + 2, hdev ⌊N/m⌋ − 2,
 //   ohdev N − 3m + 1, pdev N − 2m + 1, mtie/tierms N + 1 − m (windows of
 //   the N + 1 phase points), totdev N − 1 (m ≤ N/2), mtotdev/ttotdev
-//   N − 3m + 2, htotdev N − 3m + 1, theo1 (N + 1 − m)·m/2 (m even, 10 ≤ m ≤ N).
-std::size_t n_terms(Statistic stat, std::size_t n_samples, std::size_t m) noexcept;
+//   N − 3m + 2, htotdev N − 3m + 1, theo1 (N + 1 − m)·m/2 (m even, 10 ≤ m ≤ N;
+//   extended reach: 2 ≤ m ≤ N), gradev without gaps as oadev (with gaps the
+//   result counts the terms it found: gap_resistant_deviation.hpp).
+std::size_t n_terms(Statistic stat, std::size_t n_samples, std::size_t m, Reach reach = Reach::standard) noexcept;
 
 // Largest m with at least one term.
-std::size_t max_averaging_factor(Statistic stat, std::size_t n_samples) noexcept;
+std::size_t max_averaging_factor(Statistic stat, std::size_t n_samples, Reach reach = Reach::standard) noexcept;
 
 // Largest m the generated grids (octave, decade, dense, all) go to: ⌊N/4⌋
 // (as Stable32's octave tables do), and never past max_averaging_factor;

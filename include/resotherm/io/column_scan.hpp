@@ -46,6 +46,9 @@ struct ColumnScanOptions {
   std::vector<std::string> summarise;  // of the names: read as a StepSummary, values not kept
   std::size_t chunk_bytes = std::size_t{1} << 20;  // the data are parsed in chunks of whole lines of about this size
   char delimiter = 0;  // CsvOptions::delimiter (0: detected); not ',' means the streaming reader
+  // Of the names: an empty or NaN cell is a missing sample, read as NaN
+  // (adev --missing skip); in the other columns it is the error it always is.
+  std::vector<std::string> missing;
 };
 
 ScannedColumns scan_columns(const std::string& path, const std::vector<std::string>& names,

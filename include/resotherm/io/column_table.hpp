@@ -25,6 +25,8 @@ struct ColumnTableOptions {
   // A cell of larger magnitude is a DataError naming its line and column
   // (calibration squares the values: beyond 1e150 they overflow).
   double max_abs = INFINITY;
+  // Of the names: an empty or NaN cell is read as NaN (ColumnScanOptions::missing).
+  std::vector<std::string> missing;
 };
 
 ColumnTable read_columns(const std::string& path, const std::vector<std::string>& names,

@@ -27,8 +27,10 @@ struct AdevUncertainty {
 // Noise identification needs the (summed) rate samples, the rest the curve.
 std::vector<analysis::NoiseEstimate> identify_adev_noise(const analysis::CentredPhase& phase, analysis::Statistic stat,
                                                          std::span<const std::size_t> m);
+// gapped: the record has missing samples (gradev): no edf, NaN intervals
+// (Greenhall & Riley's edf is that of a gap-free record).
 AdevUncertainty adev_uncertainty(std::vector<analysis::NoiseEstimate> noise, const analysis::DeviationResult& r,
-                                 std::size_t n_samples, double confidence);
+                                 std::size_t n_samples, double confidence, bool gapped = false);
 
 // The noise-parameter lines under the table. unit: the rate's unit ("dph"
 // adds °/h-based units).
@@ -47,6 +49,22 @@ struct AllanRequest {
   std::string taus = "octave";  // analysis::parse_tau_spec's grammar
   analysis::Statistic stat = analysis::Statistic::oadev;
   double confidence = analysis::stable32_confidence;  // of the χ² interval, in (0, 1)
+  // Set source.skip_missing for --missing skip: empty/NaN cells and gaps of
+  // whole steps in the time column are missing samples. Only gradev takes
+  // a record that has any; the other statistics refuse it (DataError).
+};
+
+// What a gapped record (source.skip_missing, missing samples found) gets:
+// gradev over the terms whose samples are present (rate input: all 2m
+// samples of the term; angle input: its three angle points), n_terms those
+// terms; α from the longest stretch without a missing sample (its rows in
+// AllanAnalysis::gaps); no edf or interval (NaN).
+struct GapSummary {
+  std::size_t missing = 0;         // samples (rate) or angle points (angle) missing
+  std::size_t missing_cells = 0;   // of which empty or NaN cells
+  std::size_t filled_samples = 0;  // of which filled in for gaps of the time column
+  std::size_t first_line = 0;      // file line of the first
+  std::size_t stretch_begin = 0, stretch_end = 0;  // the longest present stretch [begin, end), in samples
 };
 
 struct AllanTimings {  // wall seconds
@@ -63,6 +81,7 @@ struct AllanAnalysis {
   analysis::DeviationResult deviation;
   AdevUncertainty uncertainty;
   AllanTimings timings;
+  GapSummary gaps;  // all zero for a record without missing samples
 };
 
 // Throws RequestError for a bad τ list or confidence, io::DataError for bad data.

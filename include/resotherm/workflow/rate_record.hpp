@@ -14,6 +14,12 @@ struct RateRecord {
   std::vector<double> y;      // the samples (capacity N + 1: the Allan sums reuse it)
   double tau0_s = 0.0;        // sample interval, s
   std::string tau0_source;    // "time column 'time_s'" or "--rate-hz 100"
+  // Missing samples (read with skip_missing only; NaN in y): the empty or
+  // NaN cells, the samples filled in for gaps of the time column, and the
+  // file line of the first of either (0: none).
+  std::size_t missing_cells = 0;
+  std::size_t filled_samples = 0;
+  std::size_t first_missing_line = 0;
 
   // The unit as printed: `unit`, or "column unit" when it is unknown.
   std::string unit_label() const { return unit.empty() ? "column unit" : unit; }
@@ -27,20 +33,26 @@ struct RateSource {
   std::optional<double> rate_hz;
   std::optional<std::string> unit;  // overrides the unit read off the column name
   std::string delimiter;            // --delimiter: "" detected, or , ; tab |
+  // adev --missing skip: an empty or NaN cell of the column is a missing
+  // sample (NaN), and a step of the time column of k·τ0 (k ≥ 2, within 1 %
+  // of τ0; τ0 the median step) is k − 1 missing samples filled in.
+  bool skip_missing = false;
 };
 
 // Throws io::DataError for bad data (an irregular or gapped time column names
-// the line), RequestError if neither a time column nor a rate is known.
+// the line; with skip_missing a gap of whole steps is filled with NaN
+// samples instead), RequestError if neither a time column nor a rate is known.
 // With neither option given, a column named time_s is used if present
 // (on stdin, which cannot be read twice, it is assumed).
 RateRecord read_rate_record(const std::string& path, const std::string& column,
                             const std::optional<std::string>& time_col, const std::optional<double>& rate_hz,
-                            char delimiter = 0);
+                            char delimiter = 0, bool skip_missing = false);
 // The same, with the source's unit applied.
 RateRecord read_rate_record(const RateSource& source);
 
 // A DataError if every sample is the same (adev: nothing to identify, no
-// interval; refused before the work rather than failing after it).
+// interval; refused before the work rather than failing after it). Missing
+// samples are not compared.
 void require_varying(const RateRecord& record);
 
 }  // namespace resotherm::workflow
