@@ -57,6 +57,10 @@ int run_adev(AdevArgs a) {
                "noise id {:.3f}, edf + intervals + noise parameters {:.3f})\n",
                t.read_s, t.compute_s, t.centre_s, t.deviation_s, t.noise_s, t.intervals_s);
   }
+  if (a.json)  // (the text has the note in it)
+    for (const auto& t : r.rounded_taus)
+      fmt::print(stderr, "resotherm adev: note: tau {:g} s is off the sample grid: rounded to tau {:g} s\n", t.asked_s,
+                 t.used_s);
   fmt::print("{}", a.json ? workflow::allan_json(r) : workflow::allan_text(r));
   return exit_ok;
 }
@@ -81,7 +85,7 @@ void add_adev_command(CLI::App& app, Runner& run) {
   add_rate_source_options(*sub, args->request.source);
   sub->add_option("--taus", args->request.taus,
                   "octave (m = 1,2,4,…), decade (1,2,4,10,…), dense[:N] (N per decade, 10), all (every m), "
-                  "or a list of tau in s: 1,10,100 (all: O(N log^2 N) for oadev/ohdev/tierms, O(N log N) for adev/hdev, O(N^2) for mdev/tdev/pdev/mtie)")
+                  "or a list of tau in s: 1,10,100 (a tau off the sample grid is rounded to the nearest m, with a note; all: O(N log^2 N) for oadev/ohdev/tierms, O(N log N) for adev/hdev, O(N^2) for mdev/tdev/pdev/mtie)")
       ->capture_default_str();
   sub->add_flag("--timings", args->timings, "print the read and compute times (wall) on stderr");
   sub->add_option("--stat", args->stat,

@@ -24,6 +24,9 @@ void push_if_new(std::vector<std::size_t>& m, std::size_t v) {
   if (m.empty() || m.back() < v) m.push_back(v);
 }
 
+// Thêo1's τ is 0.75·m·τ0 (theo1.hpp), the others' m·τ0.
+double grid_step(Statistic stat, double tau0_s) { return stat == Statistic::theo1 ? 0.75 * tau0_s : tau0_s; }
+
 }  // namespace
 
 TauSpec parse_tau_spec(std::string_view text) {
@@ -140,14 +143,12 @@ std::vector<std::size_t> averaging_factors(const TauSpec& spec, Statistic stat, 
       break;
     case TauGrid::list: {
       for (double tau : spec.tau_s) {
-        // Thêo1's τ is 0.75·m·τ0 (theo1.hpp).
-        const double ratio = tau / (stat == Statistic::theo1 ? 0.75 * tau0_s : tau0_s);
-        const double r = std::round(ratio);
-        if (r < 1 || std::abs(ratio - r) > 1e-6 * r)
-          throw std::invalid_argument("tau " + std::to_string(tau) + " s is not a whole multiple of " +
+        const double r = std::round(tau / grid_step(stat, tau0_s));
+        if (r < 1)
+          throw std::invalid_argument("tau " + std::to_string(tau) + " s is below half of " +
                                       (stat == Statistic::theo1 ? "0.75 * tau0 = " + std::to_string(0.75 * tau0_s)
                                                                 : "tau0 = " + std::to_string(tau0_s)) +
-                                      " s");
+                                      " s: no averaging factor");
         if (stat == Statistic::theo1 && (r < 10 || std::fmod(r, 2.0) != 0))
           throw std::invalid_argument("tau " + std::to_string(tau) + " s is not 0.75 * m * tau0 with m even and >= 10 (theo1)");
         if (r > static_cast<double>(max_averaging_factor(stat, n)))
@@ -173,6 +174,17 @@ std::vector<std::size_t> averaging_factors(const TauSpec& spec, Statistic stat, 
     m = std::move(even);
   }
   return m;
+}
+
+std::vector<RoundedTau> off_grid_taus(const TauSpec& spec, Statistic stat, double tau0_s) {
+  std::vector<RoundedTau> out;
+  if (spec.grid != TauGrid::list) return out;
+  const double step = grid_step(stat, tau0_s);
+  for (double tau : spec.tau_s) {
+    const double ratio = tau / step, r = std::round(ratio);
+    if (r >= 1 && std::abs(ratio - r) > 1e-6 * r) out.push_back({tau, r * step});
+  }
+  return out;
 }
 
 }  // namespace resotherm::analysis

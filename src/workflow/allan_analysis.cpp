@@ -241,6 +241,7 @@ void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec) {
   } catch (const std::invalid_argument& e) {
     throw io::DataError(a.request.source.input + ": " + e.what());
   }
+  a.rounded_taus = analysis::off_grid_taus(spec, analysis::Statistic::gradev, tau0);
   if (!(a.request.confidence > 0 && a.request.confidence < 1))
     throw RequestError("the confidence must be in (0, 1)");
   a.deviation = analysis::gap_resistant_deviation(angle ? analysis::GapInput::phase : analysis::GapInput::rate, v,
@@ -313,6 +314,7 @@ AllanAnalysis analyse_allan(const AllanRequest& request) {
   } catch (const std::invalid_argument& e) {
     throw io::DataError(request.source.input + ": " + e.what());
   }
+  a.rounded_taus = analysis::off_grid_taus(spec, stat, a.record.tau0_s);
   if (!(request.confidence > 0 && request.confidence < 1)) throw RequestError("the confidence must be in (0, 1)");
   auto t_step = std::chrono::steady_clock::now();
   const auto lap = [&t_step] {
@@ -361,6 +363,7 @@ std::string allan_json(const AllanAnalysis& a) {
   j["units"] = {{"tau_s", "s"}, {"deviation", unit}, {"mean", a.rate_unit},
                 {"ci_low", unit}, {"ci_high", unit}};
   add_uncertainty_json(j, a.uncertainty, a.request.kind == InputKind::angle ? a.rate_unit : a.record.unit);
+  for (const auto& t : a.rounded_taus) j["rounded_taus"].push_back({{"asked_s", t.asked_s}, {"used_s", t.used_s}});
   if (a.gaps.missing > 0)
     j["missing"] = {{"count", a.gaps.missing},
                     {"empty_or_nan_cells", a.gaps.missing_cells},
@@ -410,6 +413,9 @@ std::string allan_text(const AllanAnalysis& a) {
                      : analysis::variance_kind(st).d == 0 ? "no edf for " + sname + ": nan"
                                                           : std::string("edf by Greenhall & Riley 2003"));
   if (st == analysis::Statistic::theo1) out += "theo1: tau = 0.75 m tau0 (m even, >= 10)\n";
+  for (const auto& t : a.rounded_taus)
+    out += fmt::format("note: tau {:g} s is off the sample grid: rounded to the nearest m, tau {:g} s\n", t.asked_s,
+                       t.used_s);
   out += noise_parameter_text(unc, a.request.kind == InputKind::angle ? a.rate_unit : a.record.unit);
   return out;
 }

@@ -33,7 +33,15 @@ TEST(TauGrid, AllIsEveryFactor) {
 TEST(TauGrid, AListIsRoundedToTheSampleGridSortedAndChecked) {
   const auto spec = parse_tau_spec("10,0.5,1");
   EXPECT_EQ(averaging_factors(spec, Statistic::oadev, 1000, 0.5), (M{1, 2, 20}));
-  EXPECT_THROW(averaging_factors(parse_tau_spec("0.75"), Statistic::oadev, 1000, 0.5), std::invalid_argument);
+  // Off the sample grid: rounded to the nearest m (as allantools), and named for a note.
+  EXPECT_EQ(averaging_factors(parse_tau_spec("0.75,1.2"), Statistic::oadev, 1000, 0.5), (M{2}));
+  const auto moved = off_grid_taus(parse_tau_spec("0.75,1,1.2"), Statistic::oadev, 0.5);
+  ASSERT_EQ(moved.size(), 2u);
+  EXPECT_EQ(moved[0].asked_s, 0.75);
+  EXPECT_EQ(moved[0].used_s, 1.0);
+  EXPECT_EQ(moved[1].used_s, 1.0);
+  EXPECT_TRUE(off_grid_taus(spec, Statistic::oadev, 0.5).empty());
+  EXPECT_THROW(averaging_factors(parse_tau_spec("0.2"), Statistic::oadev, 1000, 0.5), std::invalid_argument);  // m = 0
   EXPECT_THROW(averaging_factors(parse_tau_spec("600"), Statistic::oadev, 1000, 1.0), std::invalid_argument);
   EXPECT_THROW(parse_tau_spec("ten"), std::invalid_argument);
   EXPECT_THROW(parse_tau_spec("dense:0"), std::invalid_argument);

@@ -301,7 +301,7 @@ TEST(Theo1Grid, EvenFactorsFromTenAndTauIsThreeQuartersOfM) {
   EXPECT_EQ(averaging_factors(parse_tau_spec("decade"), Statistic::theo1, n, 1.0),
             (std::vector<std::size_t>{10, 20, 40, 100, 200, 400, 1000}));
   EXPECT_EQ(averaging_factors(parse_tau_spec("7.5,75"), Statistic::theo1, n, 1.0), (std::vector<std::size_t>{10, 100}));
-  EXPECT_THROW(averaging_factors(parse_tau_spec("8"), Statistic::theo1, n, 1.0), std::invalid_argument);  // m = 10.67
+  EXPECT_THROW(averaging_factors(parse_tau_spec("8"), Statistic::theo1, n, 1.0), std::invalid_argument);  // m = 10.67 -> 11, odd
   EXPECT_THROW(averaging_factors(parse_tau_spec("6"), Statistic::theo1, n, 1.0), std::invalid_argument);  // m = 8
   const auto all = averaging_factors(parse_tau_spec("all"), Statistic::theo1, n, 1.0);
   EXPECT_EQ(all.size(), 496u);  // 10, 12, …, 1000

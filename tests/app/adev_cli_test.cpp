@@ -126,6 +126,23 @@ TEST(AdevCli, ABadCellNamesFileLineAndColumn) {
   EXPECT_NE(r.err.find("b.csv:3:3: column 'rate_dph': 'x' is not a number"), std::string::npos) << r.err;
 }
 
+TEST(AdevCli, AnOffGridTauIsRoundedToTheNearestFactorWithANote) {
+  // As allantools: τ = 2.4 s at τ0 = 0.5 s is m = 5 (2.5 s), said on stderr
+  // (--json) or under the table, and in the JSON's rounded_taus.
+  const auto dir = scratch_dir();
+  const std::string in = "adev --input " + phase_dat_csv(dir) + " --col y --taus 1,2.4";
+  const auto j = run_resotherm(in + " --json");
+  ASSERT_EQ(j.status, 0) << j.err;
+  const auto doc = nlohmann::json::parse(j.out);
+  EXPECT_EQ(doc["m"], nlohmann::json::array({2, 5}));
+  EXPECT_EQ(doc["rounded_taus"], nlohmann::json::parse(R"([{"asked_s": 2.4, "used_s": 2.5}])"));
+  EXPECT_NE(j.err.find("note: tau 2.4 s is off the sample grid: rounded to tau 2.5 s"), std::string::npos) << j.err;
+  const auto text = run_resotherm(in);
+  EXPECT_NE(text.out.find("note: tau 2.4 s is off the sample grid"), std::string::npos) << text.out;
+  EXPECT_FALSE(nlohmann::json::parse(run_resotherm("adev --json --input " + phase_dat_csv(dir) + " --col y").out)
+                   .contains("rounded_taus"));
+}
+
 TEST(AdevCli, ReadsStdin) {
   std::string text = "time_s,rate_dph\n";
   for (int i = 0; i < 64; ++i) text += std::to_string(i) + "," + std::to_string(i % 3) + "\n";

@@ -120,6 +120,11 @@ TEST(AdevGapsCli, GradevOverGapsIsTheDefinitionFromAFileStdinAndSemicolonCsv) {
   for (std::size_t i = 0; i < m.size(); ++i) {
     const auto [sigma, terms] = direct_rate_gradev(g.filled, m[i]);
     EXPECT_EQ(j["n_terms"][i], terms) << "m = " << m[i];
+    if (m[i] == 50) {  // no gap-free stretch of 100 samples: no term, a null deviation
+      EXPECT_EQ(terms, 0u);
+      EXPECT_TRUE(j["deviation"][i].is_null());
+      continue;
+    }
     EXPECT_NEAR(j["deviation"][i].get<double>() / sigma, 1.0, 1e-9) << "m = " << m[i];
     EXPECT_TRUE(j["edf"][i].is_null());
     EXPECT_TRUE(j["ci_low"][i].is_null());

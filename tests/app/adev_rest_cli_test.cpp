@@ -135,7 +135,7 @@ TEST(AdevRestCli, UnitsOfAnAngleColumnAndTheHdevNote) {
   EXPECT_NE(bad.err.find("--kind must be rate or angle"), std::string::npos) << bad.err;
   const auto stat = run_resotherm("adev --input " + csv + " --col v --rate-hz 1 --stat theo9");
   EXPECT_EQ(stat.status, 2);
-  EXPECT_NE(stat.err.find("ohdev, pdev, mtie, tierms, totdev, mtotdev, ttotdev, htotdev or theo1"), std::string::npos) << stat.err;
+  EXPECT_NE(stat.err.find("ohdev, pdev, mtie, tierms, totdev, mtotdev, ttotdev, htotdev, theo1 or gradev"), std::string::npos) << stat.err;
 }
 
 }  // namespace

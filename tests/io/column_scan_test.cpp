@@ -167,6 +167,39 @@ TEST(ColumnScan, TinyChunksReadLikeTheStreamingReader) {
   }
 }
 
+TEST(ColumnScan, MissingCellsAreNanOnlyInTheColumnsThatAllowThem) {
+  // Empty and NaN cells in b (allowed): NaN, by the fast path (chunks of a
+  // few bytes, several threads) and by the streaming reader (';') alike;
+  // in c (not allowed) the same cell is the error it always was.
+  const auto dir = test::scratch_dir();
+  test::write_file(dir / "m.csv", "a,b,c\n1,2,3\n2,,3\n3, nan ,3\n4,NaN,3\n5,6,3\n");
+  test::write_file(dir / "s.csv", "a;b;c\n1;2;3\n2;;3\n3; nan ;3\n4;NaN;3\n5;6;3\n");
+  for (const char* file : {"m.csv", "s.csv"}) {
+    ColumnScanOptions options;
+    options.missing = {"b"};
+    options.chunk_bytes = 6;
+    const auto s = scan_columns((dir / file).string(), {"a", "b"}, options);
+    ASSERT_EQ(s.rows(), 5u) << file;
+    EXPECT_EQ(s.values[1][0], 2.0);
+    EXPECT_TRUE(std::isnan(s.values[1][1]) && std::isnan(s.values[1][2]) && std::isnan(s.values[1][3])) << file;
+    EXPECT_EQ(s.values[1][4], 6.0);
+    EXPECT_EQ(s.values[0][3], 4.0);
+  }
+  test::write_file(dir / "c.csv", "a,b,c\n1,2,3\n2,,\n");
+  ColumnScanOptions options;
+  options.missing = {"b"};
+  try {
+    scan_columns((dir / "c.csv").string(), {"b", "c"}, options);
+    ADD_FAILURE() << "an empty cell of c was accepted";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("c.csv:3:4: column 'c': cell is empty"), std::string::npos) << e.what();
+  }
+  // Not a number is still not a number where missing cells are allowed.
+  test::write_file(dir / "x.csv", "a,b\n1,oops\n");
+  EXPECT_THROW(scan_columns((dir / "x.csv").string(), {"b"}, options), DataError);
+  EXPECT_THROW(scan_columns((dir / "m.csv").string(), {"b"}), DataError);  // and without the option, as before
+}
+
 TEST(ColumnScan, ShortRowsAndMissingColumnsAreErrors) {
   const auto dir = test::scratch_dir();
   test::write_file(dir / "s.csv", "a,b\n1,2\n3\n");

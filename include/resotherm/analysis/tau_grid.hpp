@@ -58,10 +58,18 @@ std::size_t max_averaging_factor(Statistic stat, std::size_t n_samples, Reach re
 std::size_t grid_limit(Statistic stat, std::size_t n_samples) noexcept;
 
 // The averaging factors, ascending and distinct. For a list, each τ is
-// rounded to the nearest m = τ/τ0; a τ that rounds to m = 0, is off the
-// sample grid by more than 1e-6 relative, or needs more samples than there
-// are is std::invalid_argument naming it.
+// rounded to the nearest m = τ/τ0 (as allantools does; off_grid_taus names
+// the ones that moved); a τ that rounds to m = 0, needs more samples than
+// there are, or (theo1) is not 0.75·m·τ0 with an allowed m after rounding is
+// std::invalid_argument naming it.
 std::vector<std::size_t> averaging_factors(const TauSpec& spec, Statistic stat,
                                            std::size_t n_samples, double tau0_s);
+
+// The listed τ that are off the sample grid by more than 1e-6 relative, and
+// the τ = m·τ0 (theo1: 0.75·m·τ0) each was rounded to: for a note.
+struct RoundedTau {
+  double asked_s = 0, used_s = 0;
+};
+std::vector<RoundedTau> off_grid_taus(const TauSpec& spec, Statistic stat, double tau0_s);
 
 }  // namespace resotherm::analysis

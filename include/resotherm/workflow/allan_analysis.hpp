@@ -82,6 +82,7 @@ struct AllanAnalysis {
   AdevUncertainty uncertainty;
   AllanTimings timings;
   GapSummary gaps;  // all zero for a record without missing samples
+  std::vector<analysis::RoundedTau> rounded_taus;  // listed τ off the sample grid, and what they became
 };
 
 // Throws RequestError for a bad τ list or confidence, io::DataError for bad data.
