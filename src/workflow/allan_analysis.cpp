@@ -244,8 +244,10 @@ void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec) {
   a.rounded_taus = analysis::off_grid_taus(spec, analysis::Statistic::gradev, tau0);
   if (!(a.request.confidence > 0 && a.request.confidence < 1))
     throw RequestError("the confidence must be in (0, 1)");
+  const auto t0 = std::chrono::steady_clock::now();
   a.deviation = analysis::gap_resistant_deviation(angle ? analysis::GapInput::phase : analysis::GapInput::rate, v,
                                                   tau0, m);
+  a.timings.deviation_s = seconds_since(t0);
   // The rates (NaN where a sample or either angle is missing): their mean,
   // and the noise type from the longest stretch without a gap.
   std::vector<double> rates(v);
@@ -260,10 +262,12 @@ void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec) {
   if (s.end - s.begin < 2)
     throw io::DataError(shown(a.request.source.input) + ": column '" + a.record.column +
                         "': no two consecutive samples present: no noise type to identify");
+  const auto t1 = std::chrono::steady_clock::now();
   const analysis::CentredPhase run = analysis::centred_phase(
       std::span<const double>(rates).subspan(s.begin, s.end - s.begin), tau0);
   a.uncertainty = adev_uncertainty(identify_adev_noise(run, analysis::Statistic::gradev, m), a.deviation, a.n_samples,
                                    a.request.confidence, true);
+  a.timings.noise_s = seconds_since(t1);  // (centring the stretch included)
 }
 
 }  // namespace
