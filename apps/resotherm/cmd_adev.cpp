@@ -78,7 +78,8 @@ void add_adev_command(CLI::App& app, Runner& run) {
       "Values are in the column's unit (tdev, mtie, tierms: unit × s); tau in s. With --kind angle the\n"
       "column is the angle (phase; N + 1 points give N rates (x[i+1]-x[i])/tau0, unit/s; tdev, mtie,\n"
       "tierms then in the column's unit). The sample interval comes from a\n"
-      "regular time column (a gap or jitter > 1 % of the median step is refused) or --rate-hz.\n"
+      "regular time column (a gap or jitter > 1 % of the median step is refused; --missing skip fills gaps of\n"
+      "whole steps with missing samples) or --rate-hz.\n"
       "Each tau also gets its power-law noise type alpha (lag-1 autocorrelation), the equivalent degrees\n"
       "of freedom (Greenhall & Riley) and a chi-squared confidence interval; oadev/adev curves also the\n"
       "IEEE Std 952 noise parameters (Q, N, B, K, R) with the tau range each was read from.");
