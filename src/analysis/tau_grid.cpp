@@ -24,6 +24,9 @@ void push_if_new(std::vector<std::size_t>& m, std::size_t v) {
   if (m.empty() || m.back() < v) m.push_back(v);
 }
 
+// Thêo1's τ is 0.75·m·τ0 (theo1.hpp), the others' m·τ0.
+double grid_step(Statistic stat, double tau0_s) { return stat == Statistic::theo1 ? 0.75 * tau0_s : tau0_s; }
+
 }  // namespace
 
 TauSpec parse_tau_spec(std::string_view text) {
@@ -54,8 +57,9 @@ TauSpec parse_tau_spec(std::string_view text) {
   return spec;
 }
 
-std::size_t n_terms(Statistic stat, std::size_t n, std::size_t m) noexcept {
+std::size_t n_terms(Statistic stat, std::size_t n, std::size_t m, Reach reach) noexcept {
   if (m == 0) return 0;
+  const bool extended = reach == Reach::extended;
   switch (stat) {
     case Statistic::adev: return n / m >= 2 ? n / m - 1 : 0;
     case Statistic::oadev: return n + 1 > 2 * m ? n + 1 - 2 * m : 0;
@@ -66,19 +70,23 @@ std::size_t n_terms(Statistic stat, std::size_t n, std::size_t m) noexcept {
     case Statistic::pdev: return n + 1 > 2 * m ? n + 1 - 2 * m : 0;
     case Statistic::mtie:
     case Statistic::tierms: return n + 1 > m ? n + 1 - m : 0;
-    case Statistic::totdev: return n >= 2 && 2 * m <= n ? n - 1 : 0;  // every interior phase point (eq. (25))
+    case Statistic::totdev:  // every interior phase point (eq. (25))
+      return n >= 2 && (extended ? m <= n : 2 * m <= n) ? n - 1 : 0;
     case Statistic::mtotdev:
     case Statistic::ttotdev: return n + 2 > 3 * m ? n + 2 - 3 * m : 0;  // 3m-point phase subsequences
     case Statistic::htotdev: return n + 1 > 3 * m ? n + 1 - 3 * m : 0;  // 3m-point rate subsequences
-    case Statistic::theo1: return m % 2 == 0 && m >= 10 && m <= n ? (n + 1 - m) * (m / 2) : 0;
+    case Statistic::theo1: return m % 2 == 0 && m >= (extended ? 2 : 10) && m <= n ? (n + 1 - m) * (m / 2) : 0;
+    case Statistic::gradev: return n + 1 > 2 * m ? n + 1 - 2 * m : 0;  // gap-free: oadev's
   }
   return 0;
 }
 
-std::size_t max_averaging_factor(Statistic stat, std::size_t n) noexcept {
+std::size_t max_averaging_factor(Statistic stat, std::size_t n, Reach reach) noexcept {
+  const bool extended = reach == Reach::extended;
   switch (stat) {
     case Statistic::adev:
-    case Statistic::oadev: return n / 2;
+    case Statistic::oadev:
+    case Statistic::gradev: return n / 2;
     case Statistic::mdev:
     case Statistic::tdev: return (n + 1) / 3;
     case Statistic::hdev:
@@ -86,11 +94,11 @@ std::size_t max_averaging_factor(Statistic stat, std::size_t n) noexcept {
     case Statistic::pdev: return n / 2;
     case Statistic::mtie:
     case Statistic::tierms: return n;
-    case Statistic::totdev: return n >= 2 ? n / 2 : 0;
+    case Statistic::totdev: return n >= 2 ? (extended ? n : n / 2) : 0;
     case Statistic::mtotdev:
     case Statistic::ttotdev: return (n + 1) / 3;
     case Statistic::htotdev: return n / 3;
-    case Statistic::theo1: return n >= 10 ? n - n % 2 : 0;
+    case Statistic::theo1: return n >= (extended ? 2 : 10) ? n - n % 2 : 0;
   }
   return 0;
 }
@@ -135,14 +143,12 @@ std::vector<std::size_t> averaging_factors(const TauSpec& spec, Statistic stat, 
       break;
     case TauGrid::list: {
       for (double tau : spec.tau_s) {
-        // Thêo1's τ is 0.75·m·τ0 (theo1.hpp).
-        const double ratio = tau / (stat == Statistic::theo1 ? 0.75 * tau0_s : tau0_s);
-        const double r = std::round(ratio);
-        if (r < 1 || std::abs(ratio - r) > 1e-6 * r)
-          throw std::invalid_argument("tau " + std::to_string(tau) + " s is not a whole multiple of " +
+        const double r = std::round(tau / grid_step(stat, tau0_s));
+        if (r < 1)
+          throw std::invalid_argument("tau " + std::to_string(tau) + " s is below half of " +
                                       (stat == Statistic::theo1 ? "0.75 * tau0 = " + std::to_string(0.75 * tau0_s)
                                                                 : "tau0 = " + std::to_string(tau0_s)) +
-                                      " s");
+                                      " s: no averaging factor");
         if (stat == Statistic::theo1 && (r < 10 || std::fmod(r, 2.0) != 0))
           throw std::invalid_argument("tau " + std::to_string(tau) + " s is not 0.75 * m * tau0 with m even and >= 10 (theo1)");
         if (r > static_cast<double>(max_averaging_factor(stat, n)))
@@ -168,6 +174,17 @@ std::vector<std::size_t> averaging_factors(const TauSpec& spec, Statistic stat, 
     m = std::move(even);
   }
   return m;
+}
+
+std::vector<RoundedTau> off_grid_taus(const TauSpec& spec, Statistic stat, double tau0_s) {
+  std::vector<RoundedTau> out;
+  if (spec.grid != TauGrid::list) return out;
+  const double step = grid_step(stat, tau0_s);
+  for (double tau : spec.tau_s) {
+    const double ratio = tau / step, r = std::round(ratio);
+    if (r >= 1 && std::abs(ratio - r) > 1e-6 * r) out.push_back({tau, r * step});
+  }
+  return out;
 }
 
 }  // namespace resotherm::analysis
