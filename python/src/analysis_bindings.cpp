@@ -5,7 +5,10 @@
 // while the library computes.
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <fmt/format.h>
 #include <stdexcept>
 #include <string>
@@ -58,6 +61,7 @@ struct Samples {
   std::span<const double> rate;  // data_type rate: the input, in place
   std::span<const double> x;     // data_type phase: the input, in place
   bool phase = false;
+  std::string label;  // for the error message
   std::size_t n_rates() const { return phase ? x.size() - 1 : rate.size(); }
 };
 
@@ -67,19 +71,31 @@ bool is_phase(const std::string& data_type) {
   throw py::value_error("data_type must be 'rate', 'freq' or 'phase', not '" + data_type + "'");
 }
 
+// Bit 63 set if v is inf or NaN (an exponent of all ones carries into it):
+// OR-ed over a record without a branch, so the loop vectorises.
+constexpr std::uint64_t non_finite_bit(double v) {
+  return (std::bit_cast<std::uint64_t>(v) & 0x7ff0000000000000u) + (std::uint64_t{1} << 52);
+}
+
 void require_finite(std::span<const double> x, const std::string& label) {
+  std::uint64_t any = 0;
+  for (double v : x) any |= non_finite_bit(v);
+  if (!(any >> 63)) return;  // the sample is looked for only when one is bad
   for (std::size_t i = 0; i < x.size(); ++i)
     if (!std::isfinite(x[i]))
       throw io::DataError(fmt::format("{}: sample {} is {}: the Allan family needs finite samples", label, i,
                                       io::format_number(x[i])));
 }
 
-Samples samples(const InArray& data, double rate_hz, bool phase, const std::string& label) {
+// check_phase false: phase data are checked by centre(), in its own pass.
+Samples samples(const InArray& data, double rate_hz, bool phase, const std::string& label,
+                bool check_phase = true) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw py::value_error("rate_hz must be a finite number > 0");
   Samples s;
   s.phase = phase;
+  s.label = label;
   const std::span<const double> v = view(data, "data");
-  require_finite(v, label);
+  if (!phase || check_phase) require_finite(v, label);
   if (!phase) {
     s.rate = v;
     return s;
@@ -89,18 +105,49 @@ Samples samples(const InArray& data, double rate_hz, bool phase, const std::stri
   return s;
 }
 
+// The running sums' storage, kept from one call to the next (per thread): a
+// fresh vector of N + 1 doubles costs a memset and page faults, at 10^6
+// samples as much as a statistic's pass over the sums. Give it back with
+// recycle() when done. (It keeps the largest record seen, per thread.)
+std::vector<double>& sums_buffer() {
+  static thread_local std::vector<double> buffer;
+  return buffer;
+}
+
+void recycle(analysis::CentredPhase&& p) { sums_buffer() = std::move(p.sums); }
+
 analysis::CentredPhase centre(const Samples& s, double tau0_s) {
-  if (!s.phase) return analysis::centred_phase(s.rate, tau0_s);
+  std::vector<double> storage = std::move(sums_buffer());
+  if (!s.phase) {
+    storage.reserve(s.rate.size() + 1);
+    storage.assign(s.rate.begin(), s.rate.end());
+    return analysis::centred_phase(std::move(storage), tau0_s);
+  }
   const std::span<const double> x = s.x;
   const std::size_t n = x.size() - 1;
   const double rate_hz = 1.0 / tau0_s;
   analysis::CentredPhase p;
   p.tau0_s = tau0_s;
   p.mean = (x[n] - x[0]) * rate_hz / static_cast<double>(n);
-  p.sums.resize(n + 1);
+  p.sums = std::move(storage);
+  p.sums.resize(n + 1);  // no memset when the buffer already had this size
   double* out = p.sums.data();
   const double x0 = x[0], mean = p.mean;
-  for (std::size_t k = 0; k <= n; ++k) out[k] = (x[k] - x0) * rate_hz - static_cast<double>(k) * mean;
+  std::uint64_t any = 0;
+  // k as block base + int offset (both exact): the loop vectorises (an int
+  // converts to double in one instruction, a size_t does not before AVX-512).
+  constexpr std::size_t block = 4096;
+  for (std::size_t b = 0; b <= n; b += block) {
+    const int len = static_cast<int>(std::min(block, n + 1 - b));
+    const double kb = static_cast<double>(b);
+    const double* xb = x.data() + b;
+    double* ob = out + b;
+    for (int j = 0; j < len; ++j) {
+      any |= non_finite_bit(xb[j]);
+      ob[j] = (xb[j] - x0) * rate_hz - (kb + static_cast<double>(j)) * mean;
+    }
+  }
+  if (any >> 63) require_finite(x, s.label);  // throws, naming the sample
   return p;
 }
 
@@ -113,7 +160,7 @@ double rate_at(const Samples& s, std::size_t i, double rate_hz) {
 py::tuple allan_at(const std::string& stat_name, const InArray& data, double rate_hz,
                    const std::vector<std::int64_t>& m_in, const std::string& data_type, unsigned threads) {
   const Statistic stat = parse_statistic(stat_name);
-  Samples s = samples(data, rate_hz, is_phase(data_type), "data");
+  Samples s = samples(data, rate_hz, is_phase(data_type), "data", false);
   std::vector<std::size_t> m;
   for (std::int64_t v : m_in) {
     if (v < 1) throw py::value_error("averaging factors must be ≥ 1, got " + std::to_string(v));
@@ -122,8 +169,9 @@ py::tuple allan_at(const std::string& stat_name, const InArray& data, double rat
   analysis::DeviationResult r;
   {
     py::gil_scoped_release release;
-    const analysis::CentredPhase phase = centre(s, 1.0 / rate_hz);
+    analysis::CentredPhase phase = centre(s, 1.0 / rate_hz);
     r = analysis::deviation(stat, phase, m, {.threads = threads});
+    recycle(std::move(phase));
   }
   return py::make_tuple(to_numpy(r.tau_s), to_numpy(r.deviation), to_numpy_i64(r.n_terms));
 }

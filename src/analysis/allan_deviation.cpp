@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "resotherm/analysis/all_tau_sums.hpp"
 #include "resotherm/analysis/time_interval_error.hpp"
@@ -17,15 +18,18 @@
 namespace resotherm::analysis {
 namespace {
 
-// Sum of squares of n terms term(0..n-1) in four double lanes (short
-// chains, vectorisable), returned in long double; callers keep n ≤ a block
-// so the rounding stays ~1e-16 relative.
+// Sum of squares of n terms term(0..n-1) in eight double lanes (short
+// chains, vectorisable; eight, so two vector accumulators hide the add's
+// latency: 4 lanes left the AVX2 loop waiting on one ymm register), returned
+// in long double; callers keep n ≤ a block so the rounding stays ~1e-16
+// relative.
 template <class Term>
 [[gnu::always_inline]] inline long double lane_sum(std::size_t n, Term term) {
-  double lane[4] = {0, 0, 0, 0};
+  constexpr std::size_t lanes = 8;
+  double lane[lanes] = {};
   std::size_t i = 0;
-  for (; i + 4 <= n; i += 4)
-    for (std::size_t l = 0; l < 4; ++l) {
+  for (; i + lanes <= n; i += lanes)
+    for (std::size_t l = 0; l < lanes; ++l) {
       const double d = term(i + l);
       lane[l] += d * d;
     }
@@ -33,16 +37,43 @@ template <class Term>
     const double d = term(i);
     lane[0] += d * d;
   }
-  return (static_cast<long double>(lane[0]) + lane[1]) + (static_cast<long double>(lane[2]) + lane[3]);
+  long double total = 0.0L;
+  for (double v : lane) total += v;
+  return total;
 }
 
-// Per averaging factor: the running total, and for mdev the sliding inner sum.
+// Per averaging factor: the running total.
 struct TauSum {
   std::size_t m = 0;
   std::size_t n = 0;  // terms
   long double sum = 0.0L;
-  long double window = 0.0L;
 };
+
+// P[k] = Σ_{i<k} S[i] as a double-double hi + lo (TwoSum at every step, so
+// hi + lo holds P to ~1e-30 relative): mdev's inner sum of m second
+// differences is then P's third difference at lag m, O(1) per term and
+// vectorisable. Each hi difference is rounded relative to itself (the lo
+// parts carry what hi dropped), so a term keeps the digits of the direct sum.
+struct PrefixSums {
+  std::vector<double> hi, lo;
+};
+
+PrefixSums prefix_sums(const std::vector<double>& s) {
+  PrefixSums p;
+  p.hi.resize(s.size() + 1);
+  p.lo.resize(s.size() + 1);
+  double hi = 0.0, lo = 0.0;
+  p.hi[0] = p.lo[0] = 0.0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const double t = hi + s[k];
+    const double b = t - hi;
+    lo += (hi - (t - b)) + (s[k] - b);  // TwoSum's rounding error of hi + s[k]
+    hi = t;
+    p.hi[k + 1] = hi;
+    p.lo[k + 1] = lo;
+  }
+  return p;
+}
 
 // Second difference of S at i, lag m (NIST SP 1065 eq. (10)'s numerator).
 inline double second_diff(const double* s, std::size_t i, std::size_t m) {
@@ -61,13 +92,8 @@ constexpr std::size_t block = 2048;
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 __attribute__((target_clones("avx2", "default")))
 #endif
-void overlapping_range(Statistic stat, const double* s, std::span<TauSum> taus, std::size_t j0, std::size_t j1) {
-  if (stat == Statistic::mdev || stat == Statistic::tdev)
-    for (TauSum& t : taus) {  // the inner sum Σ_{i=j0}^{j0+m-1} d_i at the range start
-      t.window = 0.0L;
-      if (j0 < t.n)
-        for (std::size_t i = j0; i < j0 + t.m; ++i) t.window += second_diff(s, i, t.m);
-    }
+void overlapping_range(Statistic stat, const double* s, const PrefixSums* p, std::span<TauSum> taus,
+                       std::size_t j0, std::size_t j1) {
   for (std::size_t b0 = j0; b0 < j1; b0 += block) {
     const std::size_t b1 = std::min(b0 + block, j1);
     for (TauSum& t : taus) {
@@ -87,18 +113,14 @@ void overlapping_range(Statistic stat, const double* s, std::span<TauSum> taus, 
           });
           break;
         case Statistic::mdev:
-        case Statistic::tdev: {  // eq. (14): slide the inner sum (add d_{j+m}, drop d_j)
-          long double w = t.window;
-          double acc = 0.0;
-          for (std::size_t j = b0; j < e; ++j) {
-            const double wd = static_cast<double>(w);
-            acc += wd * wd;
-            // The next term's window; after the last term there is none, and
-            // its update would read S one past its end (found by ASan).
-            if (j + 1 < t.n) w += static_cast<long double>(second_diff(s, j + m, m)) - second_diff(s, j, m);
-          }
-          t.window = w;
-          t.sum += acc;
+        case Statistic::tdev: {  // eq. (14): Σ_{i=j}^{j+m−1} d_i = P[j+3m] − 3P[j+2m] + 3P[j+m] − P[j]
+          const double* h = p->hi.data() + b0;
+          const double* l = p->lo.data() + b0;
+          t.sum += lane_sum(e - b0, [=](std::size_t i) {
+            const double outer = (h[i + 3 * m] - h[i]) + (l[i + 3 * m] - l[i]);
+            const double inner = (h[i + 2 * m] - h[i + m]) + (l[i + 2 * m] - l[i + m]);
+            return outer - 3.0 * inner;
+          });
           break;
         }
         case Statistic::adev:
@@ -228,18 +250,21 @@ DeviationResult deviation(Statistic stat, const CentredPhase& phase, std::span<c
     });
     return r;
   }
+  PrefixSums prefix;
+  if ((stat == Statistic::mdev || stat == Statistic::tdev) && !direct.empty()) prefix = prefix_sums(phase.sums);
   constexpr std::size_t group = 24;
   for (std::size_t g0 = 0; g0 < direct.size(); g0 += group) {
     const std::size_t g1 = std::min(direct.size(), g0 + group);
     std::size_t longest = 0;
     for (std::size_t k = g0; k < g1; ++k) longest = std::max(longest, r.n_terms[direct[k]]);
-    // Each thread takes a contiguous range of terms for every factor.
-    std::vector<std::vector<TauSum>> parts(threads);
+    // Fixed chunks of terms, taken by the threads and added in chunk order:
+    // the same bits for any thread count.
+    constexpr std::size_t chunk = 16 * block;
+    std::vector<std::vector<TauSum>> parts((longest + chunk - 1) / chunk);
     for (auto& part : parts)
       for (std::size_t k = g0; k < g1; ++k) part.push_back({m[direct[k]], r.n_terms[direct[k]]});
-    parallel_for(threads, threads, [&](std::size_t t) {
-      const std::size_t j0 = longest * t / threads, j1 = longest * (t + 1) / threads;
-      overlapping_range(stat, sp, parts[t], j0, j1);
+    parallel_for(parts.size(), threads, [&](std::size_t c) {
+      overlapping_range(stat, sp, &prefix, parts[c], c * chunk, std::min(longest, (c + 1) * chunk));
     });
     for (std::size_t k = g0; k < g1; ++k) {
       long double sum = 0.0L;
