@@ -12,35 +12,14 @@
 #include "parabolic_deviation.hpp"
 #include "resotherm/analysis/theo1.hpp"
 #include "resotherm/analysis/total_deviation.hpp"
+#include "lane_sum.hpp"
 #include "parallel_for.hpp"
 #include "result_frame.hpp"
 
 namespace resotherm::analysis {
 namespace {
 
-// Sum of squares of n terms term(0..n-1) in eight double lanes (short
-// chains, vectorisable; eight, so two vector accumulators hide the add's
-// latency: 4 lanes left the AVX2 loop waiting on one ymm register), returned
-// in long double; callers keep n ≤ a block so the rounding stays ~1e-16
-// relative.
-template <class Term>
-[[gnu::always_inline]] inline long double lane_sum(std::size_t n, Term term) {
-  constexpr std::size_t lanes = 8;
-  double lane[lanes] = {};
-  std::size_t i = 0;
-  for (; i + lanes <= n; i += lanes)
-    for (std::size_t l = 0; l < lanes; ++l) {
-      const double d = term(i + l);
-      lane[l] += d * d;
-    }
-  for (; i < n; ++i) {
-    const double d = term(i);
-    lane[0] += d * d;
-  }
-  long double total = 0.0L;
-  for (double v : lane) total += v;
-  return total;
-}
+using detail::lane_sum;
 
 // Per averaging factor: the running total.
 struct TauSum {
@@ -85,13 +64,10 @@ constexpr std::size_t block = 2048;
 // Terms j in [j0, j1) of every factor in `taus`, block by block: within a
 // block all factors read the same few stretches of S, which then come from
 // cache; one pass over memory serves every τ of an octave grid.
-// Built twice, AVX2 (4 lanes in one ymm) and baseline (two xmm), chosen at
-// run time: the same operations in the same order (no FMA), so the same
-// bits; 10^7 samples, 22 octave τ: 47–50 → 37–40 ms in `adev`. (Not under
-// ThreadSanitizer: GCC 12's ifunc resolver crashes there before main.)
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
-__attribute__((target_clones("avx2", "default")))
-#endif
+// Built for AVX-512F, AVX2 and baseline, chosen at run time, the same bits
+// on each (lane_sum.hpp); 10^7 samples, 22 octave τ: 47–50 → 37–40 ms in
+// `adev` from the AVX2 clone alone (2026-12-15).
+RESOTHERM_SIMD_CLONES
 void overlapping_range(Statistic stat, const double* s, const PrefixSums* p, std::span<TauSum> taus,
                        std::size_t j0, std::size_t j1) {
   for (std::size_t b0 = j0; b0 < j1; b0 += block) {

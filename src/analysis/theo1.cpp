@@ -6,31 +6,22 @@
 #include <vector>
 
 #include "resotherm/analysis/tau_grid.hpp"
+#include "lane_sum.hpp"
 #include "parallel_for.hpp"
 
 namespace resotherm::analysis {
 namespace {
 
 // Σ_{i∈[i0,i1)} Σ_δ [(S_i − S_{i+h−δ}) + (S_{i+m} − S_{i+h+δ})]² / (h − δ), h = m/2.
+RESOTHERM_SIMD_CLONES
 long double theo1_range(const double* s, std::size_t m, std::size_t i0, std::size_t i1) {
   const std::size_t h = m / 2;
   long double total = 0.0L;
+  const double* si = s + i0;
   for (std::size_t d = 0; d < h; ++d) {
-    const double* a = s + h - d;  // x_{i+h−δ}
-    const double* b = s + h + d;  // x_{i+h+δ}
-    double lane[4] = {0, 0, 0, 0};
-    std::size_t i = i0;
-    for (; i + 4 <= i1; i += 4)
-      for (std::size_t l = 0; l < 4; ++l) {
-        const std::size_t k = i + l;
-        const double t = (s[k] - a[k]) + (s[k + m] - b[k]);
-        lane[l] += t * t;
-      }
-    for (; i < i1; ++i) {
-      const double t = (s[i] - a[i]) + (s[i + m] - b[i]);
-      lane[0] += t * t;
-    }
-    total += ((static_cast<long double>(lane[0]) + lane[1]) + (static_cast<long double>(lane[2]) + lane[3])) /
+    const double* a = si + h - d;  // x_{i+h−δ}
+    const double* b = si + h + d;  // x_{i+h+δ}
+    total += detail::lane_sum(i1 - i0, [=](std::size_t k) { return (si[k] - a[k]) + (si[k + m] - b[k]); }) /
              static_cast<long double>(h - d);
   }
   return total;

@@ -7,6 +7,7 @@
 
 #include "resotherm/analysis/allan_deviation.hpp"
 #include "resotherm/analysis/tau_grid.hpp"
+#include "lane_sum.hpp"
 #include "parallel_for.hpp"
 #include "result_frame.hpp"
 
@@ -17,27 +18,17 @@ unsigned threads_or_default(unsigned threads) {
   return threads ? threads : std::max(1u, std::thread::hardware_concurrency());
 }
 
-// Σ_{i=1}^{N−1} (x*_{i−m} − 2x*_i + x*_{i+m})² over the reflected sums
-// (eq. (25)); e holds x* with x*_i at e[pad + i].
-long double totvar_sum(const std::vector<double>& e, std::size_t pad, std::size_t n_phase, std::size_t m) {
-  const double* c = e.data() + pad;
-  long double total = 0.0L;
+// Σ_{i∈[i0,i1)} (x*_{i−m} − 2x*_i + x*_{i+m})² over the reflected sums
+// (eq. (25)); c[i] = x*_i (c points into the padded copy).
+RESOTHERM_SIMD_CLONES
+long double totvar_range(const double* c, std::size_t m, std::size_t i0, std::size_t i1) {
   constexpr std::size_t block = 2048;
-  for (std::size_t b0 = 1; b0 + 1 < n_phase; b0 += block) {
-    const std::size_t b1 = std::min(b0 + block, n_phase - 1);
-    double lane[4] = {0, 0, 0, 0};
-    std::size_t i = b0;
-    for (; i + 4 <= b1; i += 4)
-      for (std::size_t l = 0; l < 4; ++l) {
-        const std::size_t k = i + l;
-        const double d = (c[k + m] - c[k]) - (c[k] - c[k - m]);
-        lane[l] += d * d;
-      }
-    for (; i < b1; ++i) {
-      const double d = (c[i + m] - c[i]) - (c[i] - c[i - m]);
-      lane[0] += d * d;
-    }
-    total += (static_cast<long double>(lane[0]) + lane[1]) + (static_cast<long double>(lane[2]) + lane[3]);
+  long double total = 0.0L;
+  for (std::size_t b0 = i0; b0 < i1; b0 += block) {
+    const double* base = c + b0 - m;
+    total += detail::lane_sum(std::min(block, i1 - b0), [=](std::size_t i) {
+      return (base[i + 2 * m] - base[i + m]) - (base[i + m] - base[i]);
+    });
   }
   return total;
 }
@@ -45,58 +36,62 @@ long double totvar_sum(const std::vector<double>& e, std::size_t pad, std::size_
 // One subsequence v[0..L), L = 3m, of mtotdev (phase) or htotdev (rates):
 // Σ_{j<6m} (m·z_j)², z_j as in the header. Offsets of v are irrelevant (the
 // extension of a constant has zero second differences), so v is taken
-// relative to v[0] for precision. scratch: ≥ 5L + 2 doubles.
-double subsequence_sum(const double* v, std::size_t m, double* scratch) {
+// relative to v[0] for precision. g: prefix sums of v − c over a stretch
+// that holds the subsequence, c a nearby sample (g[k] − g[0] = Σ_{i<k} v_i −
+// k·c), and dv = v[0] − c; so X'(k) = Σ_{i<k} (v_i − v[0]) = g[k] − g[0] −
+// k·dv is O(1) each, and no serial sum runs per subsequence.
+// scratch: ≥ 4L + 2 doubles.
+RESOTHERM_SIMD_CLONES
+double subsequence_sum(const double* g, double dv, std::size_t m, double* scratch) {
   const std::size_t L = 3 * m;
   const std::size_t h1 = L / 2, h2 = (L + 1) / 2;  // first half [0,h1), last half [h2,L)
-  double* x0 = scratch;           // L values
-  double* F = scratch + L;        // 3L + 1 values: prefix sums of the 9m-point extension
-  const double v0 = v[0];
-  double s1 = 0, s2 = 0;
-  for (std::size_t k = 0; k < h1; ++k) s1 += v[k] - v0;
-  for (std::size_t k = h2; k < L; ++k) s2 += v[k] - v0;
+  const auto raw = [=](std::size_t k) { return (g[k] - g[0]) - static_cast<double>(k) * dv; };
   // Half-average slope: the half means are h2 points apart (odd L skips the middle one).
+  const double s1 = raw(h1), s2 = raw(L) - raw(h2);
   const double slope = (s2 - s1) / static_cast<double>(h1) / static_cast<double>(h2);
-  for (std::size_t k = 0; k < L; ++k) x0[k] = (v[k] - v0) - slope * static_cast<double>(k);
+  // X(k) = Σ_{i<k} x0_i, x0_i = (v_i − v_0) − slope·i: X'(k) − slope·k(k−1)/2.
+  // (k as int: the conversion vectorises; L < 2^31 since N is.)
+  double* X = scratch;          // L + 1 values
+  double* F = scratch + L + 1;  // 3L + 1 values: prefix sums of the 9m-point extension
+  const int n_x = static_cast<int>(L + 1);
+  for (int k = 0; k < n_x; ++k) {
+    const double kd = static_cast<double>(k);
+    X[k] = ((g[k] - g[0]) - kd * dv) - slope * (kd * (kd - 1.0) * 0.5);
+  }
   // Extension x# = (x0 reversed, x0, x0 reversed): its prefix sums F(q),
   // q = 0..3L, from the prefix sums X of x0: F(q) = X(L) − X(L−q) (q ≤ L),
   // X(L) + X(q−L) (q ≤ 2L), 3X(L) − X(3L−q).
-  double* X = F + 3 * L + 1;      // L + 1 values (scratch tail)
-  X[0] = 0;
-  for (std::size_t k = 0; k < L; ++k) X[k + 1] = X[k] + x0[k];
   const double XL = X[L];
   for (std::size_t q = 0; q <= L; ++q) F[q] = XL - X[L - q];
   for (std::size_t q = L + 1; q <= 2 * L; ++q) F[q] = XL + X[q - L];
   for (std::size_t q = 2 * L + 1; q <= 3 * L; ++q) F[q] = 3 * XL - X[3 * L - q];
   // m·z_j = third difference of F at lag m (sum of m points, second difference).
-  double lane[4] = {0, 0, 0, 0};
-  const std::size_t terms = 6 * m;
-  std::size_t j = 0;
-  for (; j + 4 <= terms; j += 4)
-    for (std::size_t l = 0; l < 4; ++l) {
-      const std::size_t i = j + l;
-      const double z = (F[i + 3 * m] - F[i]) - 3.0 * (F[i + 2 * m] - F[i + m]);
-      lane[l] += z * z;
-    }
-  for (; j < terms; ++j) {
-    const double z = (F[j + 3 * m] - F[j]) - 3.0 * (F[j + 2 * m] - F[j + m]);
-    lane[0] += z * z;
-  }
-  return (lane[0] + lane[1]) + (lane[2] + lane[3]);
+  return static_cast<double>(detail::lane_sum(6 * m, [=](std::size_t i) {
+    return (F[i + 3 * m] - F[i]) - 3.0 * (F[i + 2 * m] - F[i + m]);
+  }));
 }
 
-// Σ over the M subsequences of v (length ≥ M + 3m − 1), in chunks over the
-// threads, added in chunk order (the same bits for any thread count).
+// Σ over the M subsequences of v (length ≥ M + 3m − 1), in fixed chunks
+// taken by the threads and added in chunk order (the same bits for any
+// thread count). A chunk's subsequences share one prefix sum g over its
+// samples (relative to its first, so g stays on the scale of the local
+// variation).
 long double subsequences_total(const std::vector<double>& v, std::size_t m, std::size_t count, unsigned threads) {
-  const std::size_t chunk = std::max<std::size_t>(256, count / (16 * std::max(1u, threads)) + 1);
+  constexpr std::size_t chunk = 1024;
   const std::size_t chunks = (count + chunk - 1) / chunk;
+  const std::size_t L = 3 * m;
   std::vector<long double> part(chunks, 0.0L);
   const unsigned t = static_cast<unsigned>(std::min<std::size_t>(threads, chunks));
   detail::parallel_for(chunks, t, [&](std::size_t c) {
-    std::vector<double> scratch(3 * 3 * m + 1 + 3 * m + 1 + 3 * m + 1);
+    // O(L) to allocate, against O(1024·L) of work in the chunk.
+    std::vector<double> scratch(4 * L + 2), prefix(chunk + L + 1);
+    const std::size_t a = c * chunk, b = std::min(count, a + chunk);
+    const double ref = v[a];
+    double* g = prefix.data();
+    g[0] = 0.0;
+    for (std::size_t i = 0; i < b - a + L - 1; ++i) g[i + 1] = g[i] + (v[a + i] - ref);
     long double s = 0.0L;
-    const std::size_t n1 = std::min(count, (c + 1) * chunk);
-    for (std::size_t n = c * chunk; n < n1; ++n) s += subsequence_sum(v.data() + n, m, scratch.data());
+    for (std::size_t n = a; n < b; ++n) s += subsequence_sum(g + (n - a), v[n] - ref, m, scratch.data());
     part[c] = s;
   });
   long double total = 0.0L;
@@ -140,11 +135,23 @@ DeviationResult total_deviation(Statistic stat, const CentredPhase& phase, std::
         e[pad - j] = 2 * s[0] - s[j];
         e[pad + n_phase - 1 + j] = 2 * s[n_phase - 1] - s[n_phase - 1 - j];
       }
-      detail::parallel_for(m.size(), std::min<unsigned>(threads, static_cast<unsigned>(m.size())), [&](std::size_t i) {
-        const long double mm = static_cast<long double>(m[i]);
-        const long double var = totvar_sum(e, pad, n_phase, m[i]) / (2.0L * mm * mm * static_cast<long double>(n - 1));
-        r.deviation[i] = static_cast<double>(std::sqrt(var));
+      // Jobs of (chunk of i, τ), chunk-major so the τ of one chunk share its
+      // stretch of x* in cache; the parts added in chunk order: the same bits
+      // for any thread count.
+      constexpr std::size_t chunk = std::size_t{1} << 15;
+      const std::size_t terms = n_phase - 2, chunks = (terms + chunk - 1) / chunk;
+      std::vector<long double> part(chunks * m.size(), 0.0L);
+      const double* c = e.data() + pad;
+      detail::parallel_for(part.size(), threads, [&](std::size_t job) {
+        const std::size_t k = job / m.size(), i = job % m.size();
+        part[job] = totvar_range(c, m[i], 1 + k * chunk, 1 + std::min(terms, (k + 1) * chunk));
       });
+      for (std::size_t i = 0; i < m.size(); ++i) {
+        long double sum = 0.0L;
+        for (std::size_t k = 0; k < chunks; ++k) sum += part[k * m.size() + i];
+        const long double mm = static_cast<long double>(m[i]);
+        r.deviation[i] = static_cast<double>(std::sqrt(sum / (2.0L * mm * mm * static_cast<long double>(n - 1))));
+      }
       return r;
     }
     case Statistic::mtotdev:
