@@ -23,6 +23,7 @@ NotImplementedError naming it.
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Callable
 
@@ -55,7 +56,8 @@ _LIBRARY_PROVIDES = {
 }
 
 
-def _library() -> dict[str, dict]:
+@functools.lru_cache(maxsize=None)
+def _library() -> dict[str, dict]:  # fixed for the module's life: asked once
     return {s["name"]: s for s in _c.statistics()}
 
 
@@ -223,7 +225,7 @@ def _compute(function: str, data, rate, data_type, taus):
     else:
         devs = np.zeros(0)
     taus_used = np.array(ms, dtype=float) / rate
-    errs = np.array([spec.err(d, n, n_phase, m) for d, n, m in zip(devs, ns, ms)], dtype=float)
+    errs = np.asarray(spec.err(np.asarray(devs, dtype=float), ns, n_phase, np.array(ms, dtype=float)), dtype=float)
     return taus_used, devs, errs, ns
 
 

@@ -37,9 +37,25 @@ struct PrefixSums {
   std::vector<double> hi, lo;
 };
 
-PrefixSums prefix_sums(const std::vector<double>& s) {
-  PrefixSums p;
-  p.hi.resize(s.size() + 1);
+// Kept per thread from one call to the next up to 2^21 samples (32 MiB): a
+// fresh pair of vectors costs page faults and a memset, at 10^5 samples a
+// third of an mdev call at decade τ (Python calls repeatedly); beyond that
+// it is freed after the call.
+constexpr std::size_t kept_prefix_samples = std::size_t{1} << 21;
+
+PrefixSums& prefix_storage() {
+  static thread_local PrefixSums storage;
+  return storage;
+}
+
+void release_prefix_storage() {
+  PrefixSums& p = prefix_storage();
+  if (p.hi.size() > kept_prefix_samples) p = PrefixSums{};
+}
+
+const PrefixSums& prefix_sums(const std::vector<double>& s) {
+  PrefixSums& p = prefix_storage();
+  p.hi.resize(s.size() + 1);  // no memset when the size is the last call's
   p.lo.resize(s.size() + 1);
   double hi = 0.0, lo = 0.0;
   p.hi[0] = p.lo[0] = 0.0;
@@ -218,7 +234,11 @@ DeviationResult deviation(Statistic stat, const CentredPhase& phase, std::span<c
     else
       direct.push_back(i);
   }
-  const unsigned threads = thread_count(options, n / block + 1);
+  std::size_t terms = 0;
+  for (std::size_t i : direct) terms += r.n_terms[i];
+  DeviationOptions sized = options;
+  sized.threads = detail::threads_for_terms(options.threads, terms);
+  const unsigned threads = thread_count(sized, n / block + 1);
   if (stat == Statistic::adev || stat == Statistic::hdev) {
     parallel_for(direct.size(), threads, [&](std::size_t k) {
       const std::size_t i = direct[k];
@@ -226,8 +246,8 @@ DeviationResult deviation(Statistic stat, const CentredPhase& phase, std::span<c
     });
     return r;
   }
-  PrefixSums prefix;
-  if ((stat == Statistic::mdev || stat == Statistic::tdev) && !direct.empty()) prefix = prefix_sums(phase.sums);
+  const PrefixSums* prefix = nullptr;
+  if ((stat == Statistic::mdev || stat == Statistic::tdev) && !direct.empty()) prefix = &prefix_sums(phase.sums);
   constexpr std::size_t group = 24;
   for (std::size_t g0 = 0; g0 < direct.size(); g0 += group) {
     const std::size_t g1 = std::min(direct.size(), g0 + group);
@@ -240,7 +260,7 @@ DeviationResult deviation(Statistic stat, const CentredPhase& phase, std::span<c
     for (auto& part : parts)
       for (std::size_t k = g0; k < g1; ++k) part.push_back({m[direct[k]], r.n_terms[direct[k]]});
     parallel_for(parts.size(), threads, [&](std::size_t c) {
-      overlapping_range(stat, sp, &prefix, parts[c], c * chunk, std::min(longest, (c + 1) * chunk));
+      overlapping_range(stat, sp, prefix, parts[c], c * chunk, std::min(longest, (c + 1) * chunk));
     });
     for (std::size_t k = g0; k < g1; ++k) {
       long double sum = 0.0L;
@@ -248,6 +268,7 @@ DeviationResult deviation(Statistic stat, const CentredPhase& phase, std::span<c
       r.deviation[direct[k]] = deviation_at(stat, phase, m[direct[k]], sum);
     }
   }
+  if (prefix) release_prefix_storage();
   return r;
 }
 

@@ -37,4 +37,14 @@ inline unsigned threads_for_samples(std::size_t n) {
   return static_cast<unsigned>(std::min<std::size_t>(hw, n >> 17));
 }
 
+// Threads for `terms` terms of a statistic's sums when the caller asked for
+// `requested` (0: the default): one below 2^22 terms (~2 ms of work, where
+// starting and joining threads costs more CPU than it saves wall), else the
+// hardware's; an explicit request is kept.
+inline unsigned threads_for_terms(unsigned requested, std::size_t terms) {
+  if (requested) return requested;
+  if (terms < (std::size_t{1} << 22)) return 1;
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
 }  // namespace resotherm::analysis::detail

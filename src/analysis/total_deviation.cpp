@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <thread>
 #include <vector>
 
@@ -129,7 +130,8 @@ DeviationResult total_deviation(Statistic stat, const CentredPhase& phase, std::
     case Statistic::totdev: {
       // x* with a pad of the largest m on each side (eq. (25)'s reflections).
       const std::size_t pad = *std::max_element(m.begin(), m.end());
-      std::vector<double> e(n_phase + 2 * pad);
+      const auto extended = std::make_unique_for_overwrite<double[]>(n_phase + 2 * pad);  // every entry set below
+      double* e = extended.get();
       for (std::size_t i = 0; i < n_phase; ++i) e[pad + i] = s[i];
       for (std::size_t j = 1; j <= pad; ++j) {
         e[pad - j] = 2 * s[0] - s[j];
@@ -141,8 +143,8 @@ DeviationResult total_deviation(Statistic stat, const CentredPhase& phase, std::
       constexpr std::size_t chunk = std::size_t{1} << 15;
       const std::size_t terms = n_phase - 2, chunks = (terms + chunk - 1) / chunk;
       std::vector<long double> part(chunks * m.size(), 0.0L);
-      const double* c = e.data() + pad;
-      detail::parallel_for(part.size(), threads, [&](std::size_t job) {
+      const double* c = e + pad;
+      detail::parallel_for(part.size(), detail::threads_for_terms(threads_in, terms * m.size()), [&](std::size_t job) {
         const std::size_t k = job / m.size(), i = job % m.size();
         part[job] = totvar_range(c, m[i], 1 + k * chunk, 1 + std::min(terms, (k + 1) * chunk));
       });
