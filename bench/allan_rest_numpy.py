@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """The numpy way of the statistics issue 13 added to `resotherm adev`, for
-bench/compare_allan_rest.sh (numpy.loadtxt, then): hdev, ohdev, pdev, mtie, tierms of a rate column
+bench/compare_allan_rest.sh (numpy.loadtxt, then): hdev, ohdev, pdev, mtie, tierms, mdev, tdev of a
+rate column
 (allantools style: phase by cumulative sum, one vectorised pass per tau; pdev
-with cumulative sums, O(N) per tau, not allantools' O(N*m) loop; mtie with the
+and mdev/tdev with cumulative sums, O(N) per tau, not allantools' O(N*m) loop; mtie with the
 same doubling of range maxima/minima as resotherm, in numpy).
 
 usage: allan_rest_numpy.py CSV COL STAT RATE_HZ octave|all [EVERY]   prints JSON
@@ -17,7 +18,8 @@ import numpy as np
 
 
 def max_m(stat, n):
-    return {"hdev": n // 3, "ohdev": n // 3, "pdev": n // 2, "mtie": n, "tierms": n}[stat]
+    return {"hdev": n // 3, "ohdev": n // 3, "pdev": n // 2, "mtie": n, "tierms": n, "mdev": n // 3,
+            "tdev": n // 3}[stat]
 
 
 def dev(stat, x, tau0, m):
@@ -29,6 +31,12 @@ def dev(stat, x, tau0, m):
         n = len(d)
         d = d - 3 * x[2 * m::s][:n] + 3 * x[m::s][:n] - x[::s][:n]
         return float(np.sqrt(np.mean(d * d) / 6.0) / tau), n
+    if stat == "mdev" or stat == "tdev":  # eq. (14)-(15): the inner sums from one cumulative sum of x
+        c = np.concatenate(([0.0], np.cumsum(x)))
+        n = len(x) - 3 * m + 1
+        w = c[3 * m:3 * m + n] - 3 * c[2 * m:2 * m + n] + 3 * c[m:m + n] - c[:n]
+        mdev = float(np.sqrt(np.dot(w, w) / (2.0 * m ** 4 * n)) / tau)
+        return (mdev if stat == "mdev" else mdev * tau / np.sqrt(3.0)), n
     if stat == "tierms":
         d = x[m:] - x[:-m]
         return float(np.sqrt(np.mean(d * d))), len(d)

@@ -1,6 +1,6 @@
 #!/bin/sh
 # resotherm adev against numpy (bench/allan_rest_numpy.py) for the statistics
-# of issue 13: hdev, ohdev, pdev, mtie, tierms. Octave taus on 10^6 rows and
+# of issue 13: hdev, ohdev, pdev, mtie, tierms, and mdev, tdev (STATS="..." for a subset). Octave taus on 10^6 rows and
 # --taus all on 10^5 rows (numpy there: every EVERY-th tau, time scaled up,
 # default 50, said "estimated"); wall time end to end (/usr/bin/time), best
 # of REPEAT (default 1) after one unmeasured warm-up; the results must agree
@@ -29,7 +29,7 @@ wall() {  # out-file, command...: best wall seconds
 }
 echo "machine: $(lscpu | grep 'Model name' | sed 's/ \+/ /g'), $(nproc) cores, load: $(cut -d' ' -f1-3 /proc/loadavg)"
 printf "%-7s %-14s %10s %10s %8s %12s\n" stat grid resotherm_s numpy_s speedup worst_rel
-for s in hdev ohdev pdev mtie tierms; do
+for s in ${STATS:-hdev ohdev pdev mtie tierms mdev tdev}; do
   for g in octave all; do
     if [ $g = octave ]; then csv=$DIR/rate_1000000.csv; every=1; else csv=$DIR/rate_100k.csv; every=$EVERY; fi
     r=$(wall "$DIR/r_${s}_$g.json" "$BUILD/resotherm" adev --input "$csv" --col rate_dph --rate-hz 100 --stat $s --taus $g --json)

@@ -34,16 +34,40 @@ long double totvar_range(const double* c, std::size_t m, std::size_t i0, std::si
   return total;
 }
 
+// F(q), q = 0..3L, the prefix sums of the extension x# = (x0 reversed, x0,
+// x0 reversed), from the prefix sums X of x0, in regime R = q / L:
+// X(L) − X(L−q) (q ≤ L), X(L) + X(q−L) (q ≤ 2L), 3X(L) − X(3L−q).
+template <int R>
+[[gnu::always_inline]] inline double extension_sum(const double* X, double XL, std::size_t L, std::size_t q) {
+  if constexpr (R == 0) return XL - X[L - q];
+  else if constexpr (R == 1) return XL + X[q - L];
+  else return 3 * XL - X[3 * L - q];
+}
+
+// Σ (m·z_i)² for i in [i0, i0 + m), where the four points i + t·m are in
+// regimes R0..R3 throughout: m·z_i = third difference of F at lag m.
+template <int R0, int R1, int R2, int R3>
+[[gnu::always_inline]] inline long double segment_sum(const double* X, double XL, std::size_t m, std::size_t i0) {
+  const std::size_t L = 3 * m;
+  return detail::lane_sum(m, [=](std::size_t r) {
+    const std::size_t i = i0 + r;
+    return (extension_sum<R3>(X, XL, L, i + 3 * m) - extension_sum<R0>(X, XL, L, i)) -
+           3.0 * (extension_sum<R2>(X, XL, L, i + 2 * m) - extension_sum<R1>(X, XL, L, i + m));
+  });
+}
+
 // One subsequence v[0..L), L = 3m, of mtotdev (phase) or htotdev (rates):
 // Σ_{j<6m} (m·z_j)², z_j as in the header. Offsets of v are irrelevant (the
 // extension of a constant has zero second differences), so v is taken
 // relative to v[0] for precision. g: prefix sums of v − c over a stretch
 // that holds the subsequence, c a nearby sample (g[k] − g[0] = Σ_{i<k} v_i −
 // k·c), and dv = v[0] − c; so X'(k) = Σ_{i<k} (v_i − v[0]) = g[k] − g[0] −
-// k·dv is O(1) each, and no serial sum runs per subsequence.
-// scratch: ≥ 4L + 2 doubles.
+// k·dv is O(1) each, and no serial sum runs per subsequence. F is not
+// stored: the 6m terms read X (L + 1 doubles, in L2 with g up to L ≈ 5·10^4)
+// in six segments of m, each with its four points in fixed regimes.
+// scratch: ≥ L + 1 doubles.
 RESOTHERM_SIMD_CLONES
-double subsequence_sum(const double* g, double dv, std::size_t m, double* scratch) {
+long double subsequence_sum(const double* g, double dv, std::size_t m, double* scratch) {
   const std::size_t L = 3 * m;
   const std::size_t h1 = L / 2, h2 = (L + 1) / 2;  // first half [0,h1), last half [h2,L)
   const auto raw = [=](std::size_t k) { return (g[k] - g[0]) - static_cast<double>(k) * dv; };
@@ -52,24 +76,17 @@ double subsequence_sum(const double* g, double dv, std::size_t m, double* scratc
   const double slope = (s2 - s1) / static_cast<double>(h1) / static_cast<double>(h2);
   // X(k) = Σ_{i<k} x0_i, x0_i = (v_i − v_0) − slope·i: X'(k) − slope·k(k−1)/2.
   // (k as int: the conversion vectorises; L < 2^31 since N is.)
-  double* X = scratch;          // L + 1 values
-  double* F = scratch + L + 1;  // 3L + 1 values: prefix sums of the 9m-point extension
+  double* X = scratch;  // L + 1 values
   const int n_x = static_cast<int>(L + 1);
   for (int k = 0; k < n_x; ++k) {
     const double kd = static_cast<double>(k);
     X[k] = ((g[k] - g[0]) - kd * dv) - slope * (kd * (kd - 1.0) * 0.5);
   }
-  // Extension x# = (x0 reversed, x0, x0 reversed): its prefix sums F(q),
-  // q = 0..3L, from the prefix sums X of x0: F(q) = X(L) − X(L−q) (q ≤ L),
-  // X(L) + X(q−L) (q ≤ 2L), 3X(L) − X(3L−q).
   const double XL = X[L];
-  for (std::size_t q = 0; q <= L; ++q) F[q] = XL - X[L - q];
-  for (std::size_t q = L + 1; q <= 2 * L; ++q) F[q] = XL + X[q - L];
-  for (std::size_t q = 2 * L + 1; q <= 3 * L; ++q) F[q] = 3 * XL - X[3 * L - q];
-  // m·z_j = third difference of F at lag m (sum of m points, second difference).
-  return static_cast<double>(detail::lane_sum(6 * m, [=](std::size_t i) {
-    return (F[i + 3 * m] - F[i]) - 3.0 * (F[i + 2 * m] - F[i + m]);
-  }));
+  // Segment s = i / m holds the points i + t·m in regimes (s + t) / 3.
+  return segment_sum<0, 0, 0, 1>(X, XL, m, 0) + segment_sum<0, 0, 1, 1>(X, XL, m, m) +
+         segment_sum<0, 1, 1, 1>(X, XL, m, 2 * m) + segment_sum<1, 1, 1, 2>(X, XL, m, 3 * m) +
+         segment_sum<1, 1, 2, 2>(X, XL, m, 4 * m) + segment_sum<1, 2, 2, 2>(X, XL, m, 5 * m);
 }
 
 // Σ over the M subsequences of v (length ≥ M + 3m − 1), in fixed chunks
@@ -85,7 +102,7 @@ long double subsequences_total(const std::vector<double>& v, std::size_t m, std:
   const unsigned t = static_cast<unsigned>(std::min<std::size_t>(threads, chunks));
   detail::parallel_for(chunks, t, [&](std::size_t c) {
     // O(L) to allocate, against O(1024·L) of work in the chunk.
-    std::vector<double> scratch(4 * L + 2), prefix(chunk + L + 1);
+    std::vector<double> scratch(L + 1), prefix(chunk + L + 1);
     const std::size_t a = c * chunk, b = std::min(count, a + chunk);
     const double ref = v[a];
     double* g = prefix.data();
