@@ -35,7 +35,7 @@ def dev(stat, x, tau0, m):
         c = np.concatenate(([0.0], np.cumsum(x)))
         n = len(x) - 3 * m + 1
         w = c[3 * m:3 * m + n] - 3 * c[2 * m:2 * m + n] + 3 * c[m:m + n] - c[:n]
-        mdev = float(np.sqrt(np.dot(w, w) / (2.0 * m ** 4 * n)) / tau)
+        mdev = float(np.sqrt(np.dot(w, w) / (2.0 * m ** 2 * n)) / tau)
         return (mdev if stat == "mdev" else mdev * tau / np.sqrt(3.0)), n
     if stat == "tierms":
         d = x[m:] - x[:-m]
