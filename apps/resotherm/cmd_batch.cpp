@@ -77,25 +77,14 @@ void add_batch_command(CLI::App& app, Runner& run) {
       const workflow::BatchResult result = workflow::run_batch(
           *args, *store, [&](const workflow::BatchUnit& u, std::size_t done, std::size_t total) {
             if (bar) fmt::print(stderr, "\r\x1b[K");
-            if (u.ok)
-              fmt::print("{}  ok      v{}  k {:.6g} Hz/°C  {:.2f} s  {}\n", u.unit_id, u.version, u.k_hz_per_c,
-                         u.calibration_s, u.file);
-            else
-              fmt::print("{}  FAILED  {}{}  {}\n", u.unit_id, u.stored ? fmt::format("v{}  ", u.version) : "",
-                         u.error, u.file);
+            fmt::print("{}", workflow::batch_unit_line(u));
             for (const auto& w : u.warnings) fmt::print(stderr, "resotherm batch: {}: warning: {}\n", u.unit_id, w);
             std::fflush(stdout);
             if (bar) draw_bar(done, total);
           });
       if (bar) fmt::print(stderr, "\r\x1b[K");
       const std::size_t failed = result.failed();
-      fmt::print("{} units: {} calibrated, {} failed, {:.1f} s with {} jobs -> {}\n", result.units.size(),
-                 result.units.size() - failed, failed, result.wall_s, args->jobs, db::redact_url(*url));
-      double calib_s = 0.0, store_s = 0.0;
-      for (const auto& u : result.units) calib_s += u.calibration_s, store_s += u.store_s;
-      fmt::print("time per unit: calibration {:.3f} s, database write {:.4f} s ({:.2f} % of the calibration)\n",
-                 calib_s / static_cast<double>(result.units.size()), store_s / static_cast<double>(result.units.size()),
-                 calib_s > 0 ? 100.0 * store_s / calib_s : 0.0);
+      fmt::print("{}", workflow::batch_summary(result, args->jobs, db::redact_url(*url)));
       if (failed) fmt::print(stderr, "resotherm batch: {} of {} units failed\n", failed, result.units.size());
       return failed ? exit_data : exit_ok;
     };

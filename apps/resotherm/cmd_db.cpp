@@ -3,16 +3,16 @@
 // MODEL.json files.
 #include <fmt/core.h>
 
-#include <cmath>
-#include <filesystem>
 #include <memory>
 
 #include "command.hpp"
 #include "resotherm/db/calibration_store.hpp"
 #include "resotherm/db/fleet_json.hpp"
 #include "resotherm/db/fleet_statistics.hpp"
-#include "resotherm/io/model_json.hpp"
+#include "resotherm/io/data_error.hpp"
 #include "resotherm/io/output_file.hpp"
+#include "resotherm/workflow/db_models.hpp"
+#include "resotherm/workflow/db_text.hpp"
 
 namespace resotherm::app {
 
@@ -34,62 +34,23 @@ std::string dump(const nlohmann::ordered_json& j) {
   return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
-std::string figure(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : "-"; }
-
 int print_units(const DbOptions& o) {
-  auto store = db::open_store(o.url);
-  const auto records = store->latest();
-  const auto j = db::units_json(records);
-  if (o.json) {
-    fmt::print("{}", dump(j));
-    return exit_ok;
-  }
-  fmt::print("{:<16} {:>3}  {:<6}  {:>12}  {:>14}  {:<34}  {}\n", "unit_id", "v", "status", "k_Hz_per_C", "f0_Hz",
-             "bias coefficients (c0, c1, ...)", "date");
-  for (const auto& u : j) {
-    std::string coef = "-";
-    if (u["bias_coefficients"].is_array()) {
-      coef.clear();
-      for (const auto& c : u["bias_coefficients"]) coef += (coef.empty() ? "" : ", ") + figure(c.get<double>());
-    }
-    const auto num = [&](const char* key) { return u[key].is_number() ? figure(u[key].get<double>()) : "-"; };
-    fmt::print("{:<16} {:>3}  {:<6}  {:>12}  {:>14}  {:<34}  {}\n", u["unit_id"].get<std::string>(),
-               u["version"].get<int>(), u["status"].get<std::string>(), num("k_hz_per_c"), num("f0_hz"), coef,
-               u["date"].is_string() ? u["date"].get<std::string>() : u["recorded_at"].get<std::string>());
-    if (u["error"].is_string()) fmt::print("    error: {}\n", u["error"].get<std::string>());
-  }
+  const auto records = db::open_store(o.url)->latest();
+  fmt::print("{}", o.json ? dump(db::units_json(records)) : workflow::units_text(records));
   return exit_ok;
 }
 
 int write_unit_model(const DbOptions& o) {
-  auto store = db::open_store(o.url);
-  const auto r = store->find(o.unit, o.version);
-  if (!r) {
-    throw io::DataError(o.version ? fmt::format("{}: unit {} has no version {}", db::redact_url(o.url), o.unit, o.version)
-                                  : fmt::format("{}: no unit {}", db::redact_url(o.url), o.unit));
-  }
-  if (!r->ok())
-    throw io::DataError(fmt::format("{}: unit {} version {} failed ({}): no model", db::redact_url(o.url), o.unit,
-                                    r->version, r->error));
-  io::check_model_finite(io::model_from_json(r->model_json, o.unit), o.unit);
-  io::write_text_file(o.out, r->model_json);  // the document as stored, byte for byte
-  if (o.out != "-") fmt::print("unit {} version {} -> {}\n", o.unit, r->version, o.out);
+  const auto r = workflow::stored_model(*db::open_store(o.url), o.url, o.unit, o.version);
+  io::write_text_file(o.out, r.model_json);  // the document as stored, byte for byte
+  if (o.out != "-") fmt::print("unit {} version {} -> {}\n", o.unit, r.version, o.out);
   return exit_ok;
 }
 
 int print_history(const DbOptions& o) {
-  auto store = db::open_store(o.url);
-  const auto all = store->history(o.unit);
+  const auto all = db::open_store(o.url)->history(o.unit);
   if (all.empty()) throw io::DataError(fmt::format("{}: no unit {}", db::redact_url(o.url), o.unit));
-  if (o.json) {
-    fmt::print("{}", dump(db::units_json(all)));
-    return exit_ok;
-  }
-  for (const auto& r : all) {
-    fmt::print("v{}  {:<6}  {}  {}  {}  sha256 {}\n", r.version, r.status, r.recorded_at, r.station, r.input,
-               r.input_sha256.empty() ? "-" : r.input_sha256);
-    if (!r.ok()) fmt::print("    error: {}\n", r.error);
-  }
+  fmt::print("{}", o.json ? dump(db::units_json(all)) : workflow::history_text(all));
   return exit_ok;
 }
 
@@ -97,65 +58,21 @@ int print_stats(const DbOptions& o) {
   db::FleetOptions fo;
   fo.z_threshold = o.z_threshold;
   if (!o.limits.empty()) fo.limits = db::read_limits(o.limits);
-  auto store = db::open_store(o.url);
-  const db::FleetStatistics s = db::fleet_statistics(store->latest(), fo);
-  if (o.json) {
-    fmt::print("{}", dump(db::stats_json(s, fo)));
-    return exit_ok;
-  }
-  fmt::print("{} units: {} calibrated, {} failed (latest calibration of each)\n", s.units, s.calibrated, s.failed);
-  fmt::print("{:<28} {:>5}  {:>14}  {:>12}  {:>14}  {:>14}  {}\n", "quantity", "n", "median", "robust_sd", "min",
-             "max", "unit");
-  for (const auto& d : s.quantities)
-    fmt::print("{:<28} {:>5}  {:>14}  {:>12}  {:>14}  {:>14}  {}\n", d.quantity, d.count, figure(d.median),
-               figure(d.robust_sd), figure(d.min), figure(d.max), d.unit);
-  fmt::print("robust_sd = 1.4826·MAD; out of family: |robust z| > {:g}{}\n", fo.z_threshold,
-             o.limits.empty() ? "" : " or outside " + o.limits);
-  if (s.outliers.empty()) fmt::print("outliers: none\n");
-  else fmt::print("outliers ({} units):\n", s.outlier_units().size());
-  for (const auto& x : s.outliers) fmt::print("  {}  {}\n", x.unit_id, x.reason);
+  const db::FleetStatistics s = db::fleet_statistics(db::open_store(o.url)->latest(), fo);
+  fmt::print("{}", o.json ? dump(db::stats_json(s, fo)) : workflow::stats_text(s, fo, o.limits));
   return exit_ok;
 }
 
 int import_models(const DbOptions& o) {
-  if (o.files.empty()) throw UsageError("db import: give one or more MODEL.json files");
-  if (!o.unit.empty() && o.files.size() > 1) throw UsageError("db import: --unit with one file only");
-  // Read every file first: a bad one stores nothing.
-  std::vector<db::CalibrationRecord> records;
-  for (const auto& f : o.files) {
-    const model::GyroModel m = io::read_model(f);
-    db::CalibrationRecord r;
-    r.unit_id = !o.unit.empty() ? o.unit
-                : !m.provenance.unit_id.empty() ? m.provenance.unit_id
-                                                : std::filesystem::path(f).stem().string();
-    r.input = m.provenance.input.empty() ? f : m.provenance.input;
-    r.input_sha256 = m.provenance.input_sha256;
-    r.model_json = io::model_to_json(m);
-    records.push_back(std::move(r));
-  }
+  const auto records = workflow::import_records(o.files, o.unit);  // every file read first: a bad one stores nothing
   auto store = db::open_store(o.url);
-  for (std::size_t i = 0; i < records.size(); ++i) {
-    const int v = store->add(records[i]);
-    fmt::print("{} -> unit {} version {}\n", o.files[i], records[i].unit_id, v);
-  }
+  for (std::size_t i = 0; i < records.size(); ++i)
+    fmt::print("{} -> unit {} version {}\n", o.files[i], records[i].unit_id, store->add(records[i]));
   return exit_ok;
 }
 
 int export_models(const DbOptions& o) {
-  auto store = db::open_store(o.url);
-  std::filesystem::create_directories(o.out);
-  std::size_t n = 0;
-  for (const auto& latest : store->latest()) {
-    const auto versions = o.all_versions ? store->history(latest.unit_id) : std::vector<db::CalibrationRecord>{latest};
-    for (const auto& r : versions) {
-      if (!r.ok()) continue;
-      const std::string name = o.all_versions ? fmt::format("{}-v{}.json", r.unit_id, r.version) : r.unit_id + ".json";
-      if (name.find('/') != std::string::npos || name[0] == '.')
-        throw io::DataError(fmt::format("unit id '{}' is not a file name", r.unit_id));
-      io::write_text_file((std::filesystem::path(o.out) / name).string(), r.model_json);
-      ++n;
-    }
-  }
+  const std::size_t n = workflow::export_models(*db::open_store(o.url), o.out, o.all_versions);
   fmt::print("{} models -> {}\n", n, o.out);
   return exit_ok;
 }

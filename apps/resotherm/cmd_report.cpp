@@ -6,24 +6,10 @@
 #include "delimiter_option.hpp"
 #include "finite_option.hpp"
 #include "progress_bar.hpp"
-#include "resotherm/db/fleet_statistics.hpp"
 #include "resotherm/workflow/fleet_report.hpp"
 #include "resotherm/workflow/report.hpp"
 
 namespace resotherm::app {
-
-namespace {
-
-std::string shell_word(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+") ==
-                        std::string::npos)
-    return s;
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-}  // namespace
 
 void add_report_command(CLI::App& app, Runner& run) {
   auto* sub = app.add_subcommand(
@@ -80,9 +66,8 @@ void add_report_command(CLI::App& app, Runner& run) {
       if (!fleet->db_url.empty()) {
         if (!req->model_path.empty() || !req->chamber_path.empty() || !req->run_path.empty())
           throw UsageError("report: --db makes a fleet report; --model, --chamber and --run are for one unit");
-        if (!req->limits_path.empty()) fleet->statistics.limits = db::read_limits(req->limits_path);
+        fleet->limits_path = req->limits_path;
         fleet->out_dir = *out_dir;
-        fleet->commands = {"resotherm report --db " + shell_word(fleet->db_url) + " --out " + shell_word(*out_dir)};
         const auto summary = workflow::write_fleet_report(*fleet);
         fmt::print("report: {} (fleet, {} figures)\n", summary.index.string(), summary.figures);
         return exit_ok;
@@ -94,7 +79,7 @@ void add_report_command(CLI::App& app, Runner& run) {
       std::string cmd = "resotherm report";
       for (const auto* opt : sub->get_options()) {
         if (opt->count() == 0 || opt->get_name() == "--help") continue;
-        for (const auto& v : opt->results()) cmd += " " + opt->get_name() + " " + shell_word(v);
+        for (const auto& v : opt->results()) cmd += " " + opt->get_name() + " " + workflow::shell_word(v);
       }
       req->commands = {cmd};
       req->progress = progress_reporter();

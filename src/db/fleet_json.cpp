@@ -30,7 +30,8 @@ nlohmann::ordered_json units_json(const std::vector<CalibrationRecord>& records)
       u["rate_unit"] = nullptr;
       u["date"] = nullptr;
     }
-    u["stability_after"] = nullptr;
+    u["stability_after"] = number_or_null(r.stability_after);
+    u["stability_tau_s"] = number_or_null(r.stability_tau_s);
     u["recorded_at"] = r.recorded_at;
     u["station"] = r.station;
     u["input"] = r.input;

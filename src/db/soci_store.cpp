@@ -20,10 +20,9 @@ namespace {
 
 enum class Engine { sqlite, postgresql };
 
-// Keys of pg_advisory_xact_lock: schema creation and writes, one each
-// ("RSTHSCHM", "RSTHWRIT" as 64-bit integers).
+// Key of pg_advisory_xact_lock for schema creation ("RSTHSCH" as a 64-bit
+// integer). Writes take no lock: see SociStore::add.
 constexpr long long schema_lock_key = 0x5253544853434800LL;
-constexpr long long write_lock_key = 0x5253544857524900LL;
 
 std::string utc_now() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -40,10 +39,11 @@ std::string this_station() {
   return std::string(host) + ":" + std::to_string(getpid());
 }
 
-// The schema of version 1. Text columns are NOT NULL ('' when absent); the
-// summary figures (NULL when unknown) repeat what the model document holds,
-// so that SQL users can query them.
-std::vector<std::string> schema_v1(Engine e) {
+// The calibrations table of version 1. Text columns are NOT NULL ('' when
+// absent); the summary figures (NULL when unknown) repeat what the model
+// document holds, so that SQL users can query them. `later_columns`: those of
+// later versions, for a database made at the current version at once.
+std::vector<std::string> schema_v1(Engine e, const std::string& later_columns) {
   const std::string id = e == Engine::sqlite ? "id INTEGER PRIMARY KEY AUTOINCREMENT" : "id BIGSERIAL PRIMARY KEY";
   return {
       "CREATE TABLE IF NOT EXISTS calibrations ("
@@ -64,11 +64,15 @@ std::vector<std::string> schema_v1(Engine e) {
       " bias_residual_sd DOUBLE PRECISION,"
       " bias_coefficients TEXT NOT NULL,"   // JSON array, ascending powers, rate unit
       " points INTEGER NOT NULL,"
-      " model_json TEXT NOT NULL,"
+      " model_json TEXT NOT NULL," + later_columns +
       " UNIQUE (unit_id, version))",
       "CREATE INDEX IF NOT EXISTS calibrations_by_unit ON calibrations (unit_id, version)",
   };
 }
+
+// Version 2: the bias stability of the calibration log after its own
+// compensation and its τ (CalibrationRecord), NULL for older rows.
+const std::vector<std::string> columns_v2 = {"bias_stability_after DOUBLE PRECISION", "stability_tau_s DOUBLE PRECISION"};
 
 class Transaction {
  public:
@@ -101,8 +105,6 @@ class Transaction {
   bool done_ = false;
 };
 
-soci::indicator null_if_nan(double v) { return std::isfinite(v) ? soci::i_ok : soci::i_null; }
-
 class SociStore final : public CalibrationStore {
  public:
   SociStore(Engine engine, const std::string& url, const std::string& connect) : engine_(engine), url_(url) {
@@ -126,46 +128,25 @@ class SociStore final : public CalibrationStore {
     });
   }
 
+  // SQLite: BEGIN IMMEDIATE, the INSERT, COMMIT (local calls). PostgreSQL:
+  // the INSERT alone, its own transaction: one round trip to the server
+  // instead of five (BEGIN, an advisory lock, the next version, INSERT,
+  // COMMIT; docs/benchmarks.md). The next version is read in the INSERT;
+  // a station storing the same unit at the same moment makes it find the
+  // (unit_id, version) taken, ON CONFLICT skips the row, and it runs again
+  // with the other's version in sight.
   int add(const CalibrationRecord& r) override {
     if (r.unit_id.empty()) throw StoreError(redact_url(url_) + ": a calibration needs a unit id");
-    // The summary columns, from the model document (none for a failed unit).
-    double k = NAN, f0 = NAN, therm_sd = NAN, bias_sd = NAN;
-    std::string method, coefficients = "[]";
-    int points = 0;
-    if (!r.model_json.empty()) {
-      const model::GyroModel m = io::model_from_json(r.model_json, r.unit_id + " model");
-      const model::AxisModel& a = m.axis();
-      k = a.thermometer.k_hz_per_c;
-      f0 = a.thermometer.f0_hz;
-      therm_sd = a.thermometer.residual_sd_hz;
-      bias_sd = a.bias.residual_sd;
-      method = m.method;
-      coefficients = nlohmann::json(a.bias.coefficients).dump();
-      points = static_cast<int>(a.points.size());
-    }
-    int version = 0;
+    set_row(r);
     guarded("write", [&] {
-      Transaction tr(sql_, engine_, write_lock_key);
-      soci::indicator vi = soci::i_ok;
-      sql_ << "SELECT MAX(version) FROM calibrations WHERE unit_id = :u", soci::use(r.unit_id), soci::into(version, vi);
-      version = vi == soci::i_null ? 1 : version + 1;
-      const std::string recorded = r.recorded_at.empty() ? utc_now() : r.recorded_at;
-      const std::string station = r.station.empty() ? this_station() : r.station;
-      double cal_s = r.calibration_s;
-      soci::indicator cal_i = null_if_nan(cal_s), k_i = null_if_nan(k), f0_i = null_if_nan(f0),
-                      tsd_i = null_if_nan(therm_sd), bsd_i = null_if_nan(bias_sd);
-      sql_ << "INSERT INTO calibrations (unit_id, version, status, error, recorded_at, station, input, input_sha256,"
-              " calibration_s, method, k_hz_per_c, f0_hz, thermometer_residual_sd_hz, bias_residual_sd,"
-              " bias_coefficients, points, model_json) VALUES (:unit, :version, :status, :error, :recorded,"
-              " :station, :input, :sha, :cal_s, :method, :k, :f0, :tsd, :bsd, :coef, :points, :model)",
-          soci::use(r.unit_id), soci::use(version), soci::use(r.status), soci::use(r.error), soci::use(recorded),
-          soci::use(station), soci::use(r.input), soci::use(r.input_sha256), soci::use(cal_s, cal_i),
-          soci::use(method), soci::use(k, k_i), soci::use(f0, f0_i),
-          soci::use(therm_sd, tsd_i), soci::use(bias_sd, bsd_i),
-          soci::use(coefficients), soci::use(points), soci::use(r.model_json);
-      tr.commit();
+      try {
+        insert_row(r.unit_id);
+      } catch (...) {
+        insert_.reset();  // prepared afresh after an error
+        throw;
+      }
     });
-    return version;
+    return row_.version;
   }
 
   std::vector<CalibrationRecord> latest() override {
@@ -228,42 +209,127 @@ class SociStore final : public CalibrationStore {
     if (at > schema_version)
       throw StoreError(redact_url(url_) + ": the database has schema version " + std::to_string(at) +
                        ", newer than this resotherm's " + std::to_string(schema_version));
+    // A new database gets the current schema at once (one schema_version
+    // row); an older one each later version in turn.
+    const std::string now = utc_now();
+    auto applied = [&](int version) {
+      sql_ << "INSERT INTO schema_version (version, applied_at) VALUES (:v, :t)", soci::use(version), soci::use(now);
+    };
     if (at < 1) {
-      for (const std::string& stmt : schema_v1(engine_)) sql_ << stmt;
-      const std::string now = utc_now();
-      sql_ << "INSERT INTO schema_version (version, applied_at) VALUES (1, :t)", soci::use(now);
+      std::string later;
+      for (const std::string& c : columns_v2) later += " " + c + ",";
+      for (const std::string& stmt : schema_v1(engine_, later)) sql_ << stmt;
+      applied(schema_version);
+    } else if (at < 2) {
+      for (const std::string& c : columns_v2) sql_ << "ALTER TABLE calibrations ADD COLUMN " + c;
+      applied(2);
     }
-    // Later versions: if (at < 2) { ALTER ...; INSERT (2) } and so on.
     tr.commit();
   }
 
   static std::string columns() {
-    return "unit_id, version, status, error, recorded_at, station, input, input_sha256, calibration_s, model_json";
+    return "unit_id, version, status, error, recorded_at, station, input, input_sha256, calibration_s, model_json,"
+           " bias_stability_after, stability_tau_s";
   }
 
   std::vector<CalibrationRecord> select(const std::string& query, const std::string& unit) {
     std::vector<CalibrationRecord> out;
     guarded("read", [&] {
       CalibrationRecord r;
-      soci::indicator cal_ind = soci::i_ok;
+      soci::indicator cal_ind = soci::i_ok, stab_ind = soci::i_ok, tau_ind = soci::i_ok;
       soci::details::prepare_temp_type prep = (sql_.prepare << query);
       prep, soci::into(r.unit_id), soci::into(r.version), soci::into(r.status), soci::into(r.error),
           soci::into(r.recorded_at), soci::into(r.station), soci::into(r.input), soci::into(r.input_sha256),
-          soci::into(r.calibration_s, cal_ind), soci::into(r.model_json);
+          soci::into(r.calibration_s, cal_ind), soci::into(r.model_json), soci::into(r.stability_after, stab_ind),
+          soci::into(r.stability_tau_s, tau_ind);
       if (!unit.empty()) prep, soci::use(unit);
       soci::statement st(prep);
       st.execute(false);
       while (st.fetch()) {
         if (cal_ind == soci::i_null) r.calibration_s = NAN;
+        if (stab_ind == soci::i_null) r.stability_after = NAN;
+        if (tau_ind == soci::i_null) r.stability_tau_s = NAN;
         out.push_back(r);
       }
     });
     return out;
   }
 
+  // The values of one INSERT, bound by reference to the statement prepared
+  // once per store (SQLite and PostgreSQL parse and plan it once).
+  struct Row {
+    std::string unit, status, error, recorded, station, input, sha, method, coefficients = "[]", model;
+    int points = 0, version = 0;
+    double cal_s = NAN, k = NAN, f0 = NAN, therm_sd = NAN, bias_sd = NAN, stability = NAN, stability_tau = NAN;
+    soci::indicator cal_i{}, k_i{}, f0_i{}, therm_sd_i{}, bias_sd_i{}, stability_i{}, stability_tau_i{};
+  };
+
+  void set_row(const CalibrationRecord& r) {
+    Row& w = row_;
+    w = Row{};
+    // The summary columns, from the model document (none for a failed unit).
+    if (!r.model_json.empty()) {
+      const model::GyroModel m = io::model_from_json(r.model_json, r.unit_id + " model");
+      const model::AxisModel& a = m.axis();
+      w.k = a.thermometer.k_hz_per_c;
+      w.f0 = a.thermometer.f0_hz;
+      w.therm_sd = a.thermometer.residual_sd_hz;
+      w.bias_sd = a.bias.residual_sd;
+      w.method = m.method;
+      w.coefficients = nlohmann::json(a.bias.coefficients).dump();
+      w.points = static_cast<int>(a.points.size());
+    }
+    w.unit = r.unit_id;
+    w.status = r.status;
+    w.error = r.error;
+    w.recorded = r.recorded_at.empty() ? utc_now() : r.recorded_at;
+    w.station = r.station.empty() ? this_station() : r.station;
+    w.input = r.input;
+    w.sha = r.input_sha256;
+    w.model = r.model_json;
+    w.cal_s = r.calibration_s;
+    w.stability = r.stability_after;
+    w.stability_tau = r.stability_tau_s;
+    for (auto [v, i] : {std::pair{w.cal_s, &w.cal_i}, {w.k, &w.k_i}, {w.f0, &w.f0_i}, {w.therm_sd, &w.therm_sd_i},
+                        {w.bias_sd, &w.bias_sd_i}, {w.stability, &w.stability_i}, {w.stability_tau, &w.stability_tau_i}})
+      *i = std::isfinite(v) ? soci::i_ok : soci::i_null;
+  }
+
+  void insert_row(const std::string& unit_id) {
+    if (!insert_) prepare_insert();
+    if (engine_ == Engine::sqlite) {
+      Transaction tr(sql_, engine_, 0);
+      if (!insert_->execute(true)) throw StoreError(redact_url(url_) + ": no version given under the write lock");
+      insert_->fetch();  // steps past RETURNING's row: SQLite commits no statement still running
+      tr.commit();
+      return;
+    }
+    for (int attempt = 0; !insert_->execute(true); ++attempt)
+      if (attempt == 100) throw StoreError(redact_url(url_) + ": unit " + unit_id + ": no free version after 100 tries");
+  }
+
+  void prepare_insert() {
+    Row& w = row_;
+    soci::details::prepare_temp_type p = (sql_.prepare <<
+        "INSERT INTO calibrations (unit_id, version, status, error, recorded_at, station, input, input_sha256,"
+        " calibration_s, method, k_hz_per_c, f0_hz, thermometer_residual_sd_hz, bias_residual_sd,"
+        " bias_coefficients, points, model_json, bias_stability_after, stability_tau_s) VALUES (:unit,"
+        " (SELECT COALESCE(MAX(version), 0) + 1 FROM calibrations WHERE unit_id = :same_unit), :status, :error,"
+        " :recorded, :station, :input, :sha, :cal_s, :method, :k, :f0, :tsd, :bsd, :coef, :points, :model,"
+        " :stability, :stability_tau) ON CONFLICT (unit_id, version) DO NOTHING RETURNING version");
+    p, soci::use(w.unit), soci::use(w.unit), soci::use(w.status), soci::use(w.error), soci::use(w.recorded),
+        soci::use(w.station), soci::use(w.input), soci::use(w.sha), soci::use(w.cal_s, w.cal_i), soci::use(w.method),
+        soci::use(w.k, w.k_i), soci::use(w.f0, w.f0_i), soci::use(w.therm_sd, w.therm_sd_i),
+        soci::use(w.bias_sd, w.bias_sd_i), soci::use(w.coefficients), soci::use(w.points), soci::use(w.model),
+        soci::use(w.stability, w.stability_i), soci::use(w.stability_tau, w.stability_tau_i), soci::into(w.version);
+    insert_ = std::make_unique<soci::statement>(p);
+  }
+
   Engine engine_;
   std::string url_;
   soci::session sql_;
+  Row row_;
+  std::unique_ptr<soci::statement> insert_;  // after sql_: destroyed before the session
 };
 
 }  // namespace

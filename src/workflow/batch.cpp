@@ -1,15 +1,18 @@
 #include "resotherm/workflow/batch.hpp"
 
+#include <fmt/core.h>
 #include <fnmatch.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <thread>
 
+#include "resotherm/io/csv_reader.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/workflow/request_error.hpp"
@@ -29,23 +32,32 @@ std::string one_line(std::string s) {
   return s;
 }
 
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> cells(1);
-  for (char c : line) {
-    if (c == ',') cells.emplace_back();
-    else if (c != '\r' && c != '"') cells.back().push_back(c);
-  }
-  for (auto& c : cells) {
-    const auto b = c.find_first_not_of(" \t"), e = c.find_last_not_of(" \t");
-    c = b == std::string::npos ? "" : c.substr(b, e - b + 1);
-  }
-  return cells;
-}
-
 }  // namespace
 
 std::size_t BatchResult::failed() const {
   return static_cast<std::size_t>(std::count_if(units.begin(), units.end(), [](const BatchUnit& u) { return !u.ok; }));
+}
+
+std::string batch_unit_line(const BatchUnit& u) {
+  if (u.ok)
+    return fmt::format("{}  ok      v{}  k {:.6g} Hz/°C  {:.2f} s  {}\n", u.unit_id, u.version, u.k_hz_per_c,
+                       u.calibration_s, u.file);
+  return fmt::format("{}  FAILED  {}{}  {}\n", u.unit_id, u.stored ? fmt::format("v{}  ", u.version) : "", u.error,
+                     u.file);
+}
+
+std::string batch_summary(const BatchResult& result, int jobs, const std::string& redacted_url) {
+  const std::size_t n = result.units.size(), failed = result.failed();
+  double calib_s = 0.0, store_s = 0.0;
+  for (const auto& u : result.units) calib_s += u.calibration_s, store_s += u.store_s;
+  return fmt::format("{} units: {} calibrated, {} failed, {:.1f} s with {} jobs -> {}\n", n, n - failed, failed,
+                     result.wall_s, jobs, redacted_url) +
+         fmt::format("time per unit: calibration {:.3f} s, database write {:.4f} s ({:.2f} % of the calibration)\n",
+                     calib_s / static_cast<double>(n), store_s / static_cast<double>(n),
+                     calib_s > 0 ? 100.0 * store_s / calib_s : 0.0) +
+         // The writes overlap the calibrations: what the lot waited for is the tail.
+         fmt::format("database writes overlapped with the calibrations; {:.4f} s after the last one to finish them\n",
+                     result.wall_s - result.calibrated_s);
 }
 
 std::vector<std::string> batch_inputs(const BatchArgs& args) {
@@ -64,25 +76,17 @@ std::vector<std::string> batch_inputs(const BatchArgs& args) {
   return files;
 }
 
-std::string batch_unit_id(const std::string& path, const std::string& unit_id_col) {
+std::string batch_unit_id(const std::string& path, const std::string& unit_id_col, const std::string& delimiter) {
   if (unit_id_col.empty()) return std::filesystem::path(path).stem().string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::DataError(path + ": cannot open");
-  std::string header, row;
-  std::size_t line = 0;
-  while (std::getline(in, header)) {  // the header is the first line that is not a comment
-    ++line;
-    if (!header.empty() && header[0] != '#') break;
-  }
-  const auto names = split_csv_line(header);
-  const auto it = std::find(names.begin(), names.end(), unit_id_col);
-  if (it == names.end()) throw io::DataError(path + ":" + std::to_string(line) + ": no column '" + unit_id_col + "'");
-  if (!std::getline(in, row)) throw io::DataError(path + ": no data row to read '" + unit_id_col + "' from");
-  const auto cells = split_csv_line(row);
-  const std::size_t col = static_cast<std::size_t>(it - names.begin());
-  if (col >= cells.size() || cells[col].empty())
-    throw io::DataError(path + ":" + std::to_string(line + 1) + ": empty '" + unit_id_col + "'");
-  return cells[col];
+  // The reader calibrate uses: the same delimiters, quoting, BOM, sep= line.
+  io::CsvReader reader(path, {.delimiter = io::delimiter_option(delimiter)});
+  const std::size_t col = reader.column(unit_id_col);
+  if (!reader.next()) throw io::DataError(path + ": no data row to read '" + unit_id_col + "' from");
+  std::string id(reader.cell(col));
+  const auto b = id.find_first_not_of(" \t"), e = id.find_last_not_of(" \t");
+  id = b == std::string::npos ? "" : id.substr(b, e - b + 1);
+  if (id.empty()) reader.fail(col, "empty");
+  return id;
 }
 
 BatchResult run_batch(const BatchArgs& args, db::CalibrationStore& store, const BatchProgress& progress) {
@@ -92,8 +96,37 @@ BatchResult run_batch(const BatchArgs& args, db::CalibrationStore& store, const 
   BatchResult result;
   result.units.resize(files.size());
   std::atomic<std::size_t> next{0};
-  std::mutex store_mutex;  // one connection: writes one at a time
-  std::size_t done = 0;
+  // The workers hand each finished unit to one writer (the store is one
+  // session), which commits it, one transaction per unit as durable as the
+  // engine makes it, while they calibrate the next units: the database's
+  // latency (PostgreSQL's commit waits for its WAL flush) overlaps the
+  // calibrations instead of adding to them. A unit is reported once stored.
+  std::deque<std::pair<std::size_t, db::CalibrationRecord>> queue;
+  std::mutex queue_mutex;
+  std::condition_variable queued;
+  bool calibrations_done = false;
+  std::thread writer([&] {
+    for (std::size_t done = 1;; ++done) {
+      std::unique_lock<std::mutex> lock(queue_mutex);
+      queued.wait(lock, [&] { return !queue.empty() || calibrations_done; });
+      if (queue.empty()) return;
+      auto [i, rec] = std::move(queue.front());
+      queue.pop_front();
+      lock.unlock();
+      BatchUnit& u = result.units[i];
+      const auto ts = std::chrono::steady_clock::now();
+      try {
+        u.version = store.add(rec);
+        u.stored = true;
+      } catch (const std::exception& e) {
+        // The calibration is lost for the database: the unit counts as failed.
+        u.ok = false;
+        u.error = (u.error.empty() ? "" : u.error + "; ") + "not stored: " + one_line(e.what());
+      }
+      u.store_s = seconds_since(ts);
+      if (progress) progress(u, done, files.size());
+    }
+  });
 
   auto work = [&] {
     for (std::size_t i = next++; i < files.size(); i = next++) {
@@ -103,7 +136,7 @@ BatchResult run_batch(const BatchArgs& args, db::CalibrationStore& store, const 
       rec.input = u.file;
       const auto tc = std::chrono::steady_clock::now();
       try {
-        u.unit_id = batch_unit_id(u.file, args.unit_id_col);
+        u.unit_id = batch_unit_id(u.file, args.unit_id_col, args.calibrate.delimiter);
         CalibrateArgs a = args.calibrate;
         a.input = u.file;
         a.unit_id = u.unit_id;
@@ -111,6 +144,8 @@ BatchResult run_batch(const BatchArgs& args, db::CalibrationStore& store, const 
         io::check_model_finite(run.model, u.file);
         rec.model_json = io::model_to_json(run.model);
         rec.input_sha256 = run.model.provenance.input_sha256;
+        rec.stability_after = run.stability_after;
+        rec.stability_tau_s = run.stability_tau_s;
         u.k_hz_per_c = run.model.axis().thermometer.k_hz_per_c;
         u.warnings = run.warnings;
         if (!run.series() && !run.plateaus.warning.empty()) u.warnings.push_back(run.plateaus.warning);
@@ -126,19 +161,11 @@ BatchResult run_batch(const BatchArgs& args, db::CalibrationStore& store, const 
       rec.unit_id = u.unit_id.empty() ? std::filesystem::path(u.file).stem().string() : u.unit_id;
       if (u.unit_id.empty()) u.unit_id = rec.unit_id;
       rec.calibration_s = u.calibration_s;
-      std::lock_guard<std::mutex> lock(store_mutex);
-      const auto ts = std::chrono::steady_clock::now();
-      try {
-        u.version = store.add(rec);
-        u.stored = true;
-      } catch (const std::exception& e) {
-        // The calibration is lost for the database: the unit counts as failed.
-        u.ok = false;
-        u.error = (u.error.empty() ? "" : u.error + "; ") + "not stored: " + one_line(e.what());
+      {
+        std::lock_guard<std::mutex> lock(queue_mutex);
+        queue.emplace_back(i, std::move(rec));
       }
-      u.store_s = seconds_since(ts);
-      ++done;
-      if (progress) progress(u, done, files.size());
+      queued.notify_one();
     }
   };
   const std::size_t n_threads = std::min<std::size_t>(static_cast<std::size_t>(args.jobs), files.size());
@@ -146,6 +173,13 @@ BatchResult run_batch(const BatchArgs& args, db::CalibrationStore& store, const 
   for (std::size_t t = 1; t < n_threads; ++t) threads.emplace_back(work);
   work();
   for (auto& t : threads) t.join();
+  result.calibrated_s = seconds_since(t0);
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex);
+    calibrations_done = true;
+  }
+  queued.notify_one();
+  writer.join();
   result.wall_s = seconds_since(t0);
   return result;
 }

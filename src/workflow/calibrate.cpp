@@ -8,11 +8,13 @@
 #include <filesystem>
 #include <ctime>
 
+#include "resotherm/analysis/bias_stability.hpp"
 #include "resotherm/core/rate_unit.hpp"
 #include "resotherm/io/column_table.hpp"
 #include "resotherm/io/csv_reader.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/file_digest.hpp"
+#include "resotherm/io/model_json.hpp"
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/version.hpp"
 #include "resotherm/calib/log_units.hpp"
@@ -216,9 +218,28 @@ model::GyroModel make_series_model(const CalibrateRun& run, const std::vector<st
   return m;
 }
 
+// The log's rate (minus the table's, with a rate table) compensated by the
+// run's model, and its bias stability at τ = 10 s: what the model leaves of
+// the thermal bias over the calibration itself. Columns in s, Hz, °C.
+void measure_stability_after(CalibrateRun& run, std::span<const double> time_s, std::span<const double> freq_hz,
+                             std::span<const double> sensor_c, std::span<const double> rate,
+                             std::span<const double> ref_rate = {}) {
+  if (rate.size() < 2) return;
+  std::vector<double> out(rate.size());
+  calib::compensate_series(io::to_core<double, 8>(run.model.axis()), time_s, freq_hz, sensor_c, rate, out);
+  for (std::size_t i = 0; i < ref_rate.size(); ++i) out[i] -= ref_rate[i];
+  const double tau0_s = (time_s.back() - time_s.front()) / static_cast<double>(time_s.size() - 1);
+  try {
+    const analysis::BiasStability b = analysis::bias_stability(out, tau0_s);
+    run.stability_after = b.stability;
+    run.stability_tau_s = b.tau_s;
+  } catch (const std::invalid_argument&) {  // fewer than two windows: unknown
+  }
+}
+
 // Issue-10 path: every rate column calibrated over the whole log.
 void run_series(CalibrateRun& run, io::CsvReader& reader, const std::vector<std::string>& rate_cols,
-                const std::vector<std::string>& freq_cols, bool plateaus_tried) {
+                const std::vector<std::string>& freq_cols, bool plateaus_tried, const std::string& rate_unit) {
   const CalibrateArgs& a = run.args;
   const bool sensor = !a.sensor_col.empty();
   const bool freq_kind = !sensor && !a.no_reference;
@@ -261,6 +282,10 @@ void run_series(CalibrateRun& run, io::CsvReader& reader, const std::vector<std:
     for (const auto& w : c.warnings) run.warnings.push_back(axis + w);
     run.axes.push_back(std::move(c));
   }
+  run.model = make_series_model(run, rate_cols, freq_cols, rate_unit);
+  measure_stability_after(run, table.values[0], sensor ? std::span<const double>{} : table.values[first_freq],
+                          sensor ? table.values[1] : std::span<const double>{}, table.values[first_rate],
+                          a.ref_rate_col.empty() ? std::span<const double>{} : table.values.back());
 }
 
 }  // namespace
@@ -304,9 +329,9 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
                           "or use --sensor-col or --no-reference");
     }
   }
+  const std::string model_rate_unit = rate_unit.empty() ? "unit of column '" + rate_cols.front() + "'" : rate_unit;
   if (v2) {
-    run_series(run, reader, rate_cols, freq_cols, false);
-    run.model = make_series_model(run, rate_cols, freq_cols, rate_unit.empty() ? "unit of column '" + rate_cols.front() + "'" : rate_unit);
+    run_series(run, reader, rate_cols, freq_cols, false, model_rate_unit);
     return run;
   }
   std::vector<std::string> names = {args.temp_col, args.freq_col, args.rate_col};
@@ -360,7 +385,8 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
         r.warnings.push_back(r.plateaus.warning + "; so the whole log was calibrated by the ramp method instead");
       for (const auto& w : c.warnings) r.warnings.push_back(w);
       r.axes.push_back(std::move(c));
-      run.model = make_series_model(run, rate_cols, freq_cols, rate_unit.empty() ? "unit of column '" + rate_cols.front() + "'" : rate_unit);
+      run.model = make_series_model(run, rate_cols, freq_cols, model_rate_unit);
+      measure_stability_after(run, table.values[0], table.values[2], {}, table.values[3]);
       return run;
     }
     if (!run.plateaus.ok()) throw io::DataError(reader.path() + ": " + run.plateaus.message);
@@ -369,6 +395,7 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   run.calibration = calib::calibrate(run.points, options);
   if (!run.calibration.ok()) throw io::DataError(reader.path() + ": " + run.calibration.message);
   run.model = make_model(run);
+  if (!run.points_table) measure_stability_after(run, table.values[0], table.values[2], {}, table.values[3]);
   return run;
 }
 

@@ -7,11 +7,15 @@
 #include "resotherm/db/calibration_store.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/version.hpp"
+#include "resotherm/workflow/report.hpp"
 
 namespace resotherm::workflow {
 
-report::FleetReportSummary write_fleet_report(const FleetReportArgs& args) {
+report::FleetReportSummary write_fleet_report(FleetReportArgs args) {
   namespace fs = std::filesystem;
+  if (!args.limits_path.empty()) args.statistics.limits = db::read_limits(args.limits_path);
+  if (args.commands.empty())
+    args.commands = {"resotherm report --db " + shell_word(args.db_url) + " --out " + shell_word(args.out_dir)};
   auto store = db::open_store(args.db_url);
   const auto latest = store->latest();
   const db::FleetStatistics stats = db::fleet_statistics(latest, args.statistics);

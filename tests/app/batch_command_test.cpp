@@ -64,11 +64,21 @@ TEST_F(LotBatch, EveryGoodUnitIsStoredWithKWithinTwoPerCentOfItsTruth) {
     worst = std::max(worst, rel);
     EXPECT_EQ(s["bias_coefficients"].size(), 3u);
     EXPECT_EQ(s["input_sha256"].get<std::string>().size(), 64u);
+    // The calibration log's bias stability after its own compensation, in
+    // the rate's unit at τ = 10 s (its value: tests/workflow/calibrate_test.cpp).
+    ASSERT_TRUE(s["stability_after"].is_number()) << id;
+    EXPECT_GT(s["stability_after"].get<double>(), 0.0) << id;
+    EXPECT_EQ(s["stability_tau_s"], 10.0);
+    EXPECT_EQ(s["rate_unit"], "°/h");
   }
+  const auto table = run_resotherm("db --db " + db() + " units");
+  EXPECT_NE(table.out.find("stability after"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find(" °/h (τ 10 s)"), std::string::npos) << table.out;
   std::cout << "[ lot     ] worst |k/k_true - 1| over 30 units: " << worst << "\n";
   // The broken log: failed, with its error naming the file.
   const json& broken = by_id["U031"];
   EXPECT_EQ(broken["status"], "failed");
+  EXPECT_TRUE(broken["stability_after"].is_null());
   ASSERT_TRUE(broken["error"].is_string());
   EXPECT_NE(broken["error"].get<std::string>().find("U031.csv"), std::string::npos) << broken["error"];
   EXPECT_TRUE(broken["k_hz_per_c"].is_null());
@@ -160,6 +170,7 @@ TEST_F(LotBatch, ExportAndImportRoundTrip) {
   const json units = json::parse(run_resotherm("db --db " + fresh + " units --json").out);
   ASSERT_EQ(units.size(), 2u);
   EXPECT_EQ(units[0]["unit_id"], "U013");  // from the model's provenance
+  EXPECT_TRUE(units[0]["stability_after"].is_null());  // a model file does not say it
   const auto m = run_resotherm("db --db " + fresh + " model --unit U013 --out -");
   EXPECT_EQ(m.out, read_file(d / "U013.json"));
 }

@@ -116,4 +116,11 @@ class PostgresServer {
   bool keep_ = false;
 };
 
+// One server for the whole test program, started on first use and stopped
+// at exit.
+inline PostgresServer& shared_postgres() {
+  static PostgresServer server;
+  return server;
+}
+
 }  // namespace resotherm::test

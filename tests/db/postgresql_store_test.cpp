@@ -4,63 +4,37 @@
 // once (issue 15's Must show).
 #include <gtest/gtest.h>
 
-#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "db/postgres_server.hpp"
+#include "db/store_records.hpp"
 #include "resotherm/db/calibration_store.hpp"
-#include "resotherm/io/model_json.hpp"
 #include "support/cli.hpp"
 
 namespace resotherm::db {
 namespace {
 
+// The common specification is store_specification_test.cpp; here what is
+// PostgreSQL's own.
 class Postgres : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { server_ = std::make_unique<test::PostgresServer>(); }
-  static void TearDownTestSuite() { server_.reset(); }
   void SetUp() override {
-    if (!server_->available()) GTEST_SKIP() << "PostgreSQL tests skipped: " << server_->why();
+    if (!server().available()) GTEST_SKIP() << "PostgreSQL tests skipped: " << server().why();
   }
-  static inline std::unique_ptr<test::PostgresServer> server_;
+  static test::PostgresServer& server() { return test::shared_postgres(); }
 };
 
-CalibrationRecord record(const std::string& unit, double k) {
-  model::GyroModel m;
-  m.axes.resize(1);
-  m.axis().thermometer.k_hz_per_c = k;
-  m.axis().thermometer.f0_hz = 3837.5;
-  m.axis().bias.coefficients = {1469.5, -36.9, -0.25};
-  m.units.rate = "°/h";
-  CalibrationRecord r;
-  r.unit_id = unit;
-  r.input = unit + ".csv";
-  r.model_json = io::model_to_json(m);
-  return r;
-}
-
-TEST_F(Postgres, StoresVersionsAndFailures) {
-  const std::string url = server_->create_database("store_basics");
+TEST_F(Postgres, TheSummaryColumnsAreThereForSqlUsers) {
+  const std::string url = server().create_database("store_basics");
   auto store = open_store(url);
-  EXPECT_EQ(store->engine(), "postgresql");
-  EXPECT_EQ(store->database_schema_version(), schema_version);
-  EXPECT_EQ(store->add(record("A", 0.0536)), 1);
-  EXPECT_EQ(store->add(record("A", 0.0537)), 2);
-  CalibrationRecord bad;
-  bad.unit_id = "B";
-  bad.status = status_failed;
-  bad.error = "B.csv:3:9: not a number";
-  EXPECT_EQ(store->add(bad), 1);
-  const auto latest = store->latest();
-  ASSERT_EQ(latest.size(), 2u);
-  EXPECT_EQ(latest[0].version, 2);
-  EXPECT_EQ(latest[0].model_json, record("A", 0.0537).model_json);
-  EXPECT_EQ(latest[1].error, "B.csv:3:9: not a number");
-  EXPECT_TRUE(std::isnan(latest[1].calibration_s));
-  EXPECT_EQ(store->history("A")[0].model_json, record("A", 0.0536).model_json);
-  // The summary columns are there for SQL users.
-  EXPECT_EQ(server_->psql("store_basics", "SELECT k_hz_per_c FROM calibrations WHERE unit_id = 'A' AND version = 2"),
-            "0.0537\n");
+  store->add(test::ok_record("A", 0.0536));
+  CalibrationRecord r = test::ok_record("A", 0.0537);
+  r.stability_after = 0.97;
+  r.stability_tau_s = 10;
+  EXPECT_EQ(store->add(r), 2);
+  EXPECT_EQ(server().psql("store_basics", "SELECT k_hz_per_c, bias_stability_after, stability_tau_s, points FROM "
+                                          "calibrations WHERE unit_id = 'A' AND version = 2"),
+            "0.0537|0.97|10|0\n");
 }
 
 TEST_F(Postgres, AnUnreachableServerIsOneLineNamingTheUrl) {
@@ -78,16 +52,16 @@ TEST_F(Postgres, AnUnreachableServerIsOneLineNamingTheUrl) {
 // Six stations start at once on a database without the schema: all open
 // it, the schema is made once.
 TEST_F(Postgres, SchemaCreationRacedBySixStations) {
-  const std::string url = server_->create_database("schema_race");
+  const std::string url = server().create_database("schema_race");
   std::string cmd;
   for (int i = 0; i < 6; ++i)
-    cmd += "'" RESOTHERM_EXE "' db --db '" + url + "' units --json > /dev/null 2>>'" + server_->socket_dir() +
+    cmd += "'" RESOTHERM_EXE "' db --db '" + url + "' units --json > /dev/null 2>>'" + server().socket_dir() +
            "/race.err' & ";
   cmd += "\nfail=0; for j in 1 2 3 4 5 6; do wait -n || fail=1; done; exit $fail\n";
-  const std::string script = server_->socket_dir() + "/race.sh";
+  const std::string script = server().socket_dir() + "/race.sh";
   test::write_file(script, cmd);
-  EXPECT_EQ(std::system(("bash '" + script + "'").c_str()), 0) << test::read_file(server_->socket_dir() + "/race.err");
-  EXPECT_EQ(server_->psql("schema_race", "SELECT count(*) FROM schema_version"), "1\n");
+  EXPECT_EQ(std::system(("bash '" + script + "'").c_str()), 0) << test::read_file(server().socket_dir() + "/race.err");
+  EXPECT_EQ(server().psql("schema_race", "SELECT count(*) FROM schema_version"), "1\n");
 }
 
 // Two stations, two `batch` processes, one database not yet created: every
@@ -104,7 +78,7 @@ TEST_F(Postgres, TwoBatchProcessesWriteOneDatabaseAtOnce) {
     const std::string name = "U" + std::string(i < 10 ? "00" : "0") + std::to_string(i) + ".csv";
     std::filesystem::rename(dir / "lot" / name, dir / (i % 2 ? "a" : "b") / name);
   }
-  const std::string url = server_->create_database("two_stations");
+  const std::string url = server().create_database("two_stations");
   const std::string cmd =
       "'" RESOTHERM_EXE "' batch --input-dir '" + (dir / "a").string() + "' --db '" + url +
       "' --jobs 2 --bias-order 2 > '" + (dir / "a.out").string() + "' 2>&1 & a=$!; '" RESOTHERM_EXE
@@ -116,12 +90,12 @@ TEST_F(Postgres, TwoBatchProcessesWriteOneDatabaseAtOnce) {
       << test::read_file(dir / "a.out");
   EXPECT_NE(test::read_file(dir / "b.out").find("6 units: 6 calibrated, 0 failed"), std::string::npos)
       << test::read_file(dir / "b.out");
-  EXPECT_EQ(server_->psql("two_stations", "SELECT count(*), count(DISTINCT unit_id), max(version) FROM calibrations"),
+  EXPECT_EQ(server().psql("two_stations", "SELECT count(*), count(DISTINCT unit_id), max(version) FROM calibrations"),
             "12|12|1\n");
-  EXPECT_EQ(server_->psql("two_stations", "SELECT count(*) FROM calibrations WHERE status <> 'ok'"), "0\n");
-  EXPECT_EQ(server_->psql("two_stations", "SELECT count(*) FROM schema_version"), "1\n");
+  EXPECT_EQ(server().psql("two_stations", "SELECT count(*) FROM calibrations WHERE status <> 'ok'"), "0\n");
+  EXPECT_EQ(server().psql("two_stations", "SELECT count(*) FROM schema_version"), "1\n");
   // Two stations by name (host:pid).
-  EXPECT_EQ(server_->psql("two_stations", "SELECT count(DISTINCT station) FROM calibrations"), "2\n");
+  EXPECT_EQ(server().psql("two_stations", "SELECT count(DISTINCT station) FROM calibrations"), "2\n");
   // And read back through the command, as a station would.
   const auto units = test::run_resotherm("db --db '" + url + "' units --json");
   ASSERT_EQ(units.status, 0) << units.err;

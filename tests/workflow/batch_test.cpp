@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "resotherm/db/calibration_store.hpp"
+#include "resotherm/io/data_error.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/sim/scenario.hpp"
 #include "resotherm/sim/unit_spread.hpp"
@@ -110,6 +111,29 @@ TEST(Batch, UnitIdFromAColumn) {
   EXPECT_EQ(batch_unit_id((dir / "log.csv").string(), ""), "log");
   EXPECT_EQ(batch_unit_id((dir / "log.csv").string(), "serial"), "SN-0042");
   EXPECT_ANY_THROW(batch_unit_id((dir / "log.csv").string(), "nope"));
+}
+
+// The files calibrate accepts: a byte order mark, semicolons with decimal
+// commas, a quoted cell holding the delimiter, Excel's sep= line, tabs.
+TEST(Batch, UnitIdColumnIsReadAsCalibrateReadsTheLog) {
+  const auto dir = test::scratch_dir();
+  test::write_file(dir / "semi.csv", "\xEF\xBB\xBFtime_s;\"serial\";freq_hz\n0;\"SN;7, lot B\";3837,5\n1;x;3837,6\n");
+  EXPECT_EQ(batch_unit_id((dir / "semi.csv").string(), "serial"), "SN;7, lot B");
+  EXPECT_EQ(batch_unit_id((dir / "semi.csv").string(), "serial", ";"), "SN;7, lot B");
+  test::write_file(dir / "sep.csv", "sep=|\ntime_s|serial\n0|\"A|1\"\n");
+  EXPECT_EQ(batch_unit_id((dir / "sep.csv").string(), "serial"), "A|1");
+  test::write_file(dir / "tab.csv", "time_s\tserial\n0\tT-9\n");
+  EXPECT_EQ(batch_unit_id((dir / "tab.csv").string(), "serial"), "T-9");
+  // Column 2 of line 3 is empty: said with file, line and column.
+  test::write_file(dir / "empty.csv", "# log\ntime_s,serial\n0,\n");
+  try {
+    batch_unit_id((dir / "empty.csv").string(), "serial");
+    FAIL() << "an empty unit id was accepted";
+  } catch (const io::DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("empty.csv:3:"), std::string::npos) << e.what();
+  }
+  test::write_file(dir / "header.csv", "time_s,serial\n");
+  EXPECT_THROW(batch_unit_id((dir / "header.csv").string(), "serial"), io::DataError);
 }
 
 }  // namespace

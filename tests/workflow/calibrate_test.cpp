@@ -9,7 +9,9 @@
 #include "resotherm/io/file_digest.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/sim/scenario.hpp"
+#include "resotherm/workflow/compensate.hpp"
 #include "resotherm/workflow/simulation.hpp"
+#include "resotherm/workflow/stability.hpp"
 #include "support/cli.hpp"
 
 namespace {
@@ -62,3 +64,39 @@ TEST(Calibrate, ABadOrderIsADataErrorNamingTheFile) {
 }
 
 }  // namespace
+
+// The stability after compensation a calibration records is what the
+// commands give on the same log: compensate it with the model, then the
+// bias stability of the compensated column at τ = 10 s (GJB 2426A).
+TEST(Calibrate, StabilityAfterIsTheCompensatedLogsBiasStability) {
+  const auto dir = test::scratch_dir();
+  const std::string log = (dir / "chamber.csv").string();
+  workflow::write_simulation(*sim::find_scenario("paper-chamber"), 3, log);
+  workflow::CalibrateArgs request;
+  request.input = log;
+  const workflow::CalibrateRun run = workflow::run_calibration(request);
+  io::write_model((dir / "model.json").string(), run.model);
+  workflow::CompensateRequest comp;
+  comp.model_path = (dir / "model.json").string();
+  comp.input = log;
+  comp.out = (dir / "comp.csv").string();
+  workflow::compensate_file(comp);
+  const auto stability_of = [](const std::string& path, const std::string& column) {
+    workflow::RateSource source;
+    source.input = path;
+    source.column = column;
+    source.time_col = "time_s";
+    return workflow::assess_stability(source, 10.0).result.stability;
+  };
+  const double after = stability_of(comp.out, "rate_comp");
+  EXPECT_DOUBLE_EQ(run.stability_tau_s, 10.0);
+  EXPECT_NEAR(run.stability_after, after, 1e-9 * after);
+  // And it is the thermal bias removed: far below the raw log's.
+  EXPECT_LT(run.stability_after, stability_of(log, "rate_dph") / 10);
+
+  // A table of pre-averaged points has no time series: unknown.
+  test::write_file(dir / "points.csv", "chamber_temp_c,freq_hz,rate_dph\n0,3837,1\n20,3838,2\n40,3839,4\n");
+  request.input = (dir / "points.csv").string();
+  request.bias_order = 1;
+  EXPECT_TRUE(std::isnan(workflow::run_calibration(request).stability_after));
+}

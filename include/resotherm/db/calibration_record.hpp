@@ -22,6 +22,11 @@ struct CalibrationRecord {
   std::string input_sha256;        // empty when unknown
   double calibration_s = NAN;      // wall time of the calibration itself, s
   std::string model_json;          // the MODEL.json document; empty for a failed unit
+  // Bias stability (GJB 2426A: SD of τ-window means) of the calibration
+  // log's rate after its own model's compensation, the model's rate unit,
+  // and that τ; NAN when unknown (a points table, an imported model).
+  double stability_after = NAN;
+  double stability_tau_s = NAN;
 
   bool ok() const noexcept { return status == status_ok; }
 };

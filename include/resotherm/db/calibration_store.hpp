@@ -19,8 +19,9 @@
 
 namespace resotherm::db {
 
-// The schema this build writes; a database with a newer one is refused.
-inline constexpr int schema_version = 1;
+// The schema this build writes (2: the stability after compensation); a
+// database with a newer one is refused, an older one migrated.
+inline constexpr int schema_version = 2;
 
 // A database that cannot be opened, read or written: the URL (password
 // hidden) and the engine's message.

@@ -9,8 +9,9 @@
 namespace resotherm::db {
 
 // One entry per record: unit_id, version, status, error, k_hz_per_c, f0_hz,
-// bias_coefficients, rate_unit, stability_after (null: the database keeps
-// no stability run yet), date (the model's), recorded_at, station, input.
+// bias_coefficients, rate_unit, stability_after (the calibration log's bias
+// stability after compensation, rate_unit; null when unknown) and its
+// stability_tau_s, date (the model's), recorded_at, station, input.
 nlohmann::ordered_json units_json(const std::vector<CalibrationRecord>& records);
 // {"units", "calibrated", "failed", "z_threshold", "quantities": [{quantity, unit, count, median,
 //  robust_sd, min, min_unit_id, max, max_unit_id}], "outliers": [{unit_id, reason, quantity, value, robust_z}]}

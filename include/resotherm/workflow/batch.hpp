@@ -37,6 +37,7 @@ struct BatchUnit {
 struct BatchResult {
   std::vector<BatchUnit> units;   // in file-name order
   double wall_s = 0.0;
+  double calibrated_s = 0.0;      // when the last calibration ended; then wall_s − calibrated_s writing the rest
   std::size_t failed() const;
 };
 
@@ -44,14 +45,23 @@ struct BatchResult {
 // missing or holds none.
 std::vector<std::string> batch_inputs(const BatchArgs& args);
 
-// Called once per finished unit (from the worker that ran it, serialised).
+// Called once per finished unit, once it is stored (from one thread).
 using BatchProgress = std::function<void(const BatchUnit& unit, std::size_t done, std::size_t total)>;
 
 // Calibrates and stores every input. Writes go through `store` one at a
-// time (a store is one connection).
+// time (a store is one connection), from one writer thread that overlaps
+// them with the calibrations.
 BatchResult run_batch(const BatchArgs& args, db::CalibrationStore& store, const BatchProgress& progress = {});
 
-// The unit id of a log: its stem, or with `unit_id_col` the first cell of that column.
-std::string batch_unit_id(const std::string& path, const std::string& unit_id_col);
+// What batch prints: one line per unit (status, version, k, time, file or
+// error), and the lot's summary (counts, wall time, the database's share).
+std::string batch_unit_line(const BatchUnit& unit);
+std::string batch_summary(const BatchResult& result, int jobs, const std::string& redacted_url);
+
+// The unit id of a log: its stem, or with `unit_id_col` the first data
+// cell of that column, read as calibrate reads the log (io::CsvReader with
+// `delimiter`, a --delimiter text: "" detected). io::DataError naming
+// file:line:column when the column is absent or the cell empty.
+std::string batch_unit_id(const std::string& path, const std::string& unit_id_col, const std::string& delimiter = "");
 
 }  // namespace resotherm::workflow

@@ -1,6 +1,7 @@
 #pragma once
 // Calibrate a chamber log (or a table of pre-averaged points) into a model:
 // what `resotherm calibrate`, `demo` and `calibrate --report` run.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,11 @@ struct CalibrateRun {
   // one per rate column; empty when the round-1 plateau/points path ran.
   std::vector<calib::AxisCalibration> axes;
   std::vector<std::string> warnings;
+  // Bias stability (GJB 2426A) of the log's rate (the first axis) after the
+  // model's own compensation, the model's rate unit, at tau_s (10 s, design
+  // §5); NAN for a points table or a log too short for two windows.
+  double stability_after = NAN;
+  double stability_tau_s = NAN;
   bool series() const noexcept { return !axes.empty(); }
 };
 

@@ -17,9 +17,11 @@ struct FleetReportArgs {
   // Where the units' own reports are: FOLDER/<unit_id>/index.html (default:
   // inside out_dir). Linked from the table when present.
   std::string unit_reports;
-  std::vector<std::string> commands;  // that reproduce the report
+  std::vector<std::string> commands;  // that reproduce the report (default: `resotherm report --db URL --out DIR`)
+  std::string limits_path;            // JSON limits (db::read_limits) for the statistics, "" none
 };
 
-report::FleetReportSummary write_fleet_report(const FleetReportArgs& args);
+// Reads the database (and the limits file), writes out_dir/index.html.
+report::FleetReportSummary write_fleet_report(FleetReportArgs args);
 
 }  // namespace resotherm::workflow

@@ -80,4 +80,8 @@ const std::vector<LimitQuantity>& limit_quantities();
 
 ReportSummary write_report(const ReportRequest& request, const std::filesystem::path& out_dir);
 
+// `s` as one word of a POSIX shell command line: as it is when it holds
+// only safe characters, else in single quotes (for the reproducing commands).
+std::string shell_word(const std::string& s);
+
 }  // namespace resotherm::workflow
