@@ -4,9 +4,11 @@
 // failed unit, the outliers, and a model taken back out of the database.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "support/cli.hpp"
 
@@ -196,6 +198,32 @@ TEST_F(LotBatch, FleetReportDrawsTheLotAndLinksTheUnitsReports) {
   EXPECT_NE(html.find("U031"), std::string::npos);                     // the failed unit is listed
   EXPECT_NE(html.find("robust z"), std::string::npos);
   EXPECT_EQ(run_resotherm("report --db " + db() + " --model x.json --out '" + d.string() + "'").status, 2);
+}
+
+// --unit-id-col on a log as a spreadsheet saves it (semicolons, a quoted
+// serial holding the delimiter): the file calibrate accepts, batch accepts.
+TEST(BatchCommand, UnitIdColumnOfASemicolonLog) {
+  const auto d = scratch_dir();
+  ASSERT_EQ(run_resotherm("simulate --scenario paper-chamber --seed 2 --out '" + (d / "sim.csv").string() + "'").status, 0);
+  std::istringstream in(read_file(d / "sim.csv"));
+  std::string text, line;
+  for (bool header = true; std::getline(in, line); header = false) {
+    if (line.empty() || line[0] == '#') continue;
+    std::replace(line.begin(), line.end(), ',', ';');
+    text += (header ? "serial;" : "\"SN;0042\";") + line + "\n";
+  }
+  std::filesystem::create_directories(d / "lot");
+  write_file(d / "lot" / "station7.csv", text);
+  ASSERT_EQ(run_resotherm("calibrate --input '" + (d / "lot" / "station7.csv").string() + "' --out '" +
+                          (d / "m.json").string() + "'").status,
+            0);
+  const std::string db = "sqlite:'" + (d / "line.db").string() + "'";
+  const auto b = run_resotherm("batch --input-dir '" + (d / "lot").string() + "' --db " + db + " --unit-id-col serial");
+  ASSERT_EQ(b.status, 0) << b.out << b.err;
+  EXPECT_EQ(b.out.rfind("SN;0042  ok      v1", 0), 0u) << b.out;
+  const json units = json::parse(run_resotherm("db --db " + db + " units --json").out);
+  ASSERT_EQ(units.size(), 1u);
+  EXPECT_EQ(units[0]["unit_id"], "SN;0042");
 }
 
 TEST(BatchCommand, UsageAndBadDatabase) {
