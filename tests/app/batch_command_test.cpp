@@ -4,9 +4,11 @@
 // failed unit, the outliers, and a model taken back out of the database.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "support/cli.hpp"
 
@@ -64,11 +66,21 @@ TEST_F(LotBatch, EveryGoodUnitIsStoredWithKWithinTwoPerCentOfItsTruth) {
     worst = std::max(worst, rel);
     EXPECT_EQ(s["bias_coefficients"].size(), 3u);
     EXPECT_EQ(s["input_sha256"].get<std::string>().size(), 64u);
+    // The calibration log's bias stability after its own compensation, in
+    // the rate's unit at τ = 10 s (its value: tests/workflow/calibrate_test.cpp).
+    ASSERT_TRUE(s["stability_after"].is_number()) << id;
+    EXPECT_GT(s["stability_after"].get<double>(), 0.0) << id;
+    EXPECT_EQ(s["stability_tau_s"], 10.0);
+    EXPECT_EQ(s["rate_unit"], "°/h");
   }
+  const auto table = run_resotherm("db --db " + db() + " units");
+  EXPECT_NE(table.out.find("stability after"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find(" °/h (τ 10 s)"), std::string::npos) << table.out;
   std::cout << "[ lot     ] worst |k/k_true - 1| over 30 units: " << worst << "\n";
   // The broken log: failed, with its error naming the file.
   const json& broken = by_id["U031"];
   EXPECT_EQ(broken["status"], "failed");
+  EXPECT_TRUE(broken["stability_after"].is_null());
   ASSERT_TRUE(broken["error"].is_string());
   EXPECT_NE(broken["error"].get<std::string>().find("U031.csv"), std::string::npos) << broken["error"];
   EXPECT_TRUE(broken["k_hz_per_c"].is_null());
@@ -160,6 +172,7 @@ TEST_F(LotBatch, ExportAndImportRoundTrip) {
   const json units = json::parse(run_resotherm("db --db " + fresh + " units --json").out);
   ASSERT_EQ(units.size(), 2u);
   EXPECT_EQ(units[0]["unit_id"], "U013");  // from the model's provenance
+  EXPECT_TRUE(units[0]["stability_after"].is_null());  // a model file does not say it
   const auto m = run_resotherm("db --db " + fresh + " model --unit U013 --out -");
   EXPECT_EQ(m.out, read_file(d / "U013.json"));
 }
@@ -185,6 +198,32 @@ TEST_F(LotBatch, FleetReportDrawsTheLotAndLinksTheUnitsReports) {
   EXPECT_NE(html.find("U031"), std::string::npos);                     // the failed unit is listed
   EXPECT_NE(html.find("robust z"), std::string::npos);
   EXPECT_EQ(run_resotherm("report --db " + db() + " --model x.json --out '" + d.string() + "'").status, 2);
+}
+
+// --unit-id-col on a log as a spreadsheet saves it (semicolons, a quoted
+// serial holding the delimiter): the file calibrate accepts, batch accepts.
+TEST(BatchCommand, UnitIdColumnOfASemicolonLog) {
+  const auto d = scratch_dir();
+  ASSERT_EQ(run_resotherm("simulate --scenario paper-chamber --seed 2 --out '" + (d / "sim.csv").string() + "'").status, 0);
+  std::istringstream in(read_file(d / "sim.csv"));
+  std::string text, line;
+  for (bool header = true; std::getline(in, line); header = false) {
+    if (line.empty() || line[0] == '#') continue;
+    std::replace(line.begin(), line.end(), ',', ';');
+    text += (header ? "serial;" : "\"SN;0042\";") + line + "\n";
+  }
+  std::filesystem::create_directories(d / "lot");
+  write_file(d / "lot" / "station7.csv", text);
+  ASSERT_EQ(run_resotherm("calibrate --input '" + (d / "lot" / "station7.csv").string() + "' --out '" +
+                          (d / "m.json").string() + "'").status,
+            0);
+  const std::string db = "sqlite:'" + (d / "line.db").string() + "'";
+  const auto b = run_resotherm("batch --input-dir '" + (d / "lot").string() + "' --db " + db + " --unit-id-col serial");
+  ASSERT_EQ(b.status, 0) << b.out << b.err;
+  EXPECT_EQ(b.out.rfind("SN;0042  ok      v1", 0), 0u) << b.out;
+  const json units = json::parse(run_resotherm("db --db " + db + " units --json").out);
+  ASSERT_EQ(units.size(), 1u);
+  EXPECT_EQ(units[0]["unit_id"], "SN;0042");
 }
 
 TEST(BatchCommand, UsageAndBadDatabase) {
