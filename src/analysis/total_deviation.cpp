@@ -44,12 +44,13 @@ template <int R>
   else return 3 * XL - X[3 * L - q];
 }
 
-// Σ (m·z_i)² for i in [i0, i0 + m), where the four points i + t·m are in
+// Σ (m·z_i)² for i in [i0, i1), where the four points i + t·m are in
 // regimes R0..R3 throughout: m·z_i = third difference of F at lag m.
 template <int R0, int R1, int R2, int R3>
-[[gnu::always_inline]] inline long double segment_sum(const double* X, double XL, std::size_t m, std::size_t i0) {
+[[gnu::always_inline]] inline long double terms_sum(const double* X, double XL, std::size_t m, std::size_t i0,
+                                                    std::size_t i1) {
   const std::size_t L = 3 * m;
-  return detail::lane_sum(m, [=](std::size_t r) {
+  return detail::lane_sum(i1 - i0, [=](std::size_t r) {
     const std::size_t i = i0 + r;
     return (extension_sum<R3>(X, XL, L, i + 3 * m) - extension_sum<R0>(X, XL, L, i)) -
            3.0 * (extension_sum<R2>(X, XL, L, i + 2 * m) - extension_sum<R1>(X, XL, L, i + m));
@@ -63,8 +64,8 @@ template <int R0, int R1, int R2, int R3>
 // that holds the subsequence, c a nearby sample (g[k] − g[0] = Σ_{i<k} v_i −
 // k·c), and dv = v[0] − c; so X'(k) = Σ_{i<k} (v_i − v[0]) = g[k] − g[0] −
 // k·dv is O(1) each, and no serial sum runs per subsequence. F is not
-// stored: the 6m terms read X (L + 1 doubles, in L2 with g up to L ≈ 5·10^4)
-// in six segments of m, each with its four points in fixed regimes.
+// stored: the terms read X (L + 1 doubles, in L2 with g up to L ≈ 5·10^4)
+// in segments whose four points each stay in one reflection regime.
 // scratch: ≥ L + 1 doubles.
 RESOTHERM_SIMD_CLONES
 long double subsequence_sum(const double* g, double dv, std::size_t m, double* scratch) {
@@ -83,10 +84,21 @@ long double subsequence_sum(const double* g, double dv, std::size_t m, double* s
     X[k] = ((g[k] - g[0]) - kd * dv) - slope * (kd * (kd - 1.0) * 0.5);
   }
   const double XL = X[L];
-  // Segment s = i / m holds the points i + t·m in regimes (s + t) / 3.
-  return segment_sum<0, 0, 0, 1>(X, XL, m, 0) + segment_sum<0, 0, 1, 1>(X, XL, m, m) +
-         segment_sum<0, 1, 1, 1>(X, XL, m, 2 * m) + segment_sum<1, 1, 1, 2>(X, XL, m, 3 * m) +
-         segment_sum<1, 1, 2, 2>(X, XL, m, 4 * m) + segment_sum<1, 2, 2, 2>(X, XL, m, 5 * m);
+  // Half the terms: x# is even about 3m − ½ and about 6m − ½ and the kernel
+  // (+1, −2, +1 boxes) is symmetric, so z_j = z_{3m−j} for j ≤ 3m and
+  // z_j = z_{9m−j} for 3m ≤ j ≤ 6m (z_{3m} = z_{6m} = z_0). The sum is twice
+  // that over j < H and 3m < j < 3m + H, H = ⌊(3m−1)/2⌋ + 1, plus the
+  // midpoints 1.5m and 4.5m once when m is even. Segment s = i / m holds the
+  // points i + t·m in regimes (s + t) / 3; H > m, 3m + H ≤ 5m.
+  const std::size_t H = (3 * m - 1) / 2 + 1;
+  const long double half = terms_sum<0, 0, 0, 1>(X, XL, m, 0, m) + terms_sum<0, 0, 1, 1>(X, XL, m, m, H) +
+                           terms_sum<1, 1, 1, 2>(X, XL, m, 3 * m + 1, 4 * m) +
+                           terms_sum<1, 1, 2, 2>(X, XL, m, 4 * m, 3 * m + H);
+  long double mid = 0.0L;
+  if (m % 2 == 0)
+    mid = terms_sum<0, 0, 1, 1>(X, XL, m, 3 * m / 2, 3 * m / 2 + 1) +
+          terms_sum<1, 1, 2, 2>(X, XL, m, 9 * m / 2, 9 * m / 2 + 1);
+  return 2.0L * half + mid;
 }
 
 // Σ over the M subsequences of v (length ≥ M + 3m − 1), in fixed chunks
