@@ -97,7 +97,7 @@ FUZZ_BIN = $(BUILD)/fuzz
 # The command-line target links the whole library and app (but main.cpp):
 # objects compiled once each (make -j), then linked with the fuzzer runtime.
 FUZZ_OBJ_CXX = clang++ -std=c++20 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined \
-  -Iinclude -I$(FUZZ_BIN)/include -I/usr/include/eigen3 -DBOOST_ALL_NO_LIB
+  -Iinclude -I$(FUZZ_BIN)/include -I/usr/include/eigen3 -I/usr/include/postgresql -DBOOST_ALL_NO_LIB
 FUZZ_APP_SRC = $(wildcard src/*/*.cpp) $(filter-out apps/resotherm/main.cpp,$(wildcard apps/resotherm/*.cpp))
 FUZZ_APP_OBJ = $(patsubst %.cpp,$(FUZZ_BIN)/obj/%.o,$(FUZZ_APP_SRC))
 # Per-target libFuzzer flags: the CLI target silences the commands' stderr
@@ -130,11 +130,13 @@ $(FUZZ_BIN)/include/resotherm/version.hpp: cmake/version.hpp.in CMakeLists.txt
 
 $(FUZZ_BIN)/obj/%.o: %.cpp $(FUZZ_BIN)/include/resotherm/version.hpp
 	@mkdir -p $(@D)
-	$(FUZZ_OBJ_CXX) -MMD -MP -c $< -o $@
+	$(FUZZ_OBJ_CXX) $(FUZZ_OBJ_EXTRA) -MMD -MP -c $< -o $@
+# SOCI's shared libraries do not export the typeinfo UBSan's vptr check needs.
+$(FUZZ_BIN)/obj/src/db/soci_store.o: FUZZ_OBJ_EXTRA = -fno-sanitize=vptr
 -include $(FUZZ_APP_OBJ:.o=.d)
 
 $(FUZZ_BIN)/cli_options_fuzz: fuzz/cli_options_fuzz.cpp $(FUZZ_APP_OBJ)
-	$(FUZZ_LINK) $^ -lfftw3 -lfmt -lcrypto -lpthread -o $@
+	$(FUZZ_LINK) $^ -lsoci_sqlite3 -lsoci_postgresql -lsoci_core -lfftw3 -lfmt -lcrypto -lpthread -o $@
 
 fuzz: deps-fuzz
 	$(MAKE) -j $(JOBS) fuzz-build
@@ -142,14 +144,15 @@ fuzz: deps-fuzz
 	  mkdir -p $(FUZZ_BIN)/corpus/$$t; \
 	  echo "== $$t for $(FUZZ_SECONDS) s"; \
 	  flags='$(FUZZ_FLAGS_cli_options_fuzz)'; [ $$t = cli_options_fuzz ] || flags=-max_len=4096; \
-	  (cd $(FUZZ_BIN) && ./$$t -max_total_time=$(FUZZ_SECONDS) $$flags -print_final_stats=1 \
+	  (cd $(FUZZ_BIN) && ./$$t -max_total_time=$(FUZZ_SECONDS) $$flags $(FUZZ_EXTRA) -print_final_stats=1 \
 	    -artifact_prefix=$(CURDIR)/$(FUZZ_BIN)/ \
 	    $(CURDIR)/$(FUZZ_BIN)/corpus/$$t $(CURDIR)/fuzz/corpus/$$t) || exit 1; \
 	done
 
-# CI: every target for 30 s (about 2 minutes with the build).
+# CI: every target for 30 s from a fixed seed (a run that fails in CI fails
+# the same way by hand); about 9 minutes with the build on 2 idle cores.
 fuzz-ci:
-	$(MAKE) fuzz FUZZ_SECONDS=30
+	$(MAKE) fuzz FUZZ_SECONDS=30 FUZZ_EXTRA=-seed=1
 
 # The test suite under AddressSanitizer and UndefinedBehaviorSanitizer (in
 # CI: .ci/run). -O1 keeps the instrumented tests fast; UB stops the test
