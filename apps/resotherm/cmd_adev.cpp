@@ -2,6 +2,7 @@
 #include <fmt/core.h>
 
 #include "command.hpp"
+#include "finite_option.hpp"
 #include "rate_options.hpp"
 #include "resotherm/workflow/allan_analysis.hpp"
 
@@ -9,28 +10,12 @@ namespace resotherm::app {
 namespace {
 
 struct AdevArgs {
-  workflow::AllanRequest request;  // --input, --col, --time-col | --rate-hz, --unit, --taus, --confidence
-  std::string stat = "oadev";
-  std::string kind = "rate";
-  std::string missing = "error";
+  workflow::AllanRequest request;  // every option but these two
   bool timings = false;
   bool json = false;
 };
 
-constexpr const char* stat_list =
-    "oadev, adev, mdev, tdev, hdev, ohdev, pdev, mtie, tierms, totdev, mtotdev, ttotdev, htotdev, theo1 or gradev";
-
-analysis::Statistic parse_stat(const std::string& s) {
-  using analysis::Statistic;
-  for (Statistic st : {Statistic::adev, Statistic::oadev, Statistic::mdev, Statistic::hdev, Statistic::tdev,
-                       Statistic::ohdev, Statistic::pdev, Statistic::mtie, Statistic::tierms, Statistic::totdev,
-                       Statistic::mtotdev, Statistic::ttotdev, Statistic::htotdev, Statistic::theo1, Statistic::gradev})
-    if (analysis::name(st) == s) return st;
-  throw UsageError(std::string("--stat must be ") + stat_list + ", not '" + s + "'");
-}
-
-int run_adev(AdevArgs a) {
-  a.request.stat = parse_stat(a.stat);
+int run_adev(const AdevArgs& a) {
   // hdev meant the overlapping Hadamard deviation before issue 13; it is now
   // Stable32's and allantools' (non-overlapping) one. Said on stderr, so that
   // a script's output is untouched and its user still learns of it.
@@ -38,29 +23,10 @@ int run_adev(AdevArgs a) {
     fmt::print(stderr,
                "resotherm adev: note: hdev is the non-overlapping Hadamard deviation (as in Stable32 and "
                "allantools); the overlapping one, which hdev was before, is --stat ohdev\n");
-  if (a.kind == "rate") a.request.kind = workflow::InputKind::rate;
-  else if (a.kind == "angle") a.request.kind = workflow::InputKind::angle;
-  else throw UsageError("--kind must be rate or angle, not '" + a.kind + "'");
-  if (a.missing != "error" && a.missing != "skip") throw UsageError("--missing must be error or skip, not '" + a.missing + "'");
-  a.request.source.skip_missing = a.missing == "skip";
-  if (!(a.request.confidence > 0 && a.request.confidence < 1)) throw UsageError("--confidence must be in (0, 1)");
-  try {
-    analysis::parse_tau_spec(a.request.taus);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--taus: ") + e.what());
-  }
   const auto r = with_rate_source_advice([&] { return workflow::analyse_allan(a.request); });
-  if (a.timings) {
-    const auto& t = r.timings;
-    fmt::print(stderr,
-               "resotherm adev: read {:.3f} s, compute {:.3f} s (wall; centring {:.3f}, deviations {:.3f}, "
-               "noise id {:.3f}, edf + intervals + noise parameters {:.3f})\n",
-               t.read_s, t.compute_s, t.centre_s, t.deviation_s, t.noise_s, t.intervals_s);
-  }
-  if (a.json)  // (the text has the note in it)
-    for (const auto& t : r.rounded_taus)
-      fmt::print(stderr, "resotherm adev: note: tau {:g} s is off the sample grid: rounded to tau {:g} s\n", t.asked_s,
-                 t.used_s);
+  if (a.timings) fmt::print(stderr, "resotherm adev: {}\n", workflow::allan_timings_text(r.timings));
+  if (a.json)  // (the text has the notes in it)
+    for (const auto& note : workflow::allan_notes(r)) fmt::print(stderr, "resotherm adev: note: {}\n", note);
   fmt::print("{}", a.json ? workflow::allan_json(r) : workflow::allan_text(r));
   return exit_ok;
 }
@@ -84,28 +50,31 @@ void add_adev_command(CLI::App& app, Runner& run) {
       "of freedom (Greenhall & Riley) and a chi-squared confidence interval; oadev/adev curves also the\n"
       "IEEE Std 952 noise parameters (Q, N, B, K, R) with the tau range each was read from.");
   add_rate_source_options(*sub, args->request.source);
-  sub->add_option("--taus", args->request.taus,
+  add_taus_option(*sub, args->request.taus,
                   "octave (m = 1,2,4,…), decade (1,2,4,10,…), dense[:N] (N per decade, 10), all (every m), "
-                  "or a list of tau in s: 1,10,100 (a tau off the sample grid is rounded to the nearest m, with a note; all: O(N log^2 N) for oadev/ohdev/tierms, O(N log N) for adev/hdev, O(N^2) for mdev/tdev/pdev/mtie)")
-      ->capture_default_str();
+                  "or a list of tau in s: 1,10,100 (a tau off the sample grid is rounded to the nearest m, with a note; all: O(N log^2 N) for oadev/ohdev/tierms, O(N log N) for adev/hdev, O(N^2) for mdev/tdev/pdev/mtie)");
   sub->add_flag("--timings", args->timings, "print the read and compute times (wall) on stderr");
-  sub->add_option("--stat", args->stat,
-                  "oadev | adev | mdev | tdev | hdev (non-overlapping) | ohdev (overlapping) | pdev | mtie | tierms | "
-                  "totdev | mtotdev | ttotdev | htotdev | theo1 (theo1: tau = 0.75 m tau0) | gradev (gap-resistant "
-                  "oadev: the one statistic for a record with missing samples, see --missing)")
-      ->capture_default_str();
-  sub->add_option("--missing", args->missing,
-                  "error: an empty or NaN cell in the column is an error (file:line:column), as is a gap in the time "
-                  "column; skip: both are missing samples (a time step of k tau0, k >= 2 within 1 % of tau0, the "
-                  "median step, is k - 1 of them) and only --stat gradev takes the record")
-      ->capture_default_str();
-  sub->add_option("--kind", args->kind,
-                  "rate: the column is the rate (fractional frequency, deg/h, ...); angle: its integral, the phase "
-                  "(integrated gyro output, delta-angle sums)")
-      ->capture_default_str();
+  using analysis::Statistic;
+  add_choice_option(*sub, "--stat", args->request.stat,
+                    statistic_choices({Statistic::oadev, Statistic::adev, Statistic::mdev, Statistic::tdev,
+                                       Statistic::hdev, Statistic::ohdev, Statistic::pdev, Statistic::mtie,
+                                       Statistic::tierms, Statistic::totdev, Statistic::mtotdev, Statistic::ttotdev,
+                                       Statistic::htotdev, Statistic::theo1, Statistic::gradev}),
+                    "oadev | adev | mdev | tdev | hdev (non-overlapping) | ohdev (overlapping) | pdev | mtie | tierms | "
+                    "totdev | mtotdev | ttotdev | htotdev | theo1 (theo1: tau = 0.75 m tau0) | gradev (gap-resistant "
+                    "oadev: the one statistic for a record with missing samples, see --missing)");
+  add_choice_option(*sub, "--missing", args->request.source.skip_missing, Choices<bool>{{"error", false}, {"skip", true}},
+                    "error: an empty or NaN cell in the column is an error (file:line:column), as is a gap in the time "
+                    "column; skip: both are missing samples (a time step of k tau0, k >= 2 within 1 % of tau0, the "
+                    "median step, is k - 1 of them) and only --stat gradev takes the record");
+  add_choice_option(*sub, "--kind", args->request.kind,
+                    Choices<workflow::InputKind>{{"rate", workflow::InputKind::rate}, {"angle", workflow::InputKind::angle}},
+                    "rate: the column is the rate (fractional frequency, deg/h, ...); angle: its integral, the phase "
+                    "(integrated gyro output, delta-angle sums)");
   sub->add_option("--confidence", args->request.confidence,
                   "confidence of the chi-squared interval ci_low..ci_high (default erf(1/sqrt 2), ±1 sigma: what Stable32's 0.683 is)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(open_unit_interval);
   sub->add_flag("--json", args->json,
                 "JSON on stdout (keys tau_s, adev, m, n_terms, stat, units, alpha, edf, ci_low, ci_high, "
                 "noise_parameters, ...)");

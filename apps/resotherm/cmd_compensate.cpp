@@ -4,29 +4,12 @@
 
 #include <memory>
 
+#include "choice_option.hpp"
 #include "command.hpp"
 #include "delimiter_option.hpp"
-#include "resotherm/io/csv_reader.hpp"
-#include "resotherm/io/output_file.hpp"
 #include "resotherm/workflow/compensate.hpp"
 
 namespace resotherm::app {
-
-namespace {
-
-int run_compensate(const workflow::CompensateRequest& a) {
-  if (const char* why = io::column_name_problem(a.out_col)) throw UsageError("--out-col: " + std::string(why));
-  io::check_output_not_input(a.out, {a.model_path, a.input});
-  const workflow::CompensateSummary s = workflow::compensate_file(a);
-  fmt::print(stderr,
-             "resotherm compensate: {} samples, {} out of the calibrated range {:.6f} .. {:.6f} Hz ({:.3g} %), "
-             "compensated anyway\n",
-             s.samples, s.out_of_range, s.freq_min_hz, s.freq_max_hz,
-             100.0 * static_cast<double>(s.out_of_range) / static_cast<double>(s.samples));
-  return exit_ok;
-}
-
-}  // namespace
 
 void add_compensate_command(CLI::App& app, Runner& run) {
   auto* sub = app.add_subcommand(
@@ -50,13 +33,17 @@ void add_compensate_command(CLI::App& app, Runner& run) {
   sub->add_option("--out-of-range", a->out_of_range,
                   "Outside the calibrated range: extrapolate (counted), clamp (hold the end), fail")
       ->capture_default_str();
-  auto time_unit = std::make_shared<std::string>("s");
-  sub->add_option("--time-unit", *time_unit, "Unit of the time column: s, ms, us")->capture_default_str()
-      ->check(CLI::IsMember({"s", "ms", "us"}));
+  add_choice_option(*sub, "--time-unit", a->time_scale_to_s, Choices<double>{{"s", 1.0}, {"ms", 1e-3}, {"us", 1e-6}},
+                    "Unit of the time column");
   add_delimiter_option(*sub, a->delimiter, "Input");
   sub->footer("Example:\n  resotherm compensate --model model.json --input run.csv --out run_comp.csv");
-  sub->parse_complete_callback([a, time_unit] { a->time_scale_to_s = *time_unit == "ms" ? 1e-3 : *time_unit == "us" ? 1e-6 : 1.0; });
-  sub->callback([&run, a] { run = [a] { return run_compensate(*a); }; });
+  sub->callback([&run, a] {
+    run = [a] {
+      const workflow::CompensateSummary s = workflow::compensate_file(*a);
+      fmt::print(stderr, "resotherm compensate: {}\n", workflow::compensate_summary_text(s));
+      return exit_ok;
+    };
+  });
 }
 
 }  // namespace resotherm::app

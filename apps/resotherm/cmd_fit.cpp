@@ -3,7 +3,6 @@
 // powers / original units, intercept first.
 #include <fmt/core.h>
 
-#include <charconv>
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,8 +14,6 @@
 namespace resotherm::app {
 namespace {
 
-constexpr int max_fit_order = 20;
-
 struct FitArgs {
   workflow::FitRequest request;
   std::string order_text = "1";  // N or "auto"
@@ -25,29 +22,7 @@ struct FitArgs {
 
 int run_fit(FitArgs args) {
   workflow::FitRequest& a = args.request;
-  if (a.x.empty()) throw UsageError("fit: --x needs at least one column");
-  for (const auto& name : a.x)
-    if (name == a.y) throw UsageError("fit: column '" + a.y + "' is both --y and --x");
-  const bool polynomial = a.x.size() == 1;
-  if (args.order_text == "auto") {
-    a.auto_order = true;
-    if (!polynomial) throw UsageError("fit: --order auto needs a single --x column");
-    if (a.no_intercept) throw UsageError("fit: --order auto fits with an intercept; drop --no-intercept");
-  } else {
-    const char* first = args.order_text.data();
-    const char* last = first + args.order_text.size();
-    const auto [end, ec] = std::from_chars(first, last, a.order);
-    if (ec != std::errc() || end != last) throw UsageError("fit: --order must be a whole number or 'auto', not '" + args.order_text + "'");
-    if (!polynomial && a.order != 1)
-      throw UsageError("fit: several --x columns give a linear fit; --order applies to one x");
-    if (a.order < (a.no_intercept ? 1 : 0))
-      throw UsageError("fit: --order must be at least " + std::string(a.no_intercept ? "1 with --no-intercept" : "0"));
-    // Checked before any work: a huge order would size the design matrix
-    // first (issue 11). NIST's hardest polynomial (Filip) is order 10.
-    if (a.order > max_fit_order)
-      throw UsageError("fit: --order must be at most " + std::to_string(max_fit_order) + ", not " + args.order_text);
-  }
-
+  workflow::set_fit_order(a, args.order_text);
   const workflow::FitReport report = workflow::fit_columns(a);
   fmt::print("{}", args.json ? workflow::fit_json(report) : workflow::fit_text(report));
   return exit_ok;

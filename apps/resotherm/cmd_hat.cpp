@@ -11,7 +11,6 @@ namespace {
 struct HatArgs {
   workflow::HatRequest request;
   std::string cols;
-  std::string stat = "oadev";
   bool json = false;
 };
 
@@ -23,19 +22,6 @@ int run_hat(HatArgs a) {
     a.request.columns[k] = a.cols.substr(start, k < 2 ? comma - start : std::string::npos);
     if (a.request.columns[k].empty()) throw UsageError("--cols: an empty column name");
     start = comma + 1;
-  }
-  bool known = false;
-  for (auto s : {analysis::Statistic::adev, analysis::Statistic::oadev, analysis::Statistic::mdev,
-                 analysis::Statistic::hdev, analysis::Statistic::ohdev, analysis::Statistic::pdev})
-    if (analysis::name(s) == a.stat) {
-      a.request.stat = s;
-      known = true;
-    }
-  if (!known) throw UsageError("--stat must be oadev, adev, mdev, hdev, ohdev or pdev, not '" + a.stat + "'");
-  try {
-    analysis::parse_tau_spec(a.request.taus);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--taus: ") + e.what());
   }
   const auto h = with_rate_source_advice([&] { return workflow::analyse_hat(a.request); });
   fmt::print("{}", a.json ? workflow::hat_json(h) : workflow::hat_text(h));
@@ -54,9 +40,12 @@ void add_hat_command(CLI::App& app, Runner& run) {
       "others can get a negative variance estimate: shown as such ('neg', null deviation in JSON).");
   add_rate_source_options(*sub, args->request.source);
   sub->add_option("--cols", args->cols, "the three difference columns a-b,b-c,c-a")->required();
-  sub->add_option("--taus", args->request.taus, "as for adev: octave, decade, dense[:N], all, or a list of tau in s")
-      ->capture_default_str();
-  sub->add_option("--stat", args->stat, "oadev | adev | mdev | hdev | ohdev | pdev")->capture_default_str();
+  add_taus_option(*sub, args->request.taus, "as for adev: octave, decade, dense[:N], all, or a list of tau in s");
+  using analysis::Statistic;
+  add_choice_option(*sub, "--stat", args->request.stat,
+                    statistic_choices({Statistic::oadev, Statistic::adev, Statistic::mdev, Statistic::hdev,
+                                       Statistic::ohdev, Statistic::pdev}),
+                    "the variance of each pair (a deviation, not a time-interval error)");
   sub->add_flag("--json", args->json,
                 "JSON on stdout (keys tau_s, m, units_deviation {a,b,c}, units_variance, pairs, negative_variances)");
   sub->footer("Example:\n  resotherm hat --input table.csv --cols g1_g2,g2_g3,g3_g1 --rate-hz 100 --unit dph --taus decade");

@@ -84,12 +84,7 @@ void add_report_command(CLI::App& app, Runner& run) {
       req->commands = {cmd};
       req->progress = progress_reporter();
       const auto summary = workflow::write_report(*req, *out_dir);
-      fmt::print("report: {} ({} figures", summary.index.string(), summary.figures);
-      if (summary.run_samples)
-        fmt::print("; run of {} samples, bias stability at τ = {:g} s: {:.4g} → {:.4g} {}", summary.run_samples,
-                   summary.tau_s, summary.stability_before, summary.stability_after, summary.rate_unit);
-      fmt::print(")\n");
-      for (const auto& v : summary.verdicts) fmt::print("limits: {}\n", v);
+      fmt::print("{}", workflow::report_summary_text(summary));
       return exit_ok;
     };
   });

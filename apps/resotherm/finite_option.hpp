@@ -22,4 +22,13 @@ inline CLI::Validator finite_number(bool allow_zero) {
 inline const CLI::Validator finite_positive = finite_number(false);
 inline const CLI::Validator finite_non_negative = finite_number(true);
 
+// A probability such as a confidence level: 0 < p < 1.
+inline const CLI::Validator open_unit_interval(
+    [](std::string& text) -> std::string {
+      double v = 0.0;
+      if (CLI::detail::lexical_cast(text, v) && v > 0 && v < 1) return {};
+      return "must be in (0, 1), not '" + text + "'";
+    },
+    "(0, 1)");
+
 }  // namespace resotherm::app

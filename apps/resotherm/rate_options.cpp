@@ -1,6 +1,9 @@
 #include "rate_options.hpp"
 
+#include <stdexcept>
+
 #include "delimiter_option.hpp"
+#include "resotherm/analysis/tau_grid.hpp"
 
 namespace resotherm::app {
 
@@ -14,6 +17,25 @@ void add_rate_source_options(CLI::App& sub, workflow::RateSource& source) {
   sub.add_option("--unit", source.unit,
                  "unit of the column, e.g. dph (°/h: noise parameters also in °/√h, °/h/√h); default: the column "
                  "name's suffix when it is one of dph, dps, radps, mdps");
+}
+
+Choices<analysis::Statistic> statistic_choices(std::initializer_list<analysis::Statistic> stats) {
+  Choices<analysis::Statistic> out;
+  for (auto s : stats) out.emplace_back(std::string(analysis::name(s)), s);
+  return out;
+}
+
+CLI::Option* add_taus_option(CLI::App& sub, std::string& taus, const std::string& help) {
+  auto grammar = [](const std::string& text) -> std::string {
+    try {
+      analysis::parse_tau_spec(text);
+      return {};
+    } catch (const std::invalid_argument& e) {
+      const std::string why = e.what();  // "taus: ...": CLI11 names the option itself
+      return why.rfind("taus: ", 0) == 0 ? why.substr(6) : why;
+    }
+  };
+  return sub.add_option("--taus", taus, help)->check(CLI::Validator(grammar, "TAUS"))->capture_default_str();
 }
 
 }  // namespace resotherm::app

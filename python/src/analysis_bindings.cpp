@@ -271,7 +271,7 @@ py::dict deviation_analysis(const InArray& data, double rate_hz, const std::stri
   try {
     spec = analysis::parse_tau_spec(taus);
   } catch (const std::invalid_argument& e) {
-    throw workflow::RequestError(std::string("taus: ") + e.what());
+    throw workflow::RequestError(e.what());  // "taus: ..."
   }
   Samples s = samples(data, rate_hz, is_phase(data_type), label);
   a.record.path = label;

@@ -287,7 +287,7 @@ AllanAnalysis analyse_allan(const AllanRequest& request) {
   try {
     spec = analysis::parse_tau_spec(request.taus);
   } catch (const std::invalid_argument& e) {
-    throw RequestError(std::string("taus: ") + e.what());
+    throw RequestError(e.what());  // "taus: ..."
   }
   const auto t_read = std::chrono::steady_clock::now();
   a.record = read_rate_record(request.source);
@@ -417,11 +417,24 @@ std::string allan_text(const AllanAnalysis& a) {
                      : analysis::variance_kind(st).d == 0 ? "no edf for " + sname + ": nan"
                                                           : std::string("edf by Greenhall & Riley 2003"));
   if (st == analysis::Statistic::theo1) out += "theo1: tau = 0.75 m tau0 (m even, >= 10)\n";
-  for (const auto& t : a.rounded_taus)
-    out += fmt::format("note: tau {:g} s is off the sample grid: rounded to the nearest m, tau {:g} s\n", t.asked_s,
-                       t.used_s);
+  for (const auto& note : allan_notes(a)) out += "note: " + note + "\n";
   out += noise_parameter_text(unc, a.request.kind == InputKind::angle ? a.rate_unit : a.record.unit);
   return out;
+}
+
+std::vector<std::string> allan_notes(const AllanAnalysis& a) {
+  std::vector<std::string> notes;
+  for (const auto& t : a.rounded_taus)
+    notes.push_back(fmt::format("tau {:g} s is off the sample grid: rounded to the nearest m, tau {:g} s", t.asked_s,
+                                t.used_s));
+  return notes;
+}
+
+std::string allan_timings_text(const AllanTimings& t) {
+  return fmt::format(
+      "read {:.3f} s, compute {:.3f} s (wall; centring {:.3f}, deviations {:.3f}, noise id {:.3f}, edf + intervals + "
+      "noise parameters {:.3f})",
+      t.read_s, t.compute_s, t.centre_s, t.deviation_s, t.noise_s, t.intervals_s);
 }
 
 }  // namespace resotherm::workflow

@@ -527,4 +527,10 @@ std::string calibration_summary(const CalibrateRun& run) {
   return s;
 }
 
+std::vector<std::string> calibration_warnings(const CalibrateRun& run) {
+  if (run.series()) return run.warnings;
+  if (!run.plateaus.warning.empty()) return {run.plateaus.warning};
+  return {};
+}
+
 }  // namespace resotherm::workflow

@@ -1,5 +1,7 @@
 #include "resotherm/workflow/compensate.hpp"
 
+#include <fmt/core.h>
+
 #include <cmath>
 
 #include "resotherm/core/compensator.hpp"
@@ -16,6 +18,8 @@
 namespace resotherm::workflow {
 
 CompensateSummary compensate_file(const CompensateRequest& a) {
+  if (const char* why = io::column_name_problem(a.out_col)) throw RequestError("--out-col: " + std::string(why));
+  io::check_output_not_input(a.out, {a.model_path, a.input});
   const model::GyroModel model = io::read_model(a.model_path);
   core::OutOfRangePolicy policy = core::OutOfRangePolicy::extrapolate;
   if (a.out_of_range == "clamp") policy = core::OutOfRangePolicy::clamp;
@@ -94,6 +98,12 @@ CompensateSummary compensate_file(const CompensateRequest& a) {
   out.commit();
   return {axes.front().comp.samples(), axes.front().comp.out_of_range(), model.axis().range.freq_min_hz,
           model.axis().range.freq_max_hz};
+}
+
+std::string compensate_summary_text(const CompensateSummary& s) {
+  return fmt::format("{} samples, {} out of the calibrated range {:.6f} .. {:.6f} Hz ({:.3g} %), compensated anyway",
+                     s.samples, s.out_of_range, s.freq_min_hz, s.freq_max_hz,
+                     100.0 * static_cast<double>(s.out_of_range) / static_cast<double>(s.samples));
 }
 
 }  // namespace resotherm::workflow

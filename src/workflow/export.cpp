@@ -14,6 +14,7 @@
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/io/output_file.hpp"
 #include "resotherm/version.hpp"
+#include "resotherm/workflow/request_error.hpp"
 
 namespace resotherm::workflow {
 
@@ -71,6 +72,9 @@ firmware::ExportModel to_export_model(const model::GyroModel& model, std::size_t
 }
 
 ExportSummary export_model_files(const ExportRequest& a) {
+  if (a.format == "px4-params" && a.instance > 3) throw RequestError("--instance: PX4 has TC_G0 .. TC_G3");
+  if (a.format == "ardupilot-params" && (a.instance == 0 || a.instance > 3))
+    throw RequestError("--instance: ArduPilot has INS_TCAL1 .. INS_TCAL3");
   const model::GyroModel doc = io::read_model(a.model_path);
   const std::string gen = std::string("resotherm ") + resotherm::version;
   std::vector<std::pair<std::string, std::string>> files;

@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cmath>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/json_text.hpp"
 #include "resotherm/io/number_text.hpp"
+#include "resotherm/workflow/request_error.hpp"
 
 namespace resotherm::workflow {
 
@@ -105,6 +107,29 @@ std::string table_text(const FitRequest& a, bool polynomial, const fit::FitResul
 }
 
 }  // namespace
+
+void set_fit_order(FitRequest& a, const std::string& order_text) {
+  if (a.x.empty()) throw RequestError("fit: --x needs at least one column");
+  for (const auto& name : a.x)
+    if (name == a.y) throw RequestError("fit: column '" + a.y + "' is both --y and --x");
+  const bool polynomial = a.x.size() == 1;
+  if (order_text == "auto") {
+    a.auto_order = true;
+    if (!polynomial) throw RequestError("fit: --order auto needs a single --x column");
+    if (a.no_intercept) throw RequestError("fit: --order auto fits with an intercept; drop --no-intercept");
+    return;
+  }
+  const char* last = order_text.data() + order_text.size();
+  const auto [end, ec] = std::from_chars(order_text.data(), last, a.order);
+  if (ec != std::errc() || end != last)
+    throw RequestError("fit: --order must be a whole number or 'auto', not '" + order_text + "'");
+  if (!polynomial && a.order != 1)
+    throw RequestError("fit: several --x columns give a linear fit; --order applies to one x");
+  if (a.order < (a.no_intercept ? 1 : 0))
+    throw RequestError("fit: --order must be at least " + std::string(a.no_intercept ? "1 with --no-intercept" : "0"));
+  if (a.order > max_fit_order)
+    throw RequestError("fit: --order must be at most " + std::to_string(max_fit_order) + ", not " + order_text);
+}
 
 FitReport fit_columns(const FitRequest& request) {
   FitReport rep;

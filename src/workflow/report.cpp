@@ -1011,4 +1011,31 @@ std::string shell_word(const std::string& s) {
   return out + "'";
 }
 
+ReportRequest calibration_report_request(const CalibrateRun& run, const std::string& model_out,
+                                         const std::string& report_dir) {
+  const CalibrateArgs& a = run.args;
+  ReportRequest req;
+  req.model = run.model;
+  req.model_path = model_out == "-" ? "" : model_out;
+  if (!run.points_table && !run.series() && std::filesystem::is_regular_file(a.input)) req.chamber_path = a.input;
+  req.delimiter = a.delimiter;
+  req.columns.time = a.time_col;
+  req.columns.freq = a.freq_col;
+  req.columns.rate = a.rate_col;
+  req.columns.chamber_temp = a.temp_col;
+  req.title = "resotherm calibration report";
+  req.commands = {"resotherm calibrate --input " + a.input + " --out " + model_out + " --report " + report_dir};
+  return req;
+}
+
+std::string report_summary_text(const ReportSummary& s) {
+  std::string out = fmt::format("report: {} ({} figures", s.index.string(), s.figures);
+  if (s.run_samples)
+    out += fmt::format("; run of {} samples, bias stability at τ = {:g} s: {:.4g} → {:.4g} {}", s.run_samples, s.tau_s,
+                       s.stability_before, s.stability_after, s.rate_unit);
+  out += ")\n";
+  for (const auto& v : s.verdicts) out += "limits: " + v + "\n";
+  return out;
+}
+
 }  // namespace resotherm::workflow

@@ -1,5 +1,7 @@
 #include "resotherm/workflow/simulation.hpp"
 
+#include <fmt/core.h>
+
 #include <cmath>
 
 #include "resotherm/workflow/request_error.hpp"
@@ -9,6 +11,7 @@
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/io/output_file.hpp"
 #include "resotherm/sim/sim_table.hpp"
+#include "resotherm/workflow/lot_simulation.hpp"
 
 namespace resotherm::workflow {
 
@@ -92,6 +95,40 @@ sim::Scenario resolve_scenario(const std::string& name, const std::string& profi
   if (!(s.duration_s * s.rate_hz < 1e8))
     throw RequestError("duration x rate gives more than 1e8 samples");
   return s;
+}
+
+std::string simulate(const SimulateRequest& r) {
+  if (r.scenario.empty()) throw RequestError("simulate: --scenario is required (see --list)");
+  if (r.out.empty()) throw RequestError("simulate: --out is required");
+  io::check_output_not_input(r.out, {r.profile});
+  const sim::Scenario s = resolve_scenario(r.scenario, r.profile, r.duration_s, r.rate_hz, r.delimiter);
+  if (r.lot > 0) {
+    if (r.out == "-") throw RequestError("simulate --lot: --out is a folder");
+    LotRequest lot{.scenario = s, .units = r.lot, .seed = r.seed, .outliers = r.outliers,
+                   .outlier_k_factor = r.outlier_k_factor, .out_dir = r.out};
+    const std::size_t units = write_lot(lot).size();
+    return fmt::format("simulate: lot of {} units, scenario {}, lot seed {} -> {}/ (truth in lot_truth.json)", units,
+                       s.name, r.seed, r.out);
+  }
+  if (!r.outliers.empty()) throw RequestError("simulate: --lot-outlier needs --lot");
+  const std::size_t rows = write_simulation(s, r.seed, r.out);
+  if (r.out == "-") return {};
+  return fmt::format("simulate: {} rows, {} s at {} Hz, scenario {}, seed {} -> {}", rows,
+                     io::format_number(s.duration_s), io::format_number(s.rate_hz), s.name, r.seed, r.out);
+}
+
+std::string scenario_list_text() {
+  std::string out;
+  for (const auto& name : sim::scenario_names()) {
+    const sim::Scenario s = *sim::find_scenario(name);
+    out += fmt::format("{}\n  {}\n", s.name, s.description);
+    for (const auto& p : sim::describe(s))
+      out += fmt::format("    {:<26} {:>14.8g} {:<20} {}\n", p.name, p.value, p.unit, p.source);
+    out += "    chamber profile (time_s, temp_c), linear between points:";
+    for (const auto& pt : s.chamber.points()) out += fmt::format(" ({:g}, {:g})", pt.time_s, pt.temp_c);
+    out += "\n\n";
+  }
+  return out + "Every value and why it has it: docs/simulator.md\n";
 }
 
 }  // namespace resotherm::workflow

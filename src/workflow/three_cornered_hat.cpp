@@ -19,7 +19,7 @@ HatAnalysis analyse_hat(const HatRequest& request) {
   try {
     spec = analysis::parse_tau_spec(request.taus);
   } catch (const std::invalid_argument& e) {
-    throw RequestError(std::string("taus: ") + e.what());
+    throw RequestError(e.what());  // "taus: ..."
   }
   if (analysis::is_time_interval_error(request.stat))
     throw RequestError(std::string(analysis::name(request.stat)) + " is not a variance: the hat needs one");

@@ -136,7 +136,7 @@ TEST(AdevCli, AnOffGridTauIsRoundedToTheNearestFactorWithANote) {
   const auto doc = nlohmann::json::parse(j.out);
   EXPECT_EQ(doc["m"], nlohmann::json::array({2, 5}));
   EXPECT_EQ(doc["rounded_taus"], nlohmann::json::parse(R"([{"asked_s": 2.4, "used_s": 2.5}])"));
-  EXPECT_NE(j.err.find("note: tau 2.4 s is off the sample grid: rounded to tau 2.5 s"), std::string::npos) << j.err;
+  EXPECT_NE(j.err.find("note: tau 2.4 s is off the sample grid: rounded to the nearest m, tau 2.5 s"), std::string::npos) << j.err;
   const auto text = run_resotherm(in);
   EXPECT_NE(text.out.find("note: tau 2.4 s is off the sample grid"), std::string::npos) << text.out;
   EXPECT_FALSE(nlohmann::json::parse(run_resotherm("adev --json --input " + phase_dat_csv(dir) + " --col y").out)

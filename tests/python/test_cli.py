@@ -82,8 +82,8 @@ def test_bad_input_raises_value_error_with_the_commands_message(rate_record, tmp
     assert p.returncode == 2
     with pytest.raises(ValueError) as e:
         resotherm.deviation(y, rate_hz=10.0, taus="sometimes")
-    # The command names its flag (--taus); the message is otherwise the workflow's RequestError.
-    assert "--" + str(e.value) == p.stderr.strip().removeprefix("resotherm: ")
+    # The command names its flag (--taus: ...); the message is otherwise the library's.
+    assert "--" + str(e.value) + " (see --help)" == p.stderr.strip().removeprefix("resotherm: ")
     with pytest.raises(ValueError, match="sample 3 is nan"):
         resotherm.deviation(np.array([1.0, 2.0, 3.0, np.nan, 5.0]), rate_hz=1.0)
     with pytest.raises(ValueError, match="stat must be one of"):

@@ -93,8 +93,13 @@ void assign_units(AllanAnalysis& a);
 // The JSON document (keys tau_s, deviation, adev, m, n_terms, alpha, edf,
 // ci_low, ci_high, noise_parameters, ...), newline-terminated.
 std::string allan_json(const AllanAnalysis& a);
-// The readable table and the noise parameters.
+// The readable table and the noise parameters, with the notes.
 std::string allan_text(const AllanAnalysis& a);
+// What the user should know of how the request was read (a listed τ off
+// the sample grid and what it became), a sentence each.
+std::vector<std::string> allan_notes(const AllanAnalysis& a);
+// "read 0.012 s, compute 0.034 s (wall; centring ...)", one line.
+std::string allan_timings_text(const AllanTimings& t);
 // "overlapping Allan deviation" and the like.
 const char* long_name(analysis::Statistic s);
 

@@ -61,6 +61,9 @@ CalibrateRun run_calibration(const CalibrateArgs& args);
 // The readable summary (plateaus, fits, residuals, range; units throughout).
 std::string calibration_summary(const CalibrateRun& run);
 
+// The warnings to show the user: the whole-log calibration's, or the plateau detection's.
+std::vector<std::string> calibration_warnings(const CalibrateRun& run);
+
 // "°/h" for rate_dph and the like; empty when the name says nothing.
 std::string rate_unit_from_column(const std::string& column);
 

@@ -31,7 +31,11 @@ struct CompensateSummary {
   double freq_min_hz = 0.0, freq_max_hz = 0.0;  // that range, Hz
 };
 
-// Throws io::DataError for bad data or a bad model.
+// Throws io::DataError for bad data or a bad model, RequestError for a bad
+// --out-col or an output that is one of the inputs.
 CompensateSummary compensate_file(const CompensateRequest& request);
+
+// "N samples, M out of the calibrated range f1 .. f2 Hz (p %), compensated anyway".
+std::string compensate_summary_text(const CompensateSummary& summary);
 
 }  // namespace resotherm::workflow

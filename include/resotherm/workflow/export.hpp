@@ -31,7 +31,8 @@ struct ExportSummary {
 firmware::ExportModel to_export_model(const model::GyroModel& model, std::size_t axis, const std::string& path);
 
 // Everything is generated before anything is written: a refusal (io::DataError
-// naming the model and the reason) leaves the folder as it was.
+// naming the model and the reason) leaves the folder as it was. An instance
+// the format does not have is a RequestError.
 ExportSummary export_model_files(const ExportRequest& request);
 
 }  // namespace resotherm::workflow

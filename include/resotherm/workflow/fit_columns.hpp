@@ -30,6 +30,16 @@ struct FitReport {
   std::optional<fit::OrderSelection> selection;
 };
 
+// Above NIST's hardest polynomial (Filip, order 10) with room to spare; a
+// huge order would size the design matrix before failing (issue 11).
+inline constexpr int max_fit_order = 20;
+
+// Sets request.order (or auto_order) from `order_text`, "N" or "auto", and
+// checks the request before any work: RequestError ("fit: ...") for no x, y
+// among the x, an order below the intercept's or above max_fit_order, auto
+// with several x or without an intercept.
+void set_fit_order(FitRequest& request, const std::string& order_text);
+
 // Throws io::DataError for bad data or a fit that fails (rank deficiency
 // names the dependent terms).
 FitReport fit_columns(const FitRequest& request);

@@ -80,6 +80,16 @@ const std::vector<LimitQuantity>& limit_quantities();
 
 ReportSummary write_report(const ReportRequest& request, const std::filesystem::path& out_dir);
 
+// The report `calibrate --report DIR` writes of its run, the model written to
+// model_out ("-" = stdout): the chamber log is drawn when it is a time series
+// read from a file (a points table, stdin or a pipe leave the model's points).
+struct CalibrateRun;
+ReportRequest calibration_report_request(const CalibrateRun& run, const std::string& model_out,
+                                         const std::string& report_dir);
+
+// "report: DIR/index.html (5 figures; run of N samples, bias stability ...)".
+std::string report_summary_text(const ReportSummary& summary);
+
 // `s` as one word of a POSIX shell command line: as it is when it holds
 // only safe characters, else in single quotes (for the reproducing commands).
 std::string shell_word(const std::string& s);

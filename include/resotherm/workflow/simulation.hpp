@@ -2,6 +2,7 @@
 // Writing simulated logs (app layer: the sim library never does I/O).
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "resotherm/sim/gyro_simulator.hpp"
 #include "resotherm/sim/scenario.hpp"
@@ -24,5 +25,27 @@ std::size_t write_simulation(const sim::Scenario& scenario, std::uint64_t seed, 
 // profile_delimiter: the profile's --delimiter ("" detected).
 sim::Scenario resolve_scenario(const std::string& name, const std::string& profile_path, double duration_s,
                                double rate_hz, const std::string& profile_delimiter = "");
+
+// What `resotherm simulate` asks for: one log, or a lot of units into a folder.
+struct SimulateRequest {
+  std::string scenario;
+  std::uint64_t seed = 1;
+  std::string out;                     // CSV ("-" = stdout), or the lot's folder
+  std::string profile;                 // chamber profile CSV, "" = the scenario's
+  std::string delimiter;               // the profile's
+  double duration_s = 0.0;             // > 0 overrides
+  double rate_hz = 0.0;                // > 0 overrides
+  std::size_t lot = 0;                 // > 0: a lot of this many units
+  std::vector<std::size_t> outliers;   // units planted out of family
+  double outlier_k_factor = 1.10;
+};
+
+// Writes the log or the lot (RequestError for a request without a scenario
+// or output, or lot options without --lot). Returns what was written, a line
+// for stderr ("" when the log went to stdout).
+std::string simulate(const SimulateRequest& request);
+
+// Every scenario with its parameters (value, unit, source) and chamber profile.
+std::string scenario_list_text();
 
 }  // namespace resotherm::workflow
