@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "resotherm/analysis/allan_deviation.hpp"
+#include "support/direct_gradev.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -44,45 +45,6 @@ void punch(std::vector<double>& v, std::size_t at, std::size_t run) {
   for (std::size_t k = at; k < at + run && k < v.size(); ++k) v[k] = nan;
 }
 
-struct Direct {
-  double sigma;
-  std::size_t terms;
-};
-
-// Phase: a term needs x_i, x_{i+m}, x_{i+2m}.
-Direct direct_phase(const std::vector<double>& x, double tau0, std::size_t m) {
-  ld sum = 0;
-  std::size_t terms = 0;
-  for (std::size_t i = 0; i + 2 * m < x.size(); ++i) {
-    if (std::isnan(x[i]) || std::isnan(x[i + m]) || std::isnan(x[i + 2 * m])) continue;
-    const ld d = static_cast<ld>(x[i + 2 * m]) - 2 * static_cast<ld>(x[i + m]) + x[i];
-    sum += d * d;
-    ++terms;
-  }
-  return {static_cast<double>(std::sqrt(sum / (2 * terms)) / (m * static_cast<ld>(tau0))), terms};
-}
-
-// Rates: a term is the difference of the means of y_i..y_{i+m−1} and
-// y_{i+m}..y_{i+2m−1}, and needs all of them.
-Direct direct_rate(const std::vector<double>& y, std::size_t m) {
-  ld sum = 0;
-  std::size_t terms = 0;
-  for (std::size_t i = 0; i + 2 * m <= y.size(); ++i) {
-    ld a = 0, b = 0;
-    bool present = true;
-    for (std::size_t k = 0; k < m; ++k) {
-      present = present && !std::isnan(y[i + k]) && !std::isnan(y[i + m + k]);
-      a += y[i + k];
-      b += y[i + m + k];
-    }
-    if (!present) continue;
-    const ld d = (b - a) / m;
-    sum += d * d;
-    ++terms;
-  }
-  return {static_cast<double>(std::sqrt(sum / (2 * terms))), terms};
-}
-
 const std::vector<std::size_t> factors = {1, 2, 3, 5, 10, 33, 100, 250, 399, 400};
 
 TEST(GapResistantDeviation, WithoutGapsItIsOadevTermForTerm) {
@@ -111,7 +73,7 @@ TEST(GapResistantDeviation, PhaseGapsDropOnlyTheTermsThatTouchAMissingPoint) {
   for (std::size_t i = 0; i < factors.size(); ++i) {
     const std::size_t one[] = {factors[i]};
     const auto r = gap_resistant_deviation(GapInput::phase, x, 0.5, one);
-    const Direct want = direct_phase(x, 0.5, factors[i]);
+    const test::DirectGradev want = test::direct_phase_gradev(x, 0.5, factors[i]);
     EXPECT_EQ(r.n_terms[0], want.terms) << "m = " << factors[i];
     EXPECT_LT(std::abs(r.deviation[0] / want.sigma - 1), 1e-9) << "m = " << factors[i];
   }
@@ -122,7 +84,7 @@ TEST(GapResistantDeviation, RateGapsDropEveryTermWhoseSpanHoldsOne) {
   punch(y, 500, 25);
   const auto r = gap_resistant_deviation(GapInput::rate, y, 2.0, factors);
   for (std::size_t i = 0; i < factors.size(); ++i) {
-    const Direct want = direct_rate(y, factors[i]);
+    const test::DirectGradev want = test::direct_rate_gradev(y, factors[i]);
     EXPECT_EQ(r.n_terms[i], want.terms) << "m = " << factors[i];
     if (want.terms == 0) {
       EXPECT_TRUE(std::isnan(r.deviation[i])) << "m = " << factors[i];

@@ -13,6 +13,7 @@
 
 #include "resotherm/io/number_text.hpp"
 #include "support/cli.hpp"
+#include "support/direct_gradev.hpp"
 
 namespace resotherm::test {
 namespace {
@@ -46,25 +47,6 @@ Gappy gappy(char delimiter = ',') {
     r.csv += '\n';
   }
   return r;
-}
-
-// gradev of rates: a term needs all 2m samples it spans (the README's rule).
-std::pair<double, std::size_t> direct_rate_gradev(const std::vector<double>& y, std::size_t m) {
-  long double sum = 0;
-  std::size_t terms = 0;
-  for (std::size_t i = 0; i + 2 * m <= y.size(); ++i) {
-    long double a = 0, b = 0;
-    bool present = true;
-    for (std::size_t k = 0; k < m; ++k) {
-      present = present && !std::isnan(y[i + k]) && !std::isnan(y[i + m + k]);
-      a += y[i + k];
-      b += y[i + m + k];
-    }
-    if (!present) continue;
-    sum += (b - a) * (b - a) / (m * m);
-    ++terms;
-  }
-  return {static_cast<double>(std::sqrt(sum / (2 * terms))), terms};
 }
 
 TEST(AdevGapsCli, AnEmptyOrNanCellIsStillAnErrorByDefault) {
@@ -118,7 +100,7 @@ TEST(AdevGapsCli, GradevOverGapsIsTheDefinitionFromAFileStdinAndSemicolonCsv) {
   const std::vector<std::size_t> m = {1, 2, 3, 5, 10, 50};
   ASSERT_EQ(j["m"].get<std::vector<std::size_t>>(), m);
   for (std::size_t i = 0; i < m.size(); ++i) {
-    const auto [sigma, terms] = direct_rate_gradev(g.filled, m[i]);
+    const auto [sigma, terms] = test::direct_rate_gradev(g.filled, m[i]);
     EXPECT_EQ(j["n_terms"][i], terms) << "m = " << m[i];
     if (m[i] == 50) {  // no gap-free stretch of 100 samples: no term, a null deviation
       EXPECT_EQ(terms, 0u);
