@@ -144,18 +144,10 @@ TEST(AdevGapsCli, AngleGapsCostOnlyTheTermsWhoseThreeAnglesAreMissing) {
   const auto j = nlohmann::json::parse(r.out);
   for (std::size_t i = 0; i < 3; ++i) {
     const std::size_t m = std::vector<std::size_t>{1, 10, 100}[i];
-    long double sum = 0;
-    std::size_t terms = 0;
-    for (std::size_t k = 0; k + 2 * m < x.size(); ++k) {
-      if (std::isnan(x[k]) || std::isnan(x[k + m]) || std::isnan(x[k + 2 * m])) continue;
-      const long double d = static_cast<long double>(x[k + 2 * m]) - 2 * static_cast<long double>(x[k + m]) + x[k];
-      sum += d * d;
-      ++terms;
-    }
+    const auto [sigma, terms] = test::direct_phase_gradev(x, 0.5, m);
     EXPECT_EQ(j["n_terms"][i], terms) << "m = " << m;
     EXPECT_EQ(terms, 301 - 2 * m - (m <= 50 ? 3 : 2)) << "m = " << m;  // x_100 is the first, middle or last point
-    const double want = static_cast<double>(std::sqrt(sum / (2 * terms)) / (m * 0.5L));
-    EXPECT_NEAR(j["deviation"][i].get<double>() / want, 1.0, 1e-9) << "m = " << m;
+    EXPECT_NEAR(j["deviation"][i].get<double>() / sigma, 1.0, 1e-9) << "m = " << m;
   }
 }
 
