@@ -34,7 +34,7 @@ void add_compensate_command(CLI::App& app, Runner& run) {
                   "Outside the calibrated range: extrapolate (counted), clamp (hold the end), fail")
       ->capture_default_str();
   add_choice_option(*sub, "--time-unit", a->time_scale_to_s, Choices<double>{{"s", 1.0}, {"ms", 1e-3}, {"us", 1e-6}},
-                    "Unit of the time column");
+                    "Unit of the time column: s, ms, us");
   add_delimiter_option(*sub, a->delimiter, "Input");
   sub->footer("Example:\n  resotherm compensate --model model.json --input run.csv --out run_comp.csv");
   sub->callback([&run, a] {
