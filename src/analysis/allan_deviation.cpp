@@ -53,16 +53,19 @@ void release_prefix_storage() {
   if (p.hi.size() > kept_prefix_samples) p = PrefixSums{};
 }
 
-const PrefixSums& prefix_sums(const std::vector<double>& s) {
+// P of the size values s(0..size): S itself, or S formed on the fly.
+template <class Sums>
+const PrefixSums& prefix_sums(std::size_t size, Sums s) {
   PrefixSums& p = prefix_storage();
-  p.hi.resize(s.size() + 1);  // no memset when the size is the last call's
-  p.lo.resize(s.size() + 1);
+  p.hi.resize(size + 1);  // no memset when the size is the last call's
+  p.lo.resize(size + 1);
   double hi = 0.0, lo = 0.0;
   p.hi[0] = p.lo[0] = 0.0;
-  for (std::size_t k = 0; k < s.size(); ++k) {
-    const double t = hi + s[k];
+  for (std::size_t k = 0; k < size; ++k) {
+    const double v = s(k);
+    const double t = hi + v;
     const double b = t - hi;
-    lo += (hi - (t - b)) + (s[k] - b);  // TwoSum's rounding error of hi + s[k]
+    lo += (hi - (t - b)) + (v - b);  // TwoSum's rounding error of hi + v
     hi = t;
     p.hi[k + 1] = hi;
     p.lo[k + 1] = lo;
@@ -75,7 +78,109 @@ inline double second_diff(const double* s, std::size_t i, std::size_t m) {
   return (s[i + 2 * m] - s[i + m]) - (s[i + m] - s[i]);
 }
 
+// Third difference (eq. (18)'s numerator).
+inline double third_diff(const double* s, std::size_t i, std::size_t m) {
+  return (s[i + 3 * m] - s[i]) - 3.0 * (s[i + 2 * m] - s[i + m]);
+}
+
+// eq. (14): Σ_{i=j}^{j+m−1} d_i = P[j+3m] − 3P[j+2m] + 3P[j+m] − P[j], P = h + l.
+inline double mdev_term(const double* h, const double* l, std::size_t i, std::size_t m) {
+  const double outer = (h[i + 3 * m] - h[i]) + (l[i + 3 * m] - l[i]);
+  const double inner = (h[i + 2 * m] - h[i + m]) + (l[i + 2 * m] - l[i + m]);
+  return outer - 3.0 * inner;
+}
+
 constexpr std::size_t block = 2048;
+
+using detail::double8;
+using detail::load8;
+
+// Doubling chains of factors m_0, 2m_0, 4m_0, … (octave grids; the 1, 2, 4
+// of each decade): the point at lag 2m_k of one sum is the point at lag
+// m_{k+1} of the next, so a chain loads it once for both (the loads, not
+// the arithmetic, bound these loops). o[k] = m_k, o[G] = 2m_{G−1}. Each
+// term is the expression of overlapping_range's single sums, term for term.
+struct OadevChain {  // eq. (10)
+  const double* b;
+  const std::size_t* o;
+  struct State {
+    double8 v0, p, f;  // x[i], x[i+m_k], x[i+m_k] − x[i]
+  };
+  [[gnu::always_inline]] RESOTHERM_AVX512 State start(std::size_t i) const {
+    const double8 v0 = load8(b + i), p = load8(b + o[0] + i);
+    return {v0, p, p - v0};
+  }
+  [[gnu::always_inline]] RESOTHERM_AVX512 double8 next(State& s, int k, std::size_t i) const {
+    const double8 q = load8(b + o[k + 1] + i);
+    const double8 d = (q - s.p) - s.f;
+    s.p = q;
+    s.f = q - s.v0;
+    return d;
+  }
+  double term(int k, std::size_t i) const { return second_diff(b, i, o[k]); }
+};
+
+struct OhdevChain {  // eq. (18)
+  const double* b;
+  const std::size_t* o;
+  struct State {
+    double8 v0, p;
+  };
+  [[gnu::always_inline]] RESOTHERM_AVX512 State start(std::size_t i) const { return {load8(b + i), load8(b + o[0] + i)}; }
+  [[gnu::always_inline]] RESOTHERM_AVX512 double8 next(State& s, int k, std::size_t i) const {
+    const double8 q = load8(b + o[k + 1] + i), r = load8(b + 3 * o[k] + i);
+    const double8 d = (r - s.v0) - 3.0 * (q - s.p);
+    s.p = q;
+    return d;
+  }
+  double term(int k, std::size_t i) const { return third_diff(b, i, o[k]); }
+};
+
+struct MdevChain {  // eq. (14) from the prefix sums P = h + l
+  const double* h;
+  const double* l;
+  const std::size_t* o;
+  struct State {
+    double8 h0, l0, hp, lp;
+  };
+  [[gnu::always_inline]] RESOTHERM_AVX512 State start(std::size_t i) const {
+    return {load8(h + i), load8(l + i), load8(h + o[0] + i), load8(l + o[0] + i)};
+  }
+  [[gnu::always_inline]] RESOTHERM_AVX512 double8 next(State& s, int k, std::size_t i) const {
+    const double8 hq = load8(h + o[k + 1] + i), lq = load8(l + o[k + 1] + i);
+    const double8 hr = load8(h + 3 * o[k] + i), lr = load8(l + 3 * o[k] + i);
+    const double8 d = ((hr - s.h0) + (lr - s.l0)) - 3.0 * ((hq - s.hp) + (lq - s.lp));
+    s.hp = hq;
+    s.lp = lq;
+    return d;
+  }
+  double term(int k, std::size_t i) const { return mdev_term(h, l, i, o[k]); }
+};
+
+template <int G>
+RESOTHERM_AVX512 void chain_sums(Statistic stat, const double* s, const PrefixSums* p, std::size_t b0,
+                                 std::size_t len, const std::size_t* o, long double* out) {
+  if (stat == Statistic::oadev)
+    detail::chain_lane_sums<G>(len, OadevChain{s + b0, o}, out);
+  else if (stat == Statistic::ohdev)
+    detail::chain_lane_sums<G>(len, OhdevChain{s + b0, o}, out);
+  else
+    detail::chain_lane_sums<G>(len, MdevChain{p->hi.data() + b0, p->lo.data() + b0, o}, out);
+}
+
+constexpr std::size_t longest_chain = 4;  // 16 lanes × 4 sums: the AVX-512 registers hold them
+
+// The chain of sums taus[k..] that overlapping_range can do together over
+// the full block ending at b1: 1 if none (or no AVX-512).
+std::size_t chain_length(Statistic stat, std::span<const TauSum> taus, std::size_t k, std::size_t b1) {
+  const bool chained = stat == Statistic::oadev || stat == Statistic::ohdev || stat == Statistic::mdev ||
+                       stat == Statistic::tdev;
+  if (!chained || !detail::has_avx512() || taus[k].n < b1) return 1;
+  std::size_t g = 1;
+  while (g < longest_chain && k + g < taus.size() && taus[k + g].m == 2 * taus[k + g - 1].m && taus[k + g].n >= b1)
+    ++g;
+  return g;
+}
 
 // Terms j in [j0, j1) of every factor in `taus`, block by block: within a
 // block all factors read the same few stretches of S, which then come from
@@ -88,31 +193,32 @@ void overlapping_range(Statistic stat, const double* s, const PrefixSums* p, std
                        std::size_t j0, std::size_t j1) {
   for (std::size_t b0 = j0; b0 < j1; b0 += block) {
     const std::size_t b1 = std::min(b0 + block, j1);
-    for (TauSum& t : taus) {
+    for (std::size_t k = 0; k < taus.size();) {
+      if (const std::size_t g = chain_length(stat, taus, k, b1); g > 1) {
+        std::size_t o[longest_chain + 1];
+        long double sum[longest_chain] = {};
+        for (std::size_t c = 0; c < g; ++c) o[c] = taus[k + c].m;
+        o[g] = 2 * taus[k + g - 1].m;
+        if (g == 2) chain_sums<2>(stat, s, p, b0, b1 - b0, o, sum);
+        else if (g == 3) chain_sums<3>(stat, s, p, b0, b1 - b0, o, sum);
+        else chain_sums<4>(stat, s, p, b0, b1 - b0, o, sum);
+        for (std::size_t c = 0; c < g; ++c) taus[k + c].sum += sum[c];
+        k += g;
+        continue;
+      }
+      TauSum& t = taus[k++];
       const std::size_t e = std::min(b1, t.n);
       if (b0 >= e) continue;
       const std::size_t m = t.m;
       const double* base = s + b0;
       switch (stat) {
-        case Statistic::oadev:
-          t.sum += lane_sum(e - b0, [=](std::size_t i) {
-            return (base[i + 2 * m] - base[i + m]) - (base[i + m] - base[i]);
-          });
-          break;
-        case Statistic::ohdev:  // eq. (18)
-          t.sum += lane_sum(e - b0, [=](std::size_t i) {
-            return (base[i + 3 * m] - base[i]) - 3.0 * (base[i + 2 * m] - base[i + m]);
-          });
-          break;
+        case Statistic::oadev: t.sum += lane_sum(e - b0, [=](std::size_t i) { return second_diff(base, i, m); }); break;
+        case Statistic::ohdev: t.sum += lane_sum(e - b0, [=](std::size_t i) { return third_diff(base, i, m); }); break;
         case Statistic::mdev:
-        case Statistic::tdev: {  // eq. (14): Σ_{i=j}^{j+m−1} d_i = P[j+3m] − 3P[j+2m] + 3P[j+m] − P[j]
+        case Statistic::tdev: {
           const double* h = p->hi.data() + b0;
           const double* l = p->lo.data() + b0;
-          t.sum += lane_sum(e - b0, [=](std::size_t i) {
-            const double outer = (h[i + 3 * m] - h[i]) + (l[i + 3 * m] - l[i]);
-            const double inner = (h[i + 2 * m] - h[i + m]) + (l[i + 2 * m] - l[i + m]);
-            return outer - 3.0 * inner;
-          });
+          t.sum += lane_sum(e - b0, [=](std::size_t i) { return mdev_term(h, l, i, m); });
           break;
         }
         case Statistic::adev:
@@ -259,7 +365,8 @@ DeviationResult deviation(Statistic stat, const CentredPhase& phase, std::span<c
     return r;
   }
   const PrefixSums* prefix = nullptr;
-  if ((stat == Statistic::mdev || stat == Statistic::tdev) && !direct.empty()) prefix = &prefix_sums(phase.sums);
+  if ((stat == Statistic::mdev || stat == Statistic::tdev) && !direct.empty())
+    prefix = &prefix_sums(phase.sums.size(), [&](std::size_t k) { return phase.sums[k]; });
   constexpr std::size_t group = 24;
   for (std::size_t g0 = 0; g0 < direct.size(); g0 += group) {
     const std::size_t g1 = std::min(direct.size(), g0 + group);

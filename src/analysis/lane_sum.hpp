@@ -36,8 +36,59 @@ template <class Term>
 // before main).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define RESOTHERM_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#define RESOTHERM_AVX512 __attribute__((target("avx512f")))
+inline bool has_avx512() {
+  static const bool yes = __builtin_cpu_supports("avx512f");
+  return yes;
+}
 #else
 #define RESOTHERM_SIMD_CLONES
+#define RESOTHERM_AVX512
+inline bool has_avx512() { return false; }
 #endif
+
+// lane_sum for G sums at once, over the same n positions: chain.start(i)
+// gives the state of the 8 positions i..i+7 (loads every sum shares) and
+// chain.next(state, k, i) sum k's 8 terms there (reusing the state's loads,
+// e.g. a point at lag 2m that is the next sum's lag m); chain.term(k, i)
+// one term. The lanes hold what lane_sum's would, added in the same order:
+// the same bits as G calls of lane_sum, with fewer loads. For the AVX-512F
+// kernels (RESOTHERM_AVX512: 8 doubles a register, 16 lanes two of them).
+using double8 = double __attribute__((vector_size(64)));
+
+[[gnu::always_inline]] RESOTHERM_AVX512 inline double8 load8(const double* p) {
+  double8 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+
+template <int G, class Chain>
+[[gnu::always_inline]] RESOTHERM_AVX512 inline void chain_lane_sums(std::size_t n, const Chain& chain, long double* out) {
+  double8 acc[G][2] = {};
+  std::size_t i = 0;
+  for (; i + 16 <= n; i += 16)
+    for (std::size_t h = 0; h < 2; ++h) {
+      auto state = chain.start(i + 8 * h);
+#pragma GCC unroll 8
+      for (int k = 0; k < G; ++k) {
+        const double8 d = chain.next(state, k, i + 8 * h);
+        acc[k][h] += d * d;
+      }
+    }
+  for (int k = 0; k < G; ++k) {
+    double lane[16];
+    for (int l = 0; l < 8; ++l) {
+      lane[l] = acc[k][0][l];
+      lane[8 + l] = acc[k][1][l];
+    }
+    for (std::size_t j = i; j < n; ++j) {
+      const double d = chain.term(k, j);
+      lane[0] += d * d;
+    }
+    long double total = 0.0L;
+    for (double v : lane) total += v;
+    out[k] += total;
+  }
+}
 
 }  // namespace resotherm::analysis::detail
