@@ -201,6 +201,26 @@ def _check_data_type(data_type):
         raise ValueError("unknown data_type: " + str(data_type))
 
 
+def _grid(function: str, n_phase: int, rate: float, taus):
+    """allantools' grid for `function` on n_phase points: (m as a list of
+    int, m as floats, taus, ns), results with ns ≤ 1 dropped."""
+    spec = _SPECS[function]
+    n_grid = n_phase - 1 if spec.grid_on_freq else n_phase
+    maximum_m = float(n_grid) / 3.0 if spec.max_m_third else -1
+    _, ms, _ = tau_generator(range(n_grid), rate, taus, even=spec.even, maximum_m=maximum_m)
+    ms = [int(m) for m in ms]
+    ms = [m for m in ms if spec.n(n_phase, m) > 1]
+    m_float = np.array(ms, dtype=float)
+    ns = np.array([float(spec.n(n_phase, m)) for m in ms], dtype=float)
+    return ms, m_float, m_float / rate, ns
+
+
+# A named grid ("octave", ...) depends on the length and rate only: kept for
+# repeated calls (a notebook's loop; the Python side of a call at 10^5 points
+# was a fifth of it). Callers copy what they hand out.
+_named_grid = functools.lru_cache(maxsize=64)(_grid)
+
+
 def _compute(function: str, data, rate, data_type, taus):
     spec = _SPECS[function]
     _check_data_type(data_type)
@@ -214,23 +234,16 @@ def _compute(function: str, data, rate, data_type, taus):
     if not hasattr(data, "__len__"):
         data = np.asarray(data)
     n_phase = len(data) + (1 if data_type == "freq" else 0)
-    n_grid = n_phase - 1 if spec.grid_on_freq else n_phase
-    maximum_m = float(n_grid) / 3.0 if spec.max_m_third else -1
-    _, ms, _ = tau_generator(range(n_grid), rate, taus, even=spec.even, maximum_m=maximum_m)
-    ms = [int(m) for m in ms]
-    ns = [float(spec.n(n_phase, m)) for m in ms]
-    keep = [i for i, n in enumerate(ns) if n > 1]
-    ms = [ms[i] for i in keep]
-    ns = np.array([ns[i] for i in keep], dtype=float)
     rate = float(rate)
+    grid = _named_grid if taus is None or isinstance(taus, str) else _grid
+    ms, m_float, taus_used, ns = grid(function, n_phase, rate, taus)
     if ms:
         _, devs, _ = _c.allan_at(stat, data, rate, ms, "phase" if data_type == "phase" else "rate",
                                  reach="extended")
     else:
         devs = np.zeros(0)
-    taus_used = np.array(ms, dtype=float) / rate
-    errs = np.asarray(spec.err(np.asarray(devs, dtype=float), ns, n_phase, np.array(ms, dtype=float)), dtype=float)
-    return taus_used, devs, errs, ns
+    errs = np.asarray(spec.err(devs, ns, n_phase, m_float), dtype=float)
+    return taus_used.copy(), devs, errs, ns.copy()
 
 
 def _make(function: str):
