@@ -52,12 +52,10 @@ Statistic parse_statistic(const std::string& text) {
   throw py::value_error("stat must be one of " + known + ", not '" + text + "'");
 }
 
-// The input as the library's centred running sum S (centred_phase.hpp):
-// rate data y are summed by the library (analysis::centred_phase, read in
-// place); phase data x already are that sum, S[k] = (x_k − x_0)/τ0 − k·ȳ with
-// ȳ = (x_N − x_0)/(N·τ0) (SP 1065 eq. (5) read backwards), built here in one
-// pass without forming the rates (no rounding beyond the phase's own; at
-// 10^6 points ~1.5 ms against ~4 ms for summing the rates).
+// The input: rate data y are summed by the library (analysis::centred_phase,
+// read in place); phase data x already are that sum
+// (analysis::centred_phase_of_phase, or analysis::phase_deviation straight
+// from x).
 struct Samples {
   std::span<const double> rate;  // data_type rate: the input, in place
   std::span<const double> x;     // data_type phase: the input, in place
@@ -88,7 +86,7 @@ void require_finite(std::span<const double> x, const std::string& label) {
                                       io::format_number(x[i])));
 }
 
-// check_phase false: phase data are checked by centre(), in its own pass.
+// check_phase false: phase data left unchecked (the caller checks the results).
 Samples samples(const InArray& data, double rate_hz, bool phase, const std::string& label,
                 bool check_phase = true) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw py::value_error("rate_hz must be a finite number > 0");
@@ -119,37 +117,17 @@ void recycle(analysis::CentredPhase&& p) { sums_buffer() = std::move(p.sums); }
 
 analysis::CentredPhase centre(const Samples& s, double tau0_s) {
   std::vector<double> storage = std::move(sums_buffer());
-  if (!s.phase) {
-    storage.reserve(s.rate.size() + 1);
-    storage.assign(s.rate.begin(), s.rate.end());
-    return analysis::centred_phase(std::move(storage), tau0_s);
-  }
-  const std::span<const double> x = s.x;
-  const std::size_t n = x.size() - 1;
-  const double rate_hz = 1.0 / tau0_s;
-  analysis::CentredPhase p;
-  p.tau0_s = tau0_s;
-  p.mean = (x[n] - x[0]) * rate_hz / static_cast<double>(n);
-  p.sums = std::move(storage);
-  p.sums.resize(n + 1);  // no memset when the buffer already had this size
-  double* out = p.sums.data();
-  const double x0 = x[0], mean = p.mean;
-  std::uint64_t any = 0;
-  // k as block base + int offset (both exact): the loop vectorises (an int
-  // converts to double in one instruction, a size_t does not before AVX-512).
-  constexpr std::size_t block = 4096;
-  for (std::size_t b = 0; b <= n; b += block) {
-    const int len = static_cast<int>(std::min(block, n + 1 - b));
-    const double kb = static_cast<double>(b);
-    const double* xb = x.data() + b;
-    double* ob = out + b;
-    for (int j = 0; j < len; ++j) {
-      any |= non_finite_bit(xb[j]);
-      ob[j] = (xb[j] - x0) * rate_hz - (kb + static_cast<double>(j)) * mean;
-    }
-  }
-  if (any >> 63) require_finite(x, s.label);  // throws, naming the sample
-  return p;
+  if (s.phase) return analysis::centred_phase_of_phase(s.x, tau0_s, std::move(storage));
+  storage.reserve(s.rate.size() + 1);
+  storage.assign(s.rate.begin(), s.rate.end());
+  return analysis::centred_phase(std::move(storage), tau0_s);
+}
+
+// Statistics whose every τ uses every phase point (allan_deviation.hpp): a
+// NaN or infinity shows in their σ, so phase data need no check beforehand.
+bool uses_every_point(Statistic stat) {
+  return stat == Statistic::oadev || stat == Statistic::ohdev || stat == Statistic::mdev || stat == Statistic::tdev ||
+         stat == Statistic::gradev;
 }
 
 // Sample i of the rates (phase data: (x_{i+1} − x_i)/τ0, not stored).
@@ -181,16 +159,25 @@ py::tuple allan_at(const std::string& stat_name, const InArray& data, double rat
                    const std::vector<std::int64_t>& m_in, const std::string& data_type, unsigned threads,
                    const std::string& reach) {
   const Statistic stat = parse_statistic(stat_name);
-  Samples s = samples(data, rate_hz, is_phase(data_type), "data", false);
+  const bool phase_data = is_phase(data_type);
+  Samples s = samples(data, rate_hz, phase_data, "data", !uses_every_point(stat));
   const std::vector<std::size_t> m = averaging_factors(m_in);
   const analysis::DeviationOptions options{.threads = threads, .reach = parse_reach(reach)};
   analysis::DeviationResult r;
   {
     py::gil_scoped_release release;
-    analysis::CentredPhase phase = centre(s, 1.0 / rate_hz);
-    r = analysis::deviation(stat, phase, m, options);
-    recycle(std::move(phase));
+    if (phase_data) {
+      r = analysis::phase_deviation(stat, s.x, 1.0 / rate_hz, m, options);
+    } else {
+      analysis::CentredPhase phase = centre(s, 1.0 / rate_hz);
+      r = analysis::deviation(stat, phase, m, options);
+      recycle(std::move(phase));
+    }
   }
+  // Unchecked phase data: a σ that is not finite comes from a bad sample
+  // (named here) or from overflow (returned as computed).
+  if (phase_data && !std::all_of(r.deviation.begin(), r.deviation.end(), [](double v) { return std::isfinite(v); }))
+    require_finite(s.x, s.label);
   return result_tuple(r);
 }
 

@@ -14,7 +14,9 @@
 #include "resotherm/analysis/total_deviation.hpp"
 #include "lane_sum.hpp"
 #include "parallel_for.hpp"
+#include "phase_sums.hpp"
 #include "result_frame.hpp"
+#include "totdev_of_padded.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -255,8 +257,8 @@ long double non_overlapping_sum(Statistic stat, const double* s, std::size_t m, 
 }
 
 // σ from the sum of squares at m (formulas in allan_deviation.hpp).
-double deviation_at(Statistic stat, const CentredPhase& p, std::size_t m, long double sum) {
-  const long double n = static_cast<long double>(n_terms(stat, p.n_samples(), m));
+double deviation_at(Statistic stat, std::size_t n_samples, double tau0_s, std::size_t m, long double sum) {
+  const long double n = static_cast<long double>(n_terms(stat, n_samples, m));
   const long double mm = static_cast<long double>(m);
   long double var = 0.0L;
   switch (stat) {
@@ -277,7 +279,7 @@ double deviation_at(Statistic stat, const CentredPhase& p, std::size_t m, long d
     case Statistic::theo1: break;  // not reached: total_deviation.cpp, theo1.cpp
   }
   double sigma = static_cast<double>(std::sqrt(std::max(var, 0.0L)));
-  if (stat == Statistic::tdev) sigma *= static_cast<double>(m) * p.tau0_s / std::sqrt(3.0);  // eq. (15)
+  if (stat == Statistic::tdev) sigma *= static_cast<double>(m) * tau0_s / std::sqrt(3.0);  // eq. (15)
   return sigma;
 }
 
@@ -288,17 +290,114 @@ unsigned thread_count(const DeviationOptions& o, std::size_t jobs) {
 
 using detail::parallel_for;
 
+// r.deviation[i] for i in `direct` from the direct sums over sp[0..n]
+// (mdev, tdev: over prefix), each sum times `scale` (phase data: 1/τ0²).
+void direct_deviations(Statistic stat, const double* sp, const PrefixSums* prefix, std::size_t n, long double scale,
+                       std::span<const std::size_t> m, std::span<const std::size_t> direct, DeviationResult& r,
+                       const DeviationOptions& options) {
+  std::size_t terms = 0;
+  for (std::size_t i : direct) terms += r.n_terms[i];
+  DeviationOptions sized = options;
+  sized.threads = detail::threads_for_terms(options.threads, terms);
+  const unsigned threads = thread_count(sized, n / block + 1);
+  if (stat == Statistic::adev || stat == Statistic::hdev) {
+    parallel_for(direct.size(), threads, [&](std::size_t k) {
+      const std::size_t i = direct[k];
+      r.deviation[i] = deviation_at(stat, n, r.tau0_s, m[i], scale * non_overlapping_sum(stat, sp, m[i], r.n_terms[i]));
+    });
+    return;
+  }
+  constexpr std::size_t group = 24;
+  for (std::size_t g0 = 0; g0 < direct.size(); g0 += group) {
+    const std::size_t g1 = std::min(direct.size(), g0 + group);
+    std::size_t longest = 0;
+    for (std::size_t k = g0; k < g1; ++k) longest = std::max(longest, r.n_terms[direct[k]]);
+    // Fixed chunks of terms, taken by the threads and added in chunk order:
+    // the same bits for any thread count.
+    constexpr std::size_t chunk = 16 * block;
+    std::vector<std::vector<TauSum>> parts((longest + chunk - 1) / chunk);
+    for (auto& part : parts)
+      for (std::size_t k = g0; k < g1; ++k) part.push_back({m[direct[k]], r.n_terms[direct[k]]});
+    parallel_for(parts.size(), threads, [&](std::size_t c) {
+      overlapping_range(stat, sp, prefix, parts[c], c * chunk, std::min(longest, (c + 1) * chunk));
+    });
+    for (std::size_t k = g0; k < g1; ++k) {
+      long double sum = 0.0L;
+      for (const auto& part : parts) sum += part[k - g0].sum;
+      r.deviation[direct[k]] = deviation_at(stat, n, r.tau0_s, m[direct[k]], scale * sum);
+    }
+  }
+}
+
+void check_factors(Statistic stat, std::size_t n, std::span<const std::size_t> m, Reach reach) {
+  const std::size_t m_top = max_averaging_factor(stat, n, reach);
+  for (std::size_t v : m)
+    if (v < 1 || v > m_top || n_terms(stat, n, v, reach) == 0)  // (theo1: m even, ≥ 10 or 2)
+      throw std::invalid_argument("averaging factor " + std::to_string(v) + " outside 1.." +
+                                  std::to_string(m_top) + " for " + std::string(name(stat)) + " of " +
+                                  std::to_string(n) + " samples");
+}
+
+bool uses_fft(Statistic stat, std::span<const std::size_t> m, const DeviationOptions& options) {
+  return (stat == Statistic::oadev || stat == Statistic::ohdev) && m.size() > options.fast_above_count &&
+         !m.empty() && *std::max_element(m.begin(), m.end()) >= options.fft_from_m;
+}
+
 }  // namespace
+
+DeviationResult phase_deviation(Statistic stat, std::span<const double> x, double tau0_s,
+                                std::span<const std::size_t> m, const DeviationOptions& options) {
+  if (!(tau0_s > 0.0)) throw std::invalid_argument("sample interval tau0 must be > 0 s");
+  if (x.size() < 2) throw std::invalid_argument("phase data needs at least 2 points");
+  const std::size_t n = x.size() - 1;
+  check_factors(stat, n, m, options.reach);
+  const Statistic as = stat == Statistic::gradev ? Statistic::oadev : stat;  // without gaps: oadev's terms
+  if (stat == Statistic::totdev) {  // S formed in its padded array (kept per thread), as centred_phase_of_phase would
+    static thread_local std::vector<double> padded;
+    const std::size_t pad = m.empty() ? 0 : *std::max_element(m.begin(), m.end());
+    padded.resize(x.size() + 2 * pad);
+    DeviationResult r = detail::result_frame(stat, n, tau0_s, m);
+    detail::phase_sums(x, tau0_s, padded.data() + pad);
+    detail::totdev_of_padded(padded.data(), x.size(), pad, r, options.threads);
+    for (std::size_t i = 0; i < m.size(); ++i) r.n_terms[i] = n_terms(stat, n, m[i], options.reach);
+    if (padded.size() > kept_prefix_samples) padded = {};
+    return r;
+  }
+  const bool of_x = as == Statistic::adev || as == Statistic::hdev || as == Statistic::oadev ||
+                    as == Statistic::ohdev || as == Statistic::mdev || as == Statistic::tdev;
+  if (!of_x || uses_fft(as, m, options)) {
+    // S's storage kept per thread between calls, as the prefix sums' (the
+    // page faults of a fresh 8(N + 1) bytes are a pass's worth).
+    static thread_local std::vector<double> kept;
+    CentredPhase p = centred_phase_of_phase(x, tau0_s, std::move(kept));
+    DeviationResult r = deviation(stat, p, m, options);
+    if (p.sums.size() <= kept_prefix_samples) kept = std::move(p.sums);
+    return r;
+  }
+  DeviationResult r = detail::result_frame(as, n, tau0_s, m);
+  std::vector<std::size_t> all(m.size());
+  for (std::size_t i = 0; i < m.size(); ++i) all[i] = i;
+  if (as == Statistic::mdev || as == Statistic::tdev) {
+    // P of centred_phase_of_phase's S, formed here term by term: the same bits, no S stored.
+    const double rate_hz = 1.0 / tau0_s, x0 = x[0];
+    const double mean = (x[n] - x0) * rate_hz / static_cast<double>(n);
+    const PrefixSums& p = prefix_sums(n + 1, [&](std::size_t k) {
+      return (x[k] - x0) * rate_hz - static_cast<double>(k) * mean;
+    });
+    direct_deviations(as, nullptr, &p, n, 1.0L, m, all, r, options);
+    release_prefix_storage();
+  } else {
+    const long double rate_hz = 1.0L / static_cast<long double>(tau0_s);  // S = x/τ0: sums × 1/τ0²
+    direct_deviations(as, x.data(), nullptr, n, rate_hz * rate_hz, m, all, r, options);
+  }
+  r.statistic = stat;
+  return r;
+}
 
 DeviationResult deviation(Statistic stat, const CentredPhase& phase, std::span<const std::size_t> m,
                           const DeviationOptions& options) {
   const std::size_t n = phase.n_samples();
-  const std::size_t m_top = max_averaging_factor(stat, n, options.reach);
-  for (std::size_t v : m)
-    if (v < 1 || v > m_top || n_terms(stat, n, v, options.reach) == 0)  // (theo1: m even, ≥ 10 or 2)
-      throw std::invalid_argument("averaging factor " + std::to_string(v) + " outside 1.." +
-                                  std::to_string(m_top) + " for " + std::string(name(stat)) + " of " +
-                                  std::to_string(n) + " samples");
+  check_factors(stat, n, m, options.reach);
   if (stat == Statistic::gradev) {  // without gaps: oadev's terms, one by one
     DeviationResult r = deviation(Statistic::oadev, phase, m, options);
     r.statistic = Statistic::gradev;
@@ -326,9 +425,7 @@ DeviationResult deviation(Statistic stat, const CentredPhase& phase, std::span<c
 
   // Many factors of oadev or ohdev: FFT lag products for the large ones.
   std::vector<double> fast;
-  const bool use_fast = (stat == Statistic::oadev || stat == Statistic::ohdev) &&
-                        m.size() > options.fast_above_count && !m.empty() &&
-                        *std::max_element(m.begin(), m.end()) >= options.fft_from_m;
+  const bool use_fast = uses_fft(stat, m, options);
   if (use_fast) {
     const std::size_t m_max = *std::max_element(m.begin(), m.end());
     // Differences ignore a constant: remove the sums' mean to shrink the products.
@@ -344,49 +441,17 @@ DeviationResult deviation(Statistic stat, const CentredPhase& phase, std::span<c
   }
   // The factors left to the direct sums, in groups small enough that the
   // stretches of S one block touches stay in cache.
-  const double* sp = phase.sums.data();
   std::vector<std::size_t> direct;
   for (std::size_t i = 0; i < m.size(); ++i) {
     if (use_fast && m[i] >= options.fft_from_m)
-      r.deviation[i] = deviation_at(stat, phase, m[i], static_cast<long double>(fast[m[i]]));
+      r.deviation[i] = deviation_at(stat, n, phase.tau0_s, m[i], static_cast<long double>(fast[m[i]]));
     else
       direct.push_back(i);
-  }
-  std::size_t terms = 0;
-  for (std::size_t i : direct) terms += r.n_terms[i];
-  DeviationOptions sized = options;
-  sized.threads = detail::threads_for_terms(options.threads, terms);
-  const unsigned threads = thread_count(sized, n / block + 1);
-  if (stat == Statistic::adev || stat == Statistic::hdev) {
-    parallel_for(direct.size(), threads, [&](std::size_t k) {
-      const std::size_t i = direct[k];
-      r.deviation[i] = deviation_at(stat, phase, m[i], non_overlapping_sum(stat, sp, m[i], r.n_terms[i]));
-    });
-    return r;
   }
   const PrefixSums* prefix = nullptr;
   if ((stat == Statistic::mdev || stat == Statistic::tdev) && !direct.empty())
     prefix = &prefix_sums(phase.sums.size(), [&](std::size_t k) { return phase.sums[k]; });
-  constexpr std::size_t group = 24;
-  for (std::size_t g0 = 0; g0 < direct.size(); g0 += group) {
-    const std::size_t g1 = std::min(direct.size(), g0 + group);
-    std::size_t longest = 0;
-    for (std::size_t k = g0; k < g1; ++k) longest = std::max(longest, r.n_terms[direct[k]]);
-    // Fixed chunks of terms, taken by the threads and added in chunk order:
-    // the same bits for any thread count.
-    constexpr std::size_t chunk = 16 * block;
-    std::vector<std::vector<TauSum>> parts((longest + chunk - 1) / chunk);
-    for (auto& part : parts)
-      for (std::size_t k = g0; k < g1; ++k) part.push_back({m[direct[k]], r.n_terms[direct[k]]});
-    parallel_for(parts.size(), threads, [&](std::size_t c) {
-      overlapping_range(stat, sp, prefix, parts[c], c * chunk, std::min(longest, (c + 1) * chunk));
-    });
-    for (std::size_t k = g0; k < g1; ++k) {
-      long double sum = 0.0L;
-      for (const auto& part : parts) sum += part[k - g0].sum;
-      r.deviation[direct[k]] = deviation_at(stat, phase, m[direct[k]], sum);
-    }
-  }
+  direct_deviations(stat, phase.sums.data(), prefix, n, 1.0L, m, direct, r, options);
   if (prefix) release_prefix_storage();
   return r;
 }

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "parallel_for.hpp"
+#include "phase_sums.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -151,6 +152,38 @@ CentredPhase centred_phase(std::vector<double>&& y, double tau0_s) {
   y.push_back(0.0);  // slot n; in place: sums[k] overwrites y_k once read
   p.mean = centre(y.data(), y.data(), n);
   p.sums = std::move(y);
+  return p;
+}
+
+namespace detail {
+
+double phase_sums(std::span<const double> x, double tau0_s, double* out) {
+  const std::size_t n = x.size() - 1;
+  const double rate_hz = 1.0 / tau0_s;
+  const double x0 = x[0], mean = (x[n] - x0) * rate_hz / static_cast<double>(n);
+  // k as block base + int offset (both exact): the loop vectorises (an int
+  // converts to double in one instruction, a size_t does not before AVX-512).
+  constexpr std::size_t k_block = 4096;
+  for (std::size_t b = 0; b <= n; b += k_block) {
+    const int len = static_cast<int>(std::min(k_block, n + 1 - b));
+    const double kb = static_cast<double>(b);
+    const double* xb = x.data() + b;
+    double* ob = out + b;
+    for (int j = 0; j < len; ++j) ob[j] = (xb[j] - x0) * rate_hz - (kb + static_cast<double>(j)) * mean;
+  }
+  return mean;
+}
+
+}  // namespace detail
+
+CentredPhase centred_phase_of_phase(std::span<const double> x, double tau0_s, std::vector<double>&& storage) {
+  if (x.size() < 2) throw std::invalid_argument("phase data needs at least 2 points");
+  check(x.size() - 1, tau0_s);
+  CentredPhase p;
+  p.tau0_s = tau0_s;
+  p.sums = std::move(storage);
+  p.sums.resize(x.size());  // no memset when the storage already had this size
+  p.mean = detail::phase_sums(x, tau0_s, p.sums.data());
   return p;
 }
 

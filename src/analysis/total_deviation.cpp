@@ -11,6 +11,7 @@
 #include "lane_sum.hpp"
 #include "parallel_for.hpp"
 #include "result_frame.hpp"
+#include "totdev_of_padded.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -19,19 +20,46 @@ unsigned threads_or_default(unsigned threads) {
   return threads ? threads : std::max(1u, std::thread::hardware_concurrency());
 }
 
-// Σ_{i∈[i0,i1)} (x*_{i−m} − 2x*_i + x*_{i+m})² over the reflected sums
-// (eq. (25)); c[i] = x*_i (c points into the padded copy).
-RESOTHERM_SIMD_CLONES
-long double totvar_range(const double* c, std::size_t m, std::size_t i0, std::size_t i1) {
-  constexpr std::size_t block = 2048;
-  long double total = 0.0L;
-  for (std::size_t b0 = i0; b0 < i1; b0 += block) {
-    const double* base = c + b0 - m;
-    total += detail::lane_sum(std::min(block, i1 - b0), [=](std::size_t i) {
-      return (base[i + 2 * m] - base[i + m]) - (base[i + m] - base[i]);
-    });
+// x*_{i−m} − 2x*_i + x*_{i+m} (eq. (25)), c[i] = x*_i.
+inline double totvar_term(const double* c, std::size_t i, std::size_t m) {
+  const double* base = c - m;
+  return (base[i + 2 * m] - base[i + m]) - (base[i + m] - base[i]);
+}
+
+// A doubling chain m_0, 2m_0, … of totdev's sums (the chains of
+// allan_deviation.cpp): the centre point loaded once for every m.
+struct TotdevChain {
+  const double* c;
+  const std::size_t* m;
+  [[gnu::always_inline]] RESOTHERM_AVX512 detail::double8 start(std::size_t i) const { return detail::load8(c + i); }
+  [[gnu::always_inline]] RESOTHERM_AVX512 detail::double8 next(const detail::double8& v0, int k,
+                                                               std::size_t i) const {
+    const detail::double8 a = detail::load8(c + i - m[k]), b = detail::load8(c + i + m[k]);
+    return (b - v0) - (v0 - a);
   }
-  return total;
+  double term(int k, std::size_t i) const { return totvar_term(c, i, m[k]); }
+};
+
+template <int G>
+RESOTHERM_AVX512 void totvar_chain(const double* c, const std::size_t* m, std::size_t len, long double* out) {
+  detail::chain_lane_sums<G>(len, TotdevChain{c, m}, out);
+}
+
+constexpr std::size_t totvar_block = 2048;
+
+// out[k] = Σ_{i∈[i0,i1)} totvar_term(c, i, m[k])², k < g, over the
+// reflected sums, block by block: g ≤ 4 factors that double (one chain,
+// AVX-512) or one.
+RESOTHERM_SIMD_CLONES
+void totvar_range(const double* c, const std::size_t* m, std::size_t g, std::size_t i0, std::size_t i1,
+                  long double* out) {
+  for (std::size_t b0 = i0; b0 < i1; b0 += totvar_block) {
+    const std::size_t len = std::min(totvar_block, i1 - b0);
+    if (g == 2) totvar_chain<2>(c + b0, m, len, out);
+    else if (g == 3) totvar_chain<3>(c + b0, m, len, out);
+    else if (g == 4) totvar_chain<4>(c + b0, m, len, out);
+    else out[0] += detail::lane_sum(len, [=](std::size_t i) { return totvar_term(c + b0, i, m[0]); });
+  }
 }
 
 // F(q), q = 0..3L, the prefix sums of the extension x# = (x0 reversed, x0,
@@ -131,6 +159,41 @@ long double subsequences_total(const std::vector<double>& v, std::size_t m, std:
 
 }  // namespace
 
+namespace detail {
+
+void totdev_of_padded(double* e, std::size_t n_phase, std::size_t pad, DeviationResult& r, unsigned threads_in) {
+  const std::span<const std::size_t> m = r.m;
+  for (std::size_t j = 1; j <= pad; ++j) {
+    e[pad - j] = 2 * e[pad] - e[pad + j];
+    e[pad + n_phase - 1 + j] = 2 * e[pad + n_phase - 1] - e[pad + n_phase - 1 - j];
+  }
+  // Jobs of (chunk of i, chain of τ), chunk-major so the τ of one chunk
+  // share its stretch of x* in cache; the parts added in chunk order: the
+  // same bits for any thread count (and with or without chains).
+  std::vector<std::size_t> first;  // where each chain of m starts
+  for (std::size_t i = 0; i < m.size(); ++i)
+    if (!has_avx512() || i == 0 || m[i] != 2 * m[i - 1] || i - first.back() == 4) first.push_back(i);
+  first.push_back(m.size());
+  constexpr std::size_t chunk = std::size_t{1} << 15;
+  const std::size_t terms = n_phase - 2, chunks = (terms + chunk - 1) / chunk, chains = first.size() - 1;
+  std::vector<long double> part(chunks * m.size(), 0.0L);
+  const double* c = e + pad;
+  parallel_for(chunks * chains, threads_for_terms(threads_in, terms * m.size()), [&](std::size_t job) {
+    const std::size_t k = job / chains, j = job % chains;
+    totvar_range(c, m.data() + first[j], first[j + 1] - first[j], 1 + k * chunk, 1 + std::min(terms, (k + 1) * chunk),
+                 part.data() + k * m.size() + first[j]);
+  });
+  const long double n = static_cast<long double>(n_phase - 2);
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    long double sum = 0.0L;
+    for (std::size_t k = 0; k < chunks; ++k) sum += part[k * m.size() + i];
+    const long double mm = static_cast<long double>(m[i]);
+    r.deviation[i] = static_cast<double>(std::sqrt(sum / (2.0L * mm * mm * n)));
+  }
+}
+
+}  // namespace detail
+
 bool is_total(Statistic stat) noexcept {
   return stat == Statistic::totdev || stat == Statistic::mtotdev || stat == Statistic::ttotdev ||
          stat == Statistic::htotdev;
@@ -160,29 +223,8 @@ DeviationResult total_deviation(Statistic stat, const CentredPhase& phase, std::
       // x* with a pad of the largest m on each side (eq. (25)'s reflections).
       const std::size_t pad = *std::max_element(m.begin(), m.end());
       const auto extended = std::make_unique_for_overwrite<double[]>(n_phase + 2 * pad);  // every entry set below
-      double* e = extended.get();
-      for (std::size_t i = 0; i < n_phase; ++i) e[pad + i] = s[i];
-      for (std::size_t j = 1; j <= pad; ++j) {
-        e[pad - j] = 2 * s[0] - s[j];
-        e[pad + n_phase - 1 + j] = 2 * s[n_phase - 1] - s[n_phase - 1 - j];
-      }
-      // Jobs of (chunk of i, τ), chunk-major so the τ of one chunk share its
-      // stretch of x* in cache; the parts added in chunk order: the same bits
-      // for any thread count.
-      constexpr std::size_t chunk = std::size_t{1} << 15;
-      const std::size_t terms = n_phase - 2, chunks = (terms + chunk - 1) / chunk;
-      std::vector<long double> part(chunks * m.size(), 0.0L);
-      const double* c = e + pad;
-      detail::parallel_for(part.size(), detail::threads_for_terms(threads_in, terms * m.size()), [&](std::size_t job) {
-        const std::size_t k = job / m.size(), i = job % m.size();
-        part[job] = totvar_range(c, m[i], 1 + k * chunk, 1 + std::min(terms, (k + 1) * chunk));
-      });
-      for (std::size_t i = 0; i < m.size(); ++i) {
-        long double sum = 0.0L;
-        for (std::size_t k = 0; k < chunks; ++k) sum += part[k * m.size() + i];
-        const long double mm = static_cast<long double>(m[i]);
-        r.deviation[i] = static_cast<double>(std::sqrt(sum / (2.0L * mm * mm * static_cast<long double>(n - 1))));
-      }
+      std::copy(s.begin(), s.end(), extended.get() + pad);
+      detail::totdev_of_padded(extended.get(), n_phase, pad, r, threads_in);
       return r;
     }
     case Statistic::mtotdev:

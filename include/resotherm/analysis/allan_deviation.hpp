@@ -37,6 +37,22 @@ struct DeviationOptions {
 DeviationResult deviation(Statistic stat, const CentredPhase& phase,
                           std::span<const std::size_t> m, const DeviationOptions& options = {});
 
+// σ(τ) of phase data x[0..N] (N + 1 points τ0 apart, in the rate's unit × s;
+// the rates are (x[i+1] − x[i])/τ0), as deviation(stat,
+// centred_phase_of_phase(x, τ0), m, options) computes them, for adev, oadev,
+// hdev, ohdev and gradev without forming S: their terms are second (third)
+// differences, blind to the line S removes, taken of x itself and the sums
+// scaled by 1/τ0². Each difference of two points is rounded to its own
+// size, so a term is good to a few ulp of x's first differences at lag m:
+// no coarser than x's own rounding, and no coarser than S's (which rounds
+// x_k − x_0, the whole excursion). mdev/tdev: the prefix sums of that S,
+// each S_k formed as it is summed (the same bits, no S stored). The other
+// statistics, and oadev/ohdev on the FFT path: through the centred S.
+// Precondition: x finite (a NaN or infinity makes σ NaN or infinite for
+// oadev, ohdev, mdev and tdev, which use every point at every τ).
+DeviationResult phase_deviation(Statistic stat, std::span<const double> x, double tau0_s,
+                                std::span<const std::size_t> m, const DeviationOptions& options = {});
+
 // Convenience: centre y, build the grid, compute.
 DeviationResult deviation(Statistic stat, std::span<const double> y, double tau0_s,
                           const TauSpec& taus = {}, const DeviationOptions& options = {});

@@ -34,4 +34,12 @@ CentredPhase centred_phase(std::span<const double> y, double tau0_s);
 // Reuses y's storage (no second copy of a long record): y is consumed.
 CentredPhase centred_phase(std::vector<double>&& y, double tau0_s);
 
+// Phase data x[0..N] (N + 1 points, the rate's unit × s) already are that
+// sum: S[k] = (x_k − x_0)/τ0 − k·ȳ with ȳ = (x_N − x_0)/(N·τ0) (SP 1065
+// eq. (5) read backwards), in one pass without forming the rates (no
+// rounding beyond the phase's own). `storage` is reused for S (no memset
+// when it already has N + 1 entries). Preconditions: tau0_s > 0 and N ≥ 1
+// (std::invalid_argument otherwise).
+CentredPhase centred_phase_of_phase(std::span<const double> x, double tau0_s, std::vector<double>&& storage = {});
+
 }  // namespace resotherm::analysis
