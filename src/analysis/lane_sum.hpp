@@ -56,9 +56,12 @@ inline bool has_avx512() { return false; }
 // kernels (RESOTHERM_AVX512: 8 doubles a register, 16 lanes two of them).
 using double8 = double __attribute__((vector_size(64)));
 
+// The asm pins the value in a register: without it GCC reloads a shared
+// point from memory at each use (a memory operand), which undoes the chain.
 [[gnu::always_inline]] RESOTHERM_AVX512 inline double8 load8(const double* p) {
   double8 v;
   __builtin_memcpy(&v, p, sizeof v);
+  asm("" : "+v"(v));
   return v;
 }
 
