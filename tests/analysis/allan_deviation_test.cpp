@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "resotherm/analysis/allan_deviation.hpp"
+#include "resotherm/analysis/total_deviation.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -172,6 +173,102 @@ TEST(AllanDeviation, AllTauFftPathMatchesTheDirectSums) {
       for (std::size_t i = 0; i < m.size(); ++i)
         worst = std::max(worst, std::abs(a.deviation[i] / b.deviation[i] - 1));
       EXPECT_LT(worst, 1e-9);
+    }
+  }
+}
+
+// Phase x_k = τ0·Σ_{i<k} y_i (SP 1065 eq. (5)), summed in long double.
+std::vector<double> phase_of_rates(const std::vector<double>& y, double tau0_s, double x0 = 0.0) {
+  std::vector<double> x(y.size() + 1);
+  long double acc = x0;
+  x[0] = x0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    acc += static_cast<long double>(y[i]) * tau0_s;
+    x[i + 1] = static_cast<double>(acc);
+  }
+  return x;
+}
+
+TEST(AllanDeviation, PhaseDataGiveTheDeviationsOfTheirRates) {
+  const auto y = noisy_record(1500, 9, 3.0);
+  const auto x = phase_of_rates(y, 0.1, 40.0);
+  const std::vector<std::size_t> m = {1, 2, 3, 4, 8, 16, 33, 64, 100, 250, 370};
+  for (Statistic stat : {Statistic::adev, Statistic::oadev, Statistic::hdev, Statistic::ohdev, Statistic::mdev,
+                         Statistic::tdev, Statistic::gradev, Statistic::totdev, Statistic::pdev}) {
+    SCOPED_TRACE(std::string(name(stat)));
+    const auto want = deviation(stat, centred_phase(y, 0.1), m);
+    const auto got = phase_deviation(stat, x, 0.1, m);
+    EXPECT_EQ(got.statistic, stat);
+    EXPECT_EQ(got.n_terms, want.n_terms);
+    EXPECT_EQ(got.tau_s, want.tau_s);
+    for (std::size_t i = 0; i < m.size(); ++i)
+      EXPECT_NEAR(got.deviation[i], want.deviation[i], 1e-9 * want.deviation[i]) << "m = " << m[i];
+  }
+  EXPECT_THROW(phase_deviation(Statistic::oadev, std::vector<double>{1.0}, 1.0, std::vector<std::size_t>{1}),
+               std::invalid_argument);
+  EXPECT_THROW(phase_deviation(Statistic::oadev, x, 0.0, std::vector<std::size_t>{1}), std::invalid_argument);
+  EXPECT_THROW(phase_deviation(Statistic::oadev, x, 0.1, std::vector<std::size_t>{751}), std::invalid_argument);
+}
+
+// A clock's phase runs off with its frequency offset: 10^6 times the noise
+// per step here. Second differences of x itself keep the digits a centred
+// running sum (which rounds x_k − x_0, the whole ramp) loses: held to long
+// double differences of the same doubles.
+TEST(AllanDeviation, PhaseWithALargeFrequencyOffsetKeepsItsDigits) {
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> g(0.0, 1e-9);
+  std::vector<double> x(200001);
+  double walk = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    walk += g(rng);
+    x[k] = 5.0 + 1e-3 * static_cast<double>(k) + walk;
+  }
+  const std::vector<std::size_t> m = {1, 4, 64, 1024, 16384};
+  for (Statistic stat : {Statistic::oadev, Statistic::ohdev}) {
+    SCOPED_TRACE(std::string(name(stat)));
+    const auto r = phase_deviation(stat, x, 1.0, m);
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      const std::size_t v = m[i], terms = r.n_terms[i];
+      long double sum = 0;
+      for (std::size_t j = 0; j < terms; ++j) {
+        const long double d =
+            stat == Statistic::oadev
+                ? static_cast<long double>(x[j + 2 * v]) - 2.0L * x[j + v] + x[j]
+                : static_cast<long double>(x[j + 3 * v]) - 3.0L * x[j + 2 * v] + 3.0L * x[j + v] - x[j];
+        sum += d * d;
+      }
+      const long double k = stat == Statistic::oadev ? 2.0L : 6.0L;
+      const double want = static_cast<double>(std::sqrt(sum / (k * terms)) / v);
+      EXPECT_NEAR(r.deviation[i], want, 1e-9 * want) << "m = " << v;
+    }
+  }
+}
+
+// The sums at a τ are the same bits whichever other τ are asked with it (the
+// AVX-512 kernels sum doubling chains of factors together) and on any
+// number of threads.
+TEST(AllanDeviation, AFactorsSigmaIsTheSameBitsAloneInAGridAndOnAnyThreads) {
+  const auto y = noisy_record(70000, 12, 1.0);
+  const auto phase = centred_phase(y, 1.0);
+  const auto x = phase_of_rates(y, 1.0);
+  std::vector<std::size_t> octave;
+  for (std::size_t v = 1; v <= 8192; v *= 2) octave.push_back(v);
+  const std::vector<std::size_t> decade = {1, 2, 4, 10, 20, 40, 100, 200, 400, 1000, 2000, 4000};
+  const std::vector<std::size_t>* grids[] = {&octave, &decade};
+  for (Statistic stat : {Statistic::oadev, Statistic::ohdev, Statistic::mdev, Statistic::tdev, Statistic::totdev}) {
+    for (const std::vector<std::size_t>* grid : grids) {
+      SCOPED_TRACE(std::string(name(stat)) + (grid == &octave ? " octave" : " decade"));
+      const auto all = deviation(stat, phase, *grid);
+      const auto threaded = deviation(stat, phase, *grid, {.threads = 3});
+      const auto of_x = phase_deviation(stat, x, 1.0, *grid);
+      const auto of_x_threaded = phase_deviation(stat, x, 1.0, *grid, {.threads = 3});
+      for (std::size_t i = 0; i < grid->size(); ++i) {
+        const std::size_t one[] = {(*grid)[i]};
+        EXPECT_EQ(all.deviation[i], deviation(stat, phase, one).deviation[0]) << "m = " << one[0];
+        EXPECT_EQ(all.deviation[i], threaded.deviation[i]) << "m = " << one[0];
+        EXPECT_EQ(of_x.deviation[i], phase_deviation(stat, x, 1.0, one).deviation[0]) << "m = " << one[0];
+        EXPECT_EQ(of_x.deviation[i], of_x_threaded.deviation[i]) << "m = " << one[0];
+      }
     }
   }
 }

@@ -178,3 +178,16 @@ def test_large_record_agrees_with_the_long_double_definition():
         v = x[2 * m:] - 2 * x[m:-m] + x[:-2 * m]
         want = float(np.sqrt(np.mean(v * v) / 2) / m)
         assert dev == pytest.approx(want, rel=1e-9)
+
+
+@pytest.mark.parametrize("function", ["oadev", "ohdev", "mdev", "tdev", "totdev", "adev", "hdev", "pdev"])
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_a_non_finite_phase_point_is_named(function, bad):
+    # oadev, ohdev, mdev, tdev use every point at every τ and are checked by
+    # their σ; the others before computing: the same message either way.
+    x = ref.to_phase(noise(3000, "white_fm"), 1.0, "freq")
+    for where in (0, 1, 1234, len(x) - 1):
+        y = x.copy()
+        y[where] = bad
+        with pytest.raises(ValueError, match=f"data: sample {where} is "):
+            getattr(at, function)(y, taus="octave")
