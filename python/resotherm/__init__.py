@@ -127,14 +127,22 @@ class Deviation:
 
 
 def deviation(data, rate_hz: float = 1.0, stat: str = "oadev", taus="octave", data_type: str = "rate",
-              confidence: float = STABLE32_CONFIDENCE, unit: str = "") -> Deviation:
+              confidence: float = STABLE32_CONFIDENCE, unit: str = "", missing: str = "error") -> Deviation:
     """The Allan analysis of a record (``resotherm adev``): stat one of
     :func:`statistics` (adev, oadev, mdev, hdev = overlapping Hadamard,
     tdev); taus "octave", "decade", "dense[:N]", "all" or τ values in s;
     data_type "rate" (frequency-type samples, e.g. °/h) or "phase" (x in s,
-    τ0 = 1/rate_hz apart). The numbers are the command's, bit for bit."""
+    τ0 = 1/rate_hz apart). The numbers are the command's, bit for bit.
+
+    missing, as ``adev --missing``: "error" (a NaN sample is a ValueError)
+    or "skip" (NaN samples are missing; only stat="gradev" takes a record
+    with any, averaging the terms whose samples are present, with no edf or
+    interval; the other statistics raise ValueError saying so, the
+    command's message with "data:<index of the first missing sample>" where
+    it names file and line). Phase data with gaps are the command's angle
+    column (``--kind angle``)."""
     return Deviation(_c.deviation_analysis(data, float(rate_hz), stat, _tau_text(taus), data_type,
-                                           float(confidence), unit, "data"))
+                                           float(confidence), unit, "data", missing))
 
 
 def stability(rate, rate_hz: float, tau_s: float = 10.0, unit: str = "") -> dict:

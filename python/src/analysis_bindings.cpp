@@ -181,16 +181,21 @@ py::tuple allan_at(const std::string& stat_name, const InArray& data, double rat
   return result_tuple(r);
 }
 
+// NaN is a missing sample where gaps are allowed; an infinity never is.
+void refuse_infinities(std::span<const double> v, const std::string& label) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (std::isinf(v[i]))
+      throw io::DataError(fmt::format("{}: sample {} is {}: gradev reads NaN as missing, an infinity is an error",
+                                      label, i, io::format_number(v[i])));
+}
+
 // gradev of a record with NaN as missing values (gap_resistant_deviation.hpp).
 py::tuple gradev_at(const InArray& data, double rate_hz, const std::vector<std::int64_t>& m_in,
                     const std::string& data_type, unsigned threads) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw py::value_error("rate_hz must be a finite number > 0");
   const bool phase = is_phase(data_type);
   const std::span<const double> v = view(data, "data");
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (std::isinf(v[i]))
-      throw io::DataError(fmt::format("data: sample {} is {}: gradev reads NaN as missing, an infinity is an error", i,
-                                      io::format_number(v[i])));
+  refuse_infinities(v, "data");
   const std::vector<std::size_t> m = averaging_factors(m_in);
   analysis::DeviationResult r;
   {
@@ -243,10 +248,14 @@ const char* method_name(analysis::NoiseMethod m) {
 // What `resotherm adev` computes (workflow::analyse_allan after reading the
 // file), on an array: the same calls in the same order, so the numbers are
 // the command's bit for bit. `label` stands where the command names its file.
+py::dict analysis_dict(const workflow::AllanAnalysis& a, const std::string& unit);
+
 py::dict deviation_analysis(const InArray& data, double rate_hz, const std::string& stat_name,
                             const std::string& taus, const std::string& data_type, double confidence,
-                            const std::string& unit, const std::string& label) {
+                            const std::string& unit, const std::string& label, const std::string& missing) {
   const Statistic stat = parse_statistic(stat_name);
+  if (missing != "error" && missing != "skip")
+    throw workflow::RequestError("missing must be error or skip, not '" + missing + "'");
   workflow::AllanAnalysis a;
   a.request.stat = stat;
   a.request.taus = taus;
@@ -260,12 +269,30 @@ py::dict deviation_analysis(const InArray& data, double rate_hz, const std::stri
   } catch (const std::invalid_argument& e) {
     throw workflow::RequestError(std::string("taus: ") + e.what());
   }
-  Samples s = samples(data, rate_hz, is_phase(data_type), label);
   a.record.path = label;
   a.record.column = "data";
   a.record.unit = unit;
   a.record.tau0_s = 1.0 / rate_hz;
   a.record.tau0_source = "rate_hz " + io::format_number(rate_hz);
+  if (const std::span<const double> v = view(data, "data"); missing == "skip" && analysis::count_missing(v) > 0) {
+    // `adev --missing skip` on a gapped record: the workflow's own step (NaN
+    // = missing; phase data are the command's angle column; the first
+    // missing sample's index stands where the command names its line).
+    if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw py::value_error("rate_hz must be a finite number > 0");
+    refuse_infinities(v, label);
+    a.request.source.skip_missing = true;
+    a.request.kind = is_phase(data_type) ? workflow::InputKind::angle : workflow::InputKind::rate;
+    a.record.y.assign(v.begin(), v.end());
+    a.record.missing_cells = analysis::count_missing(v);
+    a.record.first_missing_line =
+        static_cast<std::size_t>(std::find_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }) - v.begin());
+    workflow::require_varying(a.record);
+    workflow::assign_units(a);
+    workflow::analyse_gapped(a, spec);
+    a.record.y = {};
+    return analysis_dict(a, unit);
+  }
+  Samples s = samples(data, rate_hz, is_phase(data_type), label);
   workflow::assign_units(a);
   a.n_samples = s.n_rates();
   {
@@ -292,6 +319,11 @@ py::dict deviation_analysis(const InArray& data, double rate_hz, const std::stri
     auto noise = workflow::identify_adev_noise(phase, stat, m);
     a.uncertainty = workflow::adev_uncertainty(std::move(noise), a.deviation, a.n_samples, confidence);
   }
+  return analysis_dict(a, unit);
+}
+
+py::dict analysis_dict(const workflow::AllanAnalysis& a, const std::string& unit) {
+  const Statistic stat = a.request.stat;
   const analysis::DeviationResult& r = a.deviation;
   const auto& u = a.uncertainty;
   py::dict d;
@@ -411,7 +443,8 @@ void add_analysis(py::module_& m) {
   m.def("chi2_quantile", &analysis::chi2_quantile, py::arg("p"), py::arg("dof"),
         "Quantile of chi-squared(dof) at probability p (Boost.Math).");
   m.def("deviation_analysis", &deviation_analysis, py::arg("data"), py::arg("rate_hz"), py::arg("stat"),
-        py::arg("taus"), py::arg("data_type"), py::arg("confidence"), py::arg("unit"), py::arg("label"));
+        py::arg("taus"), py::arg("data_type"), py::arg("confidence"), py::arg("unit"), py::arg("label"),
+        py::arg("missing") = "error");
   m.def("stability", &stability, py::arg("rate"), py::arg("rate_hz"), py::arg("tau_s"), py::arg("unit"),
         py::arg("label"));
   m.def("noise_parameters", &noise_parameters, py::arg("tau_s"), py::arg("deviation"), py::arg("unit"),

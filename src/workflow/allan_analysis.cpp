@@ -216,8 +216,8 @@ void angle_to_rate(std::vector<double>& x, double tau0_s) {
 
 std::string shown(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
-// A record with missing samples: gradev only (see GapSummary). The angle
-// points or the rates as read, NaN where missing, in a.record.y.
+}  // namespace
+
 void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec) {
   const std::vector<double>& v = a.record.y;
   const bool angle = a.request.kind == InputKind::angle;
@@ -269,8 +269,6 @@ void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec) {
                                    a.request.confidence, true);
   a.timings.noise_s = seconds_since(t1);  // (centring the stretch included)
 }
-
-}  // namespace
 
 void assign_units(AllanAnalysis& a) {
   const bool angle = a.request.kind == InputKind::angle;

@@ -90,6 +90,46 @@ def test_bad_input_raises_value_error_with_the_commands_message(rate_record, tmp
         resotherm.deviation(y, stat="qdev")
 
 
+@pytest.mark.parametrize("kind", ["rate", "angle"])
+def test_missing_samples_are_the_adev_commands_missing_skip(tmp_path, resotherm_exe, kind):
+    rng = np.random.default_rng(5)
+    y = 0.3 * rng.normal(size=3000) + np.cumsum(0.01 * rng.normal(size=3000))
+    if kind == "angle":
+        y = np.concatenate(([0.0], np.cumsum(y) / 10.0))
+    gaps = [17, 18, 500, 2222]
+    y[gaps] = np.nan
+    path = tmp_path / "gappy.csv"
+    write_csv(path, {"rate_dph": y})
+    data_type = "phase" if kind == "angle" else "rate"
+    args = ("adev", "--input", path, "--col", "rate_dph", "--rate-hz", 10, "--kind", kind, "--missing", "skip")
+    cli = json.loads(run_cli(*args, "--stat", "gradev", "--json").stdout)
+    d = resotherm.deviation(y, rate_hz=10.0, stat="gradev", data_type=data_type, unit="dph", missing="skip")
+    py = json.loads(d.to_json())
+    # Where the first gap is: the file's line for the command, the index here.
+    assert cli["missing"].pop("first_line") == gaps[0] + 2 and py["missing"].pop("first_line") == gaps[0]
+    assert set(py) == set(cli)
+    for key in set(cli) - PROVENANCE:
+        assert py[key] == cli[key], key
+    assert cli["missing"]["count"] == len(gaps) and np.isnan(d.edf).all()
+    # Every other statistic refuses a gapped record, as the command does
+    # (the array's index of the first missing sample where it names the line).
+    p = run_cli(*args, "--stat", "oadev", check=False)
+    assert p.returncode == 1
+    want = p.stderr.strip().removeprefix("resotherm: error: ")
+    want = want.replace(f"{path}:{gaps[0] + 2}:", f"data:{gaps[0]}:").replace("'rate_dph'", "'data'")
+    with pytest.raises(ValueError) as e:
+        resotherm.deviation(y, rate_hz=10.0, stat="oadev", data_type=data_type, missing="skip")
+    assert str(e.value) == want
+    # The default, as the command's: a NaN is an error.
+    with pytest.raises(ValueError, match=f"sample {gaps[0]} is nan"):
+        resotherm.deviation(y, rate_hz=10.0, stat="gradev", data_type=data_type)
+    with pytest.raises(ValueError, match="missing must be error or skip, not 'sometimes'"):
+        resotherm.deviation(y, rate_hz=10.0, missing="sometimes")
+    y[3] = np.inf
+    with pytest.raises(ValueError, match="sample 3 is inf"):
+        resotherm.deviation(y, rate_hz=10.0, stat="gradev", data_type=data_type, missing="skip")
+
+
 @pytest.fixture(scope="module")
 def chamber(tmp_path_factory, resotherm_exe):
     d = tmp_path_factory.mktemp("chamber")

@@ -87,6 +87,13 @@ struct AllanAnalysis {
 
 // Throws RequestError for a bad τ list or confidence, io::DataError for bad data.
 AllanAnalysis analyse_allan(const AllanRequest& request);
+// The part of analyse_allan for a record with missing samples (a.record.y
+// as read, NaN where missing; missing_cells, filled_samples and
+// first_missing_line set; a.request, a.record's names and units set):
+// gradev only (see GapSummary), any other statistic refused (io::DataError
+// naming the first missing sample). Fills n_samples, mean, deviation,
+// uncertainty, gaps, rounded_taus, timings.
+void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec);
 // Sets rate_unit and phase_unit from the record's unit and the request's kind.
 void assign_units(AllanAnalysis& a);
 
