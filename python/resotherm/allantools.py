@@ -281,15 +281,9 @@ _GRADEV_ALPHA = {"wp": 2, "wf": 0, "fp": -2}
 
 def _edf_simple(n_points, m, alpha):
     """NIST SP 1065 Table 5 as allantools' ci.edf_simple: N phase points
-    (gradev: the non-NaN ones), factor m; α outside Table 5's: N − 1."""
-    n, m = float(n_points), float(m)
-    if alpha == 2:
-        return (n + 1) * (n - 2 * m) / (2 * (n - m))
-    if alpha == 0:
-        return (3 * (n - 1) / (2 * m) - 2 * (n - 2) / n) * (4 * m * m) / (4 * m * m + 5)
-    if alpha == -2:
-        return (n - 2) / (m * (n - 3) ** 2) * ((n - 1) ** 2 - 3 * m * (n - 1) + 4 * m * m)
-    return n - 1
+    (gradev: the non-NaN ones), factor m; α outside Table 5's (None): N − 1.
+    The library's analysis::simple_edf at allantools' range (any m)."""
+    return _c.simple_edf(alpha, int(m), int(n_points), "allantools")
 
 
 def _chi2_bounds(dev, edf, ci):

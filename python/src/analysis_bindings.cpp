@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdint>
 #include <fmt/format.h>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -442,6 +444,20 @@ void add_analysis(py::module_& m) {
         "(phase: the three points; rate: the 2m samples spanned).");
   m.def("chi2_quantile", &analysis::chi2_quantile, py::arg("p"), py::arg("dof"),
         "Quantile of chi-squared(dof) at probability p (Boost.Math).");
+  m.def(
+      "simple_edf",
+      [](std::optional<int> alpha, std::size_t m, std::size_t n_phase, const std::string& range) {
+        if (range != "sp1065" && range != "allantools")
+          throw py::value_error("range must be 'sp1065' or 'allantools', not '" + range + "'");
+        const auto r = range == "allantools" ? analysis::EdfRange::allantools : analysis::EdfRange::sp1065;
+        try {  // (None: a noise type outside Table 5)
+          return analysis::simple_edf(alpha.value_or(std::numeric_limits<int>::min()), m, n_phase, r);
+        } catch (const std::invalid_argument& e) {
+          throw py::value_error(e.what());
+        }
+      },
+      py::arg("alpha"), py::arg("m"), py::arg("n_phase"), py::arg("range") = "sp1065",
+      "NIST SP 1065 Table 5 edf (analysis::simple_edf); range 'allantools': any m, N − 1 outside the table.");
   m.def("deviation_analysis", &deviation_analysis, py::arg("data"), py::arg("rate_hz"), py::arg("stat"),
         py::arg("taus"), py::arg("data_type"), py::arg("confidence"), py::arg("unit"), py::arg("label"),
         py::arg("missing") = "error");

@@ -185,10 +185,12 @@ double equivalent_dof(Statistic stat, int alpha, std::size_t m, std::size_t n_ph
   return equivalent_dof(variance_kind(stat), alpha, m, n_phase);
 }
 
-double simple_edf(int alpha, std::size_t m_in, std::size_t n_phase) {
+double simple_edf(int alpha, std::size_t m_in, std::size_t n_phase, EdfRange range) {
   const auto m = static_cast<double>(m_in);
   const auto n = static_cast<double>(n_phase);
-  if (m_in < 1 || 2 * m >= n) throw std::invalid_argument("simple_edf: need 1 <= m < n_phase/2");
+  if (m_in < 1 || (range == EdfRange::sp1065 && 2 * m >= n))
+    throw std::invalid_argument("simple_edf: need 1 <= m < n_phase/2");
+  if (range == EdfRange::allantools && (alpha < -2 || alpha > 2)) return n - 1;
   switch (alpha) {
     case 2: return (n + 1) * (n - 2 * m) / (2 * (n - m));
     case 1: return std::exp(std::sqrt(std::log((n - 1) / (2 * m)) * std::log((2 * m + 1) * (n - 1) / 4)));

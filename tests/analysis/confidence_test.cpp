@@ -157,3 +157,29 @@ TEST(EquivalentDof, EmpiricalFormulaIsCloseForWhiteFmAtLongTau) {
   }
   EXPECT_THROW(ra::simple_edf(-3, 4, 1001), std::invalid_argument);
 }
+
+// allantools' range (its ci.edf_simple, which gradev's intervals use): the
+// same numbers inside SP 1065's, Table 5 as written at m ≥ N/2, N − 1 for
+// an α outside the table.
+TEST(SimpleEdf, AllantoolsRangeIsTable5WithoutItsLimits) {
+  constexpr auto wide = ra::EdfRange::allantools;
+  for (int alpha : {2, 1, 0, -1, -2})
+    for (std::size_t m : {1, 2, 7, 100, 499}) EXPECT_EQ(ra::simple_edf(alpha, m, 1000, wide), ra::simple_edf(alpha, m, 1000)) << alpha;
+  EXPECT_THROW(ra::simple_edf(2, 500, 1000), std::invalid_argument);
+  // SP 1065 Table 5, N = 1000 phase points, past N/2.
+  const double n = 1000;
+  for (double m : {500.0, 600.0, 999.0}) {
+    const auto k = static_cast<std::size_t>(m);
+    EXPECT_NEAR(ra::simple_edf(2, k, 1000, wide), (n + 1) * (n - 2 * m) / (2 * (n - m)), 1e-12 * n) << m;  // ≤ 0
+    EXPECT_NEAR(ra::simple_edf(0, k, 1000, wide),
+                (3 * (n - 1) / (2 * m) - 2 * (n - 2) / n) * (4 * m * m / (4 * m * m + 5)), 1e-12) << m;
+    EXPECT_NEAR(ra::simple_edf(-1, k, 1000, wide), 5 * n * n / (4 * m * (n + 3 * m)), 1e-12) << m;
+    EXPECT_NEAR(ra::simple_edf(-2, k, 1000, wide),
+                (n - 2) / (m * (n - 3) * (n - 3)) * ((n - 1) * (n - 1) - 3 * m * (n - 1) + 4 * m * m), 1e-9) << m;
+    EXPECT_TRUE(std::isnan(ra::simple_edf(1, k, 1000, wide))) << m;  // log((N − 1)/2m) < 0 under the root
+  }
+  EXPECT_LE(ra::simple_edf(2, 600, 1000, wide), 0.0);
+  EXPECT_EQ(ra::simple_edf(-3, 4, 1000, wide), 999.0);
+  EXPECT_EQ(ra::simple_edf(7, 4, 1000, wide), 999.0);
+  EXPECT_THROW(ra::simple_edf(2, 0, 1000, wide), std::invalid_argument);
+}

@@ -52,8 +52,13 @@ double equivalent_dof(Statistic stat, int alpha, std::size_t m, std::size_t n_ph
 
 // NIST SP 1065 Table 5 (the empirical formulas, Howe et al. 1981, for the
 // overlapping Allan variance): α ∈ {2, 1, 0, −1, −2}; n_phase phase points.
-// Throws std::invalid_argument for another α or m ≥ n_phase/2.
-double simple_edf(int alpha, std::size_t m, std::size_t n_phase);
+// EdfRange::sp1065 (the default) throws std::invalid_argument for another α
+// or m ≥ n_phase/2, where the formulas no longer describe a variance.
+// EdfRange::allantools is allantools' ci.edf_simple: the formulas at any
+// m ≥ 1 as they come out (0, negative or NaN past N/2: a caller's χ²
+// interval is then NaN), and N − 1 for an α outside the table.
+enum class EdfRange { sp1065, allantools };
+double simple_edf(int alpha, std::size_t m, std::size_t n_phase, EdfRange range = EdfRange::sp1065);
 
 // Quantile of χ²(dof) at probability p ∈ (0, 1) (Boost.Math).
 double chi2_quantile(double p, double dof);
