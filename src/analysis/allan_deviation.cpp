@@ -94,6 +94,7 @@ inline double mdev_term(const double* h, const double* l, std::size_t i, std::si
 
 constexpr std::size_t block = 2048;
 
+#ifdef RESOTHERM_AVX512_KERNELS
 using detail::double8;
 using detail::load8;
 
@@ -183,6 +184,7 @@ std::size_t chain_length(Statistic stat, std::span<const TauSum> taus, std::size
     ++g;
   return g;
 }
+#endif
 
 // Terms j in [j0, j1) of every factor in `taus`, block by block: within a
 // block all factors read the same few stretches of S, which then come from
@@ -196,6 +198,7 @@ void overlapping_range(Statistic stat, const double* s, const PrefixSums* p, std
   for (std::size_t b0 = j0; b0 < j1; b0 += block) {
     const std::size_t b1 = std::min(b0 + block, j1);
     for (std::size_t k = 0; k < taus.size();) {
+#ifdef RESOTHERM_AVX512_KERNELS
       if (const std::size_t g = chain_length(stat, taus, k, b1); g > 1) {
         std::size_t o[longest_chain + 1];
         long double sum[longest_chain] = {};
@@ -208,6 +211,7 @@ void overlapping_range(Statistic stat, const double* s, const PrefixSums* p, std
         k += g;
         continue;
       }
+#endif
       TauSum& t = taus[k++];
       const std::size_t e = std::min(b1, t.n);
       if (b0 >= e) continue;

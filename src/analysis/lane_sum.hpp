@@ -37,6 +37,7 @@ template <class Term>
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define RESOTHERM_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #define RESOTHERM_AVX512 __attribute__((target("avx512f")))
+#define RESOTHERM_AVX512_KERNELS 1
 inline bool has_avx512() {
   static const bool yes = __builtin_cpu_supports("avx512f");
   return yes;
@@ -47,6 +48,7 @@ inline bool has_avx512() {
 inline bool has_avx512() { return false; }
 #endif
 
+#ifdef RESOTHERM_AVX512_KERNELS  // (only where they can run: GCC on x86-64)
 // lane_sum for G sums at once, over the same n positions: chain.start(i)
 // gives the state of the 8 positions i..i+7 (loads every sum shares) and
 // chain.next(state, k, i) sum k's 8 terms there (reusing the state's loads,
@@ -93,5 +95,6 @@ template <int G, class Chain>
     out[k] += total;
   }
 }
+#endif
 
 }  // namespace resotherm::analysis::detail

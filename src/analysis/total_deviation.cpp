@@ -26,6 +26,7 @@ inline double totvar_term(const double* c, std::size_t i, std::size_t m) {
   return (base[i + 2 * m] - base[i + m]) - (base[i + m] - base[i]);
 }
 
+#ifdef RESOTHERM_AVX512_KERNELS
 // A doubling chain m_0, 2m_0, … of totdev's sums (the chains of
 // allan_deviation.cpp): the centre point loaded once for every m.
 struct TotdevChain {
@@ -45,6 +46,8 @@ RESOTHERM_AVX512 void totvar_chain(const double* c, const std::size_t* m, std::s
   detail::chain_lane_sums<G>(len, TotdevChain{c, m}, out);
 }
 
+#endif
+
 constexpr std::size_t totvar_block = 2048;
 
 // out[k] = Σ_{i∈[i0,i1)} totvar_term(c, i, m[k])², k < g, over the
@@ -55,10 +58,15 @@ void totvar_range(const double* c, const std::size_t* m, std::size_t g, std::siz
                   long double* out) {
   for (std::size_t b0 = i0; b0 < i1; b0 += totvar_block) {
     const std::size_t len = std::min(totvar_block, i1 - b0);
+#ifdef RESOTHERM_AVX512_KERNELS
     if (g == 2) totvar_chain<2>(c + b0, m, len, out);
     else if (g == 3) totvar_chain<3>(c + b0, m, len, out);
     else if (g == 4) totvar_chain<4>(c + b0, m, len, out);
-    else out[0] += detail::lane_sum(len, [=](std::size_t i) { return totvar_term(c + b0, i, m[0]); });
+    else
+#else
+    static_cast<void>(g);  // always 1 here
+#endif
+      out[0] += detail::lane_sum(len, [=](std::size_t i) { return totvar_term(c + b0, i, m[0]); });
   }
 }
 
