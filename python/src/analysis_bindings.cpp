@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdint>
 #include <fmt/format.h>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -52,12 +54,10 @@ Statistic parse_statistic(const std::string& text) {
   throw py::value_error("stat must be one of " + known + ", not '" + text + "'");
 }
 
-// The input as the library's centred running sum S (centred_phase.hpp):
-// rate data y are summed by the library (analysis::centred_phase, read in
-// place); phase data x already are that sum, S[k] = (x_k − x_0)/τ0 − k·ȳ with
-// ȳ = (x_N − x_0)/(N·τ0) (SP 1065 eq. (5) read backwards), built here in one
-// pass without forming the rates (no rounding beyond the phase's own; at
-// 10^6 points ~1.5 ms against ~4 ms for summing the rates).
+// The input: rate data y are summed by the library (analysis::centred_phase,
+// read in place); phase data x already are that sum
+// (analysis::centred_phase_of_phase, or analysis::phase_deviation straight
+// from x).
 struct Samples {
   std::span<const double> rate;  // data_type rate: the input, in place
   std::span<const double> x;     // data_type phase: the input, in place
@@ -88,7 +88,7 @@ void require_finite(std::span<const double> x, const std::string& label) {
                                       io::format_number(x[i])));
 }
 
-// check_phase false: phase data are checked by centre(), in its own pass.
+// check_phase false: phase data left unchecked (the caller checks the results).
 Samples samples(const InArray& data, double rate_hz, bool phase, const std::string& label,
                 bool check_phase = true) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw py::value_error("rate_hz must be a finite number > 0");
@@ -119,37 +119,17 @@ void recycle(analysis::CentredPhase&& p) { sums_buffer() = std::move(p.sums); }
 
 analysis::CentredPhase centre(const Samples& s, double tau0_s) {
   std::vector<double> storage = std::move(sums_buffer());
-  if (!s.phase) {
-    storage.reserve(s.rate.size() + 1);
-    storage.assign(s.rate.begin(), s.rate.end());
-    return analysis::centred_phase(std::move(storage), tau0_s);
-  }
-  const std::span<const double> x = s.x;
-  const std::size_t n = x.size() - 1;
-  const double rate_hz = 1.0 / tau0_s;
-  analysis::CentredPhase p;
-  p.tau0_s = tau0_s;
-  p.mean = (x[n] - x[0]) * rate_hz / static_cast<double>(n);
-  p.sums = std::move(storage);
-  p.sums.resize(n + 1);  // no memset when the buffer already had this size
-  double* out = p.sums.data();
-  const double x0 = x[0], mean = p.mean;
-  std::uint64_t any = 0;
-  // k as block base + int offset (both exact): the loop vectorises (an int
-  // converts to double in one instruction, a size_t does not before AVX-512).
-  constexpr std::size_t block = 4096;
-  for (std::size_t b = 0; b <= n; b += block) {
-    const int len = static_cast<int>(std::min(block, n + 1 - b));
-    const double kb = static_cast<double>(b);
-    const double* xb = x.data() + b;
-    double* ob = out + b;
-    for (int j = 0; j < len; ++j) {
-      any |= non_finite_bit(xb[j]);
-      ob[j] = (xb[j] - x0) * rate_hz - (kb + static_cast<double>(j)) * mean;
-    }
-  }
-  if (any >> 63) require_finite(x, s.label);  // throws, naming the sample
-  return p;
+  if (s.phase) return analysis::centred_phase_of_phase(s.x, tau0_s, std::move(storage));
+  storage.reserve(s.rate.size() + 1);
+  storage.assign(s.rate.begin(), s.rate.end());
+  return analysis::centred_phase(std::move(storage), tau0_s);
+}
+
+// Statistics whose every τ uses every phase point (allan_deviation.hpp): a
+// NaN or infinity shows in their σ, so phase data need no check beforehand.
+bool uses_every_point(Statistic stat) {
+  return stat == Statistic::oadev || stat == Statistic::ohdev || stat == Statistic::mdev || stat == Statistic::tdev ||
+         stat == Statistic::gradev;
 }
 
 // Sample i of the rates (phase data: (x_{i+1} − x_i)/τ0, not stored).
@@ -181,17 +161,34 @@ py::tuple allan_at(const std::string& stat_name, const InArray& data, double rat
                    const std::vector<std::int64_t>& m_in, const std::string& data_type, unsigned threads,
                    const std::string& reach) {
   const Statistic stat = parse_statistic(stat_name);
-  Samples s = samples(data, rate_hz, is_phase(data_type), "data", false);
+  const bool phase_data = is_phase(data_type);
+  Samples s = samples(data, rate_hz, phase_data, "data", !uses_every_point(stat));
   const std::vector<std::size_t> m = averaging_factors(m_in);
   const analysis::DeviationOptions options{.threads = threads, .reach = parse_reach(reach)};
   analysis::DeviationResult r;
   {
     py::gil_scoped_release release;
-    analysis::CentredPhase phase = centre(s, 1.0 / rate_hz);
-    r = analysis::deviation(stat, phase, m, options);
-    recycle(std::move(phase));
+    if (phase_data) {
+      r = analysis::phase_deviation(stat, s.x, 1.0 / rate_hz, m, options);
+    } else {
+      analysis::CentredPhase phase = centre(s, 1.0 / rate_hz);
+      r = analysis::deviation(stat, phase, m, options);
+      recycle(std::move(phase));
+    }
   }
+  // Unchecked phase data: a σ that is not finite comes from a bad sample
+  // (named here) or from overflow (returned as computed).
+  if (phase_data && !std::all_of(r.deviation.begin(), r.deviation.end(), [](double v) { return std::isfinite(v); }))
+    require_finite(s.x, s.label);
   return result_tuple(r);
+}
+
+// NaN is a missing sample where gaps are allowed; an infinity never is.
+void refuse_infinities(std::span<const double> v, const std::string& label) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (std::isinf(v[i]))
+      throw io::DataError(fmt::format("{}: sample {} is {}: gradev reads NaN as missing, an infinity is an error",
+                                      label, i, io::format_number(v[i])));
 }
 
 // gradev of a record with NaN as missing values (gap_resistant_deviation.hpp).
@@ -200,10 +197,7 @@ py::tuple gradev_at(const InArray& data, double rate_hz, const std::vector<std::
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw py::value_error("rate_hz must be a finite number > 0");
   const bool phase = is_phase(data_type);
   const std::span<const double> v = view(data, "data");
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (std::isinf(v[i]))
-      throw io::DataError(fmt::format("data: sample {} is {}: gradev reads NaN as missing, an infinity is an error", i,
-                                      io::format_number(v[i])));
+  refuse_infinities(v, "data");
   const std::vector<std::size_t> m = averaging_factors(m_in);
   analysis::DeviationResult r;
   {
@@ -256,10 +250,14 @@ const char* method_name(analysis::NoiseMethod m) {
 // What `resotherm adev` computes (workflow::analyse_allan after reading the
 // file), on an array: the same calls in the same order, so the numbers are
 // the command's bit for bit. `label` stands where the command names its file.
+py::dict analysis_dict(const workflow::AllanAnalysis& a, const std::string& unit);
+
 py::dict deviation_analysis(const InArray& data, double rate_hz, const std::string& stat_name,
                             const std::string& taus, const std::string& data_type, double confidence,
-                            const std::string& unit, const std::string& label) {
+                            const std::string& unit, const std::string& label, const std::string& missing) {
   const Statistic stat = parse_statistic(stat_name);
+  if (missing != "error" && missing != "skip")
+    throw workflow::RequestError("missing must be error or skip, not '" + missing + "'");
   workflow::AllanAnalysis a;
   a.request.stat = stat;
   a.request.taus = taus;
@@ -273,12 +271,30 @@ py::dict deviation_analysis(const InArray& data, double rate_hz, const std::stri
   } catch (const std::invalid_argument& e) {
     throw workflow::RequestError(e.what());  // "taus: ..."
   }
-  Samples s = samples(data, rate_hz, is_phase(data_type), label);
   a.record.path = label;
   a.record.column = "data";
   a.record.unit = unit;
   a.record.tau0_s = 1.0 / rate_hz;
   a.record.tau0_source = "rate_hz " + io::format_number(rate_hz);
+  if (const std::span<const double> v = view(data, "data"); missing == "skip" && analysis::count_missing(v) > 0) {
+    // `adev --missing skip` on a gapped record: the workflow's own step (NaN
+    // = missing; phase data are the command's angle column; the first
+    // missing sample's index stands where the command names its line).
+    if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw py::value_error("rate_hz must be a finite number > 0");
+    refuse_infinities(v, label);
+    a.request.source.skip_missing = true;
+    a.request.kind = is_phase(data_type) ? workflow::InputKind::angle : workflow::InputKind::rate;
+    a.record.y.assign(v.begin(), v.end());
+    a.record.missing_cells = analysis::count_missing(v);
+    a.record.first_missing_line =
+        static_cast<std::size_t>(std::find_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }) - v.begin());
+    workflow::require_varying(a.record);
+    workflow::assign_units(a);
+    workflow::analyse_gapped(a, spec);
+    a.record.y = {};
+    return analysis_dict(a, unit);
+  }
+  Samples s = samples(data, rate_hz, is_phase(data_type), label);
   workflow::assign_units(a);
   a.n_samples = s.n_rates();
   {
@@ -305,6 +321,11 @@ py::dict deviation_analysis(const InArray& data, double rate_hz, const std::stri
     auto noise = workflow::identify_adev_noise(phase, stat, m);
     a.uncertainty = workflow::adev_uncertainty(std::move(noise), a.deviation, a.n_samples, confidence);
   }
+  return analysis_dict(a, unit);
+}
+
+py::dict analysis_dict(const workflow::AllanAnalysis& a, const std::string& unit) {
+  const Statistic stat = a.request.stat;
   const analysis::DeviationResult& r = a.deviation;
   const auto& u = a.uncertainty;
   py::dict d;
@@ -423,8 +444,23 @@ void add_analysis(py::module_& m) {
         "(phase: the three points; rate: the 2m samples spanned).");
   m.def("chi2_quantile", &analysis::chi2_quantile, py::arg("p"), py::arg("dof"),
         "Quantile of chi-squared(dof) at probability p (Boost.Math).");
+  m.def(
+      "simple_edf",
+      [](std::optional<int> alpha, std::size_t m, std::size_t n_phase, const std::string& range) {
+        if (range != "sp1065" && range != "allantools")
+          throw py::value_error("range must be 'sp1065' or 'allantools', not '" + range + "'");
+        const auto r = range == "allantools" ? analysis::EdfRange::allantools : analysis::EdfRange::sp1065;
+        try {  // (None: a noise type outside Table 5)
+          return analysis::simple_edf(alpha.value_or(std::numeric_limits<int>::min()), m, n_phase, r);
+        } catch (const std::invalid_argument& e) {
+          throw py::value_error(e.what());
+        }
+      },
+      py::arg("alpha"), py::arg("m"), py::arg("n_phase"), py::arg("range") = "sp1065",
+      "NIST SP 1065 Table 5 edf (analysis::simple_edf); range 'allantools': any m, N − 1 outside the table.");
   m.def("deviation_analysis", &deviation_analysis, py::arg("data"), py::arg("rate_hz"), py::arg("stat"),
-        py::arg("taus"), py::arg("data_type"), py::arg("confidence"), py::arg("unit"), py::arg("label"));
+        py::arg("taus"), py::arg("data_type"), py::arg("confidence"), py::arg("unit"), py::arg("label"),
+        py::arg("missing") = "error");
   m.def("stability", &stability, py::arg("rate"), py::arg("rate_hz"), py::arg("tau_s"), py::arg("unit"),
         py::arg("label"));
   m.def("noise_parameters", &noise_parameters, py::arg("tau_s"), py::arg("deviation"), py::arg("unit"),

@@ -14,7 +14,9 @@
 #include "resotherm/analysis/total_deviation.hpp"
 #include "lane_sum.hpp"
 #include "parallel_for.hpp"
+#include "phase_sums.hpp"
 #include "result_frame.hpp"
+#include "totdev_of_padded.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -53,16 +55,19 @@ void release_prefix_storage() {
   if (p.hi.size() > kept_prefix_samples) p = PrefixSums{};
 }
 
-const PrefixSums& prefix_sums(const std::vector<double>& s) {
+// P of the size values s(0..size): S itself, or S formed on the fly.
+template <class Sums>
+const PrefixSums& prefix_sums(std::size_t size, Sums s) {
   PrefixSums& p = prefix_storage();
-  p.hi.resize(s.size() + 1);  // no memset when the size is the last call's
-  p.lo.resize(s.size() + 1);
+  p.hi.resize(size + 1);  // no memset when the size is the last call's
+  p.lo.resize(size + 1);
   double hi = 0.0, lo = 0.0;
   p.hi[0] = p.lo[0] = 0.0;
-  for (std::size_t k = 0; k < s.size(); ++k) {
-    const double t = hi + s[k];
+  for (std::size_t k = 0; k < size; ++k) {
+    const double v = s(k);
+    const double t = hi + v;
     const double b = t - hi;
-    lo += (hi - (t - b)) + (s[k] - b);  // TwoSum's rounding error of hi + s[k]
+    lo += (hi - (t - b)) + (v - b);  // TwoSum's rounding error of hi + v
     hi = t;
     p.hi[k + 1] = hi;
     p.lo[k + 1] = lo;
@@ -75,7 +80,111 @@ inline double second_diff(const double* s, std::size_t i, std::size_t m) {
   return (s[i + 2 * m] - s[i + m]) - (s[i + m] - s[i]);
 }
 
+// Third difference (eq. (18)'s numerator).
+inline double third_diff(const double* s, std::size_t i, std::size_t m) {
+  return (s[i + 3 * m] - s[i]) - 3.0 * (s[i + 2 * m] - s[i + m]);
+}
+
+// eq. (14): Σ_{i=j}^{j+m−1} d_i = P[j+3m] − 3P[j+2m] + 3P[j+m] − P[j], P = h + l.
+inline double mdev_term(const double* h, const double* l, std::size_t i, std::size_t m) {
+  const double outer = (h[i + 3 * m] - h[i]) + (l[i + 3 * m] - l[i]);
+  const double inner = (h[i + 2 * m] - h[i + m]) + (l[i + 2 * m] - l[i + m]);
+  return outer - 3.0 * inner;
+}
+
 constexpr std::size_t block = 2048;
+
+#ifdef RESOTHERM_AVX512_KERNELS
+using detail::double8;
+using detail::load8;
+
+// Doubling chains of factors m_0, 2m_0, 4m_0, … (octave grids; the 1, 2, 4
+// of each decade): the point at lag 2m_k of one sum is the point at lag
+// m_{k+1} of the next, so a chain loads it once for both (the loads, not
+// the arithmetic, bound these loops). o[k] = m_k, o[G] = 2m_{G−1}. Each
+// term is the expression of overlapping_range's single sums, term for term.
+struct OadevChain {  // eq. (10)
+  const double* b;
+  const std::size_t* o;
+  struct State {
+    double8 v0, p, f;  // x[i], x[i+m_k], x[i+m_k] − x[i]
+  };
+  [[gnu::always_inline]] RESOTHERM_AVX512 State start(std::size_t i) const {
+    const double8 v0 = load8(b + i), p = load8(b + o[0] + i);
+    return {v0, p, p - v0};
+  }
+  [[gnu::always_inline]] RESOTHERM_AVX512 double8 next(State& s, int k, std::size_t i) const {
+    const double8 q = load8(b + o[k + 1] + i);
+    const double8 d = (q - s.p) - s.f;
+    s.p = q;
+    s.f = q - s.v0;
+    return d;
+  }
+  double term(int k, std::size_t i) const { return second_diff(b, i, o[k]); }
+};
+
+struct OhdevChain {  // eq. (18)
+  const double* b;
+  const std::size_t* o;
+  struct State {
+    double8 v0, p;
+  };
+  [[gnu::always_inline]] RESOTHERM_AVX512 State start(std::size_t i) const { return {load8(b + i), load8(b + o[0] + i)}; }
+  [[gnu::always_inline]] RESOTHERM_AVX512 double8 next(State& s, int k, std::size_t i) const {
+    const double8 q = load8(b + o[k + 1] + i), r = load8(b + 3 * o[k] + i);
+    const double8 d = (r - s.v0) - 3.0 * (q - s.p);
+    s.p = q;
+    return d;
+  }
+  double term(int k, std::size_t i) const { return third_diff(b, i, o[k]); }
+};
+
+struct MdevChain {  // eq. (14) from the prefix sums P = h + l
+  const double* h;
+  const double* l;
+  const std::size_t* o;
+  struct State {
+    double8 h0, l0, hp, lp;
+  };
+  [[gnu::always_inline]] RESOTHERM_AVX512 State start(std::size_t i) const {
+    return {load8(h + i), load8(l + i), load8(h + o[0] + i), load8(l + o[0] + i)};
+  }
+  [[gnu::always_inline]] RESOTHERM_AVX512 double8 next(State& s, int k, std::size_t i) const {
+    const double8 hq = load8(h + o[k + 1] + i), lq = load8(l + o[k + 1] + i);
+    const double8 hr = load8(h + 3 * o[k] + i), lr = load8(l + 3 * o[k] + i);
+    const double8 d = ((hr - s.h0) + (lr - s.l0)) - 3.0 * ((hq - s.hp) + (lq - s.lp));
+    s.hp = hq;
+    s.lp = lq;
+    return d;
+  }
+  double term(int k, std::size_t i) const { return mdev_term(h, l, i, o[k]); }
+};
+
+template <int G>
+RESOTHERM_AVX512 void chain_sums(Statistic stat, const double* s, const PrefixSums* p, std::size_t b0,
+                                 std::size_t len, const std::size_t* o, long double* out) {
+  if (stat == Statistic::oadev)
+    detail::chain_lane_sums<G>(len, OadevChain{s + b0, o}, out);
+  else if (stat == Statistic::ohdev)
+    detail::chain_lane_sums<G>(len, OhdevChain{s + b0, o}, out);
+  else
+    detail::chain_lane_sums<G>(len, MdevChain{p->hi.data() + b0, p->lo.data() + b0, o}, out);
+}
+
+constexpr std::size_t longest_chain = 4;  // 16 lanes × 4 sums: the AVX-512 registers hold them
+
+// The chain of sums taus[k..] that overlapping_range can do together over
+// the full block ending at b1: 1 if none (or no AVX-512).
+std::size_t chain_length(Statistic stat, std::span<const TauSum> taus, std::size_t k, std::size_t b1) {
+  const bool chained = stat == Statistic::oadev || stat == Statistic::ohdev || stat == Statistic::mdev ||
+                       stat == Statistic::tdev;
+  if (!chained || !detail::has_avx512() || taus[k].n < b1) return 1;
+  std::size_t g = 1;
+  while (g < longest_chain && k + g < taus.size() && taus[k + g].m == 2 * taus[k + g - 1].m && taus[k + g].n >= b1)
+    ++g;
+  return g;
+}
+#endif
 
 // Terms j in [j0, j1) of every factor in `taus`, block by block: within a
 // block all factors read the same few stretches of S, which then come from
@@ -88,31 +197,34 @@ void overlapping_range(Statistic stat, const double* s, const PrefixSums* p, std
                        std::size_t j0, std::size_t j1) {
   for (std::size_t b0 = j0; b0 < j1; b0 += block) {
     const std::size_t b1 = std::min(b0 + block, j1);
-    for (TauSum& t : taus) {
+    for (std::size_t k = 0; k < taus.size();) {
+#ifdef RESOTHERM_AVX512_KERNELS
+      if (const std::size_t g = chain_length(stat, taus, k, b1); g > 1) {
+        std::size_t o[longest_chain + 1];
+        long double sum[longest_chain] = {};
+        for (std::size_t c = 0; c < g; ++c) o[c] = taus[k + c].m;
+        o[g] = 2 * taus[k + g - 1].m;
+        if (g == 2) chain_sums<2>(stat, s, p, b0, b1 - b0, o, sum);
+        else if (g == 3) chain_sums<3>(stat, s, p, b0, b1 - b0, o, sum);
+        else chain_sums<4>(stat, s, p, b0, b1 - b0, o, sum);
+        for (std::size_t c = 0; c < g; ++c) taus[k + c].sum += sum[c];
+        k += g;
+        continue;
+      }
+#endif
+      TauSum& t = taus[k++];
       const std::size_t e = std::min(b1, t.n);
       if (b0 >= e) continue;
       const std::size_t m = t.m;
       const double* base = s + b0;
       switch (stat) {
-        case Statistic::oadev:
-          t.sum += lane_sum(e - b0, [=](std::size_t i) {
-            return (base[i + 2 * m] - base[i + m]) - (base[i + m] - base[i]);
-          });
-          break;
-        case Statistic::ohdev:  // eq. (18)
-          t.sum += lane_sum(e - b0, [=](std::size_t i) {
-            return (base[i + 3 * m] - base[i]) - 3.0 * (base[i + 2 * m] - base[i + m]);
-          });
-          break;
+        case Statistic::oadev: t.sum += lane_sum(e - b0, [=](std::size_t i) { return second_diff(base, i, m); }); break;
+        case Statistic::ohdev: t.sum += lane_sum(e - b0, [=](std::size_t i) { return third_diff(base, i, m); }); break;
         case Statistic::mdev:
-        case Statistic::tdev: {  // eq. (14): Σ_{i=j}^{j+m−1} d_i = P[j+3m] − 3P[j+2m] + 3P[j+m] − P[j]
+        case Statistic::tdev: {
           const double* h = p->hi.data() + b0;
           const double* l = p->lo.data() + b0;
-          t.sum += lane_sum(e - b0, [=](std::size_t i) {
-            const double outer = (h[i + 3 * m] - h[i]) + (l[i + 3 * m] - l[i]);
-            const double inner = (h[i + 2 * m] - h[i + m]) + (l[i + 2 * m] - l[i + m]);
-            return outer - 3.0 * inner;
-          });
+          t.sum += lane_sum(e - b0, [=](std::size_t i) { return mdev_term(h, l, i, m); });
           break;
         }
         case Statistic::adev:
@@ -149,8 +261,8 @@ long double non_overlapping_sum(Statistic stat, const double* s, std::size_t m, 
 }
 
 // σ from the sum of squares at m (formulas in allan_deviation.hpp).
-double deviation_at(Statistic stat, const CentredPhase& p, std::size_t m, long double sum) {
-  const long double n = static_cast<long double>(n_terms(stat, p.n_samples(), m));
+double deviation_at(Statistic stat, std::size_t n_samples, double tau0_s, std::size_t m, long double sum) {
+  const long double n = static_cast<long double>(n_terms(stat, n_samples, m));
   const long double mm = static_cast<long double>(m);
   long double var = 0.0L;
   switch (stat) {
@@ -171,7 +283,7 @@ double deviation_at(Statistic stat, const CentredPhase& p, std::size_t m, long d
     case Statistic::theo1: break;  // not reached: total_deviation.cpp, theo1.cpp
   }
   double sigma = static_cast<double>(std::sqrt(std::max(var, 0.0L)));
-  if (stat == Statistic::tdev) sigma *= static_cast<double>(m) * p.tau0_s / std::sqrt(3.0);  // eq. (15)
+  if (stat == Statistic::tdev) sigma *= static_cast<double>(m) * tau0_s / std::sqrt(3.0);  // eq. (15)
   return sigma;
 }
 
@@ -182,17 +294,114 @@ unsigned thread_count(const DeviationOptions& o, std::size_t jobs) {
 
 using detail::parallel_for;
 
+// r.deviation[i] for i in `direct` from the direct sums over sp[0..n]
+// (mdev, tdev: over prefix), each sum times `scale` (phase data: 1/τ0²).
+void direct_deviations(Statistic stat, const double* sp, const PrefixSums* prefix, std::size_t n, long double scale,
+                       std::span<const std::size_t> m, std::span<const std::size_t> direct, DeviationResult& r,
+                       const DeviationOptions& options) {
+  std::size_t terms = 0;
+  for (std::size_t i : direct) terms += r.n_terms[i];
+  DeviationOptions sized = options;
+  sized.threads = detail::threads_for_terms(options.threads, terms);
+  const unsigned threads = thread_count(sized, n / block + 1);
+  if (stat == Statistic::adev || stat == Statistic::hdev) {
+    parallel_for(direct.size(), threads, [&](std::size_t k) {
+      const std::size_t i = direct[k];
+      r.deviation[i] = deviation_at(stat, n, r.tau0_s, m[i], scale * non_overlapping_sum(stat, sp, m[i], r.n_terms[i]));
+    });
+    return;
+  }
+  constexpr std::size_t group = 24;
+  for (std::size_t g0 = 0; g0 < direct.size(); g0 += group) {
+    const std::size_t g1 = std::min(direct.size(), g0 + group);
+    std::size_t longest = 0;
+    for (std::size_t k = g0; k < g1; ++k) longest = std::max(longest, r.n_terms[direct[k]]);
+    // Fixed chunks of terms, taken by the threads and added in chunk order:
+    // the same bits for any thread count.
+    constexpr std::size_t chunk = 16 * block;
+    std::vector<std::vector<TauSum>> parts((longest + chunk - 1) / chunk);
+    for (auto& part : parts)
+      for (std::size_t k = g0; k < g1; ++k) part.push_back({m[direct[k]], r.n_terms[direct[k]]});
+    parallel_for(parts.size(), threads, [&](std::size_t c) {
+      overlapping_range(stat, sp, prefix, parts[c], c * chunk, std::min(longest, (c + 1) * chunk));
+    });
+    for (std::size_t k = g0; k < g1; ++k) {
+      long double sum = 0.0L;
+      for (const auto& part : parts) sum += part[k - g0].sum;
+      r.deviation[direct[k]] = deviation_at(stat, n, r.tau0_s, m[direct[k]], scale * sum);
+    }
+  }
+}
+
+void check_factors(Statistic stat, std::size_t n, std::span<const std::size_t> m, Reach reach) {
+  const std::size_t m_top = max_averaging_factor(stat, n, reach);
+  for (std::size_t v : m)
+    if (v < 1 || v > m_top || n_terms(stat, n, v, reach) == 0)  // (theo1: m even, ≥ 10 or 2)
+      throw std::invalid_argument("averaging factor " + std::to_string(v) + " outside 1.." +
+                                  std::to_string(m_top) + " for " + std::string(name(stat)) + " of " +
+                                  std::to_string(n) + " samples");
+}
+
+bool uses_fft(Statistic stat, std::span<const std::size_t> m, const DeviationOptions& options) {
+  return (stat == Statistic::oadev || stat == Statistic::ohdev) && m.size() > options.fast_above_count &&
+         !m.empty() && *std::max_element(m.begin(), m.end()) >= options.fft_from_m;
+}
+
 }  // namespace
+
+DeviationResult phase_deviation(Statistic stat, std::span<const double> x, double tau0_s,
+                                std::span<const std::size_t> m, const DeviationOptions& options) {
+  if (!(tau0_s > 0.0)) throw std::invalid_argument("sample interval tau0 must be > 0 s");
+  if (x.size() < 2) throw std::invalid_argument("phase data needs at least 2 points");
+  const std::size_t n = x.size() - 1;
+  check_factors(stat, n, m, options.reach);
+  const Statistic as = stat == Statistic::gradev ? Statistic::oadev : stat;  // without gaps: oadev's terms
+  if (stat == Statistic::totdev) {  // S formed in its padded array (kept per thread), as centred_phase_of_phase would
+    static thread_local std::vector<double> padded;
+    const std::size_t pad = m.empty() ? 0 : *std::max_element(m.begin(), m.end());
+    padded.resize(x.size() + 2 * pad);
+    DeviationResult r = detail::result_frame(stat, n, tau0_s, m);
+    detail::phase_sums(x, tau0_s, padded.data() + pad);
+    detail::totdev_of_padded(padded.data(), x.size(), pad, r, options.threads);
+    for (std::size_t i = 0; i < m.size(); ++i) r.n_terms[i] = n_terms(stat, n, m[i], options.reach);
+    if (padded.size() > kept_prefix_samples) padded = {};
+    return r;
+  }
+  const bool of_x = as == Statistic::adev || as == Statistic::hdev || as == Statistic::oadev ||
+                    as == Statistic::ohdev || as == Statistic::mdev || as == Statistic::tdev;
+  if (!of_x || uses_fft(as, m, options)) {
+    // S's storage kept per thread between calls, as the prefix sums' (the
+    // page faults of a fresh 8(N + 1) bytes are a pass's worth).
+    static thread_local std::vector<double> kept;
+    CentredPhase p = centred_phase_of_phase(x, tau0_s, std::move(kept));
+    DeviationResult r = deviation(stat, p, m, options);
+    if (p.sums.size() <= kept_prefix_samples) kept = std::move(p.sums);
+    return r;
+  }
+  DeviationResult r = detail::result_frame(as, n, tau0_s, m);
+  std::vector<std::size_t> all(m.size());
+  for (std::size_t i = 0; i < m.size(); ++i) all[i] = i;
+  if (as == Statistic::mdev || as == Statistic::tdev) {
+    // P of centred_phase_of_phase's S, formed here term by term: the same bits, no S stored.
+    const double rate_hz = 1.0 / tau0_s, x0 = x[0];
+    const double mean = (x[n] - x0) * rate_hz / static_cast<double>(n);
+    const PrefixSums& p = prefix_sums(n + 1, [&](std::size_t k) {
+      return (x[k] - x0) * rate_hz - static_cast<double>(k) * mean;
+    });
+    direct_deviations(as, nullptr, &p, n, 1.0L, m, all, r, options);
+    release_prefix_storage();
+  } else {
+    const long double rate_hz = 1.0L / static_cast<long double>(tau0_s);  // S = x/τ0: sums × 1/τ0²
+    direct_deviations(as, x.data(), nullptr, n, rate_hz * rate_hz, m, all, r, options);
+  }
+  r.statistic = stat;
+  return r;
+}
 
 DeviationResult deviation(Statistic stat, const CentredPhase& phase, std::span<const std::size_t> m,
                           const DeviationOptions& options) {
   const std::size_t n = phase.n_samples();
-  const std::size_t m_top = max_averaging_factor(stat, n, options.reach);
-  for (std::size_t v : m)
-    if (v < 1 || v > m_top || n_terms(stat, n, v, options.reach) == 0)  // (theo1: m even, ≥ 10 or 2)
-      throw std::invalid_argument("averaging factor " + std::to_string(v) + " outside 1.." +
-                                  std::to_string(m_top) + " for " + std::string(name(stat)) + " of " +
-                                  std::to_string(n) + " samples");
+  check_factors(stat, n, m, options.reach);
   if (stat == Statistic::gradev) {  // without gaps: oadev's terms, one by one
     DeviationResult r = deviation(Statistic::oadev, phase, m, options);
     r.statistic = Statistic::gradev;
@@ -220,9 +429,7 @@ DeviationResult deviation(Statistic stat, const CentredPhase& phase, std::span<c
 
   // Many factors of oadev or ohdev: FFT lag products for the large ones.
   std::vector<double> fast;
-  const bool use_fast = (stat == Statistic::oadev || stat == Statistic::ohdev) &&
-                        m.size() > options.fast_above_count && !m.empty() &&
-                        *std::max_element(m.begin(), m.end()) >= options.fft_from_m;
+  const bool use_fast = uses_fft(stat, m, options);
   if (use_fast) {
     const std::size_t m_max = *std::max_element(m.begin(), m.end());
     // Differences ignore a constant: remove the sums' mean to shrink the products.
@@ -238,48 +445,17 @@ DeviationResult deviation(Statistic stat, const CentredPhase& phase, std::span<c
   }
   // The factors left to the direct sums, in groups small enough that the
   // stretches of S one block touches stay in cache.
-  const double* sp = phase.sums.data();
   std::vector<std::size_t> direct;
   for (std::size_t i = 0; i < m.size(); ++i) {
     if (use_fast && m[i] >= options.fft_from_m)
-      r.deviation[i] = deviation_at(stat, phase, m[i], static_cast<long double>(fast[m[i]]));
+      r.deviation[i] = deviation_at(stat, n, phase.tau0_s, m[i], static_cast<long double>(fast[m[i]]));
     else
       direct.push_back(i);
   }
-  std::size_t terms = 0;
-  for (std::size_t i : direct) terms += r.n_terms[i];
-  DeviationOptions sized = options;
-  sized.threads = detail::threads_for_terms(options.threads, terms);
-  const unsigned threads = thread_count(sized, n / block + 1);
-  if (stat == Statistic::adev || stat == Statistic::hdev) {
-    parallel_for(direct.size(), threads, [&](std::size_t k) {
-      const std::size_t i = direct[k];
-      r.deviation[i] = deviation_at(stat, phase, m[i], non_overlapping_sum(stat, sp, m[i], r.n_terms[i]));
-    });
-    return r;
-  }
   const PrefixSums* prefix = nullptr;
-  if ((stat == Statistic::mdev || stat == Statistic::tdev) && !direct.empty()) prefix = &prefix_sums(phase.sums);
-  constexpr std::size_t group = 24;
-  for (std::size_t g0 = 0; g0 < direct.size(); g0 += group) {
-    const std::size_t g1 = std::min(direct.size(), g0 + group);
-    std::size_t longest = 0;
-    for (std::size_t k = g0; k < g1; ++k) longest = std::max(longest, r.n_terms[direct[k]]);
-    // Fixed chunks of terms, taken by the threads and added in chunk order:
-    // the same bits for any thread count.
-    constexpr std::size_t chunk = 16 * block;
-    std::vector<std::vector<TauSum>> parts((longest + chunk - 1) / chunk);
-    for (auto& part : parts)
-      for (std::size_t k = g0; k < g1; ++k) part.push_back({m[direct[k]], r.n_terms[direct[k]]});
-    parallel_for(parts.size(), threads, [&](std::size_t c) {
-      overlapping_range(stat, sp, prefix, parts[c], c * chunk, std::min(longest, (c + 1) * chunk));
-    });
-    for (std::size_t k = g0; k < g1; ++k) {
-      long double sum = 0.0L;
-      for (const auto& part : parts) sum += part[k - g0].sum;
-      r.deviation[direct[k]] = deviation_at(stat, phase, m[direct[k]], sum);
-    }
-  }
+  if ((stat == Statistic::mdev || stat == Statistic::tdev) && !direct.empty())
+    prefix = &prefix_sums(phase.sums.size(), [&](std::size_t k) { return phase.sums[k]; });
+  direct_deviations(stat, phase.sums.data(), prefix, n, 1.0L, m, direct, r, options);
   if (prefix) release_prefix_storage();
   return r;
 }
