@@ -3,12 +3,14 @@
 #include <soci/postgresql/soci-postgresql.h>
 #include <soci/soci.h>
 #include <soci/sqlite3/soci-sqlite3.h>
+#include <sqlite3.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "resotherm/db/calibration_store.hpp"
 #include "resotherm/io/data_error.hpp"
@@ -23,6 +25,26 @@ enum class Engine { sqlite, postgresql };
 // Key of pg_advisory_xact_lock for schema creation ("RSTHSCH" as a 64-bit
 // integer). Writes take no lock: see SociStore::add.
 constexpr long long schema_lock_key = 0x5253544853434800LL;
+
+// How long an SQLite connection waits for another station's lock.
+constexpr int sqlite_busy_timeout_ms = 60000;
+
+// Turning a new file to WAL upgrades a read lock to a write lock, which
+// SQLite refuses at once (waiting could deadlock) while another connection
+// does the same: try again, for as long as any other lock is waited for.
+void enter_wal_mode(soci::session& sql) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(sqlite_busy_timeout_ms);
+  for (;;) {
+    try {
+      std::string mode;
+      sql << "PRAGMA journal_mode = WAL", soci::into(mode);
+      return;
+    } catch (const soci::sqlite3_soci_error& e) {
+      if ((e.result() & 0xff) != SQLITE_BUSY || std::chrono::steady_clock::now() > deadline) throw;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
 
 std::string utc_now() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -112,9 +134,8 @@ class SociStore final : public CalibrationStore {
       if (engine_ == Engine::sqlite) {
         sql_.open(*soci::factory_sqlite3(), connect);
         // Another station may hold the write lock for a while: wait, not fail.
-        sql_ << "PRAGMA busy_timeout = 60000";
-        std::string mode;
-        sql_ << "PRAGMA journal_mode = WAL", soci::into(mode);
+        sql_ << "PRAGMA busy_timeout = " << sqlite_busy_timeout_ms;
+        enter_wal_mode(sql_);
         // WAL with synchronous NORMAL: no fsync per commit (one per
         // checkpoint), the database always consistent; a power cut (not a
         // crash of resotherm) may lose the last commits, whose logs remain.

@@ -1,6 +1,9 @@
 // The calibration database on SQLite, what is its own (the common
 // specification is store_specification_test.cpp): WAL, file paths, URLs.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "resotherm/db/calibration_store.hpp"
@@ -17,6 +20,36 @@ TEST(SqliteStore, UsesWriteAheadLogging) {
   auto store = open_store("sqlite:" + (dir / "wal.db").string());
   store->add(ok_record("U1", 0.0536));
   EXPECT_TRUE(std::filesystem::exists(dir / "wal.db-wal"));
+}
+
+// Turning a new file to WAL upgrades a read lock to a write lock, which
+// SQLite refuses at once, without waiting, while another connection does
+// the same: eight stations opening one new file at once must all get in.
+TEST(SqliteStore, EightStationsOpenOneNewFileAtOnce) {
+  const auto dir = test::scratch_dir();
+  for (int round = 0; round < 10; ++round) {
+    const std::string url = "sqlite:" + (dir / ("new" + std::to_string(round) + ".db")).string();
+    pid_t pids[8];
+    for (pid_t& pid : pids) {
+      pid = fork();
+      ASSERT_GE(pid, 0);
+      if (pid == 0) {
+        int status = 0;
+        try {
+          open_store(url)->latest();
+        } catch (const std::exception& e) {
+          fprintf(stderr, "%s\n", e.what());
+          status = 1;
+        }
+        _exit(status);
+      }
+    }
+    for (pid_t pid : pids) {
+      int status = 0;
+      waitpid(pid, &status, 0);
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "round " << round << ", wait status " << status;
+    }
+  }
 }
 
 TEST(SqliteStore, PathsWithSpacesAndEqualsSigns) {
