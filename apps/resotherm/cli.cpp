@@ -58,6 +58,9 @@ int run_cli(int argc, const char* const* argv) {
   } catch (const UsageError& e) {
     fmt::print(stderr, "resotherm: {}\n", e.what());
     return exit_usage;
+  } catch (const workflow::UnknownSampleInterval& e) {
+    fmt::print(stderr, "resotherm: {}: give --time-col C (a time column in s) or --rate-hz R\n", e.what());
+    return exit_usage;
   } catch (const workflow::RequestError& e) {
     fmt::print(stderr, "resotherm: {}\n", e.what());
     return exit_usage;

@@ -7,33 +7,13 @@
 #include "resotherm/workflow/allan_analysis.hpp"
 
 namespace resotherm::app {
-namespace {
-
-struct AdevArgs {
-  workflow::AllanRequest request;  // every option but these two
-  bool timings = false;
-  bool json = false;
-};
-
-int run_adev(const AdevArgs& a) {
-  // hdev meant the overlapping Hadamard deviation before issue 13; it is now
-  // Stable32's and allantools' (non-overlapping) one. Said on stderr, so that
-  // a script's output is untouched and its user still learns of it.
-  if (a.request.stat == analysis::Statistic::hdev)
-    fmt::print(stderr,
-               "resotherm adev: note: hdev is the non-overlapping Hadamard deviation (as in Stable32 and "
-               "allantools); the overlapping one, which hdev was before, is --stat ohdev\n");
-  const auto r = with_rate_source_advice([&] { return workflow::analyse_allan(a.request); });
-  if (a.timings) fmt::print(stderr, "resotherm adev: {}\n", workflow::allan_timings_text(r.timings));
-  if (a.json)  // (the text has the notes in it)
-    for (const auto& note : workflow::allan_notes(r)) fmt::print(stderr, "resotherm adev: note: {}\n", note);
-  fmt::print("{}", a.json ? workflow::allan_json(r) : workflow::allan_text(r));
-  return exit_ok;
-}
-
-}  // namespace
 
 void add_adev_command(CLI::App& app, Runner& run) {
+  struct AdevArgs {
+    workflow::AllanRequest request;  // every option but these two
+    bool timings = false;
+    bool json = false;
+  };
   auto args = std::make_shared<AdevArgs>();
   auto* sub = app.add_subcommand(
       "adev",
@@ -55,14 +35,12 @@ void add_adev_command(CLI::App& app, Runner& run) {
                   "or a list of tau in s: 1,10,100 (a tau off the sample grid is rounded to the nearest m, with a note; all: O(N log^2 N) for oadev/ohdev/tierms, O(N log N) for adev/hdev, O(N^2) for mdev/tdev/pdev/mtie)");
   sub->add_flag("--timings", args->timings, "print the read and compute times (wall) on stderr");
   using analysis::Statistic;
-  add_choice_option(*sub, "--stat", args->request.stat,
-                    statistic_choices({Statistic::oadev, Statistic::adev, Statistic::mdev, Statistic::tdev,
-                                       Statistic::hdev, Statistic::ohdev, Statistic::pdev, Statistic::mtie,
-                                       Statistic::tierms, Statistic::totdev, Statistic::mtotdev, Statistic::ttotdev,
-                                       Statistic::htotdev, Statistic::theo1, Statistic::gradev}),
-                    "oadev | adev | mdev | tdev | hdev (non-overlapping) | ohdev (overlapping) | pdev | mtie | tierms | "
-                    "totdev | mtotdev | ttotdev | htotdev | theo1 (theo1: tau = 0.75 m tau0) | gradev (gap-resistant "
-                    "oadev: the one statistic for a record with missing samples, see --missing)");
+  add_statistic_option(*sub, args->request.stat,
+                       {Statistic::oadev, Statistic::adev, Statistic::mdev, Statistic::tdev, Statistic::hdev,
+                        Statistic::ohdev, Statistic::pdev, Statistic::mtie, Statistic::tierms, Statistic::totdev,
+                        Statistic::mtotdev, Statistic::ttotdev, Statistic::htotdev, Statistic::theo1, Statistic::gradev},
+                       "hdev non-overlapping, ohdev overlapping; theo1: tau = 0.75 m tau0; gradev: gap-resistant "
+                       "oadev, the one statistic for a record with missing samples, see --missing");
   add_choice_option(*sub, "--missing", args->request.source.skip_missing, Choices<bool>{{"error", false}, {"skip", true}},
                     "error: an empty or NaN cell in the column is an error (file:line:column), as is a gap in the time "
                     "column; skip: both are missing samples (a time step of k tau0, k >= 2 within 1 % of tau0, the "
@@ -93,7 +71,22 @@ void add_adev_command(CLI::App& app, Runner& run) {
       "  resotherm adev --input run.csv --col rate_dph --rate-hz 100 --stat totdev --taus decade\n"
       "  resotherm adev --input clock.csv --col phase_s --rate-hz 1 --kind angle --stat mtie\n"
       "  resotherm adev --input gappy.csv --col rate_dph --time-col time_s --missing skip --stat gradev");
-  sub->callback([&run, args] { run = [args] { return run_adev(*args); }; });
+  on_run(sub, run, [args] {
+    const auto& a = *args;
+    // hdev meant the overlapping Hadamard deviation before issue 13; it is now
+    // Stable32's and allantools' (non-overlapping) one. Said on stderr, so that
+    // a script's output is untouched and its user still learns of it.
+    if (a.request.stat == analysis::Statistic::hdev)
+      fmt::print(stderr,
+                 "resotherm adev: note: hdev is the non-overlapping Hadamard deviation (as in Stable32 and "
+                 "allantools); the overlapping one, which hdev was before, is --stat ohdev\n");
+    const auto r = workflow::analyse_allan(a.request);
+    if (a.timings) fmt::print(stderr, "resotherm adev: {}\n", workflow::allan_timings_text(r.timings));
+    if (a.json)  // (the text has the notes in it)
+      for (const auto& note : workflow::allan_notes(r)) fmt::print(stderr, "resotherm adev: note: {}\n", note);
+    fmt::print("{}", a.json ? workflow::allan_json(r) : workflow::allan_text(r));
+    return exit_ok;
+  });
 }
 
 }  // namespace resotherm::app

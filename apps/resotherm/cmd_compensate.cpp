@@ -37,12 +37,10 @@ void add_compensate_command(CLI::App& app, Runner& run) {
                     "Unit of the time column: s, ms, us");
   add_delimiter_option(*sub, a->delimiter, "Input");
   sub->footer("Example:\n  resotherm compensate --model model.json --input run.csv --out run_comp.csv");
-  sub->callback([&run, a] {
-    run = [a] {
-      const workflow::CompensateSummary s = workflow::compensate_file(*a);
-      fmt::print(stderr, "resotherm compensate: {}\n", workflow::compensate_summary_text(s));
-      return exit_ok;
-    };
+  on_run(sub, run, [a] {
+    const workflow::CompensateSummary s = workflow::compensate_file(*a);
+    fmt::print(stderr, "resotherm compensate: {}\n", workflow::compensate_summary_text(s));
+    return exit_ok;
   });
 }
 

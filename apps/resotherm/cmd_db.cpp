@@ -15,11 +15,9 @@ namespace {
 // Sets `run` to print what `job` returns, when `sub` is the one chosen.
 void runs(CLI::App* sub, Runner& run, std::shared_ptr<workflow::DbRequest> o,
           std::string (*job)(const workflow::DbRequest&)) {
-  sub->callback([&run, o, job] {
-    run = [o, job] {
-      fmt::print("{}", job(*o));
-      return exit_ok;
-    };
+  on_run(sub, run, [o, job] {
+    fmt::print("{}", job(*o));
+    return exit_ok;
   });
 }
 
@@ -73,11 +71,9 @@ void add_db_command(CLI::App& app, Runner& run) {
   import->add_option("files", o->files, "MODEL.json files")->required();
   import->add_option("--unit", o->unit, "Unit id for a single file");
   import->footer("Example:\n  resotherm db --db sqlite:line.db import U007.json");
-  import->callback([&run, o] {
-    run = [o] {
-      workflow::db_import(*o, [](const std::string& line) { fmt::print("{}", line); });
-      return exit_ok;
-    };
+  on_run(import, run, [o] {
+    workflow::db_import(*o, [](const std::string& line) { fmt::print("{}", line); });
+    return exit_ok;
   });
 
   auto* exp = sub->add_subcommand("export", "Write each unit's latest model to DIR/<unit>.json");

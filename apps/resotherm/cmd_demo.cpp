@@ -27,12 +27,10 @@ void add_demo_command(CLI::App& app, Runner& run) {
       ->capture_default_str()
       ->check(CLI::Range(1, 4));
   sub->footer("Example:\n  resotherm demo --out demo-out   (what `make demo` runs)");
-  sub->callback([args, &run] {
-    run = [args] {
-      const workflow::DemoResult r = workflow::run_demo(*args);
-      fmt::print("{}", r.table);
-      return exit_ok;
-    };
+  on_run(sub, run, [args] {
+    const workflow::DemoResult r = workflow::run_demo(*args);
+    fmt::print("{}", r.table);
+    return exit_ok;
   });
 }
 

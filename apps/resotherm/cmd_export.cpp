@@ -2,29 +2,16 @@
 // parameters, or the model JSON itself (workflow::export_model_files).
 #include <fmt/core.h>
 
-#include <cctype>
 #include <cstdint>
 #include <limits>
 #include <memory>
 
 #include "command.hpp"
 #include "resotherm/firmware/autopilot_bias.hpp"
+#include "resotherm/firmware/c_export.hpp"
 #include "resotherm/workflow/export.hpp"
 
 namespace resotherm::app {
-
-namespace {
-
-int run_export(const workflow::ExportRequest& r) {
-  const workflow::ExportSummary s = workflow::export_model_files(r);
-  std::string written;
-  for (const auto& w : s.written) written += (written.empty() ? "" : ", ") + w;
-  fmt::print(stderr, "resotherm export: wrote {}\n", written);
-  if (!s.float_error.empty()) fmt::print(stderr, "resotherm export: {}\n", s.float_error);
-  return exit_ok;
-}
-
-}  // namespace
 
 void add_export_command(CLI::App& app, Runner& run) {
   auto* sub = app.add_subcommand(
@@ -39,12 +26,7 @@ void add_export_command(CLI::App& app, Runner& run) {
       ->capture_default_str();
   sub->add_option("--out", a->out_dir, "Output folder (created if missing)")->required();
   sub->add_option("--prefix", a->prefix, "Name of the files, and of the C functions and macros")
-      ->check([](const std::string& s) {
-        if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return std::string("not a C identifier");
-        for (char c : s)
-          if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return std::string("not a C identifier");
-        return std::string();
-      })
+      ->check([](const std::string& s) { return std::string(firmware::is_c_identifier(s) ? "" : "not a C identifier"); })
       ->capture_default_str();
   auto axis = [a](const std::string& s) {
     const auto parsed = firmware::parse_axis(s);
@@ -64,7 +46,14 @@ void add_export_command(CLI::App& app, Runner& run) {
       "Examples:\n"
       "  resotherm export --model model.json --format c --out fw --prefix gyro_z\n"
       "  resotherm export --model model.json --format px4-params --out params --device-id 2293768");
-  sub->callback([&run, a] { run = [a] { return run_export(*a); }; });
+  on_run(sub, run, [a] {
+    const workflow::ExportSummary s = workflow::export_model_files(*a);
+    std::string written;
+    for (const auto& w : s.written) written += (written.empty() ? "" : ", ") + w;
+    fmt::print(stderr, "resotherm export: wrote {}\n", written);
+    if (!s.float_error.empty()) fmt::print(stderr, "resotherm export: {}\n", s.float_error);
+    return exit_ok;
+  });
 }
 
 }  // namespace resotherm::app

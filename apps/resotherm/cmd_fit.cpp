@@ -12,23 +12,6 @@
 #include "resotherm/workflow/fit_columns.hpp"
 
 namespace resotherm::app {
-namespace {
-
-struct FitArgs {
-  workflow::FitRequest request;
-  std::string order_text = "1";  // N or "auto"
-  bool json = false;
-};
-
-int run_fit(FitArgs args) {
-  workflow::FitRequest& a = args.request;
-  workflow::set_fit_order(a, args.order_text);
-  const workflow::FitReport report = workflow::fit_columns(a);
-  fmt::print("{}", args.json ? workflow::fit_json(report) : workflow::fit_text(report));
-  return exit_ok;
-}
-
-}  // namespace
 
 void add_fit_command(CLI::App& app, Runner& run) {
   auto* sub = app.add_subcommand(
@@ -36,6 +19,11 @@ void add_fit_command(CLI::App& app, Runner& run) {
       "Least-squares fit of CSV columns: a polynomial in one x (--order), or linear in several x.\n"
       "Centred, scaled Householder QR; coefficients in plain powers (intercept first) with\n"
       "standard errors, residual SD and R². A rank-deficient design is an error (exit 1).");
+  struct FitArgs {
+    workflow::FitRequest request;
+    std::string order_text = "1";  // N or "auto"
+    bool json = false;
+  };
   auto args = std::make_shared<FitArgs>();
   sub->add_option("--input", args->request.input, "CSV file ('-' for stdin)")->required();
   sub->add_option("--x", args->request.x, "x column, or several separated by commas (linear in each)")
@@ -53,7 +41,13 @@ void add_fit_command(CLI::App& app, Runner& run) {
       "Example:\n"
       "  resotherm fit --input chamber.csv --x case_temp_c --y rate_dph --order 2 --json\n"
       "  resotherm fit --input longley.csv --x x1,x2,x3,x4,x5,x6 --y y");
-  sub->callback([&run, args] { run = [args] { return run_fit(*args); }; });
+  on_run(sub, run, [args] {
+    workflow::FitRequest a = args->request;
+    workflow::set_fit_order(a, args->order_text);
+    const workflow::FitReport report = workflow::fit_columns(a);
+    fmt::print("{}", args->json ? workflow::fit_json(report) : workflow::fit_text(report));
+    return exit_ok;
+  });
 }
 
 }  // namespace resotherm::app

@@ -1,36 +1,19 @@
 // resotherm hat: three-cornered hat of three pairwise difference columns.
 #include <fmt/core.h>
 
+#include <algorithm>
+
 #include "command.hpp"
 #include "rate_options.hpp"
 #include "resotherm/workflow/three_cornered_hat.hpp"
 
 namespace resotherm::app {
-namespace {
-
-struct HatArgs {
-  workflow::HatRequest request;
-  std::string cols;
-  bool json = false;
-};
-
-int run_hat(HatArgs a) {
-  std::size_t start = 0;
-  for (int k = 0; k < 3; ++k) {
-    const std::size_t comma = a.cols.find(',', start);
-    if ((k < 2) != (comma != std::string::npos)) throw UsageError("--cols needs three column names: ab,bc,ca");
-    a.request.columns[k] = a.cols.substr(start, k < 2 ? comma - start : std::string::npos);
-    if (a.request.columns[k].empty()) throw UsageError("--cols: an empty column name");
-    start = comma + 1;
-  }
-  const auto h = with_rate_source_advice([&] { return workflow::analyse_hat(a.request); });
-  fmt::print("{}", a.json ? workflow::hat_json(h) : workflow::hat_text(h));
-  return exit_ok;
-}
-
-}  // namespace
 
 void add_hat_command(CLI::App& app, Runner& run) {
+  struct HatArgs {
+    workflow::HatRequest request;
+    bool json = false;
+  };
   auto args = std::make_shared<HatArgs>();
   auto* sub = app.add_subcommand(
       "hat",
@@ -39,17 +22,31 @@ void add_hat_command(CLI::App& app, Runner& run) {
       "NIST SP 1065): sigma_a^2 = (s_ab^2 + s_ca^2 - s_bc^2)/2 per tau. A unit much quieter than the\n"
       "others can get a negative variance estimate: shown as such ('neg', null deviation in JSON).");
   add_rate_source_options(*sub, args->request.source);
-  sub->add_option("--cols", args->cols, "the three difference columns a-b,b-c,c-a")->required();
+  auto cols = [args](const std::string& text) {
+    std::vector<std::string> names(1);
+    for (char c : text)
+      if (c == ',') names.emplace_back();
+      else names.back() += c;
+    if (names.size() != 3) throw CLI::ValidationError("--cols needs three column names: ab,bc,ca");
+    if (std::count(names.begin(), names.end(), "")) throw CLI::ValidationError("--cols: an empty column name");
+    std::copy(names.begin(), names.end(), args->request.columns.begin());
+  };
+  sub->add_option_function<std::string>("--cols", cols, "the three difference columns a-b,b-c,c-a")->required();
   add_taus_option(*sub, args->request.taus, "as for adev: octave, decade, dense[:N], all, or a list of tau in s");
   using analysis::Statistic;
-  add_choice_option(*sub, "--stat", args->request.stat,
-                    statistic_choices({Statistic::oadev, Statistic::adev, Statistic::mdev, Statistic::hdev,
-                                       Statistic::ohdev, Statistic::pdev}),
-                    "the variance of each pair (a deviation, not a time-interval error)");
+  add_statistic_option(*sub, args->request.stat,
+                       {Statistic::oadev, Statistic::adev, Statistic::mdev, Statistic::hdev, Statistic::ohdev,
+                        Statistic::pdev},
+                       "the variance of each pair: a deviation, not a time-interval error");
   sub->add_flag("--json", args->json,
                 "JSON on stdout (keys tau_s, m, units_deviation {a,b,c}, units_variance, pairs, negative_variances)");
   sub->footer("Example:\n  resotherm hat --input table.csv --cols g1_g2,g2_g3,g3_g1 --rate-hz 100 --unit dph --taus decade");
-  sub->callback([&run, args] { run = [args] { return run_hat(*args); }; });
+  on_run(sub, run, [args] {
+    const auto& a = *args;
+    const auto h = workflow::analyse_hat(a.request);
+    fmt::print("{}", a.json ? workflow::hat_json(h) : workflow::hat_text(h));
+    return exit_ok;
+  });
 }
 
 }  // namespace resotherm::app

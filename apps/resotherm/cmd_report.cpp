@@ -26,18 +26,21 @@ void add_report_command(CLI::App& app, Runner& run) {
       "  (then open report/index.html; restyle a figure: cd report && gnuplot adev.gp)\n"
       "  resotherm report --db sqlite:line.db --out fleet      (the lot: histograms, bias curves, outliers)");
   auto req = std::make_shared<workflow::ReportRequest>();
-  auto out_dir = std::make_shared<std::string>();
-  sub->add_option("--model", req->model_path, "MODEL.json from calibrate (required unless --db)");
-  auto fleet = std::make_shared<workflow::FleetReportArgs>();
-  sub->add_option("--db", fleet->db_url,
-                  "Fleet report of a calibration database (sqlite:PATH or postgresql://...) instead of one model");
+  auto fleet = std::make_shared<workflow::FleetReportArgs>();  // (--out goes to fleet->out_dir)
+  auto* model = sub->add_option("--model", req->model_path, "MODEL.json from calibrate (required unless --db)");
+  auto* db = sub->add_option("--db", fleet->db_url,
+                             "Fleet report of a calibration database (sqlite:PATH or postgresql://...) instead of one "
+                             "unit's --model, --chamber and --run");
   sub->add_option("--z", fleet->statistics.z_threshold, "Fleet report: out of family beyond this robust z")
       ->capture_default_str()->check(finite_positive);
   sub->add_option("--unit-reports", fleet->unit_reports,
                   "Fleet report: folder of the units' own reports, FOLDER/<unit>/index.html (default: --out)");
-  sub->add_option("--chamber", req->chamber_path, "chamber log the model was calibrated on (thermometer and bias figures)");
-  sub->add_option("--run", req->run_path, "run to compensate and assess (time series, stability, Allan deviation)");
-  sub->add_option("--out", *out_dir, "report folder (created if absent)")->required();
+  db->excludes(model)
+      ->excludes(sub->add_option("--chamber", req->chamber_path,
+                                 "chamber log the model was calibrated on (thermometer and bias figures)"))
+      ->excludes(sub->add_option("--run", req->run_path,
+                                 "run to compensate and assess (time series, stability, Allan deviation)"));
+  sub->add_option("--out", fleet->out_dir, "report folder (created if absent)")->required();
   sub->add_option("--time-col", req->columns.time, "time column, s")->capture_default_str();
   sub->add_option("--freq-col", req->columns.freq, "resonance frequency column, Hz")->capture_default_str();
   sub->add_option("--rate-col", req->columns.rate, "rate column")->capture_default_str();
@@ -61,32 +64,24 @@ void add_report_command(CLI::App& app, Runner& run) {
                   "JSON of acceptance limits, {\"QUANTITY\": {\"min\": V, \"max\": V}, ...}: a PASS/FAIL line per "
                   "quantity at the top of the report (exit status stays 0); with --db the fleet's limits (see db stats). "
                   "Quantities:" + quantities);
-  sub->callback([&run, sub, req, out_dir, fleet] {
-    run = [sub, req, out_dir, fleet] {
-      if (!fleet->db_url.empty()) {
-        if (!req->model_path.empty() || !req->chamber_path.empty() || !req->run_path.empty())
-          throw UsageError("report: --db makes a fleet report; --model, --chamber and --run are for one unit");
-        fleet->limits_path = req->limits_path;
-        fleet->out_dir = *out_dir;
-        const auto summary = workflow::write_fleet_report(*fleet);
-        fmt::print("report: {} (fleet, {} figures)\n", summary.index.string(), summary.figures);
-        return exit_ok;
-      }
-      if (req->model_path.empty()) throw UsageError("report: --model is required (or --db for a fleet report)");
-      if (req->chamber_path.empty() && req->run_path.empty())
-        throw UsageError("report: give --chamber, --run or both (with --model)");
-      // The command that reproduces this report, as the user typed it.
-      std::string cmd = "resotherm report";
-      for (const auto* opt : sub->get_options()) {
-        if (opt->count() == 0 || opt->get_name() == "--help") continue;
-        for (const auto& v : opt->results()) cmd += " " + opt->get_name() + " " + workflow::shell_word(v);
-      }
-      req->commands = {cmd};
-      req->progress = progress_reporter();
-      const auto summary = workflow::write_report(*req, *out_dir);
-      fmt::print("{}", workflow::report_summary_text(summary));
+  on_run(sub, run, [sub, req, fleet] {
+    if (!fleet->db_url.empty()) {
+      fleet->limits_path = req->limits_path;
+      const auto summary = workflow::write_fleet_report(*fleet);
+      fmt::print("report: {} (fleet, {} figures)\n", summary.index.string(), summary.figures);
       return exit_ok;
-    };
+    }
+    // The command that reproduces this report, as the user typed it.
+    std::string cmd = "resotherm report";
+    for (const auto* opt : sub->get_options()) {
+      if (opt->count() == 0 || opt->get_name() == "--help") continue;
+      for (const auto& v : opt->results()) cmd += " " + opt->get_name() + " " + workflow::shell_word(v);
+    }
+    req->commands = {cmd};
+    req->progress = progress_reporter();
+    const auto summary = workflow::write_report(*req, fleet->out_dir);
+    fmt::print("{}", workflow::report_summary_text(summary));
+    return exit_ok;
   });
 }
 

@@ -41,15 +41,13 @@ void add_simulate_command(CLI::App& app, Runner& run) {
       "  resotherm simulate --scenario paper-static --profile room.csv --out run.csv\n"
       "  resotherm simulate --scenario paper-chamber --lot 30 --lot-outlier 7 --seed 3 --out lot/\n"
       "  resotherm simulate --list");
-  sub->callback([opt, list, &run] {
-    run = [opt, list] {
-      if (*list) {
-        fmt::print("{}", workflow::scenario_list_text());
-        return exit_ok;
-      }
-      if (const std::string done = workflow::simulate(*opt); !done.empty()) fmt::print(stderr, "{}\n", done);
+  on_run(sub, run, [opt, list] {
+    if (*list) {
+      fmt::print("{}", workflow::scenario_list_text());
       return exit_ok;
-    };
+    }
+    if (const std::string done = workflow::simulate(*opt); !done.empty()) fmt::print(stderr, "{}\n", done);
+    return exit_ok;
   });
 }
 

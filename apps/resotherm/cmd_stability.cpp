@@ -1,31 +1,19 @@
 // resotherm stability: bias and bias stability (GJB 2426A style).
 #include <fmt/core.h>
 
-#include <cmath>
-
 #include "command.hpp"
+#include "finite_option.hpp"
 #include "rate_options.hpp"
 #include "resotherm/workflow/stability.hpp"
 
 namespace resotherm::app {
-namespace {
-
-struct StabilityArgs {
-  workflow::RateSource source;  // --input, --col, --time-col | --rate-hz, --unit
-  double tau_s = 10.0;
-  bool json = false;
-};
-
-int run_stability(const StabilityArgs& a) {
-  if (!(a.tau_s > 0) || !std::isfinite(a.tau_s)) throw UsageError("--tau must be a finite number > 0 s");
-  const auto s = with_rate_source_advice([&] { return workflow::assess_stability(a.source, a.tau_s); });
-  fmt::print("{}", a.json ? workflow::stability_json(s) : workflow::stability_text(s));
-  return exit_ok;
-}
-
-}  // namespace
 
 void add_stability_command(CLI::App& app, Runner& run) {
+  struct StabilityArgs {
+    workflow::RateSource source;  // --input, --col, --time-col | --rate-hz, --unit
+    double tau_s = 10.0;
+    bool json = false;
+  };
   auto args = std::make_shared<StabilityArgs>();
   auto* sub = app.add_subcommand(
       "stability",
@@ -33,10 +21,15 @@ void add_stability_command(CLI::App& app, Runner& run) {
       "consecutive non-overlapping windows of tau seconds (GJB 2426A style; tau = 10 s by default).\n"
       "Needs at least 2 windows.");
   add_rate_source_options(*sub, args->source);
-  sub->add_option("--tau", args->tau_s, "window length, s")->capture_default_str();
+  sub->add_option("--tau", args->tau_s, "window length, s")->capture_default_str()->check(finite_positive);
   sub->add_flag("--json", args->json, "JSON on stdout (keys mean, stability, tau_s, n_windows, ...)");
   sub->footer("Example:\n  resotherm stability --input run_comp.csv --col rate_comp --tau 10 --json");
-  sub->callback([&run, args] { run = [args] { return run_stability(*args); }; });
+  on_run(sub, run, [args] {
+    const auto& a = *args;
+    const auto s = workflow::assess_stability(a.source, a.tau_s);
+    fmt::print("{}", a.json ? workflow::stability_json(s) : workflow::stability_text(s));
+    return exit_ok;
+  });
 }
 
 }  // namespace resotherm::app

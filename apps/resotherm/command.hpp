@@ -21,6 +21,12 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Sets `run` to `job` when `sub` is the subcommand chosen.
+template <typename Job>
+void on_run(CLI::App* sub, Runner& run, Job job) {
+  sub->callback([&run, job] { run = job; });
+}
+
 void add_simulate_command(CLI::App& app, Runner& run);
 void add_calibrate_command(CLI::App& app, Runner& run);
 void add_compensate_command(CLI::App& app, Runner& run);

@@ -19,10 +19,15 @@ void add_rate_source_options(CLI::App& sub, workflow::RateSource& source) {
                  "name's suffix when it is one of dph, dps, radps, mdps");
 }
 
-Choices<analysis::Statistic> statistic_choices(std::initializer_list<analysis::Statistic> stats) {
-  Choices<analysis::Statistic> out;
-  for (auto s : stats) out.emplace_back(std::string(analysis::name(s)), s);
-  return out;
+CLI::Option* add_statistic_option(CLI::App& sub, analysis::Statistic& stat,
+                                  std::initializer_list<analysis::Statistic> stats, const std::string& notes) {
+  Choices<analysis::Statistic> choices;
+  std::string names;
+  for (auto s : stats) {
+    choices.emplace_back(std::string(analysis::name(s)), s);
+    names += (names.empty() ? "" : " | ") + choices.back().first;
+  }
+  return add_choice_option(sub, "--stat", stat, std::move(choices), names + " (" + notes + ")");
 }
 
 CLI::Option* add_taus_option(CLI::App& sub, std::string& taus, const std::string& help) {

@@ -17,21 +17,12 @@ namespace resotherm::app {
 // --input, --col, --time-col | --rate-hz, --unit on a subcommand.
 void add_rate_source_options(CLI::App& sub, workflow::RateSource& source);
 
-// The statistics by their analysis names, for add_choice_option.
-Choices<analysis::Statistic> statistic_choices(std::initializer_list<analysis::Statistic> stats);
+// --stat: one of these statistics by its analysis name; the help lists
+// them, then the notes.
+CLI::Option* add_statistic_option(CLI::App& sub, analysis::Statistic& stat,
+                                  std::initializer_list<analysis::Statistic> stats, const std::string& notes);
 
 // --taus, checked against analysis::parse_tau_spec's grammar when parsed.
 CLI::Option* add_taus_option(CLI::App& sub, std::string& taus, const std::string& help);
-
-// Runs f(); a request the workflow refuses (no sample interval) becomes a
-// usage error that names the options to give.
-template <typename F>
-auto with_rate_source_advice(F&& f) {
-  try {
-    return f();
-  } catch (const workflow::RequestError& e) {
-    throw UsageError(std::string(e.what()) + ": give --time-col C (a time column in s) or --rate-hz R");
-  }
-}
 
 }  // namespace resotherm::app

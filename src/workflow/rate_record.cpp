@@ -143,7 +143,7 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
   if (!tcol && !rate_hz) {
     const auto header = io::CsvReader(path, {.delimiter = delimiter}).header();
     if (std::find(header.begin(), header.end(), "time_s") == header.end())
-      throw RequestError(shown(path) + " has no column 'time_s': the sample interval is unknown");
+      throw UnknownSampleInterval(shown(path) + " has no column 'time_s': the sample interval is unknown");
     tcol = "time_s";
   }
   if (rate_hz) {

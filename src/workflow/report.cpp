@@ -22,6 +22,7 @@
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/io/number_text.hpp"
+#include "resotherm/io/output_file.hpp"
 #include "resotherm/io/staging_directory.hpp"
 #include "resotherm/io/time_order.hpp"
 #include "resotherm/report/decimation.hpp"
@@ -712,7 +713,9 @@ const std::vector<LimitQuantity>& limit_quantities() {
 }
 
 ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
-  if (!req.model && req.model_path.empty()) throw io::DataError("report: a model (MODEL.json) is required");
+  if (!req.model && req.model_path.empty()) throw RequestError("report: --model is required (or --db for a fleet report)");
+  if (!req.model && req.chamber_path.empty() && req.run_path.empty())
+    throw RequestError("report: give --chamber, --run or both (with --model)");
   if (!(req.tau_s > 0)) throw io::DataError("report: tau must be positive");
   const model::GyroModel model = req.model ? *req.model : io::read_model(req.model_path);
   const model::AxisModel& axis = model.axis();
@@ -1011,12 +1014,13 @@ std::string shell_word(const std::string& s) {
   return out + "'";
 }
 
-ReportRequest calibration_report_request(const CalibrateRun& run, const std::string& model_out,
-                                         const std::string& report_dir) {
+namespace {
+
+ReportRequest calibration_report_request(const CalibrateRun& run, const CalibrationFiles& files) {
   const CalibrateArgs& a = run.args;
   ReportRequest req;
   req.model = run.model;
-  req.model_path = model_out == "-" ? "" : model_out;
+  req.model_path = files.model_out == "-" ? "" : files.model_out;
   if (!run.points_table && !run.series() && std::filesystem::is_regular_file(a.input)) req.chamber_path = a.input;
   req.delimiter = a.delimiter;
   req.columns.time = a.time_col;
@@ -1024,8 +1028,23 @@ ReportRequest calibration_report_request(const CalibrateRun& run, const std::str
   req.columns.rate = a.rate_col;
   req.columns.chamber_temp = a.temp_col;
   req.title = "resotherm calibration report";
-  req.commands = {"resotherm calibrate --input " + a.input + " --out " + model_out + " --report " + report_dir};
+  req.commands = {"resotherm calibrate --input " + shell_word(a.input) + " --out " + shell_word(files.model_out) +
+                  " --report " + shell_word(files.report_dir)};
+  req.progress = files.progress;
   return req;
+}
+
+}  // namespace
+
+CalibrationWritten calibrate_to_files(const CalibrateArgs& args, const CalibrationFiles& files) {
+  io::check_output_not_input(files.model_out, {args.input});
+  const fs::path dir = files.report_dir;
+  if (!dir.empty() && fs::exists(dir) && !fs::is_directory(dir))
+    throw io::DataError(files.report_dir + ": cannot write the report: not a folder");
+  CalibrationWritten w{run_calibration(args), std::nullopt};
+  io::write_model(files.model_out, w.run.model);
+  if (!dir.empty()) w.report = write_report(calibration_report_request(w.run, files), dir);
+  return w;
 }
 
 std::string report_summary_text(const ReportSummary& s) {

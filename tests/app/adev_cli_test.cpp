@@ -116,6 +116,7 @@ TEST(AdevCli, AsksForTheSampleIntervalWhenThereIsNoTimeColumn) {
   EXPECT_EQ(run_resotherm("adev --input " + (dir / "r.csv").string() + " --rate-hz 10").status, 0);
   const auto bad = run_resotherm("adev --input " + (dir / "r.csv").string() + " --rate-hz 10 --taus fortnightly");
   EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err.find("--time-col"), std::string::npos) << bad.err;  // the advice is for the missing interval only
 }
 
 TEST(AdevCli, ABadCellNamesFileLineAndColumn) {

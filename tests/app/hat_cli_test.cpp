@@ -46,6 +46,9 @@ TEST(HatCli, RecoversEachUnitsLevelFromThePairwiseColumns) {
   EXPECT_NE(t.out.find("sigma_a"), std::string::npos) << t.out;
 
   EXPECT_EQ(run_resotherm("hat --input " + (dir / "hat.csv").string() + " --cols g1_g2,g2_g3").status, 2);
+  const auto empty = run_resotherm("hat --input " + (dir / "hat.csv").string() + " --cols g1_g2,,g3_g1");
+  EXPECT_EQ(empty.status, 2);
+  EXPECT_NE(empty.err.find("--cols: an empty column name"), std::string::npos) << empty.err;
   EXPECT_EQ(run_resotherm("hat --input " + (dir / "hat.csv").string() + " --cols g1_g2,g2_g3,nope").status, 1);
   EXPECT_EQ(run_resotherm("hat --input " + (dir / "hat.csv").string() + " --cols g1_g2,g2_g3,g3_g1 --stat mtie").status, 2);
 }

@@ -34,6 +34,9 @@ struct CExport {
   FloatErrorReport float_error;  // printed by `export`, written in the header comment
 };
 
+// [A-Za-z_][A-Za-z0-9_]*: what CExportOptions::prefix must be.
+bool is_c_identifier(const std::string& s);
+
 // Throws ExportError for a prefix that is not a C identifier or a model that
 // does not validate.
 CExport export_c(const ExportModel& model, const CExportOptions& options = {});

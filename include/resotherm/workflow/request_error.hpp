@@ -12,4 +12,10 @@ struct RequestError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// A rate record with neither a time column nor a sample rate: the app adds
+// which options give one.
+struct UnknownSampleInterval : RequestError {
+  using RequestError::RequestError;
+};
+
 }  // namespace resotherm::workflow
