@@ -110,6 +110,12 @@ endforeach()
 resotherm_module(db DEPS resotherm::io resotherm::model fmt::fmt nlohmann_json::nlohmann_json)
 target_include_directories(resotherm_db PRIVATE ${RESOTHERM_SOCI_INCLUDE_DIR} ${RESOTHERM_LIBPQ_INCLUDE_DIR})
 target_link_libraries(resotherm_db PRIVATE ${RESOTHERM_SOCI_SQLITE3} ${RESOTHERM_SOCI_POSTGRESQL} ${RESOTHERM_SOCI_CORE})
+# SOCI's shared libraries do not export the typeinfo of their internal
+# classes, which UBSan's vptr check refers to (make sanitize; the fuzz build
+# does the same in the Makefile).
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*undefined")
+  set_source_files_properties(src/db/soci_store.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+endif()
 # The pipelines a user runs (calibrate, compensate, Allan analysis, report,
 # demo), each one call; the command-line app is argument parsing around them.
 resotherm_module(workflow DEPS resotherm::io resotherm::calib resotherm::analysis resotherm::sim resotherm::report

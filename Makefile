@@ -157,11 +157,13 @@ fuzz-ci:
 # The test suite under AddressSanitizer and UndefinedBehaviorSanitizer (in
 # CI: .ci/run). -O1 keeps the instrumented tests fast; UB stops the test
 # that hits it. No Python package: an ASan-built extension cannot load into
-# Debian's uninstrumented python3 (the pytest suite runs in `make test`).
+# Debian's uninstrumented python3 (the pytest suite runs in `make test`), and
+# no package tests: a program outside the build cannot link the instrumented
+# library without the sanitizer flags.
 SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 sanitize: deps-test
 	cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
 	  -DRESOTHERM_BUILD_BENCH=OFF -DRESOTHERM_BUILD_PYTHON=OFF \
 	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)"
 	cmake --build $(BUILD)-asan -j $(JOBS)
-	cd $(BUILD)-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD)-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 ctest --output-on-failure -j $(JOBS) -E '^package\.'
