@@ -4,12 +4,20 @@
 
 #include <vector>
 
+#include "resotherm/io/data_error.hpp"
+
 namespace resotherm::io {
 
 namespace fs = std::filesystem;
 
+void check_output_folder(const fs::path& out_dir) {
+  if (fs::exists(out_dir) && !fs::is_directory(out_dir))
+    throw DataError(out_dir.string() + ": cannot write there: not a folder");
+}
+
 StagingDirectory::StagingDirectory(fs::path out_dir, std::string last_file)
     : out_dir_(std::move(out_dir)), last_file_(std::move(last_file)) {
+  check_output_folder(out_dir_);
   created_out_ = !fs::exists(out_dir_);
   fs::create_directories(out_dir_);
   dir_ = out_dir_ / (".staging-" + std::to_string(::getpid()));

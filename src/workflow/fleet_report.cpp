@@ -6,6 +6,7 @@
 
 #include "resotherm/db/calibration_store.hpp"
 #include "resotherm/io/model_json.hpp"
+#include "resotherm/io/staging_directory.hpp"
 #include "resotherm/version.hpp"
 #include "resotherm/workflow/report.hpp"
 
@@ -13,6 +14,7 @@ namespace resotherm::workflow {
 
 report::FleetReportSummary write_fleet_report(FleetReportArgs args) {
   namespace fs = std::filesystem;
+  io::check_output_folder(args.out_dir);
   if (!args.limits_path.empty()) args.statistics.limits = db::read_limits(args.limits_path);
   if (args.commands.empty())
     args.commands = {"resotherm report --db " + shell_word(args.db_url) + " --out " + shell_word(args.out_dir)};

@@ -717,6 +717,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
   if (!req.model && req.chamber_path.empty() && req.run_path.empty())
     throw RequestError("report: give --chamber, --run or both (with --model)");
   if (!(req.tau_s > 0)) throw io::DataError("report: tau must be positive");
+  io::check_output_folder(out_dir);  // before the work, not when it is staged
   const model::GyroModel model = req.model ? *req.model : io::read_model(req.model_path);
   const model::AxisModel& axis = model.axis();
   // The run is compensated from its frequency column sample by sample, with
@@ -1039,8 +1040,7 @@ ReportRequest calibration_report_request(const CalibrateRun& run, const Calibrat
 CalibrationWritten calibrate_to_files(const CalibrateArgs& args, const CalibrationFiles& files) {
   io::check_output_not_input(files.model_out, {args.input});
   const fs::path dir = files.report_dir;
-  if (!dir.empty() && fs::exists(dir) && !fs::is_directory(dir))
-    throw io::DataError(files.report_dir + ": cannot write the report: not a folder");
+  if (!dir.empty()) io::check_output_folder(dir);  // before the model is written
   CalibrationWritten w{run_calibration(args), std::nullopt};
   io::write_model(files.model_out, w.run.model);
   if (!dir.empty()) w.report = write_report(calibration_report_request(w.run, files), dir);

@@ -168,6 +168,25 @@ TEST(ReportCommand, WithoutGnuplotItFailsClearlyAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "rep2")) << "a report folder it created is removed again";
 }
 
+// A file where the report folder should be was found only after the
+// figures, in a filesystem message; now first, in one line, the file kept.
+TEST(ReportCommand, AFileGivenAsTheFolderFailsFirstAndStaysAsItWas) {
+  const auto dir = scratch_dir();
+  const auto f = write_fixture(dir, 100);
+  write_file(dir / "taken", "mine");
+  for (const std::string args :
+       {"report --model '" + f.model.string() + "' --chamber '" + f.chamber.string() + "' --out",
+        "report --db 'sqlite:" + (dir / "line.db").string() + "' --out",
+        "calibrate --input '" + f.chamber.string() + "' --out '" + (dir / "m.json").string() + "' --report"}) {
+    const auto r = run_resotherm(args + " '" + (dir / "taken").string() + "'");
+    EXPECT_EQ(r.status, 1) << args;
+    EXPECT_NE(r.err.find("taken: cannot write there: not a folder"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+    EXPECT_EQ(read_file(dir / "taken"), "mine");
+  }
+  EXPECT_FALSE(fs::exists(dir / "m.json"));
+}
+
 TEST(ReportCommand, UsageErrorsExitWithTwo) {
   const auto dir = scratch_dir();
   const auto f = write_fixture(dir, 100);

@@ -48,7 +48,7 @@ struct ColumnScanOptions {
   char delimiter = 0;  // CsvOptions::delimiter (0: detected); not ',' means the streaming reader
   // Of the names: an empty or NaN cell is a missing sample, read as NaN
   // (adev --missing skip); in the other columns it is the error it always is.
-  std::vector<std::string> missing;
+  std::vector<std::string> missing{};
 };
 
 ScannedColumns scan_columns(const std::string& path, const std::vector<std::string>& names,

@@ -18,7 +18,7 @@ struct ColumnTable {
 struct ColumnTableOptions {
   // Name of a column that must increase strictly from row to row (a time
   // column); a row where it does not is a DataError naming the line.
-  std::string increasing;
+  std::string increasing{};
   // Fewer data rows than this is a DataError ("header only" for 0 rows).
   std::size_t min_rows = 1;
   char delimiter = 0;  // CsvOptions::delimiter (0: detected)
@@ -26,7 +26,7 @@ struct ColumnTableOptions {
   // (calibration squares the values: beyond 1e150 they overflow).
   double max_abs = INFINITY;
   // Of the names: an empty or NaN cell is read as NaN (ColumnScanOptions::missing).
-  std::vector<std::string> missing;
+  std::vector<std::string> missing{};
 };
 
 ColumnTable read_columns(const std::string& path, const std::vector<std::string>& names,

@@ -9,6 +9,10 @@
 
 namespace resotherm::io {
 
+// A DataError ("DIR: cannot write there: not a folder") when out_dir exists
+// and is not a folder: called before the work whose outputs go there.
+void check_output_folder(const std::filesystem::path& out_dir);
+
 class StagingDirectory {
  public:
   StagingDirectory(std::filesystem::path out_dir, std::string last_file);
