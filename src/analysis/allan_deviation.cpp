@@ -383,11 +383,8 @@ DeviationResult phase_deviation(Statistic stat, std::span<const double> x, doubl
   for (std::size_t i = 0; i < m.size(); ++i) all[i] = i;
   if (as == Statistic::mdev || as == Statistic::tdev) {
     // P of centred_phase_of_phase's S, formed here term by term: the same bits, no S stored.
-    const double rate_hz = 1.0 / tau0_s, x0 = x[0];
-    const double mean = (x[n] - x0) * rate_hz / static_cast<double>(n);
-    const PrefixSums& p = prefix_sums(n + 1, [&](std::size_t k) {
-      return (x[k] - x0) * rate_hz - static_cast<double>(k) * mean;
-    });
+    const detail::PhaseSum s(x, tau0_s);
+    const PrefixSums& p = prefix_sums(n + 1, [&](std::size_t k) { return s(x[k], static_cast<double>(k)); });
     direct_deviations(as, nullptr, &p, n, 1.0L, m, all, r, options);
     release_prefix_storage();
   } else {

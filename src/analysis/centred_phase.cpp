@@ -159,8 +159,7 @@ namespace detail {
 
 double phase_sums(std::span<const double> x, double tau0_s, double* out) {
   const std::size_t n = x.size() - 1;
-  const double rate_hz = 1.0 / tau0_s;
-  const double x0 = x[0], mean = (x[n] - x0) * rate_hz / static_cast<double>(n);
+  const PhaseSum s(x, tau0_s);
   // k as block base + int offset (both exact): the loop vectorises (an int
   // converts to double in one instruction, a size_t does not before AVX-512).
   constexpr std::size_t k_block = 4096;
@@ -169,9 +168,9 @@ double phase_sums(std::span<const double> x, double tau0_s, double* out) {
     const double kb = static_cast<double>(b);
     const double* xb = x.data() + b;
     double* ob = out + b;
-    for (int j = 0; j < len; ++j) ob[j] = (xb[j] - x0) * rate_hz - (kb + static_cast<double>(j)) * mean;
+    for (int j = 0; j < len; ++j) ob[j] = s(xb[j], kb + static_cast<double>(j));
   }
-  return mean;
+  return s.mean;
 }
 
 }  // namespace detail
