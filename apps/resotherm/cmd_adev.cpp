@@ -57,8 +57,8 @@ void add_adev_command(CLI::App& app, Runner& run) {
                 "JSON on stdout (keys tau_s, adev, m, n_terms, stat, units, alpha, edf, ci_low, ci_high, "
                 "noise_parameters, ...)");
   sub->footer(
-      "Grids go to m = N/4 (totdev N/2, mtotdev/ttotdev/htotdev N/3, theo1 N: as Stable32). pdev, mtie, tierms\n"
-      "and theo1 have no edf: edf, ci_low, ci_high are nan (null in JSON). The total family (totdev O(N) per\n"
+      "Grids go to m = N/4 (totdev N/2, mtotdev/ttotdev/htotdev N/3, theo1 N: as Stable32). pdev, mtie and\n"
+      "tierms have no edf: edf, ci_low, ci_high are nan (null in JSON). The total family (totdev O(N) per\n"
       "tau; mtotdev, ttotdev, htotdev and theo1 O(N*m) per tau) follows NIST SP 1065 5.2.11-15.\n"
       "Gaps (--missing skip): gradev (allantools' gradev) averages the overlapping Allan terms whose inputs are\n"
       "all present: with --kind rate the 2m samples a term spans, with --kind angle its three angle points;\n"

@@ -239,7 +239,7 @@ ConfidenceCurve confidence_intervals(const DeviationResult& dev, std::span<const
     for (std::size_t i = 0; i < alpha.size(); ++i) {
       const double edf = total_edf(st, alpha[i], dev.m[i], n_samples);
       constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-      const bool known = std::isfinite(edf) && edf > 0;  // theo1, or an mtot edf ≤ 0 at the longest τ: none
+      const bool known = std::isfinite(edf) && edf > 0;  // an mtot edf ≤ 0 at the longest τ: none
       const ConfidenceInterval ci = known ? chi2_interval(dev.deviation[i], edf, confidence) : ConfidenceInterval{nan, nan};
       out.edf.push_back(edf);
       out.ci_low.push_back(ci.low);

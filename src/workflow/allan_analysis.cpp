@@ -410,8 +410,8 @@ std::string allan_text(const AllanAnalysis& a) {
                          ? fmt::format("no edf for a gapped record, Greenhall & Riley's is a gap-free one's: nan; alpha "
                                        "from the longest gap-free stretch, rate samples {}..{}",
                                        a.gaps.stretch_begin, a.gaps.stretch_end - 1)
-                     : st == analysis::Statistic::theo1 ? std::string("edf of Theo1 not implemented: nan")
-                     : own_edf ? std::string("edf of the total family, NIST SP 1065 5.2.11-14; see analysis/total_edf.hpp")
+                     : own_edf ? std::string("edf of the total family and Theo1, NIST SP 1065 5.2.11-15; see "
+                                             "analysis/total_edf.hpp")
                      : analysis::variance_kind(st).d == 0 ? "no edf for " + sname + ": nan"
                                                           : std::string("edf by Greenhall & Riley 2003"));
   if (st == analysis::Statistic::theo1) out += "theo1: tau = 0.75 m tau0 (m even, >= 10)\n";

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "analysis/stable32_reference.hpp"
+#include "analysis/support/power_law_noise.hpp"
 #include "analysis/support/stable32_chi2.hpp"
 #include "resotherm/analysis/allan_deviation.hpp"
 #include "resotherm/analysis/confidence.hpp"
@@ -520,8 +521,42 @@ TEST(TotalEdf, FormulasAtChosenPoints) {
   // The totvar bias at RWFM, m = N/4: √(1 − 0.75/4·1000/1001).
   EXPECT_DOUBLE_EQ(totdev_bias_factor(-2, 250, 1000), std::sqrt(1 - 0.75 * 250 / 1001.0));
   EXPECT_DOUBLE_EQ(totdev_bias_factor(0, 250, 1000), 1.0);
-  EXPECT_TRUE(std::isnan(total_edf(Statistic::theo1, 0, 10, 1000)));
+  // Thêo1 (SP 1065 §5.2.15) at m = 100: r = 75, N = 1001 phase points.
+  const double n = 1001, r = 75;
+  EXPECT_DOUBLE_EQ(total_edf(Statistic::theo1, 2, 100, 1000), 0.86 * (n + 1) * (n - 100) / (n - r) * (r / (r + 1.14)));
+  EXPECT_DOUBLE_EQ(total_edf(Statistic::theo1, 0, 100, 1000),
+                   ((4.1 * n + 0.8) / r - (3.1 * n + 6.5) / n) * (std::pow(r, 1.5) / (std::pow(r, 1.5) + 5.2)));
+  EXPECT_DOUBLE_EQ(total_edf(Statistic::theo1, -3, 100, 1000), total_edf(Statistic::theo1, -2, 100, 1000));
   EXPECT_THROW(total_edf(Statistic::oadev, 0, 10, 1000), std::invalid_argument);
+}
+
+// The Thêo1 edf is what a χ² with that many degrees of freedom would have:
+// 2·E[σ²]²/Var[σ²] over 400 seeded records of 1000 samples of each power
+// law (Kasdin's generator), against the formula at m = 20 and 100: within
+// 15 % (observed 0.92–1.07; the simulation's own error is about 7 %). With
+// r = m in place of 0.75·m white FM at m = 100 would be 25 % off, random-walk
+// FM 50 %.
+TEST(TotalEdf, Theo1EdfMatchesTheSpreadOfSimulatedRecords) {
+  std::mt19937_64 rng(1065);
+  constexpr int trials = 400;
+  const std::vector<std::size_t> m = {20, 100};
+  for (int alpha : {2, 1, 0, -1, -2}) {
+    std::vector<double> sum(m.size()), sum2(m.size());
+    for (int t = 0; t < trials; ++t) {
+      const auto y = test::kasdin_noise(1000, alpha, 1.0, rng);
+      const auto r = deviation(Statistic::theo1, centred_phase(y, 1.0), m, {.threads = 1});
+      for (std::size_t i = 0; i < m.size(); ++i) {
+        const double v = r.deviation[i] * r.deviation[i];
+        sum[i] += v;
+        sum2[i] += v * v;
+      }
+    }
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      const double mean = sum[i] / trials, var = sum2[i] / trials - mean * mean;
+      const double simulated = 2 * mean * mean / var, formula = total_edf(Statistic::theo1, alpha, m[i], 1000);
+      EXPECT_NEAR(simulated / formula, 1.0, 0.15) << "alpha " << alpha << ", m = " << m[i];
+    }
+  }
 }
 
 }  // namespace

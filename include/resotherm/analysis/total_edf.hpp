@@ -16,9 +16,11 @@
 //         2.00), (0.909, 1.00) (WFM checked against Stable32 at m = 16);
 //         otherwise SP 1065 Table 5 with α clamped to [−2, 2] (Stable32 to
 //         within 2.3 % on PHASE.DAT at m ≤ 8; no published formula).
-// theo1   not implemented: NaN (the formulas could not be checked against
-//         any reference output here; Stable32's Thêo1 tables print no
-//         interval either).
+// theo1   the Thêo1 edf of Howe and Peppler (2003), SP 1065 §5.2.15, with
+//         r = τ/τ0 = 0.75·m and N = N_phase = n_samples + 1 points, α
+//         clamped to [−2, 2]. Stable32's Thêo1 tables print no interval:
+//         checked against the published formulas and by Monte Carlo
+//         (tests/analysis/total_deviation_test.cpp).
 #include <cstddef>
 
 #include "resotherm/analysis/deviation.hpp"
