@@ -70,56 +70,160 @@ void totvar_range(const double* c, const std::size_t* m, std::size_t g, std::siz
   }
 }
 
-// F(q), q = 0..3L, the prefix sums of the extension x# = (x0 reversed, x0,
-// x0 reversed), from the prefix sums X of x0, in regime R = q / L:
-// X(L) − X(L−q) (q ≤ L), X(L) + X(q−L) (q ≤ 2L), 3X(L) − X(3L−q).
+constexpr std::size_t chunk_positions = 512;  // positions i per stretch
+
+// One chunk of subsequences of mtotdev (phase) or htotdev (rates), each
+// v[n..n+L), L = 3m: the sum over them of Σ_{j<6m} (m·z_j)², z_j as in the
+// header. Offsets of v are irrelevant (the extension of a constant has zero
+// second differences), so each subsequence is taken relative to its first
+// sample. g: prefix sums of v − c over the chunk's samples, c a nearby
+// sample, and dv[u] = v[n] − c for subsequence u = n − (chunk start); so
+// X'_u(k) = Σ_{i<k} (v_{n+i} − v_n) = (g[u+k] − g[u]) − k·dv[u], and
+// X_u(k) = X'_u(k) − slope_u·k(k−1)/2 is the subsequence less its
+// half-average trend. F, the prefix sums of the reflected extension
+// x# = (x0 reversed, x0, x0 reversed), is X in regime R = q / L:
+// X(L) − X(L−q) (q ≤ L), X(L) + X(q−L) (q ≤ 2L), 3X(L) − X(3L−q), and m·z_i
+// its third difference at lag m: Σ_t c_t·F(i + t·m), c = (−1, 3, −3, 1).
+// With the four regimes fixed, that is
+//   m·z_i = Σ_t w_t·g[u+k_t] + (A·X_u(L) − B·g[u]) − K_i·dv[u] − T_i·slope_u,
+// w_t = c_t·(±1 by regime), k_t the argument of X, A and B constants of the
+// regimes, K_i = Σ w_t·k_t and T_i = Σ w_t·k_t(k_t−1)/2 exact integers.
+// Nothing per subsequence is stored but dv, slope and X(L): the terms are
+// taken position by position, each for every subsequence of the chunk, a
+// loop along n over contiguous sums that vectorises (building X, 3m values,
+// for one subsequence at a time and reading it back took 2.5× as long:
+// docs/benchmarks.md).
+struct ChunkSums {
+  const double* g;
+  const double* dv;
+  const double* slope;
+  const double* xl;  // X_u(L)
+  std::size_t count;
+  std::size_t m;
+};
+
+// k, the argument of X for the point q in regime R, and its sign in F (also
+// the step of k as q grows: X(L − q), X(q − L), X(3L − q)).
 template <int R>
-[[gnu::always_inline]] inline double extension_sum(const double* X, double XL, std::size_t L, std::size_t q) {
-  if constexpr (R == 0) return XL - X[L - q];
-  else if constexpr (R == 1) return XL + X[q - L];
-  else return 3 * XL - X[3 * L - q];
+constexpr std::size_t x_index(std::size_t L, std::size_t q) {
+  return R == 0 ? L - q : R == 1 ? q - L : 3 * L - q;
 }
+template <int R>
+constexpr int x_sign = R == 1 ? 1 : -1;
 
-// Σ (m·z_i)² for i in [i0, i1), where the four points i + t·m are in
-// regimes R0..R3 throughout: m·z_i = third difference of F at lag m.
+// The terms i ∈ [i0, i0 + len) of one stretch where the four points
+// i + t·m stay in regimes R0..R3.
 template <int R0, int R1, int R2, int R3>
-[[gnu::always_inline]] inline long double terms_sum(const double* X, double XL, std::size_t m, std::size_t i0,
-                                                    std::size_t i1) {
-  const std::size_t L = 3 * m;
-  return detail::lane_sum(i1 - i0, [=](std::size_t r) {
-    const std::size_t i = i0 + r;
-    return (extension_sum<R3>(X, XL, L, i + 3 * m) - extension_sum<R0>(X, XL, L, i)) -
-           3.0 * (extension_sum<R2>(X, XL, L, i + 2 * m) - extension_sum<R1>(X, XL, L, i + m));
-  });
+struct Stretch {
+  static constexpr int w0 = -x_sign<R0>, w1 = 3 * x_sign<R1>, w2 = -3 * x_sign<R2>, w3 = x_sign<R3>;
+  static constexpr double A = -(R0 == 2 ? 3 : 1) + 3 * (R1 == 2 ? 3 : 1) - 3 * (R2 == 2 ? 3 : 1) + (R3 == 2 ? 3 : 1);
+  static constexpr double B = w0 + w1 + w2 + w3;
+  static constexpr std::ptrdiff_t d0 = x_sign<R0>, d1 = x_sign<R1>, d2 = x_sign<R2>, d3 = x_sign<R3>;
+  const double* g[4];  // g + k_t(i0)
+  const double* K;     // K_i, T_i for i0 + r, r < len
+  const double* T;
+  std::size_t len;
+
+  Stretch(const ChunkSums& c, std::size_t i0, std::size_t n, double* k_scratch, double* t_scratch)
+      : K(k_scratch), T(t_scratch), len(n) {
+    const std::size_t L = 3 * c.m, m = c.m;
+    const std::size_t k[4] = {x_index<R0>(L, i0), x_index<R1>(L, i0 + m), x_index<R2>(L, i0 + 2 * m),
+                              x_index<R3>(L, i0 + 3 * m)};
+    for (int t = 0; t < 4; ++t) g[t] = c.g + k[t];
+    const auto tri = [](long long j) { return j * (j - 1) / 2; };
+    for (std::size_t r = 0; r < n; ++r) {
+      const long long d = static_cast<long long>(r);
+      const long long k0 = static_cast<long long>(k[0]) + x_sign<R0> * d, k1 = static_cast<long long>(k[1]) + x_sign<R1> * d,
+                      k2 = static_cast<long long>(k[2]) + x_sign<R2> * d, k3 = static_cast<long long>(k[3]) + x_sign<R3> * d;
+      k_scratch[r] = static_cast<double>(w0 * k0 + w1 * k1 + w2 * k2 + w3 * k3);
+      t_scratch[r] = static_cast<double>(w0 * tri(k0) + w1 * tri(k1) + w2 * tri(k2) + w3 * tri(k3));
+    }
+  }
+  // m·z_i of subsequence u, r = i − i0; q = A·X_u(L) − B·g[u].
+  [[gnu::always_inline]] double term(std::size_t r, std::size_t u, double q, double dv, double slope) const {
+    const std::ptrdiff_t d = static_cast<std::ptrdiff_t>(r), v = static_cast<std::ptrdiff_t>(u);
+    const double gw = (w0 * g[0][d0 * d + v] + w1 * g[1][d1 * d + v]) + (w2 * g[2][d2 * d + v] + w3 * g[3][d3 * d + v]);
+    return ((gw + q) - K[r] * dv) - T[r] * slope;
+  }
+};
+
+#ifdef RESOTHERM_AVX512_KERNELS
+// term() for the eight subsequences at p_t (the sums g at their k_t).
+template <class S>
+[[gnu::always_inline]] RESOTHERM_AVX512 inline detail::double8 tile_term(const double* p0, const double* p1,
+                                                                         const double* p2, const double* p3,
+                                                                         detail::double8 q, detail::double8 K,
+                                                                         detail::double8 dv, detail::double8 T,
+                                                                         detail::double8 slope) {
+  detail::double8 a0, a1, a2, a3;
+  __builtin_memcpy(&a0, p0, sizeof a0);
+  __builtin_memcpy(&a1, p1, sizeof a1);
+  __builtin_memcpy(&a2, p2, sizeof a2);
+  __builtin_memcpy(&a3, p3, sizeof a3);
+  const detail::double8 gw = (S::w0 * a0 + S::w1 * a1) + (S::w2 * a2 + S::w3 * a3);
+  return ((gw + q) - K * dv) - T * slope;
 }
 
-// One subsequence v[0..L), L = 3m, of mtotdev (phase) or htotdev (rates):
-// Σ_{j<6m} (m·z_j)², z_j as in the header. Offsets of v are irrelevant (the
-// extension of a constant has zero second differences), so v is taken
-// relative to v[0] for precision. g: prefix sums of v − c over a stretch
-// that holds the subsequence, c a nearby sample (g[k] − g[0] = Σ_{i<k} v_i −
-// k·c), and dv = v[0] − c; so X'(k) = Σ_{i<k} (v_i − v[0]) = g[k] − g[0] −
-// k·dv is O(1) each, and no serial sum runs per subsequence. F is not
-// stored: the terms read X (L + 1 doubles, in L2 with g up to L ≈ 5·10^4)
-// in segments whose four points each stay in one reflection regime.
-// scratch: ≥ L + 1 doubles.
-RESOTHERM_SIMD_CLONES
-long double subsequence_sum(const double* g, double dv, std::size_t m, double* scratch) {
-  const std::size_t L = 3 * m;
-  const std::size_t h1 = L / 2, h2 = (L + 1) / 2;  // first half [0,h1), last half [h2,L)
-  const auto raw = [=](std::size_t k) { return (g[k] - g[0]) - static_cast<double>(k) * dv; };
-  // Half-average slope: the half means are h2 points apart (odd L skips the middle one).
-  const double s1 = raw(h1), s2 = raw(L) - raw(h2);
-  const double slope = (s2 - s1) / static_cast<double>(h1) / static_cast<double>(h2);
-  // X(k) = Σ_{i<k} x0_i, x0_i = (v_i − v_0) − slope·i: X'(k) − slope·k(k−1)/2.
-  // (k as int: the conversion vectorises; L < 2^31 since N is.)
-  double* X = scratch;  // L + 1 values
-  const int n_x = static_cast<int>(L + 1);
-  for (int k = 0; k < n_x; ++k) {
-    const double kd = static_cast<double>(k);
-    X[k] = ((g[k] - g[0]) - kd * dv) - slope * (kd * (kd - 1.0) * 0.5);
+// Σ_r term² into acc[u] (zero on entry) for the subsequences u of whole
+// tiles of 16: their q, dv, slope and sums stay in registers over the
+// stretch, and each term reads only the four sums g (in cache: they move by
+// one sample per r). Returns the first u not done.
+template <class S>
+RESOTHERM_AVX512 std::size_t add_tiles(const S& s, const ChunkSums& c, const double* q, double* acc) {
+  using detail::double8;
+  using detail::load8;
+  std::size_t u0 = 0;
+  for (; u0 + 16 <= c.count; u0 += 16) {
+    const double8 qa = load8(q + u0), qb = load8(q + u0 + 8), da = load8(c.dv + u0), db = load8(c.dv + u0 + 8),
+                  sa = load8(c.slope + u0), sb = load8(c.slope + u0 + 8);
+    double8 aa = {}, ab = {};
+    const double *p0 = s.g[0] + u0, *p1 = s.g[1] + u0, *p2 = s.g[2] + u0, *p3 = s.g[3] + u0;
+    for (std::size_t r = 0; r < s.len; ++r) {
+      const double8 K = s.K[r] - double8{}, T = s.T[r] - double8{};
+      const double8 za = tile_term<S>(p0, p1, p2, p3, qa, K, da, T, sa),
+                    zb = tile_term<S>(p0 + 8, p1 + 8, p2 + 8, p3 + 8, qb, K, db, T, sb);
+      aa += za * za;
+      ab += zb * zb;
+      p0 += S::d0;
+      p1 += S::d1;
+      p2 += S::d2;
+      p3 += S::d3;
+    }
+    __builtin_memcpy(acc + u0, &aa, sizeof aa);
+    __builtin_memcpy(acc + u0 + 8, &ab, sizeof ab);
   }
-  const double XL = X[L];
+  return u0;
+}
+#endif
+
+// acc[u] = Σ_r term(r, u)² over a stretch, every subsequence of the chunk
+// (acc zero on entry); q: scratch for their q values. With AVX-512 in tiles
+// of 16 (add_tiles), the rest position by position along u (vectorised by
+// the clones of chunk_total): the same operations in the same order, so the
+// same bits.
+template <class S>
+[[gnu::always_inline]] inline void add_stretch(const S& s, const ChunkSums& c, double* __restrict q,
+                                               double* __restrict acc) {
+  const std::size_t n = c.count;
+  for (std::size_t u = 0; u < n; ++u) q[u] = S::A * c.xl[u] - S::B * c.g[u];
+  std::size_t u0 = 0;
+#ifdef RESOTHERM_AVX512_KERNELS
+  if (detail::has_avx512()) u0 = add_tiles(s, c, q, acc);
+#endif
+  const double* __restrict dv = c.dv;
+  const double* __restrict slope = c.slope;
+  for (std::size_t r = 0; r < s.len; ++r)
+    for (std::size_t u = u0; u < n; ++u) {
+      const double z = s.term(r, u, q[u], dv[u], slope[u]);
+      acc[u] += z * z;
+    }
+}
+
+// Σ over the chunk's subsequences, in stretches of ≤ chunk_positions
+// positions i whose sums per subsequence are added in long double.
+RESOTHERM_SIMD_CLONES
+long double chunk_total(const ChunkSums& c, double* acc, double* q, double* k_scratch, double* t_scratch) {
+  const std::size_t m = c.m;
   // Half the terms: x# is even about 3m − ½ and about 6m − ½ and the kernel
   // (+1, −2, +1 boxes) is symmetric, so z_j = z_{3m−j} for j ≤ 3m and
   // z_j = z_{9m−j} for 3m ≤ j ≤ 6m (z_{3m} = z_{6m} = z_0). The sum is twice
@@ -127,14 +231,25 @@ long double subsequence_sum(const double* g, double dv, std::size_t m, double* s
   // midpoints 1.5m and 4.5m once when m is even. Segment s = i / m holds the
   // points i + t·m in regimes (s + t) / 3; H > m, 3m + H ≤ 5m.
   const std::size_t H = (3 * m - 1) / 2 + 1;
-  const long double half = terms_sum<0, 0, 0, 1>(X, XL, m, 0, m) + terms_sum<0, 0, 1, 1>(X, XL, m, m, H) +
-                           terms_sum<1, 1, 1, 2>(X, XL, m, 3 * m + 1, 4 * m) +
-                           terms_sum<1, 1, 2, 2>(X, XL, m, 4 * m, 3 * m + H);
-  long double mid = 0.0L;
-  if (m % 2 == 0)
-    mid = terms_sum<0, 0, 1, 1>(X, XL, m, 3 * m / 2, 3 * m / 2 + 1) +
-          terms_sum<1, 1, 2, 2>(X, XL, m, 9 * m / 2, 9 * m / 2 + 1);
-  return 2.0L * half + mid;
+  long double total = 0.0L;
+  const auto segment = [&]<int R0, int R1, int R2, int R3>(std::size_t i0, std::size_t i1, long double weight) {
+    for (std::size_t b = i0; b < i1; b += chunk_positions) {
+      std::fill(acc, acc + c.count, 0.0);
+      add_stretch(Stretch<R0, R1, R2, R3>(c, b, std::min(i1, b + chunk_positions) - b, k_scratch, t_scratch), c, q, acc);
+      long double sum = 0.0L;
+      for (std::size_t u = 0; u < c.count; ++u) sum += acc[u];
+      total += weight * sum;
+    }
+  };
+  segment.template operator()<0, 0, 0, 1>(0, m, 2);
+  segment.template operator()<0, 0, 1, 1>(m, H, 2);
+  segment.template operator()<1, 1, 1, 2>(3 * m + 1, 4 * m, 2);
+  segment.template operator()<1, 1, 2, 2>(4 * m, 3 * m + H, 2);
+  if (m % 2 == 0) {
+    segment.template operator()<0, 0, 1, 1>(3 * m / 2, 3 * m / 2 + 1, 1);
+    segment.template operator()<1, 1, 2, 2>(9 * m / 2, 9 * m / 2 + 1, 1);
+  }
+  return total;
 }
 
 // Σ over the M subsequences of v (length ≥ M + 3m − 1), in fixed chunks
@@ -143,22 +258,31 @@ long double subsequence_sum(const double* g, double dv, std::size_t m, double* s
 // samples (relative to its first, so g stays on the scale of the local
 // variation).
 long double subsequences_total(const std::vector<double>& v, std::size_t m, std::size_t count, unsigned threads) {
-  constexpr std::size_t chunk = 1024;
+  constexpr std::size_t chunk = 256;  // the chunk's per-subsequence values and sums stay in L1
   const std::size_t chunks = (count + chunk - 1) / chunk;
   const std::size_t L = 3 * m;
+  const std::size_t h1 = L / 2, h2 = (L + 1) / 2;  // first half [0,h1), last half [h2,L)
   std::vector<long double> part(chunks, 0.0L);
   const unsigned t = static_cast<unsigned>(std::min<std::size_t>(threads, chunks));
   detail::parallel_for(chunks, t, [&](std::size_t c) {
-    // O(L) to allocate, against O(1024·L) of work in the chunk.
-    std::vector<double> scratch(L + 1), prefix(chunk + L + 1);
-    const std::size_t a = c * chunk, b = std::min(count, a + chunk);
+    // O(L) to fill, against O(256·L) of work in the chunk.
+    const std::size_t a = c * chunk, n = std::min(count, a + chunk) - a;
+    std::vector<double> prefix(n + L), per(5 * n + 2 * chunk_positions);
+    double *dv = per.data(), *slope = dv + n, *xl = slope + n, *acc = xl + n, *q = acc + n, *kt = q + n;
     const double ref = v[a];
     double* g = prefix.data();
     g[0] = 0.0;
-    for (std::size_t i = 0; i < b - a + L - 1; ++i) g[i + 1] = g[i] + (v[a + i] - ref);
-    long double s = 0.0L;
-    for (std::size_t n = a; n < b; ++n) s += subsequence_sum(g + (n - a), v[n] - ref, m, scratch.data());
-    part[c] = s;
+    for (std::size_t i = 0; i + 1 < n + L; ++i) g[i + 1] = g[i] + (v[a + i] - ref);
+    for (std::size_t u = 0; u < n; ++u) {
+      dv[u] = v[a + u] - ref;
+      const auto raw = [&](std::size_t k) { return (g[u + k] - g[u]) - static_cast<double>(k) * dv[u]; };
+      // Half-average slope: the half means are h2 points apart (odd L skips the middle one).
+      const double s1 = raw(h1), s2 = raw(L) - raw(h2);
+      slope[u] = (s2 - s1) / static_cast<double>(h1) / static_cast<double>(h2);
+      const double Ld = static_cast<double>(L);
+      xl[u] = raw(L) - slope[u] * (Ld * (Ld - 1.0) * 0.5);
+    }
+    part[c] = chunk_total({g, dv, slope, xl, n, m}, acc, q, kt, kt + chunk_positions);
   });
   long double total = 0.0L;
   for (long double p : part) total += p;

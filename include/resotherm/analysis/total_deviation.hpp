@@ -20,9 +20,10 @@
 //
 // Cost per τ: totdev O(N) (one pass over the extended sums, as oadev);
 // mtotdev, ttotdev and htotdev O(N·m): each subsequence is detrended and
-// reflected anew (O(m) from its own values: the subsequence's trend changes
-// every reflected point, so no term carries over from one n to the next),
-// spread over the threads. See docs/benchmarks.md for what that costs.
+// reflected anew (the subsequence's trend changes every reflected point, so
+// no term carries over from one n to the next). The terms are taken for 256
+// subsequences at a time, position by position (vectorised along n), over
+// the threads. See docs/benchmarks.md for what that costs.
 //
 // These are the raw estimators. Stable32 divides TOTDEV by
 // totdev_bias_factor(α, m, N) for flicker and random-walk FM, and HTOTDEV at
