@@ -8,6 +8,7 @@
 #include "calibration_options.hpp"
 #include "command.hpp"
 #include "progress_bar.hpp"
+#include "typed_command.hpp"
 #include "resotherm/workflow/report.hpp"
 
 namespace resotherm::app {
@@ -32,8 +33,9 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
       "  resotherm calibrate --input chamber.csv --out model.json\n"
       "  resotherm calibrate --input chamber.csv --out model.json --report calib-report\n"
       "  resotherm calibrate --input points.csv --out model.json --bias-order 2 --rate-col bias_dph");
-  on_run(sub, run, [args, files] {
+  on_run(sub, run, [sub, args, files] {
     files->progress = progress_reporter();
+    files->command = typed_command(*sub);
     const auto w = workflow::calibrate_to_files(*args, *files);
     // With --out - the model goes to stdout, so the summary moves to stderr.
     std::FILE* to = files->model_out == "-" ? stderr : stdout;

@@ -6,6 +6,7 @@
 #include "delimiter_option.hpp"
 #include "finite_option.hpp"
 #include "progress_bar.hpp"
+#include "typed_command.hpp"
 #include "resotherm/workflow/fleet_report.hpp"
 #include "resotherm/workflow/report.hpp"
 
@@ -71,13 +72,7 @@ void add_report_command(CLI::App& app, Runner& run) {
       fmt::print("report: {} (fleet, {} figures)\n", summary.index.string(), summary.figures);
       return exit_ok;
     }
-    // The command that reproduces this report, as the user typed it.
-    std::string cmd = "resotherm report";
-    for (const auto* opt : sub->get_options()) {
-      if (opt->count() == 0 || opt->get_name() == "--help") continue;
-      for (const auto& v : opt->results()) cmd += " " + opt->get_name() + " " + workflow::shell_word(v);
-    }
-    req->commands = {cmd};
+    req->commands = {typed_command(*sub)};
     req->progress = progress_reporter();
     const auto summary = workflow::write_report(*req, fleet->out_dir);
     fmt::print("{}", workflow::report_summary_text(summary));

@@ -1029,8 +1029,9 @@ ReportRequest calibration_report_request(const CalibrateRun& run, const Calibrat
   req.columns.rate = a.rate_col;
   req.columns.chamber_temp = a.temp_col;
   req.title = "resotherm calibration report";
-  req.commands = {"resotherm calibrate --input " + shell_word(a.input) + " --out " + shell_word(files.model_out) +
-                  " --report " + shell_word(files.report_dir)};
+  req.commands = {!files.command.empty() ? files.command
+                                         : "resotherm calibrate --input " + shell_word(a.input) + " --out " +
+                                               shell_word(files.model_out) + " --report " + shell_word(files.report_dir)};
   req.progress = files.progress;
   return req;
 }

@@ -29,7 +29,9 @@ TEST(CalibrateReport, WritesTheThermometerAndBiasFiguresWithThePlateausUsed) {
   EXPECT_EQ(rows, 7u);
   EXPECT_NE(html.find("7 soaked plateaus"), std::string::npos);
   EXPECT_NE(html.find("Fit quality"), std::string::npos);
+  // The reproducing command is the one typed, every option in it.
   EXPECT_NE(html.find("resotherm calibrate --input"), std::string::npos);
+  EXPECT_NE(html.find("--unit-id SN-0042"), std::string::npos);
   // The header: the model's provenance, and links to the model and the log beside the report.
   EXPECT_NE(html.find("<dt>unit</dt><dd>SN-0042</dd>"), std::string::npos);
   EXPECT_NE(html.find("<dt>calibrated</dt><dd>20"), std::string::npos);

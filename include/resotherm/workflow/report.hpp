@@ -89,6 +89,7 @@ ReportSummary write_report(const ReportRequest& request, const std::filesystem::
 struct CalibrationFiles {
   std::string model_out;
   std::string report_dir;  // empty: no report
+  std::string command;     // the report's reproducing command; empty: calibrate with --input, --out, --report
   std::function<void(const std::string& label, std::uint64_t done, std::uint64_t total)> progress;  // of the report
 };
 struct CalibrationWritten {
