@@ -7,7 +7,7 @@
 # cores, numpy one). The results must agree to 1e-9 relative with the same
 # n_terms. For --taus all the numpy side computes every 50th tau only
 # (all:50) and its time is multiplied by 50 (marked "est.").
-# usage: bench/compare_total.sh [BUILD_DIR]     (data cached in /tmp/resotherm-bench)
+# usage: [BIG=1] bench/compare_total.sh [BUILD_DIR]     (data cached in /tmp/resotherm-bench)
 set -eu
 BUILD=${1:-build}
 DIR=/tmp/resotherm-bench
@@ -57,3 +57,5 @@ run totdev all 100000 all:50
 for s in totdev mtotdev ttotdev htotdev theo1; do run $s octave 10000; done
 run theo1 octave 100000 skip
 for s in mtotdev htotdev; do run $s octave 100000 skip; done
+# BIG=1: octave tau on 10^6 samples for the O(N*m) ones too (minutes each; numpy not run)
+if [ "${BIG:-0}" = 1 ]; then for s in mtotdev htotdev theo1; do run $s octave 1000000 skip; done; fi
