@@ -47,8 +47,10 @@ rw, rc = map(float, rt.split()); nw, nc = map(float, np_.split())
 est = ""
 if b["every"] > 1:  # numpy computed every K-th tau: K times its compute part (wall and CPU)
     nw += (b["every"] - 1) * b["compute_s"]; nc += (b["every"] - 1) * b["compute_cpu_s"]; est = " (est.)"
+# /usr/bin/time counts in 0.01 s: below that the ratio is a lower bound
+ratio = lambda n, r: f"{n / r:.1f}x" if r > 0 else f">{n / 0.01:.0f}x"
 print(f"{stat} --taus {taus} N={rows} ({ntau} tau): resotherm wall/cpu {rw:.2f}/{rc:.2f} s, "
-      f"numpy{est} {nw:.2f}/{nc:.2f} s, ratio wall {nw / rw:.1f}x cpu {nc / rc:.1f}x, max rel diff {worst:.1e}")
+      f"numpy{est} {nw:.2f}/{nc:.2f} s, ratio wall {ratio(nw, rw)} cpu {ratio(nc, rc)}, max rel diff {worst:.1e}")
 PY
 }
 
