@@ -311,25 +311,40 @@ void direct_deviations(Statistic stat, const double* sp, const PrefixSums* prefi
     });
     return;
   }
+  // Groups of τ, each over fixed chunks of terms: the jobs (group, chunk) of
+  // all groups taken by one set of threads, the chunks added in order per
+  // τ: the same bits for any thread count (and one set of threads for
+  // --taus all, not one per group).
   constexpr std::size_t group = 24;
+  constexpr std::size_t chunk = 16 * block;
+  struct Job {
+    std::size_t g0, g1, longest, c;
+    std::vector<TauSum> sums;
+  };
+  std::vector<Job> jobs;
   for (std::size_t g0 = 0; g0 < direct.size(); g0 += group) {
     const std::size_t g1 = std::min(direct.size(), g0 + group);
     std::size_t longest = 0;
     for (std::size_t k = g0; k < g1; ++k) longest = std::max(longest, r.n_terms[direct[k]]);
-    // Fixed chunks of terms, taken by the threads and added in chunk order:
-    // the same bits for any thread count.
-    constexpr std::size_t chunk = 16 * block;
-    std::vector<std::vector<TauSum>> parts((longest + chunk - 1) / chunk);
-    for (auto& part : parts)
-      for (std::size_t k = g0; k < g1; ++k) part.push_back({m[direct[k]], r.n_terms[direct[k]]});
-    parallel_for(parts.size(), threads, [&](std::size_t c) {
-      overlapping_range(stat, sp, prefix, parts[c], c * chunk, std::min(longest, (c + 1) * chunk));
-    });
-    for (std::size_t k = g0; k < g1; ++k) {
+    for (std::size_t c = 0; c * chunk < longest; ++c) {
+      Job job{g0, g1, longest, c, {}};
+      for (std::size_t k = g0; k < g1; ++k) job.sums.push_back({m[direct[k]], r.n_terms[direct[k]]});
+      jobs.push_back(std::move(job));
+    }
+  }
+  parallel_for(jobs.size(), threads, [&](std::size_t j) {
+    Job& job = jobs[j];
+    overlapping_range(stat, sp, prefix, job.sums, job.c * chunk, std::min(job.longest, (job.c + 1) * chunk));
+  });
+  for (std::size_t j0 = 0; j0 < jobs.size();) {  // a group's jobs are consecutive, in chunk order
+    std::size_t j1 = j0;
+    while (j1 < jobs.size() && jobs[j1].g0 == jobs[j0].g0) ++j1;
+    for (std::size_t k = jobs[j0].g0; k < jobs[j0].g1; ++k) {
       long double sum = 0.0L;
-      for (const auto& part : parts) sum += part[k - g0].sum;
+      for (std::size_t j = j0; j < j1; ++j) sum += jobs[j].sums[k - jobs[j0].g0].sum;
       r.deviation[direct[k]] = deviation_at(stat, n, r.tau0_s, m[direct[k]], scale * sum);
     }
+    j0 = j1;
   }
 }
 
@@ -414,7 +429,7 @@ DeviationResult deviation(Statistic stat, const CentredPhase& phase, std::span<c
   DeviationResult r = detail::result_frame(stat, phase, m);
 
   if (stat == Statistic::pdev) {
-    detail::parabolic_deviations(phase, r, thread_count(options, n / block + 1));
+    detail::parabolic_deviations(phase, r, options.threads);
     return r;
   }
   if (is_time_interval_error(stat)) {

@@ -6,9 +6,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <vector>
+
+#include "parallel_for.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -234,27 +239,38 @@ ConfidenceCurve confidence_intervals(const DeviationResult& dev, std::span<const
     return out;
   }
   const Statistic st = dev.statistic;
-  if (st == Statistic::totdev || st == Statistic::mtotdev || st == Statistic::ttotdev ||
-      st == Statistic::htotdev || st == Statistic::theo1) {  // their own edf (total_edf.hpp)
-    for (std::size_t i = 0; i < alpha.size(); ++i) {
-      const double edf = total_edf(st, alpha[i], dev.m[i], n_samples);
-      constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-      const bool known = std::isfinite(edf) && edf > 0;  // an mtot edf ≤ 0 at the longest τ: none
-      const ConfidenceInterval ci = known ? chi2_interval(dev.deviation[i], edf, confidence) : ConfidenceInterval{nan, nan};
-      out.edf.push_back(edf);
-      out.ci_low.push_back(ci.low);
-      out.ci_high.push_back(ci.high);
+  const bool own = st == Statistic::totdev || st == Statistic::mtotdev || st == Statistic::ttotdev ||
+                   st == Statistic::htotdev || st == Statistic::theo1;  // their own edf (total_edf.hpp)
+  const std::size_t n = alpha.size();
+  out.edf.resize(n);
+  out.ci_low.resize(n);
+  out.ci_high.resize(n);
+  const auto at = [&](std::size_t i) {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    const double edf = own ? total_edf(st, alpha[i], dev.m[i], n_samples)
+                           : equivalent_dof(kind, std::clamp(alpha[i], 2 - 2 * kind.d, 2),  // lowest valid: α + 2d = 2
+                                            dev.m[i], n_samples + 1);
+    const bool known = std::isfinite(edf) && edf > 0;  // an mtot edf ≤ 0 at the longest τ: none
+    const ConfidenceInterval ci = known ? chi2_interval(dev.deviation[i], edf, confidence) : ConfidenceInterval{nan, nan};
+    out.edf[i] = edf;
+    out.ci_low[i] = ci.low;
+    out.ci_high[i] = ci.high;
+  };
+  // Greenhall's edf is up to ~1500 pow calls a τ: --taus all (25 000 τ at
+  // 10⁵ samples) takes 0.5 s of it, so blocks of τ go to the threads. The
+  // first exception of a block (in τ order) is rethrown.
+  constexpr std::size_t per_block = 256;
+  const std::size_t blocks = (n + per_block - 1) / per_block;
+  std::vector<std::exception_ptr> failed(blocks);
+  detail::parallel_for(blocks, blocks > 1 ? std::max(1u, std::thread::hardware_concurrency()) : 1, [&](std::size_t b) {
+    try {
+      for (std::size_t i = b * per_block; i < std::min(n, (b + 1) * per_block); ++i) at(i);
+    } catch (...) {
+      failed[b] = std::current_exception();
     }
-    return out;
-  }
-  for (std::size_t i = 0; i < alpha.size(); ++i) {
-    const int a = std::clamp(alpha[i], 2 - 2 * kind.d, 2);  // lowest valid: α + 2d = 2
-    const double edf = equivalent_dof(kind, a, dev.m[i], n_samples + 1);
-    const ConfidenceInterval ci = chi2_interval(dev.deviation[i], edf, confidence);
-    out.edf.push_back(edf);
-    out.ci_low.push_back(ci.low);
-    out.ci_high.push_back(ci.high);
-  }
+  });
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
   return out;
 }
 

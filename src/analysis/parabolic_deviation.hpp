@@ -13,7 +13,8 @@
 
 namespace resotherm::analysis::detail {
 
-// Fills r.deviation for r.m (r.n_terms set by the caller).
+// Fills r.deviation for r.m (r.n_terms set by the caller); threads 0: as
+// many as the work is worth (threads_for_terms).
 void parabolic_deviations(const CentredPhase& phase, DeviationResult& r, unsigned threads);
 
 }  // namespace resotherm::analysis::detail
