@@ -47,14 +47,16 @@ double widest(const double* hi, const double* lo, std::size_t s, std::size_t i0,
   return *std::max_element(best, best + lanes);
 }
 
+// `order`: the τ by ascending m. threads: per τ (a long record); requested:
+// the caller's request (0: default), for the τ that share a level.
 void mtie_all(std::span<const double> x, std::span<const std::size_t> m, std::span<std::size_t> order,
-              std::vector<double>& out, unsigned threads) {
+              std::vector<double>& out, unsigned threads, unsigned requested) {
   const std::size_t np = x.size();
   std::vector<double> hi(x.begin(), x.end()), lo(x.begin(), x.end());
   std::size_t level = 1;  // hi[i] = max(x[i..i+level)), i < np − level + 1
-  for (std::size_t idx : order) {
-    const std::size_t len = m[idx] + 1;  // points per window
-    while (level * 2 <= len) {           // next level, in place (ascending i reads the old hi[i + level])
+  for (std::size_t pos = 0; pos < order.size();) {
+    const std::size_t len = m[order[pos]] + 1;  // points per window
+    while (level * 2 <= len) {                   // next level, in place (ascending i reads the old hi[i + level])
       const std::size_t valid = np - 2 * level + 1;
       for (std::size_t i = 0; i < valid; ++i) {
         hi[i] = std::max(hi[i], hi[i + level]);
@@ -62,14 +64,31 @@ void mtie_all(std::span<const double> x, std::span<const std::size_t> m, std::sp
       }
       level *= 2;
     }
-    const std::size_t windows = np - len + 1;
-    const std::size_t shift = len - level;
-    std::vector<double> part(threads, 0.0);
-    detail::parallel_for(threads, threads, [&](std::size_t t) {
-      part[t] = widest(hi.data(), lo.data(), shift, part_begin(windows, static_cast<unsigned>(t), threads),
-                       part_begin(windows, static_cast<unsigned>(t) + 1, threads));
-    });
-    out[idx] = *std::max_element(part.begin(), part.end());
+    // The τ that need no further level (--taus all: up to thousands) read
+    // hi and lo only: given to the threads together when they are worth it
+    // (one short record's τ one by one would run on one core). A max is
+    // exact in any order: the same result either way.
+    std::size_t end = pos, windows_in_group = 0;
+    for (; end < order.size() && level * 2 > m[order[end]] + 1; ++end) windows_in_group += np - m[order[end]];
+    const unsigned group_threads = detail::threads_for_terms(requested, windows_in_group);
+    if (end - pos > 1 && group_threads > 1) {
+      detail::parallel_for(end - pos, group_threads, [&](std::size_t j) {
+        const std::size_t idx = order[pos + j], l = m[idx] + 1;
+        out[idx] = widest(hi.data(), lo.data(), l - level, 0, np - l + 1);
+      });
+      pos = end;
+      continue;
+    }
+    for (; pos < end; ++pos) {
+      const std::size_t idx = order[pos], l = m[idx] + 1;
+      const std::size_t windows = np - l + 1;
+      std::vector<double> part(threads, 0.0);
+      detail::parallel_for(threads, threads, [&](std::size_t t) {
+        part[t] = widest(hi.data(), lo.data(), l - level, part_begin(windows, static_cast<unsigned>(t), threads),
+                         part_begin(windows, static_cast<unsigned>(t) + 1, threads));
+      });
+      out[idx] = *std::max_element(part.begin(), part.end());
+    }
   }
 }
 
@@ -171,7 +190,7 @@ DeviationResult time_interval_error(Statistic stat, std::span<const double> x, d
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return m[a] < m[b]; });
   if (stat == Statistic::mtie) {
-    mtie_all(x, m, order, r.deviation, t);
+    mtie_all(x, m, order, r.deviation, t, threads);
     return r;
   }
   std::vector<long double> fast;

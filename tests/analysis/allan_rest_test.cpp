@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -239,6 +240,17 @@ TEST(AllanRest, EdfAndNoiseIdKindsFollowTheNewNames) {
   const auto o = deviation(Statistic::ohdev, centred_phase(y, 1.0), std::vector<std::size_t>{4});
   EXPECT_DOUBLE_EQ(confidence_intervals(o, std::vector<int>{0}, y.size()).edf[0],
                    equivalent_dof(VarianceKind{3, true, false}, 0, 4, y.size() + 1));
+}
+
+// Every m, the τ of one level spread over two threads: still the exact MTIE.
+TEST(AllanRest, MtieOfEveryFactorOverTwoThreadsIsExact) {
+  const auto y = noisy_rates(600, 5);
+  const auto xl = integrate(y, 1.0);
+  const std::vector<double> x(xl.begin(), xl.end());
+  std::vector<std::size_t> m(600);
+  std::iota(m.begin(), m.end(), std::size_t{1});
+  const auto r = time_interval_error(Statistic::mtie, x, 1.0, m, {.threads = 2});
+  for (std::size_t i = 0; i < m.size(); ++i) ASSERT_EQ(r.deviation[i], direct_mtie(x, m[i])) << "m = " << m[i];
 }
 
 // On 10^5 samples, a τ past the thread split and m large: the parallel
