@@ -129,8 +129,9 @@ class Deviation:
 def deviation(data, rate_hz: float = 1.0, stat: str = "oadev", taus="octave", data_type: str = "rate",
               confidence: float = STABLE32_CONFIDENCE, unit: str = "", missing: str = "error") -> Deviation:
     """The Allan analysis of a record (``resotherm adev``): stat one of
-    :func:`statistics` (adev, oadev, mdev, hdev = overlapping Hadamard,
-    tdev); taus "octave", "decade", "dense[:N]", "all" or τ values in s;
+    :func:`statistics` (adev, oadev, mdev, tdev, hdev the non-overlapping and
+    ohdev the overlapping Hadamard deviation, the total family, theo1, ...);
+    taus "octave", "decade", "dense[:N]", "all" or τ values in s;
     data_type "rate" (frequency-type samples, e.g. °/h) or "phase" (x in s,
     τ0 = 1/rate_hz apart). The numbers are the command's, bit for bit.
 

@@ -38,8 +38,8 @@ long double theo1_lanes(const double* si, std::size_t m, std::size_t n) {
 // S_{i+m} and sums stay in registers over the δ (each δ reads the two sums
 // a, b, which move by one sample per δ: in cache), t² weighted by
 // 1/(h − δ) in double, the sums over δ blocks added in long double. The
-// rounding differs from theo1_lanes' by about an ulp of the sums (the
-// PHASE.DAT and bench values print the same).
+// rounding differs from theo1_lanes' at the 1e-16 level of the sums (the
+// PHASE.DAT and bench deviations print the same).
 RESOTHERM_AVX512 long double theo1_tiles(const double* si, std::size_t m, std::size_t n) {
   using detail::double8;
   using detail::load8;
