@@ -22,16 +22,31 @@ void add_hat_command(CLI::App& app, Runner& run) {
       "NIST SP 1065): sigma_a^2 = (s_ab^2 + s_ca^2 - s_bc^2)/2 per tau. A unit much quieter than the\n"
       "others can get a negative variance estimate: shown as such ('neg', null deviation in JSON).");
   add_rate_source_options(*sub, args->request.source);
+  // Split as a CSV header line is: a name in double quotes may hold commas
+  // ("" for a quote), so any name the file's header can have can be named.
   auto cols = [args](const std::string& text) {
     std::vector<std::string> names(1);
-    for (char c : text)
-      if (c == ',') names.emplace_back();
-      else names.back() += c;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      const char c = text[i];
+      if (c == ',') {
+        names.emplace_back();
+      } else if (c == '"' && names.back().empty()) {
+        for (++i;; ++i) {
+          if (i == text.size()) throw CLI::ValidationError("--cols: a quoted name without its closing quote");
+          if (text[i] != '"') names.back() += text[i];
+          else if (i + 1 < text.size() && text[i + 1] == '"') names.back() += text[++i];
+          else break;
+        }
+        if (i + 1 < text.size() && text[i + 1] != ',') throw CLI::ValidationError("--cols: text after a closing quote");
+      } else {
+        names.back() += c;
+      }
+    }
     if (names.size() != 3) throw CLI::ValidationError("--cols needs three column names: ab,bc,ca");
     if (std::count(names.begin(), names.end(), "")) throw CLI::ValidationError("--cols: an empty column name");
     std::copy(names.begin(), names.end(), args->request.columns.begin());
   };
-  sub->add_option_function<std::string>("--cols", cols, "the three difference columns a-b,b-c,c-a")->required();
+  sub->add_option_function<std::string>("--cols", cols, "the three difference columns a-b,b-c,c-a (a name holding a comma in double quotes, as in a CSV header)")->required();
   add_taus_option(*sub, args->request.taus, "as for adev: octave, decade, dense[:N], all, or a list of tau in s");
   using analysis::Statistic;
   add_statistic_option(*sub, args->request.stat,

@@ -53,5 +53,25 @@ TEST(HatCli, RecoversEachUnitsLevelFromThePairwiseColumns) {
   EXPECT_EQ(run_resotherm("hat --input " + (dir / "hat.csv").string() + " --cols g1_g2,g2_g3,g3_g1 --stat mtie").status, 2);
 }
 
+// A column whose name holds a comma is named as the CSV header quotes it.
+TEST(HatCli, ANameWithACommaIsQuotedAsInTheHeader) {
+  const auto dir = scratch_dir();
+  std::string text = "time_s,\"g1,g2\",g2_g3,\"g3 \"\"c\"\",g1\"\n";
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int i = 0; i < 2000; ++i) text += std::to_string(0.01 * i) + "," + std::to_string(g(rng)) + "," +
+                                         std::to_string(g(rng)) + "," + std::to_string(g(rng)) + "\n";
+  write_file(dir / "q.csv", text);
+  const std::string input = "hat --input " + (dir / "q.csv").string() + " --taus 0.01 --cols ";
+  const auto r = run_resotherm(input + "'\"g1,g2\",g2_g3,\"g3 \"\"c\"\",g1\"'");
+  EXPECT_EQ(r.status, 0) << r.err;
+  const auto open = run_resotherm(input + "'\"g1,g2,g2_g3,g3_g1'");
+  EXPECT_EQ(open.status, 2);
+  EXPECT_NE(open.err.find("--cols: a quoted name without its closing quote"), std::string::npos) << open.err;
+  const auto after = run_resotherm(input + "'\"g1,g2\"x,g2_g3,g3_g1'");
+  EXPECT_EQ(after.status, 2);
+  EXPECT_NE(after.err.find("--cols: text after a closing quote"), std::string::npos) << after.err;
+}
+
 }  // namespace
 }  // namespace resotherm::test
