@@ -5,6 +5,7 @@
 
 #include "command.hpp"
 #include "rate_options.hpp"
+#include "resotherm/io/csv_fields.hpp"
 #include "resotherm/workflow/three_cornered_hat.hpp"
 
 namespace resotherm::app {
@@ -22,26 +23,16 @@ void add_hat_command(CLI::App& app, Runner& run) {
       "NIST SP 1065): sigma_a^2 = (s_ab^2 + s_ca^2 - s_bc^2)/2 per tau. A unit much quieter than the\n"
       "others can get a negative variance estimate: shown as such ('neg', null deviation in JSON).");
   add_rate_source_options(*sub, args->request.source);
-  // Split as a CSV header line is: a name in double quotes may hold commas
-  // ("" for a quote), so any name the file's header can have can be named.
+  // Split as a CSV header line is (io::split_csv_fields), so any name the
+  // file's header can have can be named.
   auto cols = [args](const std::string& text) {
-    std::vector<std::string> names(1);
-    for (std::size_t i = 0; i < text.size(); ++i) {
-      const char c = text[i];
-      if (c == ',') {
-        names.emplace_back();
-      } else if (c == '"' && names.back().empty()) {
-        for (++i;; ++i) {
-          if (i == text.size()) throw CLI::ValidationError("--cols: a quoted name without its closing quote");
-          if (text[i] != '"') names.back() += text[i];
-          else if (i + 1 < text.size() && text[i + 1] == '"') names.back() += text[++i];
-          else break;
-        }
-        if (i + 1 < text.size() && text[i + 1] != ',') throw CLI::ValidationError("--cols: text after a closing quote");
-      } else {
-        names.back() += c;
-      }
-    }
+    const io::CsvFieldSplit split = io::split_csv_fields(text, ',');
+    if (split.problem == io::CsvFieldProblem::unclosed_quote)
+      throw CLI::ValidationError("--cols: a quoted name without its closing quote");
+    if (split.problem == io::CsvFieldProblem::text_after_quote)
+      throw CLI::ValidationError("--cols: text after a closing quote");
+    std::vector<std::string> names;
+    for (const io::CsvField& f : split.fields) names.push_back(io::field_text(text, f));
     if (names.size() != 3) throw CLI::ValidationError("--cols needs three column names: ab,bc,ca");
     if (std::count(names.begin(), names.end(), "")) throw CLI::ValidationError("--cols: an empty column name");
     std::copy(names.begin(), names.end(), args->request.columns.begin());

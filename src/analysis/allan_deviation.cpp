@@ -4,7 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "resotherm/analysis/all_tau_sums.hpp"
@@ -288,8 +287,7 @@ double deviation_at(Statistic stat, std::size_t n_samples, double tau0_s, std::s
 }
 
 unsigned thread_count(const DeviationOptions& o, std::size_t jobs) {
-  unsigned t = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-  return static_cast<unsigned>(std::min<std::size_t>(t, std::max<std::size_t>(jobs, 1)));
+  return static_cast<unsigned>(std::min<std::size_t>(detail::default_threads(o.threads), std::max<std::size_t>(jobs, 1)));
 }
 
 using detail::parallel_for;

@@ -10,7 +10,6 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "parallel_for.hpp"
@@ -262,7 +261,7 @@ ConfidenceCurve confidence_intervals(const DeviationResult& dev, std::span<const
   constexpr std::size_t per_block = 256;
   const std::size_t blocks = (n + per_block - 1) / per_block;
   std::vector<std::exception_ptr> failed(blocks);
-  detail::parallel_for(blocks, blocks > 1 ? std::max(1u, std::thread::hardware_concurrency()) : 1, [&](std::size_t b) {
+  detail::parallel_for(blocks, blocks > 1 ? detail::default_threads(0) : 1, [&](std::size_t b) {
     try {
       for (std::size_t i = b * per_block; i < std::min(n, (b + 1) * per_block); ++i) at(i);
     } catch (...) {

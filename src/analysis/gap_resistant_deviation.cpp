@@ -6,7 +6,6 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "parallel_for.hpp"
@@ -105,7 +104,7 @@ DeviationResult gap_resistant_deviation(GapInput input, std::span<const double> 
     x = detrended_phase(values);
   else
     sums = rate_sums(values);
-  const unsigned hw = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned hw = detail::default_threads(threads);
   detail::parallel_for(m.size(), static_cast<unsigned>(std::min<std::size_t>(hw, m.size())), [&](std::size_t j) {
     const std::size_t mm = m[j];
     long double total = 0.0L;

@@ -27,14 +27,18 @@ void parallel_for(std::size_t count, unsigned threads, Job job) {
   for (auto& th : pool) th.join();
 }
 
+// The threads a caller asked for, 0 meaning one per hardware thread.
+inline unsigned default_threads(unsigned requested) {
+  return requested ? requested : std::max(1u, std::thread::hardware_concurrency());
+}
+
 // Threads for one pass over n samples: a single one below 2^18 samples
 // (starting a thread costs ~50 µs, as much as such a pass), else one per
 // hardware thread, each given at least 2^17 samples.
 inline unsigned threads_for_samples(std::size_t n) {
   constexpr std::size_t parallel_from = std::size_t{1} << 18;
   if (n < parallel_from) return 1;
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  return static_cast<unsigned>(std::min<std::size_t>(hw, n >> 17));
+  return static_cast<unsigned>(std::min<std::size_t>(default_threads(0), n >> 17));
 }
 
 // Threads for `terms` terms of a statistic's sums when the caller asked for
@@ -43,8 +47,7 @@ inline unsigned threads_for_samples(std::size_t n) {
 // hardware's; an explicit request is kept.
 inline unsigned threads_for_terms(unsigned requested, std::size_t terms) {
   if (requested) return requested;
-  if (terms < (std::size_t{1} << 22)) return 1;
-  return std::max(1u, std::thread::hardware_concurrency());
+  return terms < (std::size_t{1} << 22) ? 1 : default_threads(0);
 }
 
 }  // namespace resotherm::analysis::detail

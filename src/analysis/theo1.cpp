@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 #include <vector>
 
 #include "resotherm/analysis/tau_grid.hpp"
@@ -85,9 +84,8 @@ long double theo1_range(const double* s, std::size_t m, std::size_t i0, std::siz
 
 }  // namespace
 
-DeviationResult theo1_deviation(const CentredPhase& phase, std::span<const std::size_t> m, unsigned threads_in) {
+DeviationResult theo1_deviation(const CentredPhase& phase, std::span<const std::size_t> m, unsigned threads) {
   const std::size_t n = phase.n_samples();
-  const unsigned threads = threads_in ? threads_in : std::max(1u, std::thread::hardware_concurrency());
   DeviationResult r;
   r.statistic = Statistic::theo1;
   r.tau0_s = phase.tau0_s;
@@ -95,20 +93,30 @@ DeviationResult theo1_deviation(const CentredPhase& phase, std::span<const std::
   r.tau_s.resize(m.size());
   r.n_terms.resize(m.size());
   r.deviation.assign(m.size(), 0.0);
+  // Jobs (τ, block of i) of every τ for one set of threads: each block reads
+  // S over [i0, i1 + m], kept in cache across δ. The blocks are added in
+  // order per τ, so the bits do not depend on the thread count.
+  struct Job {
+    std::size_t k, i0, count;
+  };
+  std::vector<Job> jobs;
+  std::size_t terms = 0;
   for (std::size_t k = 0; k < m.size(); ++k) {
     r.tau_s[k] = theo1_tau_s(m[k], phase.tau0_s);
     r.n_terms[k] = n_terms(Statistic::theo1, n, m[k]);
+    terms += r.n_terms[k];
     const std::size_t count = n + 1 - m[k];  // values of i
-    // Blocks of i: each reads S over [i0, i1 + m], kept in cache across δ.
-    const std::size_t blocks = (count + block - 1) / block;
-    std::vector<long double> part(blocks, 0.0L);
-    detail::parallel_for(blocks, static_cast<unsigned>(std::min<std::size_t>(threads, blocks)), [&](std::size_t b) {
-      part[b] = theo1_range(phase.sums.data(), m[k], b * block, std::min(count, (b + 1) * block) - b * block);
-    });
-    long double total = 0.0L;
-    for (long double p : part) total += p;
+    for (std::size_t i0 = 0; i0 < count; i0 += block) jobs.push_back({k, i0, std::min(block, count - i0)});
+  }
+  std::vector<long double> part(jobs.size());
+  detail::parallel_for(jobs.size(), detail::threads_for_terms(threads, terms), [&](std::size_t j) {
+    part[j] = theo1_range(phase.sums.data(), m[jobs[j].k], jobs[j].i0, jobs[j].count);
+  });
+  std::vector<long double> total(m.size(), 0.0L);
+  for (std::size_t j = 0; j < jobs.size(); ++j) total[jobs[j].k] += part[j];
+  for (std::size_t k = 0; k < m.size(); ++k) {
     const long double mm = static_cast<long double>(m[k]);
-    const long double var = total / (0.75L * static_cast<long double>(count) * mm * mm);
+    const long double var = total[k] / (0.75L * static_cast<long double>(n + 1 - m[k]) * mm * mm);
     r.deviation[k] = static_cast<double>(std::sqrt(std::max(var, 0.0L)));
   }
   return r;

@@ -7,7 +7,6 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include "parallel_for.hpp"
 #include "resotherm/analysis/all_tau_sums.hpp"

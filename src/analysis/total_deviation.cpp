@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <thread>
 #include <vector>
 
 #include "resotherm/analysis/allan_deviation.hpp"
@@ -15,10 +14,6 @@
 
 namespace resotherm::analysis {
 namespace {
-
-unsigned threads_or_default(unsigned threads) {
-  return threads ? threads : std::max(1u, std::thread::hardware_concurrency());
-}
 
 // x*_{i−m} − 2x*_i + x*_{i+m} (eq. (25)), c[i] = x*_i.
 inline double totvar_term(const double* c, std::size_t i, std::size_t m) {
@@ -346,7 +341,7 @@ DeviationResult total_deviation(Statistic stat, const CentredPhase& phase, std::
                                 unsigned threads_in) {
   const std::size_t n = phase.n_samples();
   const std::size_t n_phase = n + 1;
-  const unsigned threads = threads_or_default(threads_in);
+  const unsigned threads = detail::default_threads(threads_in);
   DeviationResult r = detail::result_frame(stat, phase, m);
   if (m.empty()) return r;
   const std::vector<double>& s = phase.sums;

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "resotherm/io/column_list.hpp"
+#include "resotherm/io/csv_fields.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/number_text.hpp"
 
@@ -251,73 +252,30 @@ void CsvReader::split() {
       start = at + 1;
     }
   }
-  // RFC 4180: a cell that starts with '"' runs to the matching '"', with
-  // "" for a quote; only blanks may follow it before the delimiter. The
-  // spans are found first, then the text stored, then the views taken
-  // (storage that grows would move the text under earlier views).
-  struct Span {
-    std::size_t pos, begin, end;
-    bool quoted;
-  };
-  std::vector<Span> spans;
-  std::size_t i = 0;
-  const std::size_t n = line_.size();
-  for (;;) {
-    Span sp{i, i, i, false};
-    if (i < n && line_[i] == '"') {
-      sp.quoted = true;
-      sp.begin = ++i;
-      for (;;) {
-        if (i >= n) {
-          cell_pos_.push_back(sp.pos);
-          cells_.push_back(line_.substr(sp.pos));
-          throw DataError(display_path_ + ":" + std::to_string(line_number_) + ":" + std::to_string(sp.pos + 1) +
-                          ": a quoted cell has no closing quote");
-        }
-        if (line_[i] == '"') {
-          if (i + 1 < n && line_[i + 1] == '"') {
-            i += 2;
-            continue;
-          }
-          break;
-        }
-        ++i;
-      }
-      sp.end = i++;
-      while (i < n && (line_[i] == ' ' || line_[i] == '\t') && line_[i] != d) ++i;
-      if (i < n && line_[i] != d)
-        throw DataError(display_path_ + ":" + std::to_string(line_number_) + ":" + std::to_string(i + 1) +
-                        ": text after the closing quote of a cell");
-    } else {
-      const std::size_t at = line_.find(d, i);
-      i = at == std::string_view::npos ? n : at;
-      sp.end = i;
-    }
-    spans.push_back(sp);
-    if (i >= n) break;
-    ++i;  // the delimiter
+  // Quoted cells' text is stored first, then the views taken (storage
+  // that grows would move the text under earlier views).
+  const CsvFieldSplit split = split_csv_fields(line_, d);
+  if (split.problem != CsvFieldProblem::none) {
+    const std::string where = display_path_ + ":" + std::to_string(line_number_) + ":" +
+                              std::to_string(split.problem_at + 1);
+    if (split.problem == CsvFieldProblem::text_after_quote)
+      throw DataError(where + ": text after the closing quote of a cell");
+    cell_pos_.push_back(split.problem_at);
+    cells_.push_back(line_.substr(split.problem_at));
+    throw DataError(where + ": a quoted cell has no closing quote");
   }
   std::size_t quoted = 0;
-  for (const Span& sp : spans) quoted += sp.quoted;
+  for (const CsvField& f : split.fields) quoted += f.quoted;
   if (unquoted_.size() < quoted) unquoted_.resize(quoted);
   std::size_t k = 0;
-  for (const Span& sp : spans) {
-    cell_pos_.push_back(sp.pos);
-    if (!sp.quoted) {
-      cells_.push_back(line_.substr(sp.begin, sp.end - sp.begin));
-      continue;
-    }
-    std::string& text = unquoted_[k++];
-    text.clear();
-    for (std::size_t c = sp.begin; c < sp.end; ++c) {
-      text += line_[c];
-      if (line_[c] == '"') ++c;  // "" is one quote
-    }
-    cells_.emplace_back();
+  for (const CsvField& f : split.fields) {
+    cell_pos_.push_back(f.pos);
+    if (f.quoted) unquoted_[k++] = field_text(line_, f);
+    cells_.push_back(f.quoted ? std::string_view{} : line_.substr(f.begin, f.end - f.begin));
   }
   k = 0;
-  for (std::size_t c = 0; c < spans.size(); ++c)
-    if (spans[c].quoted) cells_[c] = unquoted_[k++];
+  for (std::size_t c = 0; c < split.fields.size(); ++c)
+    if (split.fields[c].quoted) cells_[c] = unquoted_[k++];
 }
 
 void CsvReader::append_plain(std::string& out) const {
