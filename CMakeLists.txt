@@ -94,22 +94,22 @@ resotherm_module(report DEPS resotherm::io resotherm::analysis)
 resotherm_module(firmware DEPS fmt::fmt)
 target_compile_options(resotherm_firmware PRIVATE -ffp-contract=off)
 # The calibration database and the lot's statistics (issue 15): SOCI
-# (libsoci-dev) with its sqlite3 and postgresql backends, linked privately
-# (no public header includes SOCI).
+# (libsoci-dev) with its sqlite3 backend linked privately (no public header
+# includes SOCI) and its postgresql backend loaded by SOCI when a
+# postgresql:// database is opened (found here so that it is known to be
+# there).
 find_path(RESOTHERM_SOCI_INCLUDE_DIR soci/soci.h)
-find_path(RESOTHERM_LIBPQ_INCLUDE_DIR libpq-fe.h PATH_SUFFIXES postgresql)
 find_library(RESOTHERM_SOCI_CORE soci_core)
 find_library(RESOTHERM_SOCI_SQLITE3 soci_sqlite3)
 find_library(RESOTHERM_SOCI_POSTGRESQL soci_postgresql)
-foreach(_v RESOTHERM_SOCI_INCLUDE_DIR RESOTHERM_LIBPQ_INCLUDE_DIR RESOTHERM_SOCI_CORE RESOTHERM_SOCI_SQLITE3
-        RESOTHERM_SOCI_POSTGRESQL)
+foreach(_v RESOTHERM_SOCI_INCLUDE_DIR RESOTHERM_SOCI_CORE RESOTHERM_SOCI_SQLITE3 RESOTHERM_SOCI_POSTGRESQL)
   if(NOT ${_v})
-    message(FATAL_ERROR "resotherm: ${_v} not found (make deps installs libsoci-dev, libsqlite3-dev, libpq-dev)")
+    message(FATAL_ERROR "resotherm: ${_v} not found (make deps installs libsoci-dev and libsqlite3-dev)")
   endif()
 endforeach()
 resotherm_module(db DEPS resotherm::io resotherm::model fmt::fmt nlohmann_json::nlohmann_json)
-target_include_directories(resotherm_db PRIVATE ${RESOTHERM_SOCI_INCLUDE_DIR} ${RESOTHERM_LIBPQ_INCLUDE_DIR})
-target_link_libraries(resotherm_db PRIVATE ${RESOTHERM_SOCI_SQLITE3} ${RESOTHERM_SOCI_POSTGRESQL} ${RESOTHERM_SOCI_CORE})
+target_include_directories(resotherm_db PRIVATE ${RESOTHERM_SOCI_INCLUDE_DIR})
+target_link_libraries(resotherm_db PRIVATE ${RESOTHERM_SOCI_SQLITE3} ${RESOTHERM_SOCI_CORE})
 # SOCI's shared libraries do not export the typeinfo of their internal
 # classes, which UBSan's vptr check refers to (make sanitize; the fuzz build
 # does the same in the Makefile).

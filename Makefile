@@ -9,7 +9,7 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 # Debian 12 packages the library, the command and its report need (make demo).
 DEB_PACKAGES = g++ cmake make libeigen3-dev libcli11-dev nlohmann-json3-dev \
   libfmt-dev gnuplot-nox libfftw3-dev pkg-config libboost-dev libssl-dev \
-  libsoci-dev libsqlite3-dev libpq-dev
+  libsoci-dev libsqlite3-dev
 # ... and what only the tests and benchmarks need (make test).
 # The database tests start their own PostgreSQL server (postgresql: initdb,
 # pg_ctl) and skip, saying so, without it.
@@ -97,7 +97,7 @@ FUZZ_BIN = $(BUILD)/fuzz
 # The command-line target links the whole library and app (but main.cpp):
 # objects compiled once each (make -j), then linked with the fuzzer runtime.
 FUZZ_OBJ_CXX = clang++ -std=c++20 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined \
-  -Iinclude -I$(FUZZ_BIN)/include -I/usr/include/eigen3 -I/usr/include/postgresql -DBOOST_ALL_NO_LIB
+  -Iinclude -I$(FUZZ_BIN)/include -I/usr/include/eigen3 -DBOOST_ALL_NO_LIB
 FUZZ_APP_SRC = $(wildcard src/*/*.cpp) $(filter-out apps/resotherm/main.cpp,$(wildcard apps/resotherm/*.cpp))
 FUZZ_APP_OBJ = $(patsubst %.cpp,$(FUZZ_BIN)/obj/%.o,$(FUZZ_APP_SRC))
 # Per-target libFuzzer flags: the CLI target silences the commands' stderr
@@ -136,7 +136,7 @@ $(FUZZ_BIN)/obj/src/db/soci_store.o: FUZZ_OBJ_EXTRA = -fno-sanitize=vptr
 -include $(FUZZ_APP_OBJ:.o=.d)
 
 $(FUZZ_BIN)/cli_options_fuzz: fuzz/cli_options_fuzz.cpp $(FUZZ_APP_OBJ)
-	$(FUZZ_LINK) $^ -lsoci_sqlite3 -lsoci_postgresql -lsoci_core -lfftw3 -lfmt -lcrypto -lpthread -o $@
+	$(FUZZ_LINK) $^ -lsoci_sqlite3 -lsoci_core -lfftw3 -lfmt -lcrypto -lpthread -o $@
 
 fuzz: deps-fuzz
 	$(MAKE) -j $(JOBS) fuzz-build

@@ -1,6 +1,5 @@
 // CalibrationStore on SOCI: one implementation for SQLite and PostgreSQL,
 // the dialects differing only in how a write is serialised.
-#include <soci/postgresql/soci-postgresql.h>
 #include <soci/soci.h>
 #include <soci/sqlite3/soci-sqlite3.h>
 #include <sqlite3.h>
@@ -142,7 +141,10 @@ class SociStore final : public CalibrationStore {
         // FULL cost 11 ms a unit, 16 % of its calibration (docs/benchmarks.md).
         sql_ << "PRAGMA synchronous = NORMAL";
       } else {
-        sql_.open(*soci::factory_postgresql(), connect);
+        // By name: SOCI loads its backend (libsoci_postgresql, libpq and
+        // their 20 libraries) only now, not at every start of the command
+        // (10 ms of CPU each time, docs/benchmarks.md).
+        sql_.open("postgresql", connect);
         sql_ << "SET client_min_messages = WARNING";  // no NOTICE for IF NOT EXISTS
       }
       migrate();
