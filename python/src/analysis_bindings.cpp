@@ -132,11 +132,6 @@ bool uses_every_point(Statistic stat) {
          stat == Statistic::gradev;
 }
 
-// Sample i of the rates (phase data: (x_{i+1} − x_i)/τ0, not stored).
-double rate_at(const Samples& s, std::size_t i, double rate_hz) {
-  return s.phase ? (s.x[i + 1] - s.x[i]) * rate_hz : s.rate[i];
-}
-
 std::vector<std::size_t> averaging_factors(const std::vector<std::int64_t>& m_in) {
   std::vector<std::size_t> m;
   for (std::int64_t v : m_in) {
@@ -247,9 +242,9 @@ const char* method_name(analysis::NoiseMethod m) {
   return "";
 }
 
-// What `resotherm adev` computes (workflow::analyse_allan after reading the
-// file), on an array: the same calls in the same order, so the numbers are
-// the command's bit for bit. `label` stands where the command names its file.
+// What `resotherm adev` computes, on an array: workflow::analyse_record,
+// as the command calls it after reading its file, so the numbers are the
+// command's bit for bit. `label` stands where the command names its file.
 py::dict analysis_dict(const workflow::AllanAnalysis& a, const std::string& unit);
 
 py::dict deviation_analysis(const InArray& data, double rate_hz, const std::string& stat_name,
@@ -258,68 +253,42 @@ py::dict deviation_analysis(const InArray& data, double rate_hz, const std::stri
   const Statistic stat = parse_statistic(stat_name);
   if (missing != "error" && missing != "skip")
     throw workflow::RequestError("missing must be error or skip, not '" + missing + "'");
-  workflow::AllanAnalysis a;
-  a.request.stat = stat;
-  a.request.taus = taus;
-  a.request.confidence = confidence;
-  a.request.source.input = label;
-  a.request.source.column = "data";
-  a.request.source.rate_hz = rate_hz;
+  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw py::value_error("rate_hz must be a finite number > 0");
   analysis::TauSpec spec;
   try {
     spec = analysis::parse_tau_spec(taus);
   } catch (const std::invalid_argument& e) {
     throw workflow::RequestError(e.what());  // "taus: ..."
   }
+  workflow::AllanAnalysis a;
+  a.request.stat = stat;
+  a.request.taus = taus;
+  a.request.confidence = confidence;
+  a.request.kind = is_phase(data_type) ? workflow::InputKind::angle : workflow::InputKind::rate;
+  a.request.source.input = label;
+  a.request.source.column = "data";
+  a.request.source.rate_hz = rate_hz;
+  a.request.source.skip_missing = missing == "skip";
   a.record.path = label;
   a.record.column = "data";
   a.record.unit = unit;
   a.record.tau0_s = 1.0 / rate_hz;
   a.record.tau0_source = "rate_hz " + io::format_number(rate_hz);
-  if (const std::span<const double> v = view(data, "data"); missing == "skip" && analysis::count_missing(v) > 0) {
-    // `adev --missing skip` on a gapped record: the workflow's own step (NaN
-    // = missing; phase data are the command's angle column; the first
-    // missing sample's index stands where the command names its line).
-    if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw py::value_error("rate_hz must be a finite number > 0");
+  // NaN = missing with missing="skip" (the first one's index stands where
+  // the command names its line), else refused as an infinity is.
+  const std::span<const double> v = view(data, "data");
+  if (a.request.source.skip_missing)
     refuse_infinities(v, label);
-    a.request.source.skip_missing = true;
-    a.request.kind = is_phase(data_type) ? workflow::InputKind::angle : workflow::InputKind::rate;
-    a.record.y.assign(v.begin(), v.end());
-    a.record.missing_cells = analysis::count_missing(v);
-    a.record.first_missing_line =
-        static_cast<std::size_t>(std::find_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }) - v.begin());
-    workflow::require_varying(a.record);
-    workflow::assign_units(a);
-    workflow::analyse_gapped(a, spec);
-    a.record.y = {};
-    return analysis_dict(a, unit);
-  }
-  Samples s = samples(data, rate_hz, is_phase(data_type), label);
-  workflow::assign_units(a);
-  a.n_samples = s.n_rates();
-  {
-    const double first = rate_at(s, 0, rate_hz);
-    std::size_t i = 1;
-    while (i < a.n_samples && rate_at(s, i, rate_hz) == first) ++i;
-    if (a.n_samples > 1 && i == a.n_samples)
-      throw io::DataError(fmt::format("{}: column '{}': every sample is {}: a constant record has no deviation, "
-                                      "noise type or confidence interval to give",
-                                      label, a.record.column, first));
-  }
-  std::vector<std::size_t> m;
-  try {
-    m = analysis::averaging_factors(spec, stat, a.n_samples, a.record.tau0_s);
-  } catch (const std::invalid_argument& e) {
-    throw io::DataError(label + ": " + e.what());
-  }
-  if (!(confidence > 0 && confidence < 1)) throw workflow::RequestError("the confidence must be in (0, 1)");
+  else
+    require_finite(v, label);
+  a.record.y.assign(v.begin(), v.end());
+  a.record.missing_cells = analysis::count_missing(v);
+  a.record.first_missing_line =
+      static_cast<std::size_t>(std::find_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }) - v.begin());
+  workflow::require_varying(a.record);
   {
     py::gil_scoped_release release;
-    const analysis::CentredPhase phase = centre(s, a.record.tau0_s);
-    a.mean = phase.mean;
-    a.deviation = analysis::deviation(stat, phase, m);
-    auto noise = workflow::identify_adev_noise(phase, stat, m);
-    a.uncertainty = workflow::adev_uncertainty(std::move(noise), a.deviation, a.n_samples, confidence);
+    workflow::analyse_record(a, spec);
   }
   return analysis_dict(a, unit);
 }

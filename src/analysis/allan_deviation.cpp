@@ -15,7 +15,7 @@
 #include "parallel_for.hpp"
 #include "phase_sums.hpp"
 #include "result_frame.hpp"
-#include "totdev_of_padded.hpp"
+#include "totdev_of_sums.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -369,15 +369,14 @@ DeviationResult phase_deviation(Statistic stat, std::span<const double> x, doubl
   const std::size_t n = x.size() - 1;
   check_factors(stat, n, m, options.reach);
   const Statistic as = stat == Statistic::gradev ? Statistic::oadev : stat;  // without gaps: oadev's terms
-  if (stat == Statistic::totdev) {  // S formed in its padded array (kept per thread), as centred_phase_of_phase would
-    static thread_local std::vector<double> padded;
-    const std::size_t pad = m.empty() ? 0 : *std::max_element(m.begin(), m.end());
-    padded.resize(x.size() + 2 * pad);
+  if (stat == Statistic::totdev) {  // S formed in storage kept per thread, as centred_phase_of_phase would
+    static thread_local std::vector<double> sums;
+    sums.resize(x.size());
     DeviationResult r = detail::result_frame(stat, n, tau0_s, m);
-    detail::phase_sums(x, tau0_s, padded.data() + pad);
-    detail::totdev_of_padded(padded.data(), x.size(), pad, r, options.threads);
+    detail::phase_sums(x, tau0_s, sums.data());
+    detail::totdev_of_sums(sums.data(), x.size(), r, options.threads);
     for (std::size_t i = 0; i < m.size(); ++i) r.n_terms[i] = n_terms(stat, n, m[i], options.reach);
-    if (padded.size() > kept_prefix_samples) padded = {};
+    if (sums.size() > kept_prefix_samples) sums = {};
     return r;
   }
   const bool of_x = as == Statistic::adev || as == Statistic::hdev || as == Statistic::oadev ||

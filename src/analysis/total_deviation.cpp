@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <vector>
 
 #include "resotherm/analysis/allan_deviation.hpp"
@@ -10,7 +9,7 @@
 #include "lane_sum.hpp"
 #include "parallel_for.hpp"
 #include "result_frame.hpp"
-#include "totdev_of_padded.hpp"
+#include "totdev_of_sums.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -62,6 +61,50 @@ void totvar_range(const double* c, const std::size_t* m, std::size_t g, std::siz
     static_cast<void>(g);  // always 1 here
 #endif
       out[0] += detail::lane_sum(len, [=](std::size_t i) { return totvar_term(c + b0, i, m[0]); });
+  }
+}
+
+// out[0] += the sums over [a, b) of one m's terms where x*_{i−m} (below)
+// or x*_{i+m} (above) is a reflection (eq. (25): x*_{−j} = 2x_0 − x_j,
+// x*_{N+j} = 2x_N − x_{N−j}), block by block as totvar_range.
+RESOTHERM_SIMD_CLONES
+void reflected_range(const double* c, std::size_t n, std::size_t m, std::size_t a, std::size_t b, bool below,
+                     bool above, long double* out) {
+  const double low = 2 * c[0], high = 2 * c[n];
+  const auto sum = [&](auto term) {
+    for (std::size_t b0 = a; b0 < b; b0 += totvar_block)
+      out[0] += detail::lane_sum(std::min(totvar_block, b - b0), [=](std::size_t k) { return term(b0 + k); });
+  };
+  const auto second = [c](double lo, std::size_t i, double hi) { return (hi - c[i]) - (c[i] - lo); };
+  if (below && above)
+    sum([=](std::size_t i) { return second(low - c[m - i], i, high - c[2 * n - i - m]); });
+  else if (below)
+    sum([=](std::size_t i) { return second(low - c[m - i], i, c[i + m]); });
+  else
+    sum([=](std::size_t i) { return second(c[i - m], i, high - c[2 * n - i - m]); });
+}
+
+// totvar_range over x* read from S itself (c[0..n]): a stretch of i whose
+// terms read no reflection for any m of the chain goes to totvar_range,
+// else each m's stretch is cut where its reads of x* leave [0, n].
+void totvar_part(const double* c, std::size_t n, const std::size_t* m, std::size_t g, std::size_t i0, std::size_t i1,
+                 long double* out) {
+  if (i0 >= m[g - 1] && i1 - 1 + m[g - 1] <= n) {  // the chain's m ascend
+    totvar_range(c, m, g, i0, i1, out);
+    return;
+  }
+  for (std::size_t k = 0; k < g; ++k) {
+    std::size_t cut[] = {i0, std::clamp(m[k], i0, i1), std::clamp(n + 1 - m[k], i0, i1), i1};
+    if (cut[1] > cut[2]) std::swap(cut[1], cut[2]);
+    for (int r = 0; r < 3; ++r) {
+      const std::size_t a = cut[r], b = cut[r + 1];
+      if (a == b) continue;
+      const bool below = a < m[k], above = a + m[k] > n;
+      if (below || above)
+        reflected_range(c, n, m[k], a, b, below, above, out + k);
+      else
+        totvar_range(c, m + k, 1, a, b, out + k);
+    }
   }
 }
 
@@ -288,12 +331,8 @@ long double subsequences_total(const std::vector<double>& v, std::size_t m, std:
 
 namespace detail {
 
-void totdev_of_padded(double* e, std::size_t n_phase, std::size_t pad, DeviationResult& r, unsigned threads_in) {
+void totdev_of_sums(const double* c, std::size_t n_phase, DeviationResult& r, unsigned threads_in) {
   const std::span<const std::size_t> m = r.m;
-  for (std::size_t j = 1; j <= pad; ++j) {
-    e[pad - j] = 2 * e[pad] - e[pad + j];
-    e[pad + n_phase - 1 + j] = 2 * e[pad + n_phase - 1] - e[pad + n_phase - 1 - j];
-  }
   // Jobs of (chunk of i, chain of τ), chunk-major so the τ of one chunk
   // share its stretch of x* in cache; the parts added in chunk order: the
   // same bits for any thread count (and with or without chains).
@@ -304,11 +343,10 @@ void totdev_of_padded(double* e, std::size_t n_phase, std::size_t pad, Deviation
   constexpr std::size_t chunk = std::size_t{1} << 15;
   const std::size_t terms = n_phase - 2, chunks = (terms + chunk - 1) / chunk, chains = first.size() - 1;
   std::vector<long double> part(chunks * m.size(), 0.0L);
-  const double* c = e + pad;
   parallel_for(chunks * chains, threads_for_terms(threads_in, terms * m.size()), [&](std::size_t job) {
     const std::size_t k = job / chains, j = job % chains;
-    totvar_range(c, m.data() + first[j], first[j + 1] - first[j], 1 + k * chunk, 1 + std::min(terms, (k + 1) * chunk),
-                 part.data() + k * m.size() + first[j]);
+    totvar_part(c, n_phase - 1, m.data() + first[j], first[j + 1] - first[j], 1 + k * chunk,
+                1 + std::min(terms, (k + 1) * chunk), part.data() + k * m.size() + first[j]);
   });
   const long double n = static_cast<long double>(n_phase - 2);
   for (std::size_t i = 0; i < m.size(); ++i) {
@@ -347,11 +385,7 @@ DeviationResult total_deviation(Statistic stat, const CentredPhase& phase, std::
   const std::vector<double>& s = phase.sums;
   switch (stat) {
     case Statistic::totdev: {
-      // x* with a pad of the largest m on each side (eq. (25)'s reflections).
-      const std::size_t pad = *std::max_element(m.begin(), m.end());
-      const auto extended = std::make_unique_for_overwrite<double[]>(n_phase + 2 * pad);  // every entry set below
-      std::copy(s.begin(), s.end(), extended.get() + pad);
-      detail::totdev_of_padded(extended.get(), n_phase, pad, r, threads_in);
+      detail::totdev_of_sums(s.data(), n_phase, r, threads_in);
       return r;
     }
     case Statistic::mtotdev:

@@ -216,8 +216,7 @@ void angle_to_rate(std::vector<double>& x, double tau0_s) {
 
 std::string shown(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
-}  // namespace
-
+// analyse_record for a record with missing samples: gradev only.
 void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec) {
   const std::vector<double>& v = a.record.y;
   const bool angle = a.request.kind == InputKind::angle;
@@ -270,6 +269,7 @@ void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec) {
   a.timings.noise_s = seconds_since(t1);  // (centring the stretch included)
 }
 
+// rate_unit and phase_unit from the record's unit and the request's kind.
 void assign_units(AllanAnalysis& a) {
   const bool angle = a.request.kind == InputKind::angle;
   const std::string& u = a.record.unit;
@@ -277,10 +277,11 @@ void assign_units(AllanAnalysis& a) {
   a.phase_unit = angle ? a.record.unit_label() : (u.empty() ? "s × column unit" : u + "·s");
 }
 
+}  // namespace
+
 AllanAnalysis analyse_allan(const AllanRequest& request) {
   AllanAnalysis a;
   a.request = request;
-  const analysis::Statistic stat = request.stat;
   analysis::TauSpec spec;
   try {
     spec = analysis::parse_tau_spec(request.taus);
@@ -291,6 +292,13 @@ AllanAnalysis analyse_allan(const AllanRequest& request) {
   a.record = read_rate_record(request.source);
   require_varying(a.record);
   a.timings.read_s = seconds_since(t_read);
+  analyse_record(a, spec);
+  return a;
+}
+
+void analyse_record(AllanAnalysis& a, const analysis::TauSpec& spec) {
+  const AllanRequest& request = a.request;
+  const analysis::Statistic stat = request.stat;
   const auto t_compute = std::chrono::steady_clock::now();
   const bool angle = request.kind == InputKind::angle;
   assign_units(a);
@@ -298,7 +306,7 @@ AllanAnalysis analyse_allan(const AllanRequest& request) {
     analyse_gapped(a, spec);
     a.record.y = {};
     a.timings.compute_s = seconds_since(t_compute);
-    return a;
+    return;
   }
   // mtie and tierms are of the phase itself: the angles as read, or τ0·Σy.
   std::vector<double> phase_points;
@@ -343,7 +351,6 @@ AllanAnalysis analyse_allan(const AllanRequest& request) {
   a.uncertainty = adev_uncertainty(std::move(noise), a.deviation, a.n_samples, request.confidence);
   a.timings.intervals_s = lap();
   a.timings.compute_s = seconds_since(t_compute);
-  return a;
 }
 
 std::string allan_json(const AllanAnalysis& a) {

@@ -496,6 +496,20 @@ TEST(TotalFamilyDirect, ExtendedReachTakesTotdevToNAndTheo1DownToTwo) {
   EXPECT_EQ(deviation(Statistic::theo1, phase, inside).deviation, deviation(Statistic::theo1, phase, inside, wide).deviation);
 }
 
+TEST(TotalFamilyDirect, TotdevReadsItsReflectionsAcrossManyChunksOfTerms) {
+  // The terms go to jobs in chunks of 2^15 values of i; the reflections
+  // x*_{i±m} are formed where read, for stretches reaching over several
+  // chunks, on one side or (m > N/2) both, and for doubling chains of m.
+  const auto y = white_plus_random_walk(100003, 8);
+  const auto phase = centred_phase(y, 1.0);
+  const std::vector<std::size_t> m = {1, 5000, 10000, 20000, 40000, 50001, 70000, 100003};
+  const auto r = deviation(Statistic::totdev, phase, m, {.reach = Reach::extended});
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    SCOPED_TRACE("m = " + std::to_string(m[i]));
+    EXPECT_LT(std::abs(r.deviation[i] / static_cast<double>(direct_totdev(y, m[i])) - 1), 1e-9);
+  }
+}
+
 TEST(TotalFamilyDirect, ThreadCountDoesNotChangeABit) {
   const auto y = white_plus_random_walk(5000, 3);
   const auto phase = centred_phase(y, 1.0);

@@ -40,6 +40,30 @@ def test_deviation_is_the_adev_command_bit_for_bit(rate_record, stat, taus):
     assert d.noise_type[0] in resotherm.NOISE_TYPES.values()
 
 
+@pytest.mark.parametrize("stat", ["totdev", "ttotdev", "htotdev", "theo1", "mtie", "tierms", "pdev"])
+def test_every_statistic_is_the_adev_command_bit_for_bit(rate_record, stat):
+    path, y = rate_record
+    cli = json.loads(run_cli("adev", "--input", path, "--col", "rate_dph", "--rate-hz", 10, "--stat", stat,
+                             "--taus", "decade", "--json").stdout)
+    py = json.loads(resotherm.deviation(y, rate_hz=10.0, stat=stat, taus="decade", unit="dph").to_json())
+    assert set(py) == set(cli)
+    for key in set(cli) - PROVENANCE:
+        assert py[key] == cli[key], key
+
+
+@pytest.mark.parametrize("stat", ["oadev", "mdev", "theo1", "mtie"])
+def test_phase_data_are_the_commands_angle_column_bit_for_bit(rate_record, tmp_path, stat):
+    _, y = rate_record
+    x = np.concatenate(([0.0], np.cumsum(y) / 10.0))
+    path = tmp_path / "angle.csv"
+    write_csv(path, {"angle": x})
+    cli = json.loads(run_cli("adev", "--input", path, "--col", "angle", "--kind", "angle", "--rate-hz", 10,
+                             "--stat", stat, "--taus", "octave", "--json").stdout)
+    py = json.loads(resotherm.deviation(x, rate_hz=10.0, stat=stat, data_type="phase").to_json())
+    for key in set(cli) - PROVENANCE:
+        assert py[key] == cli[key], key
+
+
 def test_deviation_of_phase_data_equals_that_of_its_rates(rate_record):
     _, y = rate_record
     x = np.concatenate(([0.0], np.cumsum(y) / 10.0))

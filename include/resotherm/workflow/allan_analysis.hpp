@@ -87,15 +87,13 @@ struct AllanAnalysis {
 
 // Throws RequestError for a bad τ list or confidence, io::DataError for bad data.
 AllanAnalysis analyse_allan(const AllanRequest& request);
-// The part of analyse_allan for a record with missing samples (a.record.y
-// as read, NaN where missing; missing_cells, filled_samples and
-// first_missing_line set; a.request, a.record's names and units set):
-// gradev only (see GapSummary), any other statistic refused (io::DataError
-// naming the first missing sample). Fills n_samples, mean, deviation,
-// uncertainty, gaps, rounded_taus, timings.
-void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec);
-// Sets rate_unit and phase_unit from the record's unit and the request's kind.
-void assign_units(AllanAnalysis& a);
+// What analyse_allan does once the record is read, on a.record as given
+// (a.request set; a.record's samples in y, NaN where missing, with
+// missing_cells, filled_samples and first_missing_line, its names, unit
+// and τ0; require_varying passed): the Python package's way in, so its
+// numbers are the command's. A gapped record is gradev only (see
+// GapSummary). Fills everything else; a.record.y is consumed.
+void analyse_record(AllanAnalysis& a, const analysis::TauSpec& spec);
 
 // The JSON document (keys tau_s, deviation, adev, m, n_terms, alpha, edf,
 // ci_low, ci_high, noise_parameters, ...), newline-terminated.
