@@ -372,10 +372,9 @@ DeviationResult phase_deviation(Statistic stat, std::span<const double> x, doubl
   if (stat == Statistic::totdev) {  // S formed in storage kept per thread, as centred_phase_of_phase would
     static thread_local std::vector<double> sums;
     sums.resize(x.size());
-    DeviationResult r = detail::result_frame(stat, n, tau0_s, m);
+    DeviationResult r = detail::result_frame(stat, n, tau0_s, m, options.reach);
     detail::phase_sums(x, tau0_s, sums.data());
     detail::totdev_of_sums(sums.data(), x.size(), r, options.threads);
-    for (std::size_t i = 0; i < m.size(); ++i) r.n_terms[i] = n_terms(stat, n, m[i], options.reach);
     if (sums.size() > kept_prefix_samples) sums = {};
     return r;
   }

@@ -10,7 +10,7 @@
 namespace resotherm::analysis::detail {
 
 inline DeviationResult result_frame(Statistic stat, std::size_t n_samples, double tau0_s,
-                                    std::span<const std::size_t> m) {
+                                    std::span<const std::size_t> m, Reach reach = Reach::standard) {
   DeviationResult r;
   r.statistic = stat;
   r.tau0_s = tau0_s;
@@ -20,7 +20,7 @@ inline DeviationResult result_frame(Statistic stat, std::size_t n_samples, doubl
   r.deviation.assign(m.size(), 0.0);
   for (std::size_t i = 0; i < m.size(); ++i) {
     r.tau_s[i] = static_cast<double>(m[i]) * tau0_s;
-    r.n_terms[i] = n_terms(stat, n_samples, m[i]);
+    r.n_terms[i] = n_terms(stat, n_samples, m[i], reach);
   }
   return r;
 }
