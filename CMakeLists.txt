@@ -101,7 +101,7 @@ target_compile_options(resotherm_firmware PRIVATE -ffp-contract=off)
 find_path(RESOTHERM_SOCI_INCLUDE_DIR soci/soci.h)
 find_library(RESOTHERM_SOCI_CORE soci_core)
 find_library(RESOTHERM_SOCI_SQLITE3 soci_sqlite3)
-find_library(RESOTHERM_SOCI_POSTGRESQL soci_postgresql)
+find_library(RESOTHERM_SOCI_POSTGRESQL NAMES libsoci_postgresql.so.4.0)  # the file SOCI 4.0 opens
 foreach(_v RESOTHERM_SOCI_INCLUDE_DIR RESOTHERM_SOCI_CORE RESOTHERM_SOCI_SQLITE3 RESOTHERM_SOCI_POSTGRESQL)
   if(NOT ${_v})
     message(FATAL_ERROR "resotherm: ${_v} not found (make deps installs libsoci-dev and libsqlite3-dev)")

@@ -32,7 +32,7 @@ void add_hat_command(CLI::App& app, Runner& run) {
     if (split.problem == io::CsvFieldProblem::text_after_quote)
       throw CLI::ValidationError("--cols: text after a closing quote");
     std::vector<std::string> names;
-    for (const io::CsvField& f : split.fields) names.push_back(io::field_text(text, f));
+    for (const io::CsvField& f : split.fields) io::append_field_text(names.emplace_back(), text, f);
     if (names.size() != 3) throw CLI::ValidationError("--cols needs three column names: ab,bc,ca");
     if (std::count(names.begin(), names.end(), "")) throw CLI::ValidationError("--cols: an empty column name");
     std::copy(names.begin(), names.end(), args->request.columns.begin());

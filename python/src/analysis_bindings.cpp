@@ -277,14 +277,16 @@ py::dict deviation_analysis(const InArray& data, double rate_hz, const std::stri
   // NaN = missing with missing="skip" (the first one's index stands where
   // the command names its line), else refused as an infinity is.
   const std::span<const double> v = view(data, "data");
-  if (a.request.source.skip_missing)
+  if (a.request.source.skip_missing && analysis::count_missing(v) > 0)
     refuse_infinities(v, label);
   else
     require_finite(v, label);
+  a.record.y.reserve(v.size() + 1);  // centring appends S's last point
   a.record.y.assign(v.begin(), v.end());
   a.record.missing_cells = analysis::count_missing(v);
-  a.record.first_missing_line =
-      static_cast<std::size_t>(std::find_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }) - v.begin());
+  if (a.record.missing_cells > 0)
+    a.record.first_missing_line =
+        static_cast<std::size_t>(std::find_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }) - v.begin());
   workflow::require_varying(a.record);
   {
     py::gil_scoped_release release;

@@ -7,6 +7,7 @@
 #include "resotherm/analysis/tau_grid.hpp"
 #include "lane_sum.hpp"
 #include "parallel_for.hpp"
+#include "theo1_lag_sums.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -93,27 +94,33 @@ DeviationResult theo1_deviation(const CentredPhase& phase, std::span<const std::
   r.tau_s.resize(m.size());
   r.n_terms.resize(m.size());
   r.deviation.assign(m.size(), 0.0);
-  // Jobs (τ, block of i) of every τ for one set of threads: each block reads
-  // S over [i0, i1 + m], kept in cache across δ. The blocks are added in
-  // order per τ, so the bits do not depend on the thread count.
-  struct Job {
-    std::size_t k, i0, count;
-  };
-  std::vector<Job> jobs;
-  std::size_t terms = 0;
   for (std::size_t k = 0; k < m.size(); ++k) {
     r.tau_s[k] = theo1_tau_s(m[k], phase.tau0_s);
     r.n_terms[k] = n_terms(Statistic::theo1, n, m[k]);
-    terms += r.n_terms[k];
-    const std::size_t count = n + 1 - m[k];  // values of i
-    for (std::size_t i0 = 0; i0 < count; i0 += block) jobs.push_back({k, i0, std::min(block, count - i0)});
   }
-  std::vector<long double> part(jobs.size());
-  detail::parallel_for(jobs.size(), detail::threads_for_terms(threads, terms), [&](std::size_t j) {
-    part[j] = theo1_range(phase.sums.data(), m[jobs[j].k], jobs[j].i0, jobs[j].count);
-  });
   std::vector<long double> total(m.size(), 0.0L);
-  for (std::size_t j = 0; j < jobs.size(); ++j) total[jobs[j].k] += part[j];
+  if (detail::theo1_lag_sums_pay(n + 1, m)) {
+    total = detail::theo1_lag_totals(phase.sums, m, threads);
+  } else {
+    // Jobs (τ, block of i) of every τ for one set of threads: each block
+    // reads S over [i0, i1 + m], kept in cache across δ. The blocks are
+    // added in order per τ, so the bits do not depend on the thread count.
+    struct Job {
+      std::size_t k, i0, count;
+    };
+    std::vector<Job> jobs;
+    std::size_t terms = 0;
+    for (std::size_t k = 0; k < m.size(); ++k) {
+      const std::size_t count = n + 1 - m[k];  // values of i
+      terms += count * (m[k] / 2);
+      for (std::size_t i0 = 0; i0 < count; i0 += block) jobs.push_back({k, i0, std::min(block, count - i0)});
+    }
+    std::vector<long double> part(jobs.size());
+    detail::parallel_for(jobs.size(), detail::threads_for_terms(threads, terms), [&](std::size_t j) {
+      part[j] = theo1_range(phase.sums.data(), m[jobs[j].k], jobs[j].i0, jobs[j].count);
+    });
+    for (std::size_t j = 0; j < jobs.size(); ++j) total[jobs[j].k] += part[j];
+  }
   for (std::size_t k = 0; k < m.size(); ++k) {
     const long double mm = static_cast<long double>(m[k]);
     const long double var = total[k] / (0.75L * static_cast<long double>(n + 1 - m[k]) * mm * mm);

@@ -1,7 +1,7 @@
 #pragma once
 // Internal to the analysis module: totdev (NIST SP 1065 eq. (25)) of sums
 // S (or x/τ0: the reflections and second differences are blind to S's
-// line), for total_deviation.hpp and for phase_deviation from phase data.
+// line), for total_deviation.cpp and for phase_deviation from phase data.
 #include <cstddef>
 
 #include "resotherm/analysis/deviation.hpp"

@@ -42,13 +42,11 @@ CsvFieldSplit split_csv_fields(std::string_view line, char delimiter) {
   }
 }
 
-std::string field_text(std::string_view line, const CsvField& field) {
-  std::string text;
+void append_field_text(std::string& out, std::string_view line, const CsvField& field) {
   for (std::size_t c = field.begin; c < field.end; ++c) {
-    text += line[c];
+    out += line[c];
     if (field.quoted && line[c] == '"') ++c;  // "" is one quote
   }
-  return text;
 }
 
 }  // namespace resotherm::io

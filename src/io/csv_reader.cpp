@@ -270,7 +270,10 @@ void CsvReader::split() {
   std::size_t k = 0;
   for (const CsvField& f : split.fields) {
     cell_pos_.push_back(f.pos);
-    if (f.quoted) unquoted_[k++] = field_text(line_, f);
+    if (f.quoted) {
+      unquoted_[k].clear();  // its capacity kept from line to line
+      append_field_text(unquoted_[k++], line_, f);
+    }
     cells_.push_back(f.quoted ? std::string_view{} : line_.substr(f.begin, f.end - f.begin));
   }
   k = 0;

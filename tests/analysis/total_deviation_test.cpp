@@ -504,9 +504,51 @@ TEST(TotalFamilyDirect, TotdevReadsItsReflectionsAcrossManyChunksOfTerms) {
   const auto phase = centred_phase(y, 1.0);
   const std::vector<std::size_t> m = {1, 5000, 10000, 20000, 40000, 50001, 70000, 100003};
   const auto r = deviation(Statistic::totdev, phase, m, {.reach = Reach::extended});
+  // Phase data take the same path, with their own sums.
+  std::vector<double> x(y.size() + 1, 0.0);
+  for (std::size_t i = 0; i < y.size(); ++i) x[i + 1] = x[i] + y[i];
+  const auto of_x = phase_deviation(Statistic::totdev, x, 1.0, m, {.reach = Reach::extended});
+  EXPECT_EQ(of_x.n_terms, r.n_terms);
   for (std::size_t i = 0; i < m.size(); ++i) {
     SCOPED_TRACE("m = " + std::to_string(m[i]));
+    EXPECT_EQ(r.n_terms[i], y.size() - 1);
     EXPECT_LT(std::abs(r.deviation[i] / static_cast<double>(direct_totdev(y, m[i])) - 1), 1e-9);
+    EXPECT_LT(std::abs(of_x.deviation[i] / r.deviation[i] - 1), 1e-12);
+  }
+}
+
+TEST(TotalFamilyDirect, Theo1OfManyFactorsFromLagProductsEqualsTheDirectSums) {
+  // A grid such as --taus all takes Thêo1's sums from lag products of S
+  // (theo1_lag_sums.hpp), whose expanded squares cancel by up to (N/m)³ on
+  // random-walk FM: against the direct sums of one factor at a time, and
+  // against the formula (eq. (29)) itself.
+  std::mt19937_64 gen(21);
+  std::normal_distribution<double> g;
+  std::vector<double> walk(2001);
+  double w = 0;
+  for (auto& v : walk) v = 100.0 + (w += g(gen));  // random-walk FM on an offset
+  for (const auto& y : {white_plus_random_walk(2001, 4), walk}) {
+    const auto phase = centred_phase(y, 1.0);
+    std::vector<std::size_t> m;
+    for (std::size_t k = 2; k <= 2000; k += 2) m.push_back(k);
+    const DeviationOptions wide{.reach = Reach::extended};
+    const auto grid = deviation(Statistic::theo1, phase, m, wide);
+    double worst = 0;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      const std::size_t one[] = {m[i]};
+      worst = std::max(worst, std::abs(grid.deviation[i] / deviation(Statistic::theo1, phase, one, wide).deviation[0] - 1));
+      if (i % 97 == 0) {
+        SCOPED_TRACE("m = " + std::to_string(m[i]));
+        EXPECT_LT(std::abs(grid.deviation[i] / static_cast<double>(direct_theo1(y, m[i])) - 1), 1e-9);
+      }
+    }
+    EXPECT_LT(worst, 1e-13);
+    // Each thread's share of the lags is summed on its own: the thread
+    // count moves the sums at the 1e-30 level, the deviations at most by a
+    // rounding.
+    const auto one_thread = deviation(Statistic::theo1, phase, m, {.threads = 1, .reach = Reach::extended});
+    for (std::size_t i = 0; i < m.size(); ++i)
+      EXPECT_LE(std::abs(one_thread.deviation[i] / grid.deviation[i] - 1), 2.3e-16) << m[i];
   }
 }
 

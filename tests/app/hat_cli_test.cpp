@@ -65,6 +65,10 @@ TEST(HatCli, ANameWithACommaIsQuotedAsInTheHeader) {
   const std::string input = "hat --input " + (dir / "q.csv").string() + " --taus 0.01 --cols ";
   const auto r = run_resotherm(input + "'\"g1,g2\",g2_g3,\"g3 \"\"c\"\",g1\"'");
   EXPECT_EQ(r.status, 0) << r.err;
+  // As in the file, blanks may follow a closing quote.
+  const auto blanks = run_resotherm(input + "'\"g1,g2\"  ,g2_g3,\"g3 \"\"c\"\",g1\" '");
+  EXPECT_EQ(blanks.status, 0) << blanks.err;
+  EXPECT_EQ(blanks.out, r.out);
   const auto open = run_resotherm(input + "'\"g1,g2,g2_g3,g3_g1'");
   EXPECT_EQ(open.status, 2);
   EXPECT_NE(open.err.find("--cols: a quoted name without its closing quote"), std::string::npos) << open.err;

@@ -12,7 +12,7 @@ std::vector<std::string> texts(std::string_view line, char delimiter = ',') {
   const CsvFieldSplit s = split_csv_fields(line, delimiter);
   EXPECT_EQ(s.problem, CsvFieldProblem::none) << line;
   std::vector<std::string> out;
-  for (const CsvField& f : s.fields) out.push_back(field_text(line, f));
+  for (const CsvField& f : s.fields) append_field_text(out.emplace_back(), line, f);
   return out;
 }
 

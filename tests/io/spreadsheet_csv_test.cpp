@@ -101,6 +101,30 @@ TEST(SpreadsheetCsv, AnUnclosedQuoteNamesItsLineAndColumn) {
   }
 }
 
+TEST(SpreadsheetCsv, TextAfterAClosingQuoteNamesItsLineAndColumn) {
+  const auto p = test::scratch_dir() / "in.csv";
+  test::write_file(p, "a;b\n1;\"2\"  ;3\n\"4\" x;5\n");
+  try {
+    CsvReader r(p.string(), {.delimiter = ';'});
+    while (r.next()) {
+    }
+    ADD_FAILURE() << "no error";
+  } catch (const DataError& e) {
+    // Line 2 has blanks after the quote (allowed) and one cell too many.
+    EXPECT_NE(std::string(e.what()).find(":2: row has 3 cells"), std::string::npos) << e.what();
+  }
+  test::write_file(p, "a;b\n1;\"2\"  \n\"4\" x;5\n");
+  try {
+    CsvReader r(p.string(), {.delimiter = ';'});
+    while (r.next()) {
+    }
+    ADD_FAILURE() << "no error";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find(":3:5: text after the closing quote of a cell"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(SpreadsheetCsv, CrOnlyLineEnds) {
   const Read r = read_all("a,b\r1,2\r\r3,4\r");
   EXPECT_EQ(r.cells, (Rows{{"1", "2"}, {"3", "4"}}));

@@ -9,9 +9,12 @@
 // This is the raw estimator (Stable32's "Alpha = 0" tables); the bias
 // correction Stable32 applies for a chosen α ≠ 0 is not implemented.
 //
-// Cost per τ: O(N·m/2) (every (i, δ) term; no shorter form is known here),
-// in blocks of i that keep the 2·m points one block reads in cache, over
-// the threads. docs/benchmarks.md has the timings.
+// Cost: O(N·m/2) per τ (every (i, δ) term), in blocks of i that keep the
+// 2·m points one block reads in cache, over the threads. A grid whose
+// direct sums would cost more (--taus all: O(N³) in all) takes them from
+// the lag products of S instead, O(N·m_max + Σm) in all, in twice the
+// working precision (the expanded squares cancel): the two agree to ~1e-15.
+// docs/benchmarks.md has the timings.
 #include <cstddef>
 #include <span>
 
@@ -23,7 +26,7 @@ namespace resotherm::analysis {
 // The averaging time of Thêo1 at factor m: 0.75·m·τ0, s.
 inline double theo1_tau_s(std::size_t m, double tau0_s) noexcept { return 0.75 * static_cast<double>(m) * tau0_s; }
 
-// σ at the given even factors (10 ≤ m ≤ N, checked by deviation()); threads 0 = hardware concurrency.
+// σ at the given even factors (10 ≤ m ≤ N, checked by deviation()); threads 0 = as the work is worth.
 DeviationResult theo1_deviation(const CentredPhase& phase, std::span<const std::size_t> m, unsigned threads = 0);
 
 }  // namespace resotherm::analysis

@@ -18,7 +18,7 @@
 //         y (M = N − 3m + 1), σ² = Σ_n (Σ_j z_j²/(6m)) / (6M); at m = 1 the
 //         overlapping Hadamard deviation, as Stable32 computes it.
 //
-// Cost per τ: totdev O(N) (one pass over the extended sums, as oadev);
+// Cost per τ: totdev O(N) (one pass over S, its reflections formed where read);
 // mtotdev, ttotdev and htotdev O(N·m): each subsequence is detrended and
 // reflected anew (the subsequence's trend changes every reflected point, so
 // no term carries over from one n to the next). The terms are taken for 256

@@ -26,7 +26,7 @@ struct CsvFieldSplit {
 
 CsvFieldSplit split_csv_fields(std::string_view line, char delimiter);
 
-// A field's text, "" read as one quote.
-std::string field_text(std::string_view line, const CsvField& field);
+// Appends a field's text to out, "" read as one quote.
+void append_field_text(std::string& out, std::string_view line, const CsvField& field);
 
 }  // namespace resotherm::io

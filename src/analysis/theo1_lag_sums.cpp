@@ -1,0 +1,142 @@
+#include "theo1_lag_sums.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "parallel_for.hpp"
+
+namespace resotherm::analysis::detail {
+namespace {
+
+// hi + lo, lo not normalised (Dot2's running sums: the errors of the his
+// gathered in lo).
+struct Dd {
+  double hi = 0.0, lo = 0.0;
+};
+
+inline Dd two_sum(double a, double b) {  // s + e = a + b exactly (Knuth)
+  const double s = a + b, bb = s - a;
+  return {s, (a - (s - bb)) + (b - bb)};
+}
+inline Dd operator+(Dd x, Dd y) {
+  Dd s = two_sum(x.hi, y.hi);
+  s.lo += x.lo + y.lo;
+  return s;
+}
+inline Dd operator-(Dd x, Dd y) { return x + Dd{-y.hi, -y.lo}; }
+inline Dd operator*(Dd x, Dd w) {  // the his' product exact (TwoProduct by fma), the rest in double
+  const double p = x.hi * w.hi;
+  return {p, std::fma(x.hi, w.hi, -p) + (x.hi * w.lo + x.lo * w.hi)};
+}
+inline Dd twice(Dd x) { return {2 * x.hi, 2 * x.lo}; }
+inline Dd reciprocal(double k) {  // 1/k to twice the precision
+  const double r = 1.0 / k;
+  return {r, std::fma(-r, k, 1.0) / k};
+}
+
+// Prefix sums P(u) = Σ_{v<u} s_v·s_{v+L}, u = 0..n_products, as his and los.
+struct Prefix {
+  std::vector<double> hi, lo;
+  Dd operator()(std::size_t u) const { return {hi[u], lo[u]}; }
+};
+
+// P_L for the lags lag0 .. lag0 + g − 1 (g ≤ 4) in one pass: four chains
+// of adds, so their latencies overlap. s holds n_phase points and 4 zeros.
+void prefix_products(const double* s, std::size_t n_phase, std::size_t lag0, std::size_t g, Prefix* p) {
+  double hi[4] = {}, lo[4] = {};
+  const std::size_t n = n_phase - lag0;  // products of the shortest lag; the others' extra ones read the zeros
+  for (std::size_t k = 0; k < g; ++k) p[k].hi[0] = p[k].lo[0] = 0.0;
+  for (std::size_t v = 0; v < n; ++v) {
+    const double a = s[v];
+    for (std::size_t k = 0; k < 4; ++k) {
+      const double b = s[v + lag0 + k], q = a * b, qe = std::fma(a, b, -q);
+      const double t = hi[k] + q, bb = t - hi[k];
+      lo[k] += ((hi[k] - (t - bb)) + (q - bb)) + qe;
+      hi[k] = t;
+    }
+    for (std::size_t k = 0; k < g; ++k) {
+      p[k].hi[v + 1] = hi[k];
+      p[k].lo[v + 1] = lo[k];
+    }
+  }
+}
+
+}  // namespace
+
+bool theo1_lag_sums_pay(std::size_t n_phase, std::span<const std::size_t> m) {
+  if (m.size() < 2) return false;
+  // In units of one direct term (~0.5 ns): a product's pass ~2, a (lag, m) pair ~50.
+  double direct = 0.0, pairs = 0.0;
+  for (std::size_t v : m) {
+    direct += static_cast<double>(n_phase - v) * static_cast<double>(v / 2);
+    pairs += static_cast<double>(v);
+  }
+  const double m_max = static_cast<double>(*std::max_element(m.begin(), m.end()));
+  return direct > 2.0 * static_cast<double>(n_phase) * m_max + 50.0 * pairs;
+}
+
+std::vector<long double> theo1_lag_totals(std::span<const double> s_in, std::span<const std::size_t> m,
+                                          unsigned threads_in) {
+  const std::size_t n_phase = s_in.size(), top = n_phase - 1;  // N: S_0..S_N
+  std::vector<double> s(s_in.begin(), s_in.end());
+  s.resize(n_phase + 4, 0.0);
+  std::vector<std::size_t> order(m.size());  // the factors ascending
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return m[a] < m[b]; });
+  const std::size_t m_max = m[order.back()];
+  std::vector<Dd> inv(m_max + 1), harmonic(m_max / 2 + 1);  // 1/j; H_h = Σ_{j≤h} 1/j
+  for (std::size_t j = 1; j <= m_max; ++j) inv[j] = reciprocal(static_cast<double>(j));
+  for (std::size_t h = 1; h < harmonic.size(); ++h) harmonic[h] = harmonic[h - 1] + inv[h];
+  Prefix squares{std::vector<double>(n_phase + 1), std::vector<double>(n_phase + 1)};  // P_0
+  prefix_products(s.data(), n_phase, 0, 1, &squares);
+  const auto q0 = [&](std::size_t alpha, std::size_t count) { return squares(alpha + count) - squares(alpha); };
+
+  // Jobs: groups of four lags, taken by each thread in turn (a fixed share
+  // per thread, added in thread order at the end).
+  const std::size_t groups = (m_max + 3) / 4;
+  const unsigned threads = std::max(1u, std::min<unsigned>(threads_for_terms(threads_in, n_phase * m_max),
+                                                           static_cast<unsigned>(groups)));
+  std::vector<std::vector<Dd>> acc(threads, std::vector<Dd>(m.size()));
+  parallel_for(threads, threads, [&](std::size_t t) {
+    std::vector<Dd>& a = acc[t];
+    Prefix p[4];
+    for (Prefix& q : p) q = {std::vector<double>(n_phase + 1), std::vector<double>(n_phase + 1)};
+    for (std::size_t grp = t; grp < groups; grp += threads) {
+      const std::size_t lag0 = 1 + 4 * grp, g = std::min<std::size_t>(4, m_max + 1 - lag0);
+      prefix_products(s.data(), n_phase, lag0, g, p);
+      for (std::size_t k = 0; k < g; ++k) {
+        const std::size_t lag = lag0 + k;
+        const Prefix& pl = p[k];
+        const Dd tail = pl(top + 1 - lag);
+        auto it = std::lower_bound(order.begin(), order.end(), lag, [&](std::size_t o, std::size_t l) { return m[o] < l; });
+        for (; it != order.end(); ++it) {
+          const std::size_t mm = m[*it], h = mm / 2, count = top + 1 - mm;
+          if (mm == lag) {  // (a,c), at every δ
+            a[*it] = a[*it] + twice(pl(count)) * harmonic[h];
+            continue;
+          }
+          // The (a,b) and (c,d) products at lag h − δ, the (a,d) and (b,c) ones at h + δ.
+          const Dd x = pl(count) + tail - pl(mm - lag);
+          Dd c;
+          if (mm >= 2 * lag) c = (q0(lag, count) + q0(mm - lag, count) - twice(x)) * inv[lag];  // δ = h − L
+          if (mm <= 2 * lag) c = c - twice(x) * inv[mm - lag];                                   // δ = L − h
+          if (lag % 2 == 0 && mm >= lag + 2)                                                     // (b,d): 2δ = L
+            c = c + twice(pl(count + h - lag / 2) - pl(h - lag / 2)) * inv[h - lag / 2];
+          a[*it] = a[*it] + c;
+        }
+      }
+    }
+  });
+  std::vector<long double> totals(m.size());
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    const std::size_t mm = m[k], h = mm / 2, count = top + 1 - mm;
+    // The squares: a and c at every δ, b = d = h at δ = 0 twice (2δ = 0).
+    Dd sum = (q0(0, count) + q0(mm, count)) * harmonic[h] + twice(q0(h, count)) * inv[h];
+    for (const auto& per_thread : acc) sum = sum + per_thread[k];
+    totals[k] = static_cast<long double>(sum.hi) + static_cast<long double>(sum.lo);
+  }
+  return totals;
+}
+
+}  // namespace resotherm::analysis::detail
