@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
+#include "lane_sum.hpp"
 #include "parallel_for.hpp"
 
 namespace resotherm::analysis::detail {
@@ -43,6 +43,8 @@ struct Prefix {
 
 // P_L for the lags lag0 .. lag0 + g − 1 (g ≤ 4) in one pass: four chains
 // of adds, so their latencies overlap. s holds n_phase points and 4 zeros.
+// (The clones inline std::fma where the target has it.)
+RESOTHERM_SIMD_CLONES
 void prefix_products(const double* s, std::size_t n_phase, std::size_t lag0, std::size_t g, Prefix* p) {
   double hi[4] = {}, lo[4] = {};
   const std::size_t n = n_phase - lag0;  // products of the shortest lag; the others' extra ones read the zeros
@@ -59,6 +61,30 @@ void prefix_products(const double* s, std::size_t n_phase, std::size_t lag0, std
       p[k].hi[v + 1] = hi[k];
       p[k].lo[v + 1] = lo[k];
     }
+  }
+}
+
+// What lag L adds to a[k] for the ascending factors f[k], k ∈ [from, f.size())
+// (each ≥ L; top = N): the terms of the header's expansion at that lag.
+RESOTHERM_SIMD_CLONES
+void add_lag_terms(const Prefix& pl, const Prefix& squares, std::size_t lag, std::size_t top,
+                   std::span<const std::size_t> f, std::size_t from, const Dd* inv, const Dd* harmonic, Dd* a) {
+  const auto q0 = [&](std::size_t alpha, std::size_t count) { return squares(alpha + count) - squares(alpha); };
+  const Dd tail = pl(top + 1 - lag);
+  for (std::size_t k = from; k < f.size(); ++k) {
+    const std::size_t mm = f[k], h = mm / 2, count = top + 1 - mm;
+    if (mm == lag) {  // (a,c), at every δ
+      a[k] = a[k] + twice(pl(count)) * harmonic[h];
+      continue;
+    }
+    // The (a,b) and (c,d) products at lag h − δ, the (a,d) and (b,c) ones at h + δ.
+    const Dd x = pl(count) + tail - pl(mm - lag);
+    Dd c;
+    if (mm >= 2 * lag) c = (q0(lag, count) + q0(mm - lag, count) - twice(x)) * inv[lag];  // δ = h − L
+    if (mm <= 2 * lag) c = c - twice(x) * inv[mm - lag];                                   // δ = L − h
+    if (lag % 2 == 0 && mm >= lag + 2)                                                     // (b,d): 2δ = L
+      c = c + twice(pl(count + h - lag / 2) - pl(h - lag / 2)) * inv[h - lag / 2];
+    a[k] = a[k] + c;
   }
 }
 
@@ -81,10 +107,9 @@ std::vector<long double> theo1_lag_totals(std::span<const double> s_in, std::spa
   const std::size_t n_phase = s_in.size(), top = n_phase - 1;  // N: S_0..S_N
   std::vector<double> s(s_in.begin(), s_in.end());
   s.resize(n_phase + 4, 0.0);
-  std::vector<std::size_t> order(m.size());  // the factors ascending
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return m[a] < m[b]; });
-  const std::size_t m_max = m[order.back()];
+  std::vector<std::size_t> f(m.begin(), m.end());  // the factors ascending
+  std::sort(f.begin(), f.end());
+  const std::size_t m_max = f.back();
   std::vector<Dd> inv(m_max + 1), harmonic(m_max / 2 + 1);  // 1/j; H_h = Σ_{j≤h} 1/j
   for (std::size_t j = 1; j <= m_max; ++j) inv[j] = reciprocal(static_cast<double>(j));
   for (std::size_t h = 1; h < harmonic.size(); ++h) harmonic[h] = harmonic[h - 1] + inv[h];
@@ -97,9 +122,8 @@ std::vector<long double> theo1_lag_totals(std::span<const double> s_in, std::spa
   const std::size_t groups = (m_max + 3) / 4;
   const unsigned threads = std::max(1u, std::min<unsigned>(threads_for_terms(threads_in, n_phase * m_max),
                                                            static_cast<unsigned>(groups)));
-  std::vector<std::vector<Dd>> acc(threads, std::vector<Dd>(m.size()));
+  std::vector<std::vector<Dd>> acc(threads, std::vector<Dd>(f.size()));
   parallel_for(threads, threads, [&](std::size_t t) {
-    std::vector<Dd>& a = acc[t];
     Prefix p[4];
     for (Prefix& q : p) q = {std::vector<double>(n_phase + 1), std::vector<double>(n_phase + 1)};
     for (std::size_t grp = t; grp < groups; grp += threads) {
@@ -107,34 +131,19 @@ std::vector<long double> theo1_lag_totals(std::span<const double> s_in, std::spa
       prefix_products(s.data(), n_phase, lag0, g, p);
       for (std::size_t k = 0; k < g; ++k) {
         const std::size_t lag = lag0 + k;
-        const Prefix& pl = p[k];
-        const Dd tail = pl(top + 1 - lag);
-        auto it = std::lower_bound(order.begin(), order.end(), lag, [&](std::size_t o, std::size_t l) { return m[o] < l; });
-        for (; it != order.end(); ++it) {
-          const std::size_t mm = m[*it], h = mm / 2, count = top + 1 - mm;
-          if (mm == lag) {  // (a,c), at every δ
-            a[*it] = a[*it] + twice(pl(count)) * harmonic[h];
-            continue;
-          }
-          // The (a,b) and (c,d) products at lag h − δ, the (a,d) and (b,c) ones at h + δ.
-          const Dd x = pl(count) + tail - pl(mm - lag);
-          Dd c;
-          if (mm >= 2 * lag) c = (q0(lag, count) + q0(mm - lag, count) - twice(x)) * inv[lag];  // δ = h − L
-          if (mm <= 2 * lag) c = c - twice(x) * inv[mm - lag];                                   // δ = L − h
-          if (lag % 2 == 0 && mm >= lag + 2)                                                     // (b,d): 2δ = L
-            c = c + twice(pl(count + h - lag / 2) - pl(h - lag / 2)) * inv[h - lag / 2];
-          a[*it] = a[*it] + c;
-        }
+        const auto from = static_cast<std::size_t>(std::lower_bound(f.begin(), f.end(), lag) - f.begin());
+        add_lag_terms(p[k], squares, lag, top, f, from, inv.data(), harmonic.data(), acc[t].data());
       }
     }
   });
   std::vector<long double> totals(m.size());
-  for (std::size_t k = 0; k < m.size(); ++k) {
-    const std::size_t mm = m[k], h = mm / 2, count = top + 1 - mm;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const std::size_t k = static_cast<std::size_t>(std::lower_bound(f.begin(), f.end(), m[i]) - f.begin());
+    const std::size_t mm = m[i], h = mm / 2, count = top + 1 - mm;
     // The squares: a and c at every δ, b = d = h at δ = 0 twice (2δ = 0).
     Dd sum = (q0(0, count) + q0(mm, count)) * harmonic[h] + twice(q0(h, count)) * inv[h];
     for (const auto& per_thread : acc) sum = sum + per_thread[k];
-    totals[k] = static_cast<long double>(sum.hi) + static_cast<long double>(sum.lo);
+    totals[i] = static_cast<long double>(sum.hi) + static_cast<long double>(sum.lo);
   }
   return totals;
 }
