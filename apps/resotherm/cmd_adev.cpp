@@ -32,7 +32,7 @@ void add_adev_command(CLI::App& app, Runner& run) {
   add_rate_source_options(*sub, args->request.source);
   add_taus_option(*sub, args->request.taus,
                   "octave (m = 1,2,4,…), decade (1,2,4,10,…), dense[:N] (N per decade, 10), all (every m), "
-                  "or a list of tau in s: 1,10,100 (a tau off the sample grid is rounded to the nearest m, with a note; all: O(N log^2 N) for oadev/ohdev/tierms, O(N log N) for adev/hdev, O(N^2) for mdev/tdev/pdev/mtie)");
+                  "or a list of tau in s: 1,10,100 (a tau off the sample grid is rounded to the nearest m, with a note; all: O(N log^2 N) for oadev/ohdev/tierms, O(N log N) for adev/hdev, O(N^2) for mdev/tdev/pdev/mtie/totdev/theo1, O(N^3) for mtotdev/ttotdev/htotdev: hours at 10^5 samples)");
   sub->add_flag("--timings", args->timings, "print the read and compute times (wall) on stderr");
   using analysis::Statistic;
   add_statistic_option(*sub, args->request.stat,
@@ -59,7 +59,8 @@ void add_adev_command(CLI::App& app, Runner& run) {
   sub->footer(
       "Grids go to m = N/4 (totdev N/2, mtotdev/ttotdev/htotdev N/3, theo1 N: as Stable32). pdev, mtie and\n"
       "tierms have no edf: edf, ci_low, ci_high are nan (null in JSON). The total family (totdev O(N) per\n"
-      "tau; mtotdev, ttotdev, htotdev and theo1 O(N*m) per tau) follows NIST SP 1065 5.2.11-15.\n"
+      "tau; mtotdev, ttotdev, htotdev and theo1 O(N*m) per tau, theo1 over many tau from lag products)\n"
+      "follows NIST SP 1065 5.2.11-15.\n"
       "Gaps (--missing skip): gradev (allantools' gradev) averages the overlapping Allan terms whose inputs are\n"
       "all present: with --kind rate the 2m samples a term spans, with --kind angle its three angle points;\n"
       "n_terms counts them (a tau without one: deviation nan). Without gaps gradev is oadev. alpha comes from\n"
