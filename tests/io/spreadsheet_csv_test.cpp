@@ -103,26 +103,22 @@ TEST(SpreadsheetCsv, AnUnclosedQuoteNamesItsLineAndColumn) {
 
 TEST(SpreadsheetCsv, TextAfterAClosingQuoteNamesItsLineAndColumn) {
   const auto p = test::scratch_dir() / "in.csv";
-  test::write_file(p, "a;b\n1;\"2\"  ;3\n\"4\" x;5\n");
-  try {
-    CsvReader r(p.string(), {.delimiter = ';'});
-    while (r.next()) {
+  const auto first_error = [&](const std::string& text) -> std::string {
+    test::write_file(p, text);
+    try {
+      CsvReader r(p.string(), {.delimiter = ';'});
+      while (r.next()) {
+      }
+    } catch (const DataError& e) {
+      return e.what();
     }
-    ADD_FAILURE() << "no error";
-  } catch (const DataError& e) {
-    // Line 2 has blanks after the quote (allowed) and one cell too many.
-    EXPECT_NE(std::string(e.what()).find(":2: row has 3 cells"), std::string::npos) << e.what();
-  }
-  test::write_file(p, "a;b\n1;\"2\"  \n\"4\" x;5\n");
-  try {
-    CsvReader r(p.string(), {.delimiter = ';'});
-    while (r.next()) {
-    }
-    ADD_FAILURE() << "no error";
-  } catch (const DataError& e) {
-    EXPECT_NE(std::string(e.what()).find(":3:5: text after the closing quote of a cell"), std::string::npos)
-        << e.what();
-  }
+    return "no error";
+  };
+  // Blanks may follow a closing quote (here the row then has a cell too many).
+  const std::string blanks = first_error("a;b\n1;\"2\"  ;3\n");
+  EXPECT_NE(blanks.find(":2: row has 3 cells"), std::string::npos) << blanks;
+  const std::string after = first_error("a;b\n1;\"2\"  \n\"4\" x;5\n");
+  EXPECT_NE(after.find(":3:5: text after the closing quote of a cell"), std::string::npos) << after;
 }
 
 TEST(SpreadsheetCsv, CrOnlyLineEnds) {
