@@ -39,6 +39,8 @@ inline Dd reciprocal(double k) {  // 1/k to twice the precision
 struct Prefix {
   std::vector<double> hi, lo;
   Dd operator()(std::size_t u) const { return {hi[u], lo[u]}; }
+  // Q(α, L) of the header: the sum over i < count from α.
+  Dd over(std::size_t alpha, std::size_t count) const { return (*this)(alpha + count) - (*this)(alpha); }
 };
 
 // P_L for the lags lag0 .. lag0 + g − 1 (g ≤ 4) in one pass: four chains
@@ -69,7 +71,6 @@ void prefix_products(const double* s, std::size_t n_phase, std::size_t lag0, std
 RESOTHERM_SIMD_CLONES
 void add_lag_terms(const Prefix& pl, const Prefix& squares, std::size_t lag, std::size_t top,
                    std::span<const std::size_t> f, std::size_t from, const Dd* inv, const Dd* harmonic, Dd* a) {
-  const auto q0 = [&](std::size_t alpha, std::size_t count) { return squares(alpha + count) - squares(alpha); };
   const Dd tail = pl(top + 1 - lag);
   for (std::size_t k = from; k < f.size(); ++k) {
     const std::size_t mm = f[k], h = mm / 2, count = top + 1 - mm;
@@ -80,10 +81,11 @@ void add_lag_terms(const Prefix& pl, const Prefix& squares, std::size_t lag, std
     // The (a,b) and (c,d) products at lag h − δ, the (a,d) and (b,c) ones at h + δ.
     const Dd x = pl(count) + tail - pl(mm - lag);
     Dd c;
-    if (mm >= 2 * lag) c = (q0(lag, count) + q0(mm - lag, count) - twice(x)) * inv[lag];  // δ = h − L
-    if (mm <= 2 * lag) c = c - twice(x) * inv[mm - lag];                                   // δ = L − h
-    if (lag % 2 == 0 && mm >= lag + 2)                                                     // (b,d): 2δ = L
-      c = c + twice(pl(count + h - lag / 2) - pl(h - lag / 2)) * inv[h - lag / 2];
+    if (mm >= 2 * lag)  // δ = h − L, with the squares of b and d
+      c = (squares.over(lag, count) + squares.over(mm - lag, count) - twice(x)) * inv[lag];
+    if (mm <= 2 * lag) c = c - twice(x) * inv[mm - lag];  // δ = L − h
+    if (lag % 2 == 0 && mm >= lag + 2)                    // (b,d): 2δ = L
+      c = c + twice(pl.over(h - lag / 2, count)) * inv[h - lag / 2];
     a[k] = a[k] + c;
   }
 }
@@ -115,7 +117,6 @@ std::vector<long double> theo1_lag_totals(std::span<const double> s_in, std::spa
   for (std::size_t h = 1; h < harmonic.size(); ++h) harmonic[h] = harmonic[h - 1] + inv[h];
   Prefix squares{std::vector<double>(n_phase + 1), std::vector<double>(n_phase + 1)};  // P_0
   prefix_products(s.data(), n_phase, 0, 1, &squares);
-  const auto q0 = [&](std::size_t alpha, std::size_t count) { return squares(alpha + count) - squares(alpha); };
 
   // Jobs: groups of four lags, taken by each thread in turn (a fixed share
   // per thread, added in thread order at the end).
@@ -141,7 +142,7 @@ std::vector<long double> theo1_lag_totals(std::span<const double> s_in, std::spa
     const std::size_t k = static_cast<std::size_t>(std::lower_bound(f.begin(), f.end(), m[i]) - f.begin());
     const std::size_t mm = m[i], h = mm / 2, count = top + 1 - mm;
     // The squares: a and c at every δ, b = d = h at δ = 0 twice (2δ = 0).
-    Dd sum = (q0(0, count) + q0(mm, count)) * harmonic[h] + twice(q0(h, count)) * inv[h];
+    Dd sum = (squares.over(0, count) + squares.over(mm, count)) * harmonic[h] + twice(squares.over(h, count)) * inv[h];
     for (const auto& per_thread : acc) sum = sum + per_thread[k];
     totals[i] = static_cast<long double>(sum.hi) + static_cast<long double>(sum.lo);
   }
