@@ -549,6 +549,19 @@ TEST(TotalFamilyDirect, Theo1OfManyFactorsFromLagProductsEqualsTheDirectSums) {
     const auto one_thread = deviation(Statistic::theo1, phase, m, {.threads = 1, .reach = Reach::extended});
     for (std::size_t i = 0; i < m.size(); ++i)
       EXPECT_LE(std::abs(one_thread.deviation[i] / grid.deviation[i] - 1), 2.3e-16) << m[i];
+  }  // Factors in any order, repeated, up to m = N (one value of i).
+  const auto y = white_plus_random_walk(2000, 9);
+  const auto phase = centred_phase(y, 1.0);
+  std::vector<std::size_t> m = {2000, 2, 1998};
+  for (std::size_t k = 1000; k >= 4; k -= 2) m.push_back(k);
+  m.push_back(2);
+  m.push_back(1000);
+  const DeviationOptions wide{.reach = Reach::extended};
+  const auto grid = deviation(Statistic::theo1, phase, m, wide);
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const std::size_t one[] = {m[i]};
+    EXPECT_LT(std::abs(grid.deviation[i] / deviation(Statistic::theo1, phase, one, wide).deviation[0] - 1), 1e-13)
+        << m[i];
   }
 }
 
