@@ -1,11 +1,9 @@
 // resotherm hat: three-cornered hat of three pairwise difference columns.
 #include <fmt/core.h>
 
-#include <algorithm>
-
 #include "command.hpp"
 #include "rate_options.hpp"
-#include "resotherm/io/csv_fields.hpp"
+#include "resotherm/workflow/request_error.hpp"
 #include "resotherm/workflow/three_cornered_hat.hpp"
 
 namespace resotherm::app {
@@ -23,19 +21,12 @@ void add_hat_command(CLI::App& app, Runner& run) {
       "NIST SP 1065): sigma_a^2 = (s_ab^2 + s_ca^2 - s_bc^2)/2 per tau. A unit much quieter than the\n"
       "others can get a negative variance estimate: shown as such ('neg', null deviation in JSON).");
   add_rate_source_options(*sub, args->request.source);
-  // Split as a CSV header line is (io::split_csv_fields), so any name the
-  // file's header can have can be named.
   auto cols = [args](const std::string& text) {
-    const io::CsvFieldSplit split = io::split_csv_fields(text, ',');
-    if (split.problem == io::CsvFieldProblem::unclosed_quote)
-      throw CLI::ValidationError("--cols: a quoted name without its closing quote");
-    if (split.problem == io::CsvFieldProblem::text_after_quote)
-      throw CLI::ValidationError("--cols: text after a closing quote");
-    std::vector<std::string> names;
-    for (const io::CsvField& f : split.fields) io::append_field_text(names.emplace_back(), text, f);
-    if (names.size() != 3) throw CLI::ValidationError("--cols needs three column names: ab,bc,ca");
-    if (std::count(names.begin(), names.end(), "")) throw CLI::ValidationError("--cols: an empty column name");
-    std::copy(names.begin(), names.end(), args->request.columns.begin());
+    try {
+      args->request.columns = workflow::hat_columns(text);
+    } catch (const workflow::RequestError& e) {
+      throw CLI::ValidationError(e.what());
+    }
   };
   sub->add_option_function<std::string>("--cols", cols, "the three difference columns a-b,b-c,c-a (a name holding a comma in double quotes, as in a CSV header)")->required();
   add_taus_option(*sub, args->request.taus, "as for adev: octave, decade, dense[:N], all, or a list of tau in s");

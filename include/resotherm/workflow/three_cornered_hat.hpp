@@ -4,6 +4,7 @@
 // (analysis/three_cornered_hat.hpp), as JSON and as text.
 #include <array>
 #include <string>
+#include <string_view>
 
 #include "resotherm/analysis/three_cornered_hat.hpp"
 #include "resotherm/workflow/rate_record.hpp"
@@ -23,6 +24,12 @@ struct HatAnalysis {
   std::size_t n_samples = 0;
   analysis::ThreeCorneredHat hat;
 };
+
+// `--cols ab,bc,ca` split as a CSV header line is (io::split_csv_fields: a
+// name in double quotes may hold commas, "" for a quote), so any name the
+// file's header can have can be named. RequestError for a quote left open,
+// text after a closing quote, other than three names or an empty one.
+std::array<std::string, 3> hat_columns(std::string_view text);
 
 // RequestError for a bad τ list or statistic, io::DataError for bad data
 // (columns of different lengths or sample intervals).
