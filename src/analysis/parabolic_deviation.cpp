@@ -41,50 +41,32 @@ long double parabolic_sum(const double* s, std::size_t m, std::size_t i0, std::s
 
 void parabolic_deviations(const CentredPhase& phase, DeviationResult& r, unsigned requested_threads) {
   const double* s = phase.sums.data();
-  // Jobs of (τ, range of terms): ranges of a fixed size for each m, at least
-  // 4m so the O(m) seed stays a small part, taken by the threads over all τ
-  // at once (one set of threads for the whole grid, not one per τ: for
-  // --taus all they cost more than the sums) and added per τ in range
-  // order: the same bits for any thread count and any other τ asked for.
-  struct Job {
-    std::size_t k, i0, i1;
-  };
-  std::vector<Job> jobs;
-  std::vector<std::size_t> first(r.m.size() + 1, 0);  // jobs of τ k: [first[k], first[k + 1])
-  for (std::size_t k = 0; k < r.m.size(); ++k) {
-    first[k] = jobs.size();
-    const std::size_t terms = r.n_terms[k];
-    if (r.m[k] == 1) {  // Allan variance, SP 1065 eq. (10): one job
-      jobs.push_back({k, 0, terms});
-      continue;
-    }
-    const std::size_t range = std::max<std::size_t>(std::size_t{1} << 16, 4 * r.m[k]);
-    for (std::size_t i0 = 0; i0 < terms; i0 += range) jobs.push_back({k, i0, std::min(terms, i0 + range)});
-  }
-  first[r.m.size()] = jobs.size();
+  // Ranges of a fixed size for each m, at least 4m so the O(m) seed stays a
+  // small part (m = 1: one range), for one set of threads over the whole
+  // grid (a set per τ cost more than the sums for --taus all).
   std::size_t terms = 0;
   for (std::size_t n : r.n_terms) terms += n;
-  std::vector<long double> part(jobs.size(), 0.0L);
-  parallel_for(jobs.size(), threads_for_terms(requested_threads, terms), [&](std::size_t j) {
-    const Job& job = jobs[j];
-    const std::size_t m = r.m[job.k];
-    if (m > 1) {
-      part[j] = parabolic_sum(s, m, job.i0, job.i1);
-      return;
-    }
-    long double sum = 0.0L;
-    for (std::size_t i = job.i0; i < job.i1; ++i) {
-      const long double v = (static_cast<long double>(s[i + 2]) - s[i + 1]) - (static_cast<long double>(s[i + 1]) - s[i]);
-      sum += v * v;
-    }
-    part[j] = sum;
-  });
+  const auto range = [&](std::size_t k) {
+    return r.m[k] == 1 ? std::max<std::size_t>(1, r.n_terms[k]) : std::max<std::size_t>(std::size_t{1} << 16, 4 * r.m[k]);
+  };
+  const std::vector<long double> sums =
+      sums_over_ranges(r.n_terms, range, threads_for_terms(requested_threads, terms),
+                       [&](std::size_t k, std::size_t i0, std::size_t i1) {
+                         const std::size_t m = r.m[k];
+                         if (m > 1) return parabolic_sum(s, m, i0, i1);
+                         long double sum = 0.0L;  // Allan variance, SP 1065 eq. (10)
+                         for (std::size_t i = i0; i < i1; ++i) {
+                           const long double v =
+                               (static_cast<long double>(s[i + 2]) - s[i + 1]) - (static_cast<long double>(s[i + 1]) - s[i]);
+                           sum += v * v;
+                         }
+                         return sum;
+                       });
   for (std::size_t k = 0; k < r.m.size(); ++k) {
-    long double sum = 0.0L;
-    for (std::size_t j = first[k]; j < first[k + 1]; ++j) sum += part[j];
     const auto mm = static_cast<long double>(r.m[k]);
     const auto count = static_cast<long double>(r.n_terms[k]);
-    const long double var = r.m[k] == 1 ? sum / (2.0L * count) : 72.0L * sum / (count * mm * mm * mm * mm * mm * mm);
+    const long double var =
+        r.m[k] == 1 ? sums[k] / (2.0L * count) : 72.0L * sums[k] / (count * mm * mm * mm * mm * mm * mm);
     r.deviation[k] = static_cast<double>(std::sqrt(std::max(var, 0.0L)));
   }
 }

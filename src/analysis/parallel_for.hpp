@@ -32,6 +32,26 @@ inline unsigned default_threads(unsigned requested) {
   return requested ? requested : std::max(1u, std::thread::hardware_concurrency());
 }
 
+// Per-τ sums over ranges of terms, one set of threads for every τ: τ k's
+// count[k] terms are cut into ranges of range(k) terms (≥ 1), job (k, i0,
+// i1) returns a range's sum, and each τ's are added in range order, so the
+// sums do not depend on the thread count (or on the other τ asked for).
+template <class Range, class Job>
+std::vector<long double> sums_over_ranges(const std::vector<std::size_t>& count, Range range, unsigned threads,
+                                          Job job) {
+  struct Piece {
+    std::size_t k, i0, i1;
+  };
+  std::vector<Piece> pieces;
+  for (std::size_t k = 0; k < count.size(); ++k)
+    for (std::size_t i0 = 0, r = range(k); i0 < count[k]; i0 += r) pieces.push_back({k, i0, std::min(count[k], i0 + r)});
+  std::vector<long double> part(pieces.size());
+  parallel_for(pieces.size(), threads, [&](std::size_t j) { part[j] = job(pieces[j].k, pieces[j].i0, pieces[j].i1); });
+  std::vector<long double> total(count.size(), 0.0L);
+  for (std::size_t j = 0; j < pieces.size(); ++j) total[pieces[j].k] += part[j];
+  return total;
+}
+
 // Threads for one pass over n samples: a single one below 2^18 samples
 // (starting a thread costs ~50 µs, as much as such a pass), else one per
 // hardware thread, each given at least 2^17 samples.

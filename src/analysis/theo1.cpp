@@ -102,24 +102,16 @@ DeviationResult theo1_deviation(const CentredPhase& phase, std::span<const std::
   if (detail::theo1_lag_sums_pay(n + 1, m)) {
     total = detail::theo1_lag_totals(phase.sums, m, threads);
   } else {
-    // Jobs (τ, block of i) of every τ for one set of threads: each block
-    // reads S over [i0, i1 + m], kept in cache across δ. The blocks are
-    // added in order per τ, so the bits do not depend on the thread count.
-    struct Job {
-      std::size_t k, i0, count;
-    };
-    std::vector<Job> jobs;
+    // Blocks of i, each reading S over [i0, i1 + m], kept in cache across δ.
+    std::vector<std::size_t> count(m.size());
     std::size_t terms = 0;
     for (std::size_t k = 0; k < m.size(); ++k) {
-      const std::size_t count = n + 1 - m[k];  // values of i
-      terms += count * (m[k] / 2);
-      for (std::size_t i0 = 0; i0 < count; i0 += block) jobs.push_back({k, i0, std::min(block, count - i0)});
+      count[k] = n + 1 - m[k];  // values of i
+      terms += count[k] * (m[k] / 2);
     }
-    std::vector<long double> part(jobs.size());
-    detail::parallel_for(jobs.size(), detail::threads_for_terms(threads, terms), [&](std::size_t j) {
-      part[j] = theo1_range(phase.sums.data(), m[jobs[j].k], jobs[j].i0, jobs[j].count);
-    });
-    for (std::size_t j = 0; j < jobs.size(); ++j) total[jobs[j].k] += part[j];
+    total = detail::sums_over_ranges(
+        count, [](std::size_t) { return block; }, detail::threads_for_terms(threads, terms),
+        [&](std::size_t k, std::size_t i0, std::size_t i1) { return theo1_range(phase.sums.data(), m[k], i0, i1 - i0); });
   }
   for (std::size_t k = 0; k < m.size(); ++k) {
     const long double mm = static_cast<long double>(m[k]);
