@@ -61,5 +61,6 @@ run theo1 octave 100000 skip
 run theo1 all 10000 all:50     # the lag-product sums (theo1_lag_sums.hpp) against numpy's direct ones
 run theo1 all 100000 skip
 for s in mtotdev htotdev; do run $s octave 100000 skip; done
+for s in mtotdev htotdev; do run $s all 10000 all:50; done  # lag products (subsequence_lag_sums.hpp)
 # BIG=1: octave tau on 10^6 samples for the O(N*m) ones too (minutes each; numpy not run)
 if [ "${BIG:-0}" = 1 ]; then for s in mtotdev htotdev theo1; do run $s octave 1000000 skip; done; fi

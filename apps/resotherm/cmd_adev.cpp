@@ -32,7 +32,7 @@ void add_adev_command(CLI::App& app, Runner& run) {
   add_rate_source_options(*sub, args->request.source);
   add_taus_option(*sub, args->request.taus,
                   "octave (m = 1,2,4,…), decade (1,2,4,10,…), dense[:N] (N per decade, 10), all (every m), "
-                  "or a list of tau in s: 1,10,100 (a tau off the sample grid is rounded to the nearest m, with a note; all: O(N log^2 N) for oadev/ohdev/tierms, O(N log N) for adev/hdev, O(N^2) for mdev/tdev/pdev/mtie/totdev/theo1, O(N^3) for mtotdev/ttotdev/htotdev: hours at 10^5 samples)");
+                  "or a list of tau in s: 1,10,100 (a tau off the sample grid is rounded to the nearest m, with a note; all: O(N log^2 N) for oadev/ohdev/tierms, O(N log N) for adev/hdev, O(N^2) for mdev/tdev/pdev/mtie/totdev/theo1/mtotdev/ttotdev/htotdev: about 2 min for mtotdev at 10^5 samples)");
   sub->add_flag("--timings", args->timings, "print the read and compute times (wall) on stderr");
   using analysis::Statistic;
   add_statistic_option(*sub, args->request.stat,

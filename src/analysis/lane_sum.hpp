@@ -36,6 +36,10 @@ template <class Term>
 // before main).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define RESOTHERM_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+// For the double-double sums (double_double.hpp): levels that have FMA, so
+// TwoProduct is one instruction, not a call to libm's fma (exact either way,
+// and -ffp-contract=off keeps the other operations as written: the same bits).
+#define RESOTHERM_FMA_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #define RESOTHERM_AVX512 __attribute__((target("avx512f")))
 #define RESOTHERM_AVX512_KERNELS 1
 inline bool has_avx512() {
@@ -44,6 +48,7 @@ inline bool has_avx512() {
 }
 #else
 #define RESOTHERM_SIMD_CLONES
+#define RESOTHERM_FMA_CLONES
 #define RESOTHERM_AVX512
 inline bool has_avx512() { return false; }
 #endif

@@ -3,37 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "double_double.hpp"
 #include "lane_sum.hpp"
 #include "parallel_for.hpp"
 
 namespace resotherm::analysis::detail {
 namespace {
-
-// hi + lo, lo not normalised (Dot2's running sums: the errors of the his
-// gathered in lo).
-struct Dd {
-  double hi = 0.0, lo = 0.0;
-};
-
-inline Dd two_sum(double a, double b) {  // s + e = a + b exactly (Knuth)
-  const double s = a + b, bb = s - a;
-  return {s, (a - (s - bb)) + (b - bb)};
-}
-inline Dd operator+(Dd x, Dd y) {
-  Dd s = two_sum(x.hi, y.hi);
-  s.lo += x.lo + y.lo;
-  return s;
-}
-inline Dd operator-(Dd x, Dd y) { return x + Dd{-y.hi, -y.lo}; }
-inline Dd operator*(Dd x, Dd w) {  // the his' product exact (TwoProduct by fma), the rest in double
-  const double p = x.hi * w.hi;
-  return {p, std::fma(x.hi, w.hi, -p) + (x.hi * w.lo + x.lo * w.hi)};
-}
-inline Dd twice(Dd x) { return {2 * x.hi, 2 * x.lo}; }
-inline Dd reciprocal(double k) {  // 1/k to twice the precision
-  const double r = 1.0 / k;
-  return {r, std::fma(-r, k, 1.0) / k};
-}
 
 // Prefix sums P(u) = Σ_{v<u} s_v·s_{v+L}, u = 0..n_products, as his and los.
 struct Prefix {
@@ -45,8 +20,8 @@ struct Prefix {
 
 // P_L for the lags lag0 .. lag0 + g − 1 (g ≤ 4) in one pass: four chains
 // of adds, so their latencies overlap. s holds n_phase points and 4 zeros.
-// (The clones inline std::fma where the target has it.)
-RESOTHERM_SIMD_CLONES
+// (The clones inline std::fma: RESOTHERM_FMA_CLONES.)
+RESOTHERM_FMA_CLONES
 void prefix_products(const double* s, std::size_t n_phase, std::size_t lag0, std::size_t g, Prefix* p) {
   double hi[4] = {}, lo[4] = {};
   const std::size_t n = n_phase - lag0;  // products of the shortest lag; the others' extra ones read the zeros
@@ -68,7 +43,7 @@ void prefix_products(const double* s, std::size_t n_phase, std::size_t lag0, std
 
 // What lag L adds to a[k] for the ascending factors f[k], k ∈ [from, f.size())
 // (each ≥ L; top = N): the terms of the header's expansion at that lag.
-RESOTHERM_SIMD_CLONES
+RESOTHERM_FMA_CLONES
 void add_lag_terms(const Prefix& pl, const Prefix& squares, std::size_t lag, std::size_t top,
                    std::span<const std::size_t> f, std::size_t from, const Dd* inv, const Dd* harmonic, Dd* a) {
   const Dd tail = pl(top + 1 - lag);
@@ -144,7 +119,7 @@ std::vector<long double> theo1_lag_totals(std::span<const double> s_in, std::spa
     // The squares: a and c at every δ, b = d = h at δ = 0 twice (2δ = 0).
     Dd sum = (squares.over(0, count) + squares.over(mm, count)) * harmonic[h] + twice(squares.over(h, count)) * inv[h];
     for (const auto& per_thread : acc) sum = sum + per_thread[k];
-    totals[i] = static_cast<long double>(sum.hi) + static_cast<long double>(sum.lo);
+    totals[i] = to_long_double(sum);
   }
   return totals;
 }

@@ -9,6 +9,7 @@
 #include "lane_sum.hpp"
 #include "parallel_for.hpp"
 #include "result_frame.hpp"
+#include "subsequence_lag_sums.hpp"
 #include "totdev_of_sums.hpp"
 
 namespace resotherm::analysis {
@@ -396,9 +397,13 @@ DeviationResult total_deviation(Statistic stat, const CentredPhase& phase, std::
         rate.resize(n);
         for (std::size_t i = 0; i < n; ++i) rate[i] = s[i + 1] - s[i];
       }
+      const std::vector<double>& v = stat == Statistic::htotdev ? rate : s;
+      std::vector<long double> lag_totals;  // a grid such as --taus all: from lag products
+      if (detail::subsequence_lag_sums_pay(v.size(), m)) lag_totals = detail::subsequence_lag_totals(v, m, threads);
       for (std::size_t i = 0; i < m.size(); ++i) {
         const long double mm = static_cast<long double>(m[i]);
         const long double count = static_cast<long double>(r.n_terms[i]);
+        const auto sum = [&] { return lag_totals.empty() ? subsequences_total(v, m[i], r.n_terms[i], threads) : lag_totals[i]; };
         long double var = 0.0L;
         if (stat == Statistic::htotdev && m[i] == 1) {  // Stable32: the overlapping HDEV at m = 1
           const std::size_t one[] = {1};
@@ -406,9 +411,9 @@ DeviationResult total_deviation(Statistic stat, const CentredPhase& phase, std::
           continue;
         }
         if (stat == Statistic::htotdev)
-          var = subsequences_total(rate, m[i], r.n_terms[i], threads) / (36.0L * mm * mm * mm * count);
+          var = sum() / (36.0L * mm * mm * mm * count);
         else  // (m·z)² summed: /(m²·6m) per subsequence, /(2m²·M) over them (x = τ0·S, τ = m·τ0)
-          var = subsequences_total(s, m[i], r.n_terms[i], threads) / (12.0L * mm * mm * mm * mm * mm * count);
+          var = sum() / (12.0L * mm * mm * mm * mm * mm * count);
         double sigma = static_cast<double>(std::sqrt(std::max(var, 0.0L)));
         if (stat == Statistic::ttotdev) sigma *= static_cast<double>(m[i]) * phase.tau0_s / std::sqrt(3.0);
         r.deviation[i] = sigma;

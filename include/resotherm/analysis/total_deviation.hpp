@@ -23,7 +23,10 @@
 // reflected anew (the subsequence's trend changes every reflected point, so
 // no term carries over from one n to the next). The terms are taken for 256
 // subsequences at a time, position by position (vectorised along n), over
-// the threads. See docs/benchmarks.md for what that costs.
+// the threads. A grid whose direct sums would cost more (--taus all: O(N³)
+// in all) takes mtotdev's, ttotdev's and htotdev's from lag products
+// instead, O(N²) for the whole grid (they agree to ~1e-15). See
+// docs/benchmarks.md for what that costs.
 //
 // These are the raw estimators. Stable32 divides TOTDEV by
 // totdev_bias_factor(α, m, N) for flicker and random-walk FM, and HTOTDEV at
