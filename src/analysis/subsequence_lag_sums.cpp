@@ -132,24 +132,22 @@ Dd c_of(std::size_t m) {
   return ((m2 * m2 * Dd{11.0, 0.0} - Dd{1.0, 0.0}) * Dd{md, 0.0}) * reciprocal(5.0);
 }
 
-struct Acc {
+struct Acc {  // per factor, ascending
   std::vector<Dd> a, b, s;
 };
 
-// What the lags lag0..lag0 + 3 of the tables add to each factor f[i], i in
-// order[from, size) (the factors ascending, 3m ≥ lag0): factor by factor,
-// so the points read move little from one to the next.
+
+// What the lags lag0..lag0 + 3 of the tables add to the factors f[o],
+// o ∈ [from, to) (ascending, 3m ≥ lag0): factor by factor, so the points
+// read move little from one to the next.
 RESOTHERM_FMA_CLONES
-void add_group(const LagTables& t, std::size_t lag0, const std::vector<Factor>& f,
-               const std::vector<std::size_t>& order, std::size_t from, Acc& acc) {
-  for (std::size_t o = from; o < order.size(); ++o) {
-    const std::size_t i = order[o];
-    const Factor& fi = f[i];
-    for (std::size_t k = 0; k < 4 && lag0 + k <= fi.L; ++k) {
-      if (lag0 + k < fi.L) acc.a[i] = acc.a[i] + a_terms(t, k, lag0 + k, fi);
-      b_terms(t, k, lag0 + k, fi, acc.b[i], acc.s[i]);
+void add_group(const LagTables& t, std::size_t lag0, const std::vector<Factor>& f, std::size_t from, std::size_t to,
+               Acc& acc) {
+  for (std::size_t o = from; o < to; ++o)
+    for (std::size_t k = 0; k < 4 && lag0 + k <= f[o].L; ++k) {
+      if (lag0 + k < f[o].L) acc.a[o] = acc.a[o] + a_terms(t, k, lag0 + k, f[o]);
+      b_terms(t, k, lag0 + k, f[o], acc.b[o], acc.s[o]);
     }
-  }
 }
 
 }  // namespace
@@ -196,12 +194,12 @@ std::vector<long double> subsequence_lag_totals(std::span<const double> v_in, st
   vh[n] = run.hi;
   vl[n] = run.lo;
 
-  std::vector<Factor> f;
-  for (std::size_t k : m) f.push_back({k, 3 * k, n + 1 - 3 * k, 3 * k / 2, (3 * k + 1) / 2});
   std::vector<std::size_t> order(m.size());  // the factors ascending
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return m[a] < m[b]; });
-  const std::size_t lag_max = f[order.back()].L;
+  std::vector<Factor> f;
+  for (std::size_t i : order) f.push_back({m[i], 3 * m[i], n + 1 - 3 * m[i], 3 * m[i] / 2, (3 * m[i] + 1) / 2});
+  const std::size_t lag_max = f.back().L;
   const std::size_t groups = (lag_max + 4) / 4;
   const unsigned threads = std::max(1u, std::min<unsigned>(threads_for_terms(threads_in, n * lag_max),
                                                            static_cast<unsigned>(groups)));
@@ -211,22 +209,21 @@ std::vector<long double> subsequence_lag_totals(std::span<const double> v_in, st
     for (std::size_t grp = th; grp < groups; grp += threads) {
       const std::size_t lag0 = 4 * grp;
       build_tables(v.data(), vh.data(), vl.data(), n, lag0, t);
-      const auto from = std::lower_bound(order.begin(), order.end(), lag0,
-                                         [&](std::size_t i, std::size_t l) { return f[i].L < l; });
-      add_group(t, lag0, f, order, static_cast<std::size_t>(from - order.begin()), acc[th]);
+      const auto from = std::lower_bound(f.begin(), f.end(), lag0, [](const Factor& x, std::size_t l) { return x.L < l; });
+      add_group(t, lag0, f, static_cast<std::size_t>(from - f.begin()), f.size(), acc[th]);
     }
   });
   std::vector<long double> totals(m.size());
-  for (std::size_t i = 0; i < m.size(); ++i) {
+  for (std::size_t o = 0; o < f.size(); ++o) {
     Dd a, b, s;
     for (const Acc& p : acc) {
-      a = a + p.a[i];
-      b = b + p.b[i];
-      s = s + p.s[i];
+      a = a + p.a[o];
+      b = b + p.b[o];
+      s = s + p.s[o];
     }
-    const Dd inv = reciprocal(static_cast<double>(f[i].h1 * f[i].h2));
-    const Dd total = a - twice(twice(b * inv)) + twice(c_of(m[i]) * (s * inv * inv));
-    totals[i] = to_long_double(total);
+    const Dd inv = reciprocal(static_cast<double>(f[o].h1 * f[o].h2));
+    const Dd total = a - twice(twice(b * inv)) + twice(c_of(f[o].m) * (s * inv * inv));
+    totals[order[o]] = to_long_double(total);
   }
   return totals;
 }
