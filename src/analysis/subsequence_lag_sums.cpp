@@ -136,14 +136,12 @@ struct Acc {  // per factor, ascending
   std::vector<Dd> a, b, s;
 };
 
-
 // What the lags lag0..lag0 + 3 of the tables add to the factors f[o],
-// o ∈ [from, to) (ascending, 3m ≥ lag0): factor by factor, so the points
-// read move little from one to the next.
+// o ≥ from (ascending, 3m ≥ lag0): factor by factor, so the points read
+// move little from one to the next.
 RESOTHERM_FMA_CLONES
-void add_group(const LagTables& t, std::size_t lag0, const std::vector<Factor>& f, std::size_t from, std::size_t to,
-               Acc& acc) {
-  for (std::size_t o = from; o < to; ++o)
+void add_group(const LagTables& t, std::size_t lag0, const std::vector<Factor>& f, std::size_t from, Acc& acc) {
+  for (std::size_t o = from; o < f.size(); ++o)
     for (std::size_t k = 0; k < 4 && lag0 + k <= f[o].L; ++k) {
       if (lag0 + k < f[o].L) acc.a[o] = acc.a[o] + a_terms(t, k, lag0 + k, f[o]);
       b_terms(t, k, lag0 + k, f[o], acc.b[o], acc.s[o]);
@@ -210,7 +208,7 @@ std::vector<long double> subsequence_lag_totals(std::span<const double> v_in, st
       const std::size_t lag0 = 4 * grp;
       build_tables(v.data(), vh.data(), vl.data(), n, lag0, t);
       const auto from = std::lower_bound(f.begin(), f.end(), lag0, [](const Factor& x, std::size_t l) { return x.L < l; });
-      add_group(t, lag0, f, static_cast<std::size_t>(from - f.begin()), f.size(), acc[th]);
+      add_group(t, lag0, f, static_cast<std::size_t>(from - f.begin()), acc[th]);
     }
   });
   std::vector<long double> totals(m.size());
