@@ -24,6 +24,12 @@ inline Dd operator+(Dd x, Dd y) {
   s.lo += x.lo + y.lo;
   return s;
 }
+// hi + lo += x + x_lo, in place (a running Dot2 sum kept in two registers).
+inline void add_to(double& hi, double& lo, double x, double x_lo) {
+  const double s = hi + x, bb = s - hi;
+  lo += ((hi - (s - bb)) + (x - bb)) + x_lo;
+  hi = s;
+}
 inline Dd operator-(Dd x, Dd y) { return x + Dd{-y.hi, -y.lo}; }
 inline Dd operator*(Dd x, Dd w) {  // the his' product exact (TwoProduct by fma), the rest in double
   const double p = x.hi * w.hi;

@@ -3,6 +3,8 @@
 // deviations' inner loops share.
 #include <cstddef>
 
+#include "target_clones.hpp"
+
 namespace resotherm::analysis::detail {
 
 // Sum of squares of n terms term(0..n-1) in sixteen double lanes (short
@@ -28,30 +30,6 @@ template <class Term>
   for (double v : lane) total += v;
   return total;
 }
-
-// Where a loop over lane_sum is built three times (AVX-512F: the sixteen lanes
-// in two registers; AVX2: four; baseline: eight), chosen at run time: the same
-// operations in the same order, no FMA (neither target implies it), so the
-// same bits. Not under ThreadSanitizer (GCC 12's ifunc resolver crashes there
-// before main).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
-#define RESOTHERM_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-// For the double-double sums (double_double.hpp): levels that have FMA, so
-// TwoProduct is one instruction, not a call to libm's fma (exact either way,
-// and -ffp-contract=off keeps the other operations as written: the same bits).
-#define RESOTHERM_FMA_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#define RESOTHERM_AVX512 __attribute__((target("avx512f")))
-#define RESOTHERM_AVX512_KERNELS 1
-inline bool has_avx512() {
-  static const bool yes = __builtin_cpu_supports("avx512f");
-  return yes;
-}
-#else
-#define RESOTHERM_SIMD_CLONES
-#define RESOTHERM_FMA_CLONES
-#define RESOTHERM_AVX512
-inline bool has_avx512() { return false; }
-#endif
 
 #ifdef RESOTHERM_AVX512_KERNELS  // (only where they can run: GCC on x86-64)
 // lane_sum for G sums at once, over the same n positions: chain.start(i)

@@ -52,6 +52,12 @@ std::vector<long double> sums_over_ranges(const std::vector<std::size_t>& count,
   return total;
 }
 
+// The lag-product sums (theo1_lag_sums.hpp, subsequence_lag_sums.hpp) deal
+// their groups of lags to this many fixed stripes (group g to stripe
+// g mod lag_stripes), each with its own partial sums, added in stripe order:
+// the same bits for any thread count, and up to 8 threads kept busy.
+inline constexpr std::size_t lag_stripes = 8;
+
 // Threads for one pass over n samples: a single one below 2^18 samples
 // (starting a thread costs ~50 µs, as much as such a pass), else one per
 // hardware thread, each given at least 2^17 samples.

@@ -10,16 +10,18 @@
 // even extension of x* with period 6m, and its 6m windows are one period.
 // So (Parseval in the time domain) with h = (1^m, −2^m, 1^m), the kernel of
 // m·z_i, and ρ its circular autocorrelation (period 6m),
-//   Σ_{i<6m} (m·z_i)² = 2 Σ_{j,k<L} x*_j x*_k [ρ(j−k) + ρ(j+k+1)].
+//   Σ_{i<6m} (m·z_i)² = 2 Σ_{j,k<L} x*_j x*_k K(j,k),  K(j,k) = ρ(j−k) + ρ(j+k+1).
 // Over n, with P_E(u) = Σ_{w<u} v_w v_{w+E}, V the prefix sums of v and
 // W(a,k) = Σ_{n<M} V_{n+a} V_{n+k} (M subsequences), this is
 //   A − 4·B/(h1·h2) + 2·C·S/(h1·h2)²,
 //   A = 2 Σ_{E<L} (2 − [E=0]) Σ_{t<L−E} [ρ(E) + ρ(E+1+2t)] (P_E(t+M) − P_E(t)),
 //   B = Σ_a ε_a Σ_{k≤L} λ_k W(a,k),   S = Σ_{a,b} ε_a ε_b W(a,b)  (= h1²h2² Σ_n s_n²),
 // a ∈ {L, h2, h1, 0} with ε = (+1, −1, −1, +1) (h1 = ⌊L/2⌋, h2 = ⌈L/2⌉: the
-// half sums), λ_k the weights of Σ_j κ_j v_{n+j} (κ = the kernel applied to
-// the ramp j) on V, and C = Σ_{j,k} K(j,k)·j·k. In closed form (checked
-// exactly against the definition for m ≤ 8):
+// half sums; s_n = Σ_a ε_a V_{n+a}/(h1·h2)), κ_j = Σ_k K(j,k)·k (the slope's
+// cross term is −2 s_n Σ_j κ_j v_{n+j}), λ_k = κ_{k−1} − κ_k (κ_{−1} = κ_L =
+// 0: the same sum on V), and C = Σ_{j,k} K(j,k)·j·k. In closed form (checked
+// exactly against the definition for m ≤ 8, and the whole of this against
+// the direct sums for every m with 3m ≤ n ≤ 25, in rational arithmetic):
 //   ρ(c) = r(c) + r(6m − c) for 0 ≤ c ≤ 6m, r the linear autocorrelation:
 //   r(d) = 6m − 10|d| (|d| ≤ m), 5|d| − 9m (≤ 2m), 3m − |d| (≤ 3m), 0 beyond;
 //   λ_0 = λ_L = 2m³ − m, λ_k = 11k² − 12mk (k ≤ m), −10k² + 30mk − 21m²
@@ -28,9 +30,13 @@
 // P_E, at the points where the second difference of its weight (piecewise
 // linear in t) is not zero: the ends and the kinks of ρ at multiples of m.
 // So one pass over v and V per lag ≤ 3·(largest m), then a few terms per
-// (lag, m) pair: O(N·L + Σ L). The terms cancel (by up to the square of the
-// subsequences' trend over their residual), so every sum and product is
-// carried in two doubles (double_double.hpp).
+// (lag, m) pair: O(N·L + Σ L), and 128·(N + 3) bytes of tables per thread.
+// The terms cancel (by up to the square of the subsequences' trend over
+// their residual), so every sum and product is carried in two doubles
+// (double_double.hpp), the record less a line included: rounding that to
+// one double was what the result's last digits saw (3e-14 at m = 1 on a
+// drift); now it agrees with eq. (27) in binary128 to the last bit on the
+// bench records.
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -38,13 +44,13 @@
 namespace resotherm::analysis::detail {
 
 // Σ_n Σ_{i<6m} (m·z_i)² over the v.size() − 3m + 1 subsequences, for each
-// m[k] (1 ≤ 3·m[k] ≤ v.size()): what the direct sums of total_deviation.cpp
-// give, to ~1e-15.
+// m[k] (m non-empty, 1 ≤ m[k] ≤ v.size()/3, m[k] < 2^20): what the direct
+// sums of total_deviation.cpp give, rounded less.
 std::vector<long double> subsequence_lag_totals(std::span<const double> v, std::span<const std::size_t> m,
                                                 unsigned threads);
 
 // Whether the lag sums cost less than the direct ones for these factors
-// over n points (a grid's choice, not a τ's).
+// over n points (a grid's choice, not a τ's); false beyond their range.
 bool subsequence_lag_sums_pay(std::size_t n, std::span<const std::size_t> m);
 
 }  // namespace resotherm::analysis::detail

@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "double_double.hpp"
-#include "lane_sum.hpp"
 #include "parallel_for.hpp"
+#include "target_clones.hpp"
 
 namespace resotherm::analysis::detail {
 namespace {
@@ -29,10 +29,8 @@ void prefix_products(const double* s, std::size_t n_phase, std::size_t lag0, std
   for (std::size_t v = 0; v < n; ++v) {
     const double a = s[v];
     for (std::size_t k = 0; k < 4; ++k) {
-      const double b = s[v + lag0 + k], q = a * b, qe = std::fma(a, b, -q);
-      const double t = hi[k] + q, bb = t - hi[k];
-      lo[k] += ((hi[k] - (t - bb)) + (q - bb)) + qe;
-      hi[k] = t;
+      const double b = s[v + lag0 + k], q = a * b;
+      add_to(hi[k], lo[k], q, std::fma(a, b, -q));
     }
     for (std::size_t k = 0; k < g; ++k) {
       p[k].hi[v + 1] = hi[k];
@@ -93,16 +91,13 @@ std::vector<long double> theo1_lag_totals(std::span<const double> s_in, std::spa
   Prefix squares{std::vector<double>(n_phase + 1), std::vector<double>(n_phase + 1)};  // P_0
   prefix_products(s.data(), n_phase, 0, 1, &squares);
 
-  // Jobs: groups of four lags, taken by each thread in turn (a fixed share
-  // per thread, added in thread order at the end).
+  // Jobs: groups of four lags, in fixed stripes (parallel_for.hpp).
   const std::size_t groups = (m_max + 3) / 4;
-  const unsigned threads = std::max(1u, std::min<unsigned>(threads_for_terms(threads_in, n_phase * m_max),
-                                                           static_cast<unsigned>(groups)));
-  std::vector<std::vector<Dd>> acc(threads, std::vector<Dd>(f.size()));
-  parallel_for(threads, threads, [&](std::size_t t) {
+  std::vector<std::vector<Dd>> acc(lag_stripes, std::vector<Dd>(f.size()));
+  parallel_for(lag_stripes, threads_for_terms(threads_in, n_phase * m_max), [&](std::size_t t) {
     Prefix p[4];
     for (Prefix& q : p) q = {std::vector<double>(n_phase + 1), std::vector<double>(n_phase + 1)};
-    for (std::size_t grp = t; grp < groups; grp += threads) {
+    for (std::size_t grp = t; grp < groups; grp += lag_stripes) {
       const std::size_t lag0 = 1 + 4 * grp, g = std::min<std::size_t>(4, m_max + 1 - lag0);
       prefix_products(s.data(), n_phase, lag0, g, p);
       for (std::size_t k = 0; k < g; ++k) {

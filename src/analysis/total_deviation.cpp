@@ -399,7 +399,7 @@ DeviationResult total_deviation(Statistic stat, const CentredPhase& phase, std::
       }
       const std::vector<double>& v = stat == Statistic::htotdev ? rate : s;
       std::vector<long double> lag_totals;  // a grid such as --taus all: from lag products
-      if (detail::subsequence_lag_sums_pay(v.size(), m)) lag_totals = detail::subsequence_lag_totals(v, m, threads);
+      if (detail::subsequence_lag_sums_pay(v.size(), m)) lag_totals = detail::subsequence_lag_totals(v, m, threads_in);
       for (std::size_t i = 0; i < m.size(); ++i) {
         const long double mm = static_cast<long double>(m[i]);
         const long double count = static_cast<long double>(r.n_terms[i]);

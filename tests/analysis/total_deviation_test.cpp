@@ -18,6 +18,7 @@
 #include "resotherm/analysis/theo1.hpp"
 #include "resotherm/analysis/total_deviation.hpp"
 #include "resotherm/analysis/total_edf.hpp"
+#include "../../src/analysis/subsequence_lag_sums.hpp"  // which path a grid takes
 
 namespace resotherm::analysis {
 namespace {
@@ -543,12 +544,9 @@ TEST(TotalFamilyDirect, Theo1OfManyFactorsFromLagProductsEqualsTheDirectSums) {
       }
     }
     EXPECT_LT(worst, 1e-13);
-    // Each thread's share of the lags is summed on its own: the thread
-    // count moves the sums at the 1e-30 level, the deviations at most by a
-    // rounding.
-    const auto one_thread = deviation(Statistic::theo1, phase, m, {.threads = 1, .reach = Reach::extended});
-    for (std::size_t i = 0; i < m.size(); ++i)
-      EXPECT_LE(std::abs(one_thread.deviation[i] / grid.deviation[i] - 1), 2.3e-16) << m[i];
+    // The lags' partial sums are kept per fixed stripe, not per thread.
+    EXPECT_EQ(deviation(Statistic::theo1, phase, m, {.threads = 1, .reach = Reach::extended}).deviation,
+              deviation(Statistic::theo1, phase, m, {.threads = 3, .reach = Reach::extended}).deviation);
   }  // Factors in any order, repeated, up to m = N (one value of i).
   const auto y = white_plus_random_walk(2000, 9);
   const auto phase = centred_phase(y, 1.0);
@@ -566,42 +564,41 @@ TEST(TotalFamilyDirect, Theo1OfManyFactorsFromLagProductsEqualsTheDirectSums) {
 }
 
 TEST(TotalFamilyDirect, MtotdevAndHtotdevOfManyFactorsFromLagProductsEqualTheDirectSums) {
-  // A grid such as --taus all takes mtotdev's and htotdev's sums from lag
-  // products (subsequence_lag_sums.hpp), whose terms cancel by up to the
-  // square of a subsequence's trend over its residual (large on random-walk
-  // FM, and on a drift): against the direct sums of one factor at a time
-  // (odd and even 3m, one subsequence at the last m), and against eq. (27)
-  // itself.
+  // A grid such as --taus all takes mtotdev's, ttotdev's and htotdev's sums
+  // from lag products (subsequence_lag_sums.hpp), whose terms cancel by up
+  // to the square of a subsequence's trend over its residual (large on
+  // random-walk FM, and on a drift): against the direct sums of one factor
+  // at a time (odd and even 3m; one subsequence at the last m: mtotdev on
+  // 2 000 samples, htotdev on 2 001), and against eq. (27) itself.
   std::mt19937_64 gen(23);
   std::normal_distribution<double> g;
   std::vector<double> walk(2001);
   double w = 0;
   for (std::size_t i = 0; i < walk.size(); ++i) walk[i] = 100.0 + 1e-3 * i + (w += g(gen));  // RWFM, offset, drift
-  for (const auto& y : {white_plus_random_walk(2001, 4), walk}) {
+  for (const auto& y : {white_plus_random_walk(2000, 4), walk}) {
     const auto phase = centred_phase(y, 1.0);
-    for (Statistic s : {Statistic::mtotdev, Statistic::htotdev}) {
-      SCOPED_TRACE(s == Statistic::mtotdev ? "mtotdev" : "htotdev");
+    for (Statistic s : {Statistic::mtotdev, Statistic::ttotdev, Statistic::htotdev}) {
+      SCOPED_TRACE(std::string(name(s)) + ", N = " + std::to_string(y.size()));
       std::vector<std::size_t> m;
       for (std::size_t k = 1; k <= max_averaging_factor(s, y.size()); ++k) m.push_back(k);
+      ASSERT_TRUE(detail::subsequence_lag_sums_pay(s == Statistic::htotdev ? y.size() : y.size() + 1, m));
       const auto grid = deviation(s, phase, m);
       double worst = 0;
       for (std::size_t i = 0; i < m.size(); ++i) {
         const std::size_t one[] = {m[i]};
         worst = std::max(worst, std::abs(grid.deviation[i] / deviation(s, phase, one).deviation[0] - 1));
       }
-      // The direct sums' own rounding: 1.7e-13 at m = 1 on the drift, where
-      // the lag sums are 2e-15 from eq. (27) in long double.
+      // The direct sums' own rounding: 1.7e-13 at m = 1 on the drift.
       EXPECT_LT(worst, 1e-12);
-      for (std::size_t k : {1, 2, 7, 33, 666}) {
-        if (s == Statistic::htotdev && k == 1) continue;  // the overlapping HDEV there
+      for (std::size_t k : {1, 2, 7, 33, 666, 667}) {
+        if ((s == Statistic::htotdev && k == 1) || k > m.size()) continue;  // htotdev: the overlapping HDEV at m = 1
         SCOPED_TRACE("m = " + std::to_string(k));
-        const ld direct = s == Statistic::mtotdev ? direct_mtotdev(y, k) : direct_htotdev(y, k);
+        ld direct = s == Statistic::htotdev ? direct_htotdev(y, k) : direct_mtotdev(y, k);
+        if (s == Statistic::ttotdev) direct *= static_cast<ld>(k) / std::sqrt(3.0L);
         EXPECT_LT(std::abs(grid.deviation[k - 1] / static_cast<double>(direct) - 1), 1e-13);
       }
-      // Each thread's share of the lags is summed on its own: at most a rounding.
-      const auto one_thread = deviation(s, phase, m, {.threads = 1});
-      for (std::size_t i = 0; i < m.size(); ++i)
-        EXPECT_LE(std::abs(one_thread.deviation[i] / grid.deviation[i] - 1), 2.3e-16) << m[i];
+      // The lags' partial sums are kept per fixed stripe, not per thread.
+      EXPECT_EQ(deviation(s, phase, m, {.threads = 1}).deviation, deviation(s, phase, m, {.threads = 3}).deviation);
     }
   }
 }
