@@ -33,10 +33,10 @@
 // (lag, m) pair: O(N·L + Σ L), and 128·(N + 3) bytes of tables per thread.
 // The terms cancel (by up to the square of the subsequences' trend over
 // their residual), so every sum and product is carried in two doubles
-// (double_double.hpp), the record less a line included: rounding that to
-// one double was what the result's last digits saw (3e-14 at m = 1 on a
-// drift); now it agrees with eq. (27) in binary128 to the last bit on the
-// bench records.
+// (double_double.hpp), the record less a line included (rounded to one
+// double, it cost 3e-14 at m = 1 on a drift). Against eq. (27) in binary128:
+// ≤ 9e-16 up to 3·10⁴ samples; at 10⁵ 0 from m = 1 000, 2.5e-14 at m = 1,
+// where the terms reach ~N⁴ times the result (docs/benchmarks.md).
 #include <cstddef>
 #include <span>
 #include <vector>
