@@ -66,16 +66,9 @@ void add_report_command(CLI::App& app, Runner& run) {
                   "quantity at the top of the report (exit status stays 0); with --db the fleet's limits (see db stats). "
                   "Quantities:" + quantities);
   on_run(sub, run, [sub, req, fleet] {
-    if (!fleet->db_url.empty()) {
-      fleet->limits_path = req->limits_path;
-      const auto summary = workflow::write_fleet_report(*fleet);
-      fmt::print("report: {} (fleet, {} figures)\n", summary.index.string(), summary.figures);
-      return exit_ok;
-    }
     req->commands = {typed_command(*sub)};
     req->progress = progress_reporter();
-    const auto summary = workflow::write_report(*req, fleet->out_dir);
-    fmt::print("{}", workflow::report_summary_text(summary));
+    fmt::print("{}", workflow::write_unit_or_fleet_report(*req, *fleet));
     return exit_ok;
   });
 }

@@ -3,6 +3,8 @@
 #include <fmt/core.h>
 
 #include <filesystem>
+#include <string>
+#include <utility>
 
 #include "resotherm/db/calibration_store.hpp"
 #include "resotherm/io/model_json.hpp"
@@ -60,6 +62,13 @@ report::FleetReportSummary write_fleet_report(FleetReportArgs args) {
   req.commands = args.commands;
   req.generator = std::string("resotherm ") + resotherm::version;
   return report::write_fleet_report(req, out);
+}
+
+std::string write_unit_or_fleet_report(const ReportRequest& unit, FleetReportArgs fleet) {
+  if (fleet.db_url.empty()) return report_summary_text(write_report(unit, fleet.out_dir));
+  fleet.limits_path = unit.limits_path;
+  const report::FleetReportSummary summary = write_fleet_report(std::move(fleet));
+  return fmt::format("report: {} (fleet, {} figures)\n", summary.index.string(), summary.figures);
 }
 
 }  // namespace resotherm::workflow

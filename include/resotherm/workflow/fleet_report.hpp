@@ -24,4 +24,11 @@ struct FleetReportArgs {
 // Reads the database (and the limits file), writes out_dir/index.html.
 report::FleetReportSummary write_fleet_report(FleetReportArgs args);
 
+struct ReportRequest;  // report.hpp
+
+// `resotherm report`: the fleet report when fleet.db_url is set (with the
+// unit request's limits file), else write_report(unit, fleet.out_dir). Returns
+// the lines to print.
+std::string write_unit_or_fleet_report(const ReportRequest& unit, FleetReportArgs fleet);
+
 }  // namespace resotherm::workflow
