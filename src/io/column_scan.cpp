@@ -240,7 +240,7 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   }
   const std::size_t data_begin = next;
 
-  // The data in chunks of whole lines (1 MiB by default), taken in file
+  // The data in chunks of whole lines (64 KiB by default), taken in file
   // order from a shared counter by the threads. A chunk is parsed into a batch of values
   // per column, and finished batches are appended to the final columns in
   // file order by whichever thread completes the next one, then their

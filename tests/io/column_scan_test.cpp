@@ -15,7 +15,7 @@
 namespace resotherm::io {
 namespace {
 
-// Large enough (> 1 MiB) for the two-thread path.
+// Large enough (> 1 MiB: many chunks) for the two-thread path.
 std::string big_csv(std::size_t rows, std::size_t bad_row = 0) {
   std::string t = "# comment\r\na,b,c\r\n";
   for (std::size_t i = 0; i < rows; ++i) {
