@@ -35,10 +35,12 @@ find_package(fmt REQUIRED)
 # Boost.Math (header-only): χ² quantiles for the confidence intervals (analysis).
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
-# OpenSSL's libcrypto (libssl-dev): the SHA-256 of a calibration's input log.
-find_package(OpenSSL REQUIRED COMPONENTS Crypto)
-# FFTW (libfftw3-dev): FFT lag products for `adev --taus all`.
 find_package(PkgConfig REQUIRED)
+# GNU Nettle (nettle-dev): the SHA-256 of a calibration's input log. Not
+# OpenSSL's libcrypto: its 21 000 relocations cost every command ~4 ms at
+# start-up, Nettle's 700 a fraction of that.
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET GLOBAL nettle)
+# FFTW (libfftw3-dev): FFT lag products for `adev --taus all`.
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET GLOBAL fftw3)
 
 set(RESOTHERM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -79,7 +81,7 @@ resotherm_module(core)
 # The calibrated model as plain values (header-only; MODEL.json is its serialisation).
 resotherm_module(model)
 resotherm_module(io DEPS resotherm::core resotherm::model nlohmann_json::nlohmann_json Threads::Threads
-  OpenSSL::Crypto)
+  PkgConfig::NETTLE)
 resotherm_module(fit DEPS resotherm::core Eigen3::Eigen)
 resotherm_module(calib DEPS resotherm::fit resotherm::core)
 resotherm_module(analysis DEPS Eigen3::Eigen Boost::headers PkgConfig::FFTW3 Threads::Threads)

@@ -8,7 +8,7 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
 # Debian 12 packages the library, the command and its report need (make demo).
 DEB_PACKAGES = g++ cmake make libeigen3-dev libcli11-dev nlohmann-json3-dev \
-  libfmt-dev gnuplot-nox libfftw3-dev pkg-config libboost-dev libssl-dev \
+  libfmt-dev gnuplot-nox libfftw3-dev pkg-config libboost-dev nettle-dev \
   libsoci-dev libsqlite3-dev
 # ... and what only the tests and benchmarks need (make test).
 # The database tests start their own PostgreSQL server (postgresql: initdb,
@@ -114,13 +114,13 @@ FUZZ_LINK = $(FUZZ_OBJ_CXX) -fsanitize=fuzzer
 fuzz-build: $(addprefix $(FUZZ_BIN)/,$(FUZZ_TARGETS))
 
 $(FUZZ_BIN)/csv_reader_fuzz: fuzz/csv_reader_fuzz.cpp $(FUZZ_IO_OBJ)
-	$(FUZZ_LINK) $^ -lcrypto -lpthread -o $@
+	$(FUZZ_LINK) $^ -lnettle -lpthread -o $@
 
 $(FUZZ_BIN)/model_reader_fuzz: fuzz/model_reader_fuzz.cpp $(FUZZ_IO_OBJ)
-	$(FUZZ_LINK) $^ -lcrypto -lpthread -o $@
+	$(FUZZ_LINK) $^ -lnettle -lpthread -o $@
 
 $(FUZZ_BIN)/analysis_fuzz: fuzz/analysis_fuzz.cpp $(FUZZ_ANALYSIS_OBJ)
-	$(FUZZ_LINK) $^ -lfftw3 -lfmt -lcrypto -lpthread -o $@
+	$(FUZZ_LINK) $^ -lfftw3 -lfmt -lnettle -lpthread -o $@
 
 $(FUZZ_BIN)/include/resotherm/version.hpp: cmake/version.hpp.in CMakeLists.txt
 	mkdir -p $(@D)
@@ -136,7 +136,7 @@ $(FUZZ_BIN)/obj/src/db/soci_store.o: FUZZ_OBJ_EXTRA = -fno-sanitize=vptr
 -include $(FUZZ_APP_OBJ:.o=.d)
 
 $(FUZZ_BIN)/cli_options_fuzz: fuzz/cli_options_fuzz.cpp $(FUZZ_APP_OBJ)
-	$(FUZZ_LINK) $^ -lsoci_sqlite3 -lsoci_core -lfftw3 -lfmt -lcrypto -lpthread -o $@
+	$(FUZZ_LINK) $^ -lsoci_sqlite3 -lsoci_core -lfftw3 -lfmt -lnettle -lpthread -o $@
 
 fuzz: deps-fuzz
 	$(MAKE) -j $(JOBS) fuzz-build

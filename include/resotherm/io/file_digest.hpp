@@ -1,5 +1,5 @@
 #pragma once
-// The SHA-256 of a file (FIPS 180-4, by OpenSSL's libcrypto), as 64 lower-case
+// The SHA-256 of a file (FIPS 180-4, by GNU Nettle), as 64 lower-case
 // hex digits: what a model's provenance records of the log it came from.
 #include <string>
 
