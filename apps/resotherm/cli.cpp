@@ -2,7 +2,10 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <exception>
+#include <iterator>
+#include <string_view>
 
 #include "resotherm/io/output_file.hpp"
 #include "resotherm/version.hpp"
@@ -10,7 +13,7 @@
 
 namespace resotherm::app {
 
-void add_all_commands(CLI::App& app, Runner& run) {
+void add_all_commands(CLI::App& app, Runner& run, std::string_view only) {
   app.description(
       "resotherm: temperature compensation of vibratory gyroscopes without a temperature\n"
       "sensor; the resonance frequency is the thermometer (Zheng et al. 2017).\n\n"
@@ -27,24 +30,24 @@ void add_all_commands(CLI::App& app, Runner& run) {
     return "resotherm: " + std::string(e.what()) + " (see --help)\n";
   });
   app.require_subcommand(1);
-  add_simulate_command(app, run);
-  add_calibrate_command(app, run);
-  add_compensate_command(app, run);
-  add_stability_command(app, run);
-  add_adev_command(app, run);
-  add_fit_command(app, run);
-  add_demo_command(app, run);
-  add_report_command(app, run);
-  add_export_command(app, run);
-  add_batch_command(app, run);
-  add_db_command(app, run);
-  add_hat_command(app, run);
+  struct Command {
+    std::string_view name;
+    void (*add)(CLI::App&, Runner&);
+  };
+  static constexpr Command commands[] = {
+      {"simulate", add_simulate_command}, {"calibrate", add_calibrate_command}, {"compensate", add_compensate_command},
+      {"stability", add_stability_command}, {"adev", add_adev_command}, {"fit", add_fit_command},
+      {"demo", add_demo_command}, {"report", add_report_command}, {"export", add_export_command},
+      {"batch", add_batch_command}, {"db", add_db_command}, {"hat", add_hat_command}};
+  const bool known = std::any_of(std::begin(commands), std::end(commands), [&](const Command& c) { return c.name == only; });
+  for (const Command& c : commands)
+    if (!known || c.name == only) c.add(app, run);
 }
 
 int run_cli(int argc, const char* const* argv) {
   CLI::App app{"", "resotherm"};
   Runner run;
-  add_all_commands(app, run);
+  add_all_commands(app, run, argc > 1 ? argv[1] : "");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
