@@ -11,7 +11,9 @@
 // sums are up to ~(N/m)³ times Σ t² on random-walk FM), so every product
 // and sum is an error-free transform carried in two doubles (Ogita, Rump
 // and Oishi, "Accurate sum and dot product", SIAM J. Sci. Comput. 26, 2005:
-// Dot2, twice the working precision).
+// Dot2, twice the working precision). Against SP 1065 eq. (30) in binary128
+// (bench/make_adev_csv.py records, white + random-walk FM): ≤ 1.7e-16
+// relative at 10⁴ samples, ≤ 7e-16 at 10⁵, m from 10 to N − 10.
 #include <cstddef>
 #include <span>
 #include <vector>
