@@ -265,7 +265,7 @@ Figure bias_figure(const BiasFigureInput& in, const FigureLayout& layout) {
   const std::string log_file = q(data_file_name(fig.name, "log"));
   const std::string plateau_file = q(data_file_name(fig.name, "plateaus"));
   std::string s = preamble(layout);
-  s += "# q(T̂) in " + unit + ", ascending plain powers of T̂ (°C)\n" + polynomial_function(in.coefficients);
+  s += "# q(T̂) in " + gnuplot_line(unit) + ", ascending plain powers of T̂ (°C)\n" + polynomial_function(in.coefficients);
   s += "set xrange " + x.gnuplot() + "\nset samples 400\n";
   if (have_range)
     s += "set object 1 rectangle from " + num(in.range_min_c) + ", graph 0 to " + num(in.range_max_c) +

@@ -21,9 +21,17 @@ std::string data_file_name(const std::string& figure, const std::string& set) {
   return figure + "_" + set + ".dat";
 }
 
+std::string gnuplot_line(const std::string& text) {
+  std::string out = text;
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  if (!out.empty() && out.back() == '\\') out += ' ';
+  return out;
+}
+
 std::string gnuplot_quote(const std::string& text) {
   std::string out = "'";
-  for (char c : text) {
+  for (char c : gnuplot_line(text)) {
     out += c;
     if (c == '\'') out += '\'';
   }
@@ -32,7 +40,7 @@ std::string gnuplot_quote(const std::string& text) {
 
 std::string gnuplot_script(const Figure& figure, const RenderOptions& options) {
   std::string s;
-  s += "# " + figure.caption + "\n";
+  s += "# " + gnuplot_line(figure.caption) + "\n";
   s += "# Redraw: gnuplot " + figure.name + ".gp";
   if (!figure.data.empty()) {
     s += "  (data: ";

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <regex>
 
 #include "support/cli.hpp"
@@ -79,6 +80,20 @@ TEST(BiasFigure, ShowsTheFitTheResidualsAndTheCalibratedRange) {
   EXPECT_TRUE(has(svg, "(°C)"));
   EXPECT_TRUE(keyed(svg, "calibrated range"));
   EXPECT_TRUE(keyed(svg, "fit q(T̂)"));
+}
+
+TEST(BiasFigure, ARateUnitWithLineBreaksRunsNoCommandInGnuplot) {
+  BiasFigureInput in;
+  in.coefficients = {1.0, 0.5};
+  in.range_min_c = -10;
+  in.range_max_c = 50;
+  in.plateau_temp_c = {-10, 20, 50};
+  in.plateau_bias = {-4, 11, 26};
+  const auto marker = scratch_dir() / "ran";
+  in.rate_unit = "x\nsystem \"touch " + marker.string() + "\"\n# \\";
+  const std::string svg = render_one(bias_figure(in));
+  EXPECT_FALSE(std::filesystem::exists(marker));
+  EXPECT_TRUE(has(svg, "Bias (x system"));
 }
 
 TEST(TimeSeriesFigure, PutsTimeInHoursForALongRunAndKeysEveryCurve) {

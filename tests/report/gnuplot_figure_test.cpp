@@ -86,3 +86,10 @@ TEST(GnuplotQuote, DoublesSingleQuotes) {
   EXPECT_EQ(gnuplot_quote("it's"), "'it''s'");
   EXPECT_EQ(gnuplot_quote("°/h"), "'°/h'");
 }
+
+TEST(GnuplotLine, KeepsAModelsTextOnOneLineOfTheScript) {
+  // A newline would end the string or comment and start a command.
+  EXPECT_EQ(gnuplot_quote("x\nsystem 'touch y'\n#"), "'x system ''touch y'' #'");
+  EXPECT_EQ(gnuplot_line("a\r\tb\x7f"), "a  b ");
+  EXPECT_EQ(gnuplot_line("ends in \\"), "ends in \\ ");  // not a continuation
+}

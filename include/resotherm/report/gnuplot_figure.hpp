@@ -55,7 +55,14 @@ std::string gnuplot_script(const Figure& figure, const RenderOptions& options = 
 std::vector<RenderedFigure> render_figures(const std::vector<Figure>& figures, const std::filesystem::path& dir,
                                            const RenderOptions& options = {});
 
-// Quotes text for a gnuplot single-quoted string ('' doubles a quote).
+// Text made safe for one line of a gnuplot script: control characters
+// become spaces (a newline from a model's rate unit would end the comment
+// or string and start a command gnuplot runs, `system` included), and a
+// final backslash, which would continue the line, is followed by a space.
+std::string gnuplot_line(const std::string& text);
+
+// Quotes text for a gnuplot single-quoted string ('' doubles a quote; no
+// substitution inside), on one line as gnuplot_line makes it.
 std::string gnuplot_quote(const std::string& text);
 
 }  // namespace resotherm::report
