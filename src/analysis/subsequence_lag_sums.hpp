@@ -36,7 +36,12 @@
 // (double_double.hpp), the record less a line included (rounded to one
 // double, it cost 3e-14 at m = 1 on a drift). Against eq. (27) in binary128:
 // ≤ 9e-16 up to 3·10⁴ samples; at 10⁵ 0 from m = 1 000, 2.5e-14 at m = 1,
-// where the terms reach ~N⁴ times the result (docs/benchmarks.md).
+// where the terms reach ~N⁴ times the result (docs/benchmarks.md). On a
+// stronger random walk (y = white + 0.05·walk, 10⁵ samples) 4.4e-11 at
+// m = 1, 1.1e-12 at 4, 5.8e-14 at 16, 4e-16 at 50 (the direct sums there:
+// 5.5e-14, 3e-15, 1.1e-14, 2e-16). The direct sums are not always the
+// better: on a strong drift (3 000 samples, y = 0.5·i + white) they are
+// 9.6e-12 off at m = 1, where the lag sums' terms put their rounding ~4e-14.
 #include <cstddef>
 #include <span>
 #include <vector>
