@@ -368,10 +368,26 @@ std::string redact_url(const std::string& url) {
   return url.substr(0, colon + 1) + "***" + url.substr(at);
 }
 
+namespace {
+
+std::string sqlite_path(const std::string& url) {  // "" if not an sqlite: URL
+  if (url.rfind("sqlite:", 0) != 0) return "";
+  std::string path = url.substr(7);
+  if (path.rfind("//", 0) == 0) path = path.substr(2);  // sqlite://PATH as well
+  return path;
+}
+
+}  // namespace
+
+std::vector<std::string> database_files(const std::string& url) {
+  const std::string path = sqlite_path(url);
+  if (path.empty()) return {};
+  return {path, path + "-wal", path + "-shm"};
+}
+
 std::unique_ptr<CalibrationStore> open_store(const std::string& url) {
   if (url.rfind("sqlite:", 0) == 0) {
-    std::string path = url.substr(7);
-    if (path.rfind("//", 0) == 0) path = path.substr(2);  // sqlite://PATH as well
+    const std::string path = sqlite_path(url);
     if (path.empty()) throw StoreError("sqlite: URL without a file path (sqlite:PATH)");
     // SOCI's sqlite3 backend splits "key=value" pairs at spaces: a path
     // without '=' goes as it is (spaces and all), one with '=' quoted.

@@ -238,7 +238,7 @@ void write_text_file(const std::string& path, std::string_view text) {
   out.commit();
 }
 
-void check_output_not_input(const std::string& output, std::initializer_list<std::string> inputs) {
+void check_output_not_input(const std::string& output, const std::vector<std::string>& inputs) {
   if (output.empty() || output == "-") return;
   struct stat out {};
   if (::stat(output.c_str(), &out) != 0) return;

@@ -42,7 +42,8 @@ db::CalibrationRecord stored_model(db::CalibrationStore& store, const std::strin
   return *r;
 }
 
-std::size_t export_models(db::CalibrationStore& store, const std::string& out_dir, bool all_versions) {
+std::size_t export_models(db::CalibrationStore& store, const std::string& url, const std::string& out_dir,
+                          bool all_versions) {
   std::filesystem::create_directories(out_dir);
   std::size_t n = 0;
   for (const auto& latest : store.latest()) {
@@ -52,7 +53,9 @@ std::size_t export_models(db::CalibrationStore& store, const std::string& out_di
       const std::string name = all_versions ? fmt::format("{}-v{}.json", r.unit_id, r.version) : r.unit_id + ".json";
       if (name.find('/') != std::string::npos || name[0] == '.')
         throw io::DataError(fmt::format("unit id '{}' is not a file name", r.unit_id));
-      io::write_text_file((std::filesystem::path(out_dir) / name).string(), r.model_json);
+      const std::string path = (std::filesystem::path(out_dir) / name).string();
+      io::check_output_not_input(path, db::database_files(url));
+      io::write_text_file(path, r.model_json);
       ++n;
     }
   }

@@ -40,6 +40,7 @@ std::string db_stats(const DbRequest& r) {
 }
 
 std::string db_model(const DbRequest& r) {
+  io::check_output_not_input(r.out, db::database_files(r.url));
   const auto record = stored_model(*db::open_store(r.url), r.url, r.unit, r.version);
   io::write_text_file(r.out, record.model_json);  // the document as stored, byte for byte
   return r.out == "-" ? std::string() : fmt::format("unit {} version {} -> {}\n", r.unit, record.version, r.out);
@@ -53,7 +54,7 @@ void db_import(const DbRequest& r, const std::function<void(const std::string&)>
 }
 
 std::string db_export(const DbRequest& r) {
-  return fmt::format("{} models -> {}\n", export_models(*db::open_store(r.url), r.out, r.all_versions), r.out);
+  return fmt::format("{} models -> {}\n", export_models(*db::open_store(r.url), r.url, r.out, r.all_versions), r.out);
 }
 
 }  // namespace resotherm::workflow

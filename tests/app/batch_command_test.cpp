@@ -116,6 +116,15 @@ TEST_F(LotBatch, ThePlantedUnitIsFlaggedWithAtMostOneFalseAlarm) {
     EXPECT_NE(text.out.find(q), std::string::npos) << q << "\n" << text.out;
 }
 
+TEST_F(LotBatch, AModelIsNotWrittenOverTheDatabase) {
+  const std::string before = read_file(dir_ / "line.db");
+  const auto r = run_resotherm("db --db " + db() + " model --unit U005 --out '" + (dir_ / "line.db").string() + "'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("line.db: is the input"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(dir_ / "line.db"), before);
+  EXPECT_EQ(run_resotherm("db --db " + db() + " units").status, 0);
+}
+
 TEST_F(LotBatch, AModelFromTheDatabaseCompensatesAsTheFileModelDid) {
   const auto d = dir_ / "compare";
   std::filesystem::create_directories(d);

@@ -55,4 +55,8 @@ std::unique_ptr<CalibrationStore> open_store(const std::string& url);
 // The URL with any password replaced by "***" (for messages).
 std::string redact_url(const std::string& url);
 
+// The files of an sqlite: database (the file, its -wal and -shm), none for
+// another URL: what an output must not overwrite.
+std::vector<std::string> database_files(const std::string& url);
+
 }  // namespace resotherm::db

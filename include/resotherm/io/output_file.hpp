@@ -9,7 +9,7 @@
 // any existing file that is not a regular file (FIFO, character device such
 // as /dev/null or /dev/full) are written directly, in place. Every write,
 // and the final flush, is checked: a full disk is a DataError.
-#include <initializer_list>
+#include <vector>
 #include <string>
 #include <string_view>
 
@@ -51,7 +51,7 @@ void write_text_file(const std::string& path, std::string_view text);
 // inputs: writing it would destroy the input ("--input X --out X"; an input
 // "-" is whatever stdin is: "--input - --out X < X"). An output that does
 // not exist yet, "" and "-" never match.
-void check_output_not_input(const std::string& output, std::initializer_list<std::string> inputs);
+void check_output_not_input(const std::string& output, const std::vector<std::string>& inputs);
 
 // Flushes and checks stdout (a full disk, a closed pipe): a DataError if any
 // of what was printed is lost. Called by the app before it exits 0.

@@ -23,7 +23,9 @@ db::CalibrationRecord stored_model(db::CalibrationStore& store, const std::strin
 
 // Each unit's latest model (or every successful version, as
 // <unit>-v<N>.json) written as out_dir/<unit>.json, the document as stored;
-// returns how many. io::DataError for a unit id that is not a file name.
-std::size_t export_models(db::CalibrationStore& store, const std::string& out_dir, bool all_versions);
+// returns how many. io::DataError for a unit id that is not a file name or
+// a file that is the database at `url` (its files are not overwritten).
+std::size_t export_models(db::CalibrationStore& store, const std::string& url, const std::string& out_dir,
+                          bool all_versions);
 
 }  // namespace resotherm::workflow
