@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "resotherm/io/data_error.hpp"
+#include "resotherm/io/output_file.hpp"
 
 namespace resotherm::io {
 
@@ -31,11 +32,12 @@ StagingDirectory::~StagingDirectory() {
   if (!committed_ && created_out_) fs::remove(out_dir_, ec);  // only if still empty
 }
 
-void StagingDirectory::commit() {
+void StagingDirectory::commit(const std::vector<std::string>& inputs) {
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(dir_))
     if (entry.path().filename() != last_file_) files.push_back(entry.path().filename());
   if (fs::exists(dir_ / last_file_)) files.push_back(last_file_);  // last: the set appears whole or not at all
+  for (const auto& f : files) check_output_not_input((out_dir_ / f).string(), inputs);
   for (const auto& f : files) fs::rename(dir_ / f, out_dir_ / f);
   committed_ = true;
 }

@@ -61,7 +61,15 @@ report::FleetReportSummary write_fleet_report(FleetReportArgs args) {
   req.tables.push_back(dist);
   req.commands = args.commands;
   req.generator = std::string("resotherm ") + resotherm::version;
-  return report::write_fleet_report(req, out);
+  // Staged, as the unit report: the set appears whole, and not over the
+  // database or the limits file.
+  io::StagingDirectory staging(out, "index.html");
+  report::FleetReportSummary summary = report::write_fleet_report(req, staging.dir());
+  std::vector<std::string> inputs = db::database_files(args.db_url);
+  inputs.push_back(args.limits_path);
+  staging.commit(inputs);
+  summary.index = out / "index.html";
+  return summary;
 }
 
 std::string write_unit_or_fleet_report(const ReportRequest& unit, FleetReportArgs fleet) {

@@ -999,7 +999,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
   io::StagingDirectory staging(out_dir, "index.html");
   report::render_figures(figures, staging.dir());
   report::write_html_report(html, staging.dir());
-  staging.commit();
+  staging.commit({req.model_path, req.chamber_path, req.run_path, req.limits_path});
   summary.index = out_dir / "index.html";
   summary.rate_unit = unit;
   summary.figures = figures.size() / 2;  // each drawn wide and narrow

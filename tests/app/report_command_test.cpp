@@ -187,6 +187,21 @@ TEST(ReportCommand, AFileGivenAsTheFolderFailsFirstAndStaysAsItWas) {
   EXPECT_FALSE(fs::exists(dir / "m.json"));
 }
 
+TEST(ReportCommand, AnInputInTheFolderUnderTheNameOfAnOutputIsRefusedAndKept) {
+  const auto dir = scratch_dir();
+  auto f = write_fixture(dir, 100);
+  const auto out = dir / "rep";
+  fs::create_directories(out);
+  f.run = out / "run_raw.dat";  // a name the report writes
+  fs::copy_file(dir / "run.csv", f.run);
+  const std::string before = read_file(f.run);
+  const auto r = run_resotherm(report_args(f, out));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("run_raw.dat: is the input"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(f.run), before);
+  EXPECT_FALSE(fs::exists(out / "index.html"));
+}
+
 TEST(ReportCommand, UsageErrorsExitWithTwo) {
   const auto dir = scratch_dir();
   const auto f = write_fixture(dir, 100);

@@ -6,6 +6,7 @@
 // staging folder (and the target folder if it created it and it is empty).
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace resotherm::io {
 
@@ -22,7 +23,10 @@ class StagingDirectory {
 
   // Where to write the files.
   const std::filesystem::path& dir() const noexcept { return dir_; }
-  void commit();
+  // Moves the files in, unless one would replace one of `inputs` (a run
+  // log named run_raw.dat in the report's folder): then a DataError and
+  // nothing moved (check_output_not_input).
+  void commit(const std::vector<std::string>& inputs = {});
 
  private:
   std::filesystem::path out_dir_;
