@@ -128,13 +128,15 @@ void require_varying(const RateRecord& r) {
                                     shown(r.path), r.column, *first));
 }
 
-RateRecord read_rate_record(const std::string& path, const std::string& column,
-                            const std::optional<std::string>& time_col, const std::optional<double>& rate_hz,
-                            char delimiter, bool skip_missing) {
-  RateRecord r;
-  r.path = path;
-  r.column = column;
-  r.unit = unit_of(column);
+std::vector<RateRecord> read_rate_records(const std::string& path, const std::vector<std::string>& columns,
+                                          const std::optional<std::string>& time_col,
+                                          const std::optional<double>& rate_hz, char delimiter, bool skip_missing) {
+  std::vector<RateRecord> out(columns.size());
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    out[k].path = path;
+    out[k].column = columns[k];
+    out[k].unit = unit_of(columns[k]);
+  }
   if (time_col && rate_hz) throw RequestError("give either a time column or a sample rate, not both");
   if (rate_hz && !(*rate_hz > 0 && std::isfinite(*rate_hz))) throw RequestError("the sample rate must be > 0 Hz");
   std::optional<std::string> tcol = time_col;
@@ -146,45 +148,68 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
       throw UnknownSampleInterval(shown(path) + " has no column 'time_s': the sample interval is unknown");
     tcol = "time_s";
   }
+  for (std::size_t k = 0; k < columns.size(); ++k)
+    if ((tcol && columns[k] == *tcol) || std::count(columns.begin(), columns.end(), columns[k]) > 1)
+      throw RequestError("column '" + columns[k] + "' is asked for twice" + (tcol && columns[k] == *tcol ? " (it is the time column)" : ""));
+  io::ColumnScanOptions options;
+  options.delimiter = delimiter;
+  if (skip_missing) options.missing = columns;
   if (rate_hz) {
-    io::ColumnScanOptions options;
-    options.delimiter = delimiter;
-    if (skip_missing) options.missing = {column};
-    auto cols = io::scan_columns(path, {column}, options);
-    r.y = std::move(cols.values[0]);
-    check_magnitudes(r.y, cols.line_numbers, path, column);
-    if (skip_missing) record_missing(r, {}, cols.line_numbers);
-    r.tau0_s = 1.0 / *rate_hz;
-    r.tau0_source = fmt::format("--rate-hz {}", *rate_hz);
-  } else {
-    // A file that can be read twice has its time column first only
-    // summarised (the steps' range, not the values): when every step is
-    // within 0.9 % of every other, each is within 1 % of the median and the
-    // row-by-row check would pass, without storing 10^7 times. Otherwise
-    // the column is read again and checked row by row.
-    const bool twice = std::filesystem::is_regular_file(path);
-    io::ColumnScanOptions options;
-    options.delimiter = delimiter;
-    const io::ColumnScanOptions plain = options;  // without the summary
-    if (twice) options.summarise = {*tcol};
-    if (skip_missing) options.missing = {column};
-    auto cols = io::scan_columns(path, {*tcol, column}, options);
-    r.y = std::move(cols.values[1]);
-    check_magnitudes(r.y, cols.line_numbers, path, column);
-    io::StepSummary steps = cols.steps[0];
-    for (double t : cols.values[0]) steps.add(t);  // when not summarised
-    if (steps.count < 2)
-      throw io::DataError(shown(path) + ": one row: a time column needs at least 2 to give the sample interval");
-    std::vector<TimeGap> gaps;
-    if (!(steps.min_step > 0 && steps.max_step <= 1.009 * steps.min_step))
-      gaps = check_regular_steps(twice ? io::scan_columns(path, {*tcol}, plain).values[0] : cols.values[0],
-                                 cols.line_numbers, path, *tcol, skip_missing);
+    auto cols = io::scan_columns(path, columns, options);
+    for (std::size_t k = 0; k < columns.size(); ++k) {
+      RateRecord& r = out[k];
+      r.y = std::move(cols.values[k]);
+      check_magnitudes(r.y, cols.line_numbers, path, r.column);
+      if (skip_missing) record_missing(r, {}, cols.line_numbers);
+      r.tau0_s = 1.0 / *rate_hz;
+      r.tau0_source = fmt::format("--rate-hz {}", *rate_hz);
+    }
+    return out;
+  }
+  // A file that can be read twice has its time column first only
+  // summarised (the steps' range, not the values): when every step is
+  // within 0.9 % of every other, each is within 1 % of the median and the
+  // row-by-row check would pass, without storing 10^7 times. Otherwise
+  // the column is read again and checked row by row.
+  const bool twice = std::filesystem::is_regular_file(path);
+  io::ColumnScanOptions plain = options;  // without the summary
+  plain.missing = {};
+  if (twice) options.summarise = {*tcol};
+  std::vector<std::string> names = {*tcol};
+  names.insert(names.end(), columns.begin(), columns.end());
+  auto cols = io::scan_columns(path, names, options);
+  io::StepSummary steps = cols.steps[0];
+  for (double t : cols.values[0]) steps.add(t);  // when not summarised
+  if (steps.count < 2)
+    throw io::DataError(shown(path) + ": one row: a time column needs at least 2 to give the sample interval");
+  for (std::size_t k = 0; k < columns.size(); ++k) check_magnitudes(cols.values[k + 1], cols.line_numbers, path, columns[k]);
+  std::vector<TimeGap> gaps;
+  if (!(steps.min_step > 0 && steps.max_step <= 1.009 * steps.min_step))
+    gaps = check_regular_steps(twice ? io::scan_columns(path, {*tcol}, plain).values[0] : cols.values[0],
+                               cols.line_numbers, path, *tcol, skip_missing);
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    RateRecord& r = out[k];
+    r.y = std::move(cols.values[k + 1]);
     if (skip_missing) record_missing(r, gaps, cols.line_numbers);
     // The mean step over the whole record (gaps filled): more digits than the median.
     r.tau0_s = (steps.last - steps.first) / static_cast<double>(steps.count + r.filled_samples - 1);
     r.tau0_source = fmt::format("time column '{}'", *tcol);
   }
-  return r;
+  return out;
+}
+
+RateRecord read_rate_record(const std::string& path, const std::string& column,
+                            const std::optional<std::string>& time_col, const std::optional<double>& rate_hz,
+                            char delimiter, bool skip_missing) {
+  return std::move(read_rate_records(path, {column}, time_col, rate_hz, delimiter, skip_missing)[0]);
+}
+
+std::vector<RateRecord> read_rate_records(const RateSource& source, const std::vector<std::string>& columns) {
+  auto records = read_rate_records(source.input, columns, source.time_col, source.rate_hz,
+                                   io::delimiter_option(source.delimiter), source.skip_missing);
+  if (source.unit)
+    for (RateRecord& r : records) r.unit = *source.unit;
+  return records;
 }
 
 RateRecord read_rate_record(const RateSource& source) {

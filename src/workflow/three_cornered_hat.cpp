@@ -37,17 +37,9 @@ HatAnalysis analyse_hat(const HatRequest& request) {
   }
   if (analysis::is_time_interval_error(request.stat))
     throw RequestError(std::string(analysis::name(request.stat)) + " is not a variance: the hat needs one");
-  std::array<RateRecord, 3> rec;
-  for (int k = 0; k < 3; ++k) {
-    RateSource s = request.source;
-    s.column = request.columns[k];
-    rec[k] = read_rate_record(s);
-    require_varying(rec[k]);
-    if (rec[k].y.size() != rec[0].y.size() || rec[k].tau0_s != rec[0].tau0_s)
-      throw io::DataError(request.source.input + ": column '" + request.columns[k] + "' has " +
-                          std::to_string(rec[k].y.size()) + " samples, '" + request.columns[0] + "' " +
-                          std::to_string(rec[0].y.size()));
-  }
+  std::vector<RateRecord> rec =
+      read_rate_records(request.source, {request.columns.begin(), request.columns.end()});
+  for (const RateRecord& r : rec) require_varying(r);
   h.n_samples = rec[0].y.size();
   try {
     h.hat = analysis::three_cornered_hat(rec[0].y, rec[1].y, rec[2].y, rec[0].tau0_s, spec, request.stat);

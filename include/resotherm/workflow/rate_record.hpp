@@ -49,6 +49,14 @@ RateRecord read_rate_record(const std::string& path, const std::string& column,
                             char delimiter = 0, bool skip_missing = false);
 // The same, with the source's unit applied.
 RateRecord read_rate_record(const RateSource& source);
+// Several columns of one file in one reading (hat's three: a pipe is read
+// once), sharing the time column; RequestError if a column is named twice
+// or is the time column.
+std::vector<RateRecord> read_rate_records(const std::string& path, const std::vector<std::string>& columns,
+                                          const std::optional<std::string>& time_col,
+                                          const std::optional<double>& rate_hz, char delimiter = 0,
+                                          bool skip_missing = false);
+std::vector<RateRecord> read_rate_records(const RateSource& source, const std::vector<std::string>& columns);
 
 // A DataError if every sample is the same (adev: nothing to identify, no
 // interval; refused before the work rather than failing after it). Missing
