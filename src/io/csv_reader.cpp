@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <unordered_set>
 
 #include "resotherm/io/column_list.hpp"
 #include "resotherm/io/csv_fields.hpp"
@@ -122,10 +123,12 @@ CsvReader::CsvReader(const std::string& path, const CsvOptions& options)
     if (name.empty()) fail(i, "header has an empty column name");
     header_.emplace_back(name);
   }
-  // Once the header is in place, fail() names columns; check duplicates.
+  // Once the header is in place, fail() names columns; check duplicates
+  // (by hash: pairwise, 160 000 columns took 15 s).
+  std::unordered_set<std::string_view> seen;
+  seen.reserve(header_.size());
   for (std::size_t i = 0; i < header_.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (header_[i] == header_[j]) fail(i, "duplicate column name");
+    if (!seen.insert(header_[i]).second) fail(i, "duplicate column name");
 }
 
 // The most frequent of ',', ';' and tab outside quotes in the header line

@@ -75,6 +75,11 @@ TEST(CsvReader, EveryBadCellNamesLineAndColumn) {
   EXPECT_EQ(error_of("# only comments\n"), ": empty file: no header row");
   EXPECT_EQ(error_of(std::string("a,b\n1,\0\x01\x02", 9)), ":2: binary data (NUL byte): not a CSV text file");
   EXPECT_EQ(error_of("a,a\n"), ":1:3: column 'a': duplicate column name");
+  // Wide headers are checked by hash (pairwise, 160 000 columns took 15 s).
+  std::string wide = "a";
+  for (int i = 0; i < 200000; ++i) wide += ",c" + std::to_string(i);
+  const std::size_t col = wide.size() + 2;
+  EXPECT_EQ(error_of(wide + ",c7\n"), ":1:" + std::to_string(col) + ": column 'c7': duplicate column name");
 }
 
 TEST(CsvReader, MissingFileIsAnError) {
