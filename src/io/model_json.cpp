@@ -254,6 +254,7 @@ ThermometerModel read_thermometer(const Reader& r, const json& t, const std::str
 BiasModel read_bias(const Reader& r, const json& b, const std::string& where) {
   BiasModel m;
   m.coefficients = r.numbers(b, "coefficients", where, true);
+  if (m.coefficients.empty()) r.fail(where + "coefficients is empty (the polynomial needs c0 at least)");
   m.std_errors = r.numbers(b, "std_errors", where, false);
   if (b.contains("covariance") && b["covariance"].is_array())
     for (const auto& row : b["covariance"]) {
@@ -267,6 +268,9 @@ BiasModel read_bias(const Reader& r, const json& b, const std::string& where) {
     }
   if (b.contains("order") && b["order"].is_number_integer()) {
     m.order = b["order"].get<int>();
+    if (m.order < 0 || static_cast<std::size_t>(m.order) + 1 != m.coefficients.size())
+      r.fail(where + "order " + std::to_string(m.order) + " does not match its " +
+             std::to_string(m.coefficients.size()) + " coefficients");
     m.order_forced = r.flag(b, "order_forced");
     m.order_criterion = r.text(b, "order_criterion");
     if (b.contains("order_scores") && b["order_scores"].is_array())
@@ -297,6 +301,8 @@ ModelRange read_range(const Reader& r, const json& parent, const std::string& wh
   }
   m.temp_hat_min_c = r.optional(g, "temp_hat_min_c", where + "range.");
   m.temp_hat_max_c = r.optional(g, "temp_hat_max_c", where + "range.");
+  if (m.freq_min_hz > m.freq_max_hz) r.fail(where + "range.freq_min_hz is above range.freq_max_hz");
+  if (m.temp_hat_min_c > m.temp_hat_max_c) r.fail(where + "range.temp_hat_min_c is above range.temp_hat_max_c");
   m.widening = r.text(g, "widening");
   return m;
 }
@@ -474,6 +480,10 @@ GyroModel model_from_json(std::string_view text, const std::string& source) {
     for (std::size_t i = 0; i < doc["axes"].size(); ++i) {
       if (!doc["axes"][i].is_object()) r.fail("axes holds a value that is not an object");
       m.axes.push_back(read_axis(r, doc["axes"][i], ""));
+      for (std::size_t j = 0; j < i; ++j)
+        if (!m.axes[i].rate_col.empty() && m.axes[j].rate_col == m.axes[i].rate_col)
+          r.fail("axes " + std::to_string(j) + " and " + std::to_string(i) + " both compensate column '" +
+                 m.axes[i].rate_col + "'");
     }
   } else {
     // Version 1: one axis at top level, the frequency as thermometer.

@@ -224,6 +224,23 @@ INSTANTIATE_TEST_SUITE_P(
         ModelCase{"zero_k", R"({"format": "resotherm-model", "version": 1, "thermometer": {"k_hz_per_c": 0, "f0_hz": 1},
                                "bias": {"coefficients": [1]}})",
                   "k_hz_per_c is zero"},
+        // Found by a hostile-input review: each was taken and compensated wrongly, exit 0.
+        ModelCase{"no_coefficients", R"({"format": "resotherm-model", "version": 1,
+                   "thermometer": {"k_hz_per_c": 0.05, "f0_hz": 1}, "bias": {"coefficients": []}})",
+                  "bias.coefficients is empty"},
+        ModelCase{"order_mismatch", R"({"format": "resotherm-model", "version": 1,
+                   "thermometer": {"k_hz_per_c": 0.05, "f0_hz": 1}, "bias": {"coefficients": [1, 2], "order": 5}})",
+                  "bias.order 5 does not match its 2 coefficients"},
+        ModelCase{"inverted_range", R"({"format": "resotherm-model", "version": 1,
+                   "thermometer": {"k_hz_per_c": 0.05, "f0_hz": 1}, "bias": {"coefficients": [1]},
+                   "range": {"freq_min_hz": 3840.2, "freq_max_hz": 3836.9}})",
+                  "range.freq_min_hz is above range.freq_max_hz"},
+        ModelCase{"same_axis_twice", R"({"format": "resotherm-model", "version": 2, "axes": [
+                   {"rate_col": "rate_dph", "thermometer": {"kind": "frequency", "k_hz_per_c": 0.05, "f0_hz": 1},
+                    "bias": {"coefficients": [1]}},
+                   {"rate_col": "rate_dph", "thermometer": {"kind": "frequency", "k_hz_per_c": 0.05, "f0_hz": 1},
+                    "bias": {"coefficients": [1]}}]})",
+                  "axes 0 and 1 both compensate column 'rate_dph'"},
         ModelCase{"missing", "", "cannot open"}),
     [](const ::testing::TestParamInfo<ModelCase>& info) { return info.param.name; });
 
