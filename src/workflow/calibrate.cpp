@@ -307,6 +307,9 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   if (args.method != "auto" && args.method != "plateaus" && args.method != "ramp")
     throw RequestError("--method: expected auto, plateaus or ramp, got '" + args.method + "'");
   const std::vector<std::string> rate_cols = split_list(args.rate_col), freq_cols = split_list(args.freq_col);
+  for (std::size_t i = 0; i < rate_cols.size(); ++i)
+    if (std::count(rate_cols.begin(), rate_cols.begin() + static_cast<std::ptrdiff_t>(i), rate_cols[i]))
+      throw RequestError("--rate-col: column '" + rate_cols[i] + "' named twice (each axis is one column)");
   if (freq_cols.size() != 1 && freq_cols.size() != rate_cols.size())
     throw RequestError("--freq-col: give one frequency column for all axes or one per --rate-col (" +
                         std::to_string(rate_cols.size()) + ")");

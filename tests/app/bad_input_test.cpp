@@ -188,6 +188,18 @@ TEST(CalibrateBadInput, BiasOrderNotANumber) {
   expect_clean_failure(r, "--bias-order", dir / "model.json");
 }
 
+TEST(CalibrateBadInput, ARateColumnNamedTwice) {
+  // Two axes on one column made a model whose compensated output had the
+  // same column twice, which resotherm then refused to read.
+  const auto dir = scratch_dir();
+  write_file(dir / "in.csv", valid_log());
+  write_file(dir / "model.json", previous_out);
+  const RunResult r = run_resotherm("calibrate --input '" + (dir / "in.csv").string() + "' --out '" +
+                                    (dir / "model.json").string() + "' --rate-col rate_dph,rate_dph");
+  EXPECT_EQ(r.status, 2);
+  expect_clean_failure(r, "--rate-col: column 'rate_dph' named twice", dir / "model.json");
+}
+
 TEST(CalibrateBadInput, BiasOrderTooHighForThePoints) {
   const auto dir = scratch_dir();
   write_file(dir / "in.csv", valid_log());  // 3 plateaus: order 3 needs 4
