@@ -139,6 +139,14 @@ FitReport fit_columns(const FitRequest& request) {
   std::vector<std::string> names = a.x;
   names.push_back(a.y);
   const io::ColumnTable table = io::read_columns(a.input, names, {.delimiter = io::delimiter_option(a.delimiter)});
+  // Squares of values beyond 1e150 overflow: the fit would print NaN.
+  for (std::size_t c = 0; c < names.size(); ++c)
+    for (std::size_t i = 0; i < table.values[c].size(); ++i)
+      if (std::abs(table.values[c][i]) > 1e150)
+        throw io::DataError(fmt::format("{}:{}: column '{}': {} is too large for a least-squares fit (|value| > "
+                                        "1e150: its squares overflow)",
+                                        a.input == "-" ? "<stdin>" : a.input, table.line_numbers[i], names[c],
+                                        table.values[c][i]));
   const std::span<const double> y = table.values.back();
   fit::FitOptions options;
   options.intercept = !a.no_intercept;

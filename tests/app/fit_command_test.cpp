@@ -81,6 +81,15 @@ TEST(FitCommand, BadCellNamesFileLineAndColumn) {
   EXPECT_NE(missing.err.find("'t'"), std::string::npos) << missing.err;
 }
 
+TEST(FitCommand, ValuesWhoseSquaresOverflowAreRefusedNotFittedToNaN) {
+  const auto p = scratch_dir() / "big.csv";
+  write_file(p, "x,y\n1,1\n2,-1e300\n3,1.5e308\n");
+  const auto r = run_resotherm("fit --input '" + p.string() + "' --x x --y y");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(p.string() + ":3: column 'y': -1e+300 is too large"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
 TEST(FitCommand, BadUsageIsExitTwo) {
   const auto p = scratch_dir() / "line.csv";
   write_file(p, line_csv);
