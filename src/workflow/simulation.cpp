@@ -82,7 +82,14 @@ sim::Scenario resolve_scenario(const std::string& name, const std::string& profi
   if (!profile_path.empty()) {
     const io::ColumnTable t = io::read_columns(profile_path, {"time_s", "temp_c"}, {.increasing = "time_s", .min_rows = 2, .delimiter = io::delimiter_option(profile_delimiter)});
     std::vector<sim::ProfilePoint> points;
-    for (std::size_t i = 0; i < t.rows(); ++i) points.push_back({t.values[0][i], t.values[1][i]});
+    for (std::size_t i = 0; i < t.rows(); ++i) {
+      // The simulated cells would overflow (1e300 °C wrote -nan and -inf).
+      if (!(t.values[1][i] > -273.15 && t.values[1][i] <= 1000.0))
+        throw io::DataError(fmt::format("{}:{}: column 'temp_c': {} °C is not a chamber temperature (above "
+                                        "-273.15, at most 1000 °C)",
+                                        profile_path, t.line_numbers[i], t.values[1][i]));
+      points.push_back({t.values[0][i], t.values[1][i]});
+    }
     if (points.front().time_s != 0.0)
       throw io::DataError(profile_path + ":" + std::to_string(t.line_numbers.front()) +
                           ": a chamber profile must start at time_s = 0");

@@ -60,6 +60,14 @@ TEST(Simulate, BadProfileNamesFileLineColumnAndLeavesOutUntouched) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("profile.csv:3:4"), std::string::npos) << r.err;
   EXPECT_EQ(read_file(dir / "out.csv"), "precious\n");
+  // A temperature no chamber reaches made the simulated cells -nan and -inf.
+  write_file(dir / "profile.csv", "time_s,temp_c\n0,20\n100,1e300\n");
+  const auto hot = run_resotherm("simulate --scenario paper-static --profile " + (dir / "profile.csv").string() +
+                                 " --out " + (dir / "out.csv").string());
+  EXPECT_EQ(hot.status, 1);
+  EXPECT_NE(hot.err.find("profile.csv:3: column 'temp_c': 1e+300 °C is not a chamber temperature"), std::string::npos)
+      << hot.err;
+  EXPECT_EQ(read_file(dir / "out.csv"), "precious\n");
 }
 
 }  // namespace
