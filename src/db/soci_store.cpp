@@ -159,7 +159,8 @@ class SociStore final : public CalibrationStore {
   // (unit_id, version) taken, ON CONFLICT skips the row, and it runs again
   // with the other's version in sight.
   int add(const CalibrationRecord& r) override {
-    if (r.unit_id.empty()) throw StoreError(redact_url(url_) + ": a calibration needs a unit id");
+    if (const char* why = unit_id_problem(r.unit_id))
+      throw StoreError(redact_url(url_) + ": unit id '" + r.unit_id + "' " + why);
     set_row(r);
     guarded("write", [&] {
       try {
@@ -378,6 +379,17 @@ std::string sqlite_path(const std::string& url) {  // "" if not an sqlite: URL
 }
 
 }  // namespace
+
+const char* unit_id_problem(const std::string& id) {
+  if (id.empty()) return "is empty: a calibration needs a unit id";
+  if (id.size() > 200) return "is longer than 200 bytes";
+  if (id.front() == '.') return "starts with '.' (it names the unit's exported file)";
+  for (const char c : id) {
+    if (c == '/' || c == '\\') return "holds a '/' or '\\' (it names the unit's exported file)";
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return "holds a control character";
+  }
+  return nullptr;
+}
 
 std::vector<std::string> database_files(const std::string& url) {
   const std::string path = sqlite_path(url);

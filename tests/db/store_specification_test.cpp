@@ -104,6 +104,9 @@ TEST_P(StoreSpecification, RecalibratingAddsAVersionAndKeepsTheOld) {
   EXPECT_FALSE(store->find("nobody"));
   EXPECT_TRUE(store->history("nobody").empty());
   EXPECT_THROW(store->add(CalibrationRecord{}), StoreError);  // no unit id
+  // Unit ids name the exported files: none that would leave the folder.
+  for (const char* bad : {"../x", "a/b", ".hidden", "a\\b", "tab\there"})
+    EXPECT_THROW(store->add(test::ok_record(bad, 0.05)), StoreError) << bad;
   EXPECT_EQ(store->add(test::ok_record("U2", 0.0541)), 2);    // the store still writes after a refusal
 
   // Reopened: the same contents, the schema not made again.

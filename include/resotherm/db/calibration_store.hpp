@@ -52,6 +52,11 @@ class CalibrationStore {
 // known engine or a database that cannot be opened.
 std::unique_ptr<CalibrationStore> open_store(const std::string& url);
 
+// Why a unit id cannot be stored (it is a file name when models are
+// exported: no '/', '\\' or control character, not starting with '.', at
+// most 200 bytes), or nullptr.
+const char* unit_id_problem(const std::string& unit_id);
+
 // The URL with any password replaced by "***" (for messages).
 std::string redact_url(const std::string& url);
 
