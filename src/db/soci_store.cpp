@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <ctime>
 #include <nlohmann/json.hpp>
@@ -397,10 +398,12 @@ std::vector<std::string> database_files(const std::string& url) {
   return {path, path + "-wal", path + "-shm"};
 }
 
-std::unique_ptr<CalibrationStore> open_store(const std::string& url) {
+std::unique_ptr<CalibrationStore> open_store(const std::string& url, OpenMode mode) {
   if (url.rfind("sqlite:", 0) == 0) {
     const std::string path = sqlite_path(url);
     if (path.empty()) throw StoreError("sqlite: URL without a file path (sqlite:PATH)");
+    if (mode == OpenMode::existing && !std::filesystem::exists(path))
+      throw StoreError(path + ": no such database (batch and db import make one)");
     // SOCI's sqlite3 backend splits "key=value" pairs at spaces: a path
     // without '=' goes as it is (spaces and all), one with '=' quoted.
     const std::string connect = path.find('=') == std::string::npos ? path : "db=\"" + path + "\"";

@@ -20,7 +20,7 @@ report::FleetReportSummary write_fleet_report(FleetReportArgs args) {
   if (!args.limits_path.empty()) args.statistics.limits = db::read_limits(args.limits_path);
   if (args.commands.empty())
     args.commands = {"resotherm report --db " + shell_word(args.db_url) + " --out " + shell_word(args.out_dir)};
-  auto store = db::open_store(args.db_url);
+  auto store = db::open_store(args.db_url, db::OpenMode::existing);
   const auto latest = store->latest();
   const db::FleetStatistics stats = db::fleet_statistics(latest, args.statistics);
   const fs::path out(args.out_dir);

@@ -235,6 +235,16 @@ TEST(BatchCommand, UnitIdColumnOfASemicolonLog) {
   EXPECT_EQ(units[0]["unit_id"], "SN;0042");
 }
 
+TEST(DbCommand, ReadingADatabaseThatIsNotThereMakesNone) {
+  const auto dir = scratch_dir();
+  for (const char* what : {"units", "stats", "history --unit U1", "model --unit U1 --out m.json"}) {
+    const auto r = run_resotherm("db --db 'sqlite:" + (dir / "none.db").string() + "' " + what);
+    EXPECT_EQ(r.status, 1) << what;
+    EXPECT_NE(r.err.find("none.db: no such database"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "none.db")) << what;
+  }
+}
+
 TEST(BatchCommand, UsageAndBadDatabase) {
   const auto d = scratch_dir();
   EXPECT_EQ(run_resotherm("batch --input-dir '" + d.string() + "/none' --db sqlite:x.db").status, 2);

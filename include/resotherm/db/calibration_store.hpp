@@ -48,9 +48,13 @@ class CalibrationStore {
   virtual std::string engine() const = 0;
 };
 
+// Whether an sqlite: file that is not there is made (batch, db import) or
+// is an error (the commands that only read: no empty database left behind).
+enum class OpenMode { create, existing };
+
 // Opens (creating the file or schema as needed). StoreError for a URL of no
 // known engine or a database that cannot be opened.
-std::unique_ptr<CalibrationStore> open_store(const std::string& url);
+std::unique_ptr<CalibrationStore> open_store(const std::string& url, OpenMode mode = OpenMode::create);
 
 // Why a unit id cannot be stored (it is a file name when models are
 // exported: no '/', '\\' or control character, not starting with '.', at
