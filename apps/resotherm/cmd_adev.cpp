@@ -76,12 +76,13 @@ void add_adev_command(CLI::App& app, Runner& run) {
     const auto& a = *args;
     // hdev meant the overlapping Hadamard deviation before issue 13; it is now
     // Stable32's and allantools' (non-overlapping) one. Said on stderr, so that
-    // a script's output is untouched and its user still learns of it.
+    // a script's output is untouched and its user still learns of it; after
+    // the work, so that an error stays one line.
+    const auto r = workflow::analyse_allan(a.request);
     if (a.request.stat == analysis::Statistic::hdev)
       fmt::print(stderr,
                  "resotherm adev: note: hdev is the non-overlapping Hadamard deviation (as in Stable32 and "
                  "allantools); the overlapping one, which hdev was before, is --stat ohdev\n");
-    const auto r = workflow::analyse_allan(a.request);
     if (a.timings) fmt::print(stderr, "resotherm adev: {}\n", workflow::allan_timings_text(r.timings));
     if (a.json)  // (the text has the notes in it)
       for (const auto& note : workflow::allan_notes(r)) fmt::print(stderr, "resotherm adev: note: {}\n", note);

@@ -129,6 +129,9 @@ TEST(AdevRestCli, UnitsOfAnAngleColumnAndTheHdevNote) {
   EXPECT_NE(h.out.find("Hadamard deviation (non-overlapping) (hdev) of angle column"), std::string::npos) << h.out;
   EXPECT_NE(h.err.find("note: hdev is the non-overlapping Hadamard deviation"), std::string::npos) << h.err;
   EXPECT_NE(h.err.find("--stat ohdev"), std::string::npos);
+  const auto h_bad = run_resotherm("adev --input " + csv + " --col nope --rate-hz 1 --stat hdev");
+  EXPECT_EQ(h_bad.status, 1);
+  EXPECT_EQ(h_bad.err.find("note:"), std::string::npos) << "an error is one line: " << h_bad.err;
 
   const auto bad = run_resotherm("adev --input " + csv + " --col v --rate-hz 1 --kind phase");
   EXPECT_EQ(bad.status, 2);
