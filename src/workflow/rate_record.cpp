@@ -52,6 +52,11 @@ std::vector<TimeGap> check_regular_steps(const std::vector<double>& t, const std
   for (std::size_t i = 0; i + 1 < t.size(); ++i) {
     const double step = t[i + 1] - t[i];
     if (tau0 > 0 && std::abs(step - tau0) <= 0.01 * tau0) continue;
+    if (!(step > 0)) {  // backwards or repeated: no median step to compare with
+      const std::size_t line = lines.empty() ? io::data_row_line(path, i + 1) : lines[i + 1];
+      throw io::DataError(fmt::format("{}:{}: column '{}': time does not increase (step {} s after the previous row)",
+                                      shown(path), line, tcol, step));
+    }
     const double k = tau0 > 0 ? std::round(step / tau0) : 0.0;
     // (More missing than 9 times the samples read: not a record worth filling.)
     if (fill_gaps && k >= 2 && std::abs(step - k * tau0) <= 0.01 * tau0 &&
@@ -138,7 +143,9 @@ std::vector<RateRecord> read_rate_records(const std::string& path, const std::ve
     out[k].unit = unit_of(columns[k]);
   }
   if (time_col && rate_hz) throw RequestError("give either a time column or a sample rate, not both");
-  if (rate_hz && !(*rate_hz > 0 && std::isfinite(*rate_hz))) throw RequestError("the sample rate must be > 0 Hz");
+  // (Beyond this range the τ of the statistics overflow or vanish.)
+  if (rate_hz && !(*rate_hz >= 1e-9 && *rate_hz <= 1e12))
+    throw RequestError("the sample rate must be between 1e-9 and 1e12 Hz");
   std::optional<std::string> tcol = time_col;
   // stdin or a pipe given by path cannot be read twice: assume the default name
   if (!tcol && !rate_hz && (path == "-" || !std::filesystem::is_regular_file(path))) tcol = "time_s";

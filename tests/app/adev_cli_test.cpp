@@ -73,6 +73,17 @@ TEST(AdevCli, RefusesAGappedTimeColumnNamingTheLine) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("gap.csv:5: column 'time_s': time step 2 s"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("irregular or gapped"), std::string::npos) << r.err;
+  // Backwards or repeated times are said to be so (not compared with a
+  // median step of -1 s or 0 s).
+  write_file(dir / "back.csv", "time_s,rate_dph\n3,1\n2,2\n1,3\n0,4\n");
+  const auto back = run_resotherm("adev --input " + (dir / "back.csv").string());
+  EXPECT_EQ(back.status, 1);
+  EXPECT_NE(back.err.find("back.csv:3: column 'time_s': time does not increase (step -1 s"), std::string::npos)
+      << back.err;
+  // A sample rate whose τ would overflow.
+  const auto slow = run_resotherm("adev --input " + (dir / "gap.csv").string() + " --col rate_dph --rate-hz 1e-308");
+  EXPECT_EQ(slow.status, 2);
+  EXPECT_NE(slow.err.find("the sample rate must be between 1e-9 and 1e12 Hz"), std::string::npos) << slow.err;
 }
 
 // Jitter of about ±0.5 % around the median step is accepted (every step
