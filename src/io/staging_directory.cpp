@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <csignal>
 #include <vector>
 
 #include "resotherm/io/data_error.hpp"
@@ -21,6 +23,16 @@ StagingDirectory::StagingDirectory(fs::path out_dir, std::string last_file)
   check_output_folder(out_dir_);
   created_out_ = !fs::exists(out_dir_);
   fs::create_directories(out_dir_);
+  // A run killed before its destructor left its staging folder: removed
+  // once its process is gone.
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(out_dir_, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(".staging-", 0) != 0 || name.size() > 20) continue;
+    const std::string pid = name.substr(9);
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (::kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH) fs::remove_all(entry.path(), ec);
+  }
   dir_ = out_dir_ / (".staging-" + std::to_string(::getpid()));
   fs::remove_all(dir_);
   fs::create_directories(dir_);

@@ -1,10 +1,12 @@
 #include "resotherm/report/gnuplot_figure.hpp"
 
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -105,10 +107,13 @@ Child spawn_gnuplot(const std::string& program, const fs::path& dir, const std::
   child.log = dir / (script + ".log");
   const std::string dir_s = dir.string();
   const std::string log_s = child.log.string();
+  const pid_t parent = ::getpid();
   child.pid = ::fork();
   if (child.pid < 0) throw io::DataError(std::string("cannot start gnuplot: ") + std::strerror(errno));
   if (child.pid == 0) {
-    // Child: only async-signal-safe calls until exec.
+    // Child: only async-signal-safe calls until exec. It dies with resotherm
+    // (killed, it left gnuplots writing into the folder).
+    if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || ::getppid() != parent) ::_exit(126);
     if (::chdir(dir_s.c_str()) != 0) ::_exit(126);
     int log_fd = ::open(log_s.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     int null_fd = ::open("/dev/null", O_RDWR);
