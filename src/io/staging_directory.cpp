@@ -20,9 +20,14 @@ void check_output_folder(const fs::path& out_dir) {
 
 StagingDirectory::StagingDirectory(fs::path out_dir, std::string last_file)
     : out_dir_(std::move(out_dir)), last_file_(std::move(last_file)) {
+  if (out_dir_.empty()) throw DataError("the output folder is an empty name");
   check_output_folder(out_dir_);
   created_out_ = !fs::exists(out_dir_);
-  fs::create_directories(out_dir_);
+  try {
+    fs::create_directories(out_dir_);
+  } catch (const fs::filesystem_error& e) {
+    throw DataError(out_dir_.string() + ": cannot make the folder: " + e.code().message());
+  }
   // A run killed before its destructor left its staging folder: removed
   // once its process is gone.
   std::error_code ec;

@@ -34,8 +34,15 @@ CompensateSummary compensate_file(const CompensateRequest& a) {
   };
   std::vector<Axis> axes;
   const bool several = model.axes.size() > 1;
+  const auto core_of = [&](const model::AxisModel& m) {
+    try {
+      return io::to_core<double>(m);
+    } catch (const io::DataError& e) {
+      throw io::DataError(a.model_path + ": " + e.what());  // "model has 20 bias coefficients; ..."
+    }
+  };
   for (const model::AxisModel& m : model.axes) {
-    Axis ax{core::Compensator<double>(io::to_core<double>(m), policy), 0, 0, 0, true, false, false, {}};
+    Axis ax{core::Compensator<double>(core_of(m), policy), 0, 0, 0, true, false, false, {}};
     const bool sensor = m.thermometer.kind == model::ThermometerKind::sensor;
     ax.uses_freq = !sensor;
     ax.uses_sensor = sensor;

@@ -155,9 +155,11 @@ std::vector<RateRecord> read_rate_records(const std::string& path, const std::ve
       throw UnknownSampleInterval(shown(path) + " has no column 'time_s': the sample interval is unknown");
     tcol = "time_s";
   }
-  for (std::size_t k = 0; k < columns.size(); ++k)
-    if ((tcol && columns[k] == *tcol) || std::count(columns.begin(), columns.end(), columns[k]) > 1)
-      throw RequestError("column '" + columns[k] + "' is asked for twice" + (tcol && columns[k] == *tcol ? " (it is the time column)" : ""));
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    if (tcol && columns[k] == *tcol) throw RequestError("column '" + columns[k] + "' is the time column, not a rate");
+    if (std::count(columns.begin(), columns.end(), columns[k]) > 1)
+      throw RequestError("column '" + columns[k] + "' is asked for twice");
+  }
   io::ColumnScanOptions options;
   options.delimiter = delimiter;
   if (skip_missing) options.missing = columns;

@@ -717,6 +717,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
   if (!req.model && req.chamber_path.empty() && req.run_path.empty())
     throw RequestError("report: give --chamber, --run or both (with --model)");
   if (!(req.tau_s > 0)) throw io::DataError("report: tau must be positive");
+  if (out_dir.empty()) throw RequestError("report: --out is an empty folder name");
   io::check_output_folder(out_dir);  // before the work, not when it is staged
   const model::GyroModel model = req.model ? *req.model : io::read_model(req.model_path);
   const model::AxisModel& axis = model.axis();

@@ -253,6 +253,9 @@ INSTANTIATE_TEST_SUITE_P(
                    {"rate_col": "rate_dph", "thermometer": {"kind": "frequency", "k_hz_per_c": 0.05, "f0_hz": 1},
                     "bias": {"coefficients": [1]}}]})",
                   "axes 0 and 1 both compensate column 'rate_dph'"},
+        ModelCase{"too_many_coefficients", R"({"format": "resotherm-model", "version": 1,
+                   "thermometer": {"k_hz_per_c": 0.05, "f0_hz": 1}, "bias": {"coefficients": [1,2,3,4,5,6,7,8,9]}})",
+                  "model.json: model has 9 bias coefficients; the compensator holds at most 8"},
         ModelCase{"missing", "", "cannot open"}),
     [](const ::testing::TestParamInfo<ModelCase>& info) { return info.param.name; });
 

@@ -51,10 +51,11 @@ TEST(HatCli, RecoversEachUnitsLevelFromThePairwiseColumns) {
   EXPECT_NE(empty.err.find("--cols: an empty column name"), std::string::npos) << empty.err;
   EXPECT_EQ(run_resotherm("hat --input " + (dir / "hat.csv").string() + " --cols g1_g2,g2_g3,nope").status, 1);
   EXPECT_EQ(run_resotherm("hat --input " + (dir / "hat.csv").string() + " --cols g1_g2,g2_g3,g3_g1 --stat mtie").status, 2);
-  for (const char* twice : {"g1_g2,g1_g2,g3_g1", "g1_g2,g2_g3,time_s"}) {
-    const auto r2 = run_resotherm("hat --input " + (dir / "hat.csv").string() + " --cols " + twice);
-    EXPECT_EQ(r2.status, 2) << twice;
-    EXPECT_NE(r2.err.find("is asked for twice"), std::string::npos) << r2.err;
+  for (const auto& [cols, why] : {std::pair{"g1_g2,g1_g2,g3_g1", "column 'g1_g2' is asked for twice"},
+                                   std::pair{"g1_g2,g2_g3,time_s", "column 'time_s' is the time column, not a rate"}}) {
+    const auto r2 = run_resotherm("hat --input " + (dir / "hat.csv").string() + " --cols " + cols);
+    EXPECT_EQ(r2.status, 2) << cols;
+    EXPECT_NE(r2.err.find(why), std::string::npos) << r2.err;
   }
   // stdin is read once for the three columns (it was read three times: the
   // second found it empty).
