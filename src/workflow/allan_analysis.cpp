@@ -402,16 +402,22 @@ std::string allan_text(const AllanAnalysis& a) {
                        a.request.kind == InputKind::angle ? "three angles" : "2m samples");
   out += fmt::format("{:>14}  {:>10}  {:>12}  {:>14}  {:>5}  {:>10}  {:>12}  {:>12}\n", "tau_s", "m", "n_terms",
                      sname + (unit.empty() ? "" : "_" + unit), "alpha", "edf", "ci_low", "ci_high");
-  for (std::size_t i = 0; i < r.m.size(); ++i)
+  bool borrowed = false;  // an α taken from a longer-averaged factor, marked *
+  for (std::size_t i = 0; i < r.m.size(); ++i) {
+    const bool neighbour = unc.noise[i].method == analysis::NoiseMethod::neighbour;
+    borrowed = borrowed || neighbour;
     out += fmt::format("{:>14.6g}  {:>10}  {:>12}  {:>14.6e}  {:>5}  {:>10.4g}  {:>12.5e}  {:>12.5e}\n", r.tau_s[i],
-                       r.m[i], r.n_terms[i], r.deviation[i], unc.noise[i].alpha, unc.ci.edf[i], unc.ci.ci_low[i],
+                       r.m[i], r.n_terms[i], r.deviation[i],
+                       std::to_string(unc.noise[i].alpha) + (neighbour ? "*" : ""), unc.ci.edf[i], unc.ci.ci_low[i],
                        unc.ci.ci_high[i]);
+  }
   const analysis::Statistic st = a.request.stat;
   const bool own_edf = st == analysis::Statistic::totdev || st == analysis::Statistic::mtotdev ||
                        st == analysis::Statistic::ttotdev || st == analysis::Statistic::htotdev ||
                        st == analysis::Statistic::theo1;
-  out += fmt::format("alpha: noise type S_y ~ f^alpha (lag-1 ACF; B1/R(n) under 30 averages); ci: {:g} confidence "
+  out += fmt::format("alpha: noise type S_y ~ f^alpha (lag-1 ACF; B1/R(n) under 30 averages{}); ci: {:g} confidence "
                      "({})\n",
+                     borrowed ? "; *: under 8 averages, not identified: the alpha of the largest power-of-two m with at least 8" : "",
                      unc.ci.confidence,
                      a.gaps.missing > 0
                          ? fmt::format("no edf for a gapped record, Greenhall & Riley's is a gap-free one's: nan; alpha "

@@ -155,6 +155,22 @@ TEST(AdevCli, AnOffGridTauIsRoundedToTheNearestFactorWithANote) {
                    .contains("rounded_taus"));
 }
 
+// An α not identified (under 8 averages) but taken from a longer-averaged
+// factor is marked in the table as it is labelled in the JSON.
+TEST(AdevCli, TheTableMarksEveryAlphaTakenFromAnotherFactor) {
+  const auto csv = phase_dat_csv(scratch_dir());
+  const std::string args = "adev --input " + csv + " --col y --rate-hz 1 --stat mdev --taus all";
+  const auto j = nlohmann::json::parse(run_resotherm(args + " --json").out);
+  const auto text = run_resotherm(args);
+  ASSERT_EQ(text.status, 0) << text.err;
+  std::size_t borrowed = 0, marked = 0;
+  for (const auto& method : j["alpha_method"]) borrowed += method == "neighbour";
+  for (std::size_t p = text.out.find("* "); p != std::string::npos; p = text.out.find("* ", p + 1)) ++marked;
+  ASSERT_GT(borrowed, 0u);
+  EXPECT_EQ(marked, borrowed) << text.out;
+  EXPECT_NE(text.out.find("*: under 8 averages, not identified"), std::string::npos);
+}
+
 TEST(AdevCli, ReadsStdin) {
   std::string text = "time_s,rate_dph\n";
   for (int i = 0; i < 64; ++i) text += std::to_string(i) + "," + std::to_string(i % 3) + "\n";
