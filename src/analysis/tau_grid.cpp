@@ -27,6 +27,12 @@ void push_if_new(std::vector<std::size_t>& m, std::size_t v) {
 // Thêo1's τ is 0.75·m·τ0 (theo1.hpp), the others' m·τ0.
 double grid_step(Statistic stat, double tau0_s) { return stat == Statistic::theo1 ? 0.75 * tau0_s : tau0_s; }
 
+// The nearest whole number, half-way ties to even as numpy.round, which
+// allantools rounds τ/τ0 with (2.5·τ0: m = 2; 0.5·τ0: none).
+double round_half_even(double x) {
+  return std::abs(x - std::trunc(x)) == 0.5 ? 2.0 * std::round(x / 2.0) : std::round(x);
+}
+
 }  // namespace
 
 TauSpec parse_tau_spec(std::string_view text) {
@@ -143,9 +149,9 @@ std::vector<std::size_t> averaging_factors(const TauSpec& spec, Statistic stat, 
       break;
     case TauGrid::list: {
       for (double tau : spec.tau_s) {
-        const double r = std::round(tau / grid_step(stat, tau0_s));
+        const double r = round_half_even(tau / grid_step(stat, tau0_s));
         if (r < 1)
-          throw std::invalid_argument("tau " + std::to_string(tau) + " s is below half of " +
+          throw std::invalid_argument("tau " + std::to_string(tau) + " s is at most half of " +
                                       (stat == Statistic::theo1 ? "0.75 * tau0 = " + std::to_string(0.75 * tau0_s)
                                                                 : "tau0 = " + std::to_string(tau0_s)) +
                                       " s: no averaging factor");
@@ -181,7 +187,7 @@ std::vector<RoundedTau> off_grid_taus(const TauSpec& spec, Statistic stat, doubl
   if (spec.grid != TauGrid::list) return out;
   const double step = grid_step(stat, tau0_s);
   for (double tau : spec.tau_s) {
-    const double ratio = tau / step, r = std::round(ratio);
+    const double ratio = tau / step, r = round_half_even(ratio);
     if (r >= 1 && std::abs(ratio - r) > 1e-6 * r) out.push_back({tau, r * step});
   }
   return out;

@@ -35,6 +35,9 @@ TEST(TauGrid, AListIsRoundedToTheSampleGridSortedAndChecked) {
   EXPECT_EQ(averaging_factors(spec, Statistic::oadev, 1000, 0.5), (M{1, 2, 20}));
   // Off the sample grid: rounded to the nearest m (as allantools), and named for a note.
   EXPECT_EQ(averaging_factors(parse_tau_spec("0.75,1.2"), Statistic::oadev, 1000, 0.5), (M{2}));
+  // Half-way ties to even, as numpy.round: 2.5 and 4.5 steps are m = 2 and 4, half a step none.
+  EXPECT_EQ(averaging_factors(parse_tau_spec("1.25,2.25,1.75"), Statistic::oadev, 1000, 0.5), (M{2, 4}));
+  EXPECT_THROW(averaging_factors(parse_tau_spec("0.25"), Statistic::oadev, 1000, 0.5), std::invalid_argument);
   const auto moved = off_grid_taus(parse_tau_spec("0.75,1,1.2"), Statistic::oadev, 0.5);
   ASSERT_EQ(moved.size(), 2u);
   EXPECT_EQ(moved[0].asked_s, 0.75);

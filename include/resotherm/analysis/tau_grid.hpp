@@ -58,7 +58,8 @@ std::size_t max_averaging_factor(Statistic stat, std::size_t n_samples, Reach re
 std::size_t grid_limit(Statistic stat, std::size_t n_samples) noexcept;
 
 // The averaging factors, ascending and distinct. For a list, each τ is
-// rounded to the nearest m = τ/τ0 (as allantools does; off_grid_taus names
+// rounded to the nearest m = τ/τ0, ties to even (as allantools does, by
+// numpy.round; off_grid_taus names
 // the ones that moved); a τ that rounds to m = 0, needs more samples than
 // there are, or (theo1) is not 0.75·m·τ0 with an allowed m after rounding is
 // std::invalid_argument naming it.
