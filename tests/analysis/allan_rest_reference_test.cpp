@@ -1,6 +1,7 @@
 // hdev (non-overlapping), ohdev, mtie and tierms against Stable32's tables
 // for four phase records (allan-reference/: PHASE.DAT, a caesium clock, a
-// GPS receiver, a counter's noise floor): every printed value within half a
+// GPS receiver, a counter's noise floor), and adev, oadev, mdev and tdev for
+// the last three (PHASE.DAT's: allan_deviation_reference_test.cpp): every printed value within half a
 // unit of its last digit (+1e-7 relative for Stable32's own rounding, as in
 // allan_deviation_reference_test.cpp), n_terms exact, from the rates
 // (differences) and, for mtie and tierms, from the phase itself.
@@ -73,6 +74,28 @@ TEST(Stable32Hadamard, NonOverlappingAndOverlappingTablesOfFourRecordsMatch) {
     const auto y = test::differences(phase(c.set));
     ASSERT_GT(y.size(), 900u);
     expect_rows(deviation(c.stat, centred_phase(y, 1.0), factors(rows)), rows);
+  }
+}
+
+// The tables no other C++ test reads (the Python suite samples them): the
+// caesium clock at every τ and by decade, the GPS receiver, the counter.
+const Case classic_cases[] = {
+    {"Cs5071A", "Cs5071A/adev_all.txt", Statistic::adev},     {"Cs5071A", "Cs5071A/adev_decade.txt", Statistic::adev},
+    {"Cs5071A", "Cs5071A/oadev_all.txt", Statistic::oadev},   {"Cs5071A", "Cs5071A/oadev_decade.txt", Statistic::oadev},
+    {"Cs5071A", "Cs5071A/mdev_all.txt", Statistic::mdev},     {"Cs5071A", "Cs5071A/mdev_decade.txt", Statistic::mdev},
+    {"Cs5071A", "Cs5071A/tdev_all.txt", Statistic::tdev},     {"Cs5071A", "Cs5071A/tdev_decade.txt", Statistic::tdev},
+    {"gps", "gps/stable32_ADEV_decade.txt", Statistic::adev}, {"gps", "gps/stable32_OADEV_octave.txt", Statistic::oadev},
+    {"gps", "gps/stable32_MDEV_octave.txt", Statistic::mdev}, {"gps", "gps/stable32_TDEV_octave.txt", Statistic::tdev},
+    {"tic", "tic/tic_adev.txt", Statistic::adev},             {"tic", "tic/tic_oadev.txt", Statistic::oadev},
+    {"tic", "tic/tic_mdev.txt", Statistic::mdev},             {"tic", "tic/tic_tdev.txt", Statistic::tdev},
+};
+
+TEST(Stable32Classic, AllanModifiedAndTimeDeviationTablesOfThreeRecordsMatch) {
+  for (const Case& c : classic_cases) {
+    SCOPED_TRACE(c.file);
+    const auto rows = test::read_stable32(shared_data("allan-reference/") + c.file);
+    ASSERT_FALSE(rows.empty());
+    expect_rows(deviation(c.stat, centred_phase(test::differences(phase(c.set)), 1.0), factors(rows)), rows);
   }
 }
 
