@@ -107,46 +107,55 @@ void expect_same(double a, double b, double tol, const std::string& where) {
 class AllanIndependence : public ::testing::TestWithParam<analysis::Statistic> {};
 
 TEST_P(AllanIndependence, ATausNoiseTypeEdfAndIntervalDoNotDependOnTheOtherTausAsked) {
-  // The statistics added in round 2 (and gradev): as the test above, on a
-  // shorter record (their --taus all costs O(N·m) per τ), still far above
+  // Every statistic, from rates and from angles: as the test above, on a
+  // shorter record (some --taus all cost O(N·m) per τ), still far above
   // the 64 τ from which noise identification once went octave-only.
   const analysis::Statistic stat = GetParam();
   const auto dir = test::scratch_dir();
   std::mt19937_64 rng(13);
   auto y = test::kasdin_noise(1000, -1.0, 1.0, rng);
   test::add_to(y, test::white_noise(1000, 0.5, rng));
-  workflow::AllanRequest request;
-  request.source.input = write_record(dir, y).string();
-  request.source.rate_hz = 1.0;
-  request.stat = stat;
-  request.taus = "all";
-  const workflow::AllanAnalysis all = workflow::analyse_allan(request);
-  ASSERT_GT(all.deviation.m.size(), 64u);
-  // theo1's τ is 0.75·m·τ0 (m = 10, 96, 250).
-  for (const char* taus : {"octave", "decade", stat == analysis::Statistic::theo1 ? "7.5,72,187.5" : "3,96,250"}) {
-    request.taus = taus;
-    const workflow::AllanAnalysis some = workflow::analyse_allan(request);
-    ASSERT_FALSE(some.deviation.m.empty());
-    for (std::size_t i = 0; i < some.deviation.m.size(); ++i) {
-      const std::size_t m = some.deviation.m[i];
-      const std::string where = std::string(taus) + ", m = " + std::to_string(m);
-      const auto j = static_cast<std::size_t>(
-          std::find(all.deviation.m.begin(), all.deviation.m.end(), m) - all.deviation.m.begin());
-      ASSERT_LT(j, all.deviation.m.size()) << where;
-      EXPECT_EQ(some.uncertainty.noise[i].alpha, all.uncertainty.noise[j].alpha) << where;
-      EXPECT_EQ(some.uncertainty.noise[i].method, all.uncertainty.noise[j].method) << where;
-      expect_same(some.uncertainty.ci.edf[i], all.uncertainty.ci.edf[j], 0.0, where + " edf");
-      // The interval relative to σ (σ's last bits depend on how the sums were split).
-      expect_same(some.uncertainty.ci.ci_low[i] / some.deviation.deviation[i],
-                  all.uncertainty.ci.ci_low[j] / all.deviation.deviation[j], 1e-12, where + " ci_low");
-      expect_same(some.uncertainty.ci.ci_high[i] / some.deviation.deviation[i],
-                  all.uncertainty.ci.ci_high[j] / all.deviation.deviation[j], 1e-12, where + " ci_high");
+  std::vector<double> angle{0.0};  // the same record as its angle (τ0 = 1 s)
+  for (double v : y) angle.push_back(angle.back() + v);
+  for (const workflow::InputKind kind : {workflow::InputKind::rate, workflow::InputKind::angle}) {
+    SCOPED_TRACE(kind == workflow::InputKind::rate ? "rate input" : "angle input");
+    workflow::AllanRequest request;
+    request.source.input = write_record(dir, kind == workflow::InputKind::rate ? y : angle).string();
+    request.source.rate_hz = 1.0;
+    request.kind = kind;
+    request.stat = stat;
+    request.taus = "all";
+    const workflow::AllanAnalysis all = workflow::analyse_allan(request);
+    ASSERT_GT(all.deviation.m.size(), 64u);
+    // theo1's τ is 0.75·m·τ0 (m = 10, 96, 250).
+    for (const char* taus : {"octave", "decade", stat == analysis::Statistic::theo1 ? "7.5,72,187.5" : "3,96,250"}) {
+      request.taus = taus;
+      const workflow::AllanAnalysis some = workflow::analyse_allan(request);
+      ASSERT_FALSE(some.deviation.m.empty());
+      for (std::size_t i = 0; i < some.deviation.m.size(); ++i) {
+        const std::size_t m = some.deviation.m[i];
+        const std::string where = std::string(taus) + ", m = " + std::to_string(m);
+        const auto j = static_cast<std::size_t>(
+            std::find(all.deviation.m.begin(), all.deviation.m.end(), m) - all.deviation.m.begin());
+        ASSERT_LT(j, all.deviation.m.size()) << where;
+        EXPECT_EQ(some.uncertainty.noise[i].alpha, all.uncertainty.noise[j].alpha) << where;
+        EXPECT_EQ(some.uncertainty.noise[i].method, all.uncertainty.noise[j].method) << where;
+        expect_same(some.uncertainty.ci.edf[i], all.uncertainty.ci.edf[j], 0.0, where + " edf");
+        // The interval relative to σ (σ's last bits depend on how the sums were split).
+        expect_same(some.uncertainty.ci.ci_low[i] / some.deviation.deviation[i],
+                    all.uncertainty.ci.ci_low[j] / all.deviation.deviation[j], 1e-12, where + " ci_low");
+        expect_same(some.uncertainty.ci.ci_high[i] / some.deviation.deviation[i],
+                    all.uncertainty.ci.ci_high[j] / all.deviation.deviation[j], 1e-12, where + " ci_high");
+      }
     }
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Round2Statistics, AllanIndependence,
-                         ::testing::Values(analysis::Statistic::hdev, analysis::Statistic::ohdev,
+INSTANTIATE_TEST_SUITE_P(EveryStatistic, AllanIndependence,
+                         ::testing::Values(analysis::Statistic::adev, analysis::Statistic::oadev,
+                                           analysis::Statistic::mdev, analysis::Statistic::tdev,
+                                           analysis::Statistic::mtie, analysis::Statistic::tierms,
+                                           analysis::Statistic::hdev, analysis::Statistic::ohdev,
                                            analysis::Statistic::totdev, analysis::Statistic::mtotdev,
                                            analysis::Statistic::ttotdev, analysis::Statistic::htotdev,
                                            analysis::Statistic::theo1, analysis::Statistic::pdev,
