@@ -402,7 +402,7 @@ std::string allan_text(const AllanAnalysis& a) {
                        a.request.kind == InputKind::angle ? "three angles" : "2m samples");
   out += fmt::format("{:>14}  {:>10}  {:>12}  {:>14}  {:>5}  {:>10}  {:>12}  {:>12}\n", "tau_s", "m", "n_terms",
                      sname + (unit.empty() ? "" : "_" + unit), "alpha", "edf", "ci_low", "ci_high");
-  bool borrowed = false;  // an α taken from a longer-averaged factor, marked *
+  bool borrowed = false;  // an α taken from a shorter τ's factor (method neighbour), marked *
   for (std::size_t i = 0; i < r.m.size(); ++i) {
     const bool neighbour = unc.noise[i].method == analysis::NoiseMethod::neighbour;
     borrowed = borrowed || neighbour;
@@ -417,7 +417,9 @@ std::string allan_text(const AllanAnalysis& a) {
                        st == analysis::Statistic::theo1;
   out += fmt::format("alpha: noise type S_y ~ f^alpha (lag-1 ACF; B1/R(n) under 30 averages{}); ci: {:g} confidence "
                      "({})\n",
-                     borrowed ? "; *: under 8 averages, not identified: the alpha of the largest power-of-two m with at least 8" : "",
+                     borrowed ? "; *: under 8 averages, not identified: the alpha of the largest power-of-two m "
+                                "with at least 8"
+                              : "",
                      unc.ci.confidence,
                      a.gaps.missing > 0
                          ? fmt::format("no edf for a gapped record, Greenhall & Riley's is a gap-free one's: nan; alpha "

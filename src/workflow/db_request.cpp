@@ -54,7 +54,8 @@ void db_import(const DbRequest& r, const std::function<void(const std::string&)>
 }
 
 std::string db_export(const DbRequest& r) {
-  return fmt::format("{} models -> {}\n", export_models(*db::open_store(r.url, db::OpenMode::existing), r.url, r.out, r.all_versions), r.out);
+  auto store = db::open_store(r.url, db::OpenMode::existing);
+  return fmt::format("{} models -> {}\n", export_models(*store, r.url, r.out, r.all_versions), r.out);
 }
 
 }  // namespace resotherm::workflow

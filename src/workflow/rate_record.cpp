@@ -191,7 +191,8 @@ std::vector<RateRecord> read_rate_records(const std::string& path, const std::ve
   for (double t : cols.values[0]) steps.add(t);  // when not summarised
   if (steps.count < 2)
     throw io::DataError(shown(path) + ": one row: a time column needs at least 2 to give the sample interval");
-  for (std::size_t k = 0; k < columns.size(); ++k) check_magnitudes(cols.values[k + 1], cols.line_numbers, path, columns[k]);
+  for (std::size_t k = 0; k < columns.size(); ++k)
+    check_magnitudes(cols.values[k + 1], cols.line_numbers, path, columns[k]);
   std::vector<TimeGap> gaps;
   if (!(steps.min_step > 0 && steps.max_step <= 1.009 * steps.min_step))
     gaps = check_regular_steps(twice ? io::scan_columns(path, {*tcol}, plain).values[0] : cols.values[0],
