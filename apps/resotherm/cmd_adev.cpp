@@ -73,20 +73,11 @@ void add_adev_command(CLI::App& app, Runner& run) {
       "  resotherm adev --input clock.csv --col phase_s --rate-hz 1 --kind angle --stat mtie\n"
       "  resotherm adev --input gappy.csv --col rate_dph --time-col time_s --missing skip --stat gradev");
   on_run(sub, run, [args] {
-    const auto& a = *args;
-    // hdev meant the overlapping Hadamard deviation before issue 13; it is now
-    // Stable32's and allantools' (non-overlapping) one. Said on stderr, so that
-    // a script's output is untouched and its user still learns of it; after
-    // the work, so that an error stays one line.
-    const auto r = workflow::analyse_allan(a.request);
-    if (a.request.stat == analysis::Statistic::hdev)
-      fmt::print(stderr,
-                 "resotherm adev: note: hdev is the non-overlapping Hadamard deviation (as in Stable32 and "
-                 "allantools); the overlapping one, which hdev was before, is --stat ohdev\n");
-    if (a.timings) fmt::print(stderr, "resotherm adev: {}\n", workflow::allan_timings_text(r.timings));
-    if (a.json)  // (the text has the notes in it)
-      for (const auto& note : workflow::allan_notes(r)) fmt::print(stderr, "resotherm adev: note: {}\n", note);
-    fmt::print("{}", a.json ? workflow::allan_json(r) : workflow::allan_text(r));
+    // Notes on stderr, so that a script's output is untouched; after the
+    // work, so that an error stays one line.
+    const auto o = workflow::allan_output(args->request, args->json, args->timings);
+    for (const auto& m : o.messages) fmt::print(stderr, "resotherm adev: {}\n", m);
+    fmt::print("{}", o.out);
     return exit_ok;
   });
 }

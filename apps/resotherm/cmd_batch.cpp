@@ -5,11 +5,11 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "calibration_options.hpp"
 #include "command.hpp"
 #include "progress_bar.hpp"
-#include "resotherm/db/calibration_store.hpp"
 #include "resotherm/workflow/batch.hpp"
 
 namespace resotherm::app {
@@ -35,22 +35,24 @@ void add_batch_command(CLI::App& app, Runner& run) {
       "  resotherm batch --input-dir /data/lot7 --db 'postgresql:///calib?host=/run/postgresql' --jobs 4\n"
       "  resotherm db --db sqlite:line.db stats");
   on_run(sub, run, [args, url] {
-    const std::vector<std::string> files = workflow::batch_inputs(*args);  // usage errors before the database
-    auto store = db::open_store(*url);
-    ProgressBar bar("batch", files.size(), "units", 0.0);
-    bar.draw(0);
-    const workflow::BatchResult result = workflow::run_batch(
-        *args, *store, [&](const workflow::BatchUnit& u, std::size_t done, std::size_t) {
-          bar.clear();
+    std::optional<ProgressBar> bar;
+    const auto r = workflow::batch_command(
+        *args, *url,
+        [&](std::size_t units) {
+          bar.emplace("batch", units, "units", 0.0);
+          bar->draw(0);
+        },
+        [&](const workflow::BatchUnit& u, std::size_t done, std::size_t) {
+          bar->clear();
           fmt::print("{}", workflow::batch_unit_line(u));
           for (const auto& w : u.warnings) fmt::print(stderr, "resotherm batch: {}: warning: {}\n", u.unit_id, w);
           std::fflush(stdout);
-          bar.draw(done);
+          bar->draw(done);
         });
-    bar.clear();
-    const std::size_t failed = result.failed();
-    fmt::print("{}", workflow::batch_summary(result, args->jobs, db::redact_url(*url)));
-    if (failed) fmt::print(stderr, "resotherm batch: {} of {} units failed\n", failed, result.units.size());
+    bar.reset();  // cleared before the summary
+    const std::size_t failed = r.result.failed();
+    fmt::print("{}", r.summary);
+    if (failed) fmt::print(stderr, "resotherm batch: {} of {} units failed\n", failed, r.result.units.size());
     return failed ? exit_data : exit_ok;
   });
 }

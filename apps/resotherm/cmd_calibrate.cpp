@@ -38,10 +38,8 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
     files->command = typed_command(*sub);
     const auto w = workflow::calibrate_to_files(*args, *files);
     // With --out - the model goes to stdout, so the summary moves to stderr.
-    std::FILE* to = files->model_out == "-" ? stderr : stdout;
-    fmt::print(to, "{}Model written to {}\n", workflow::calibration_summary(w.run), to == stderr ? "stdout" : files->model_out);
-    if (w.report) fmt::print(to, "Report written to {}\n", w.report->index.string());
-    for (const auto& m : workflow::calibration_warnings(w.run)) fmt::print(stderr, "resotherm calibrate: warning: {}\n", m);
+    fmt::print(files->model_out == "-" ? stderr : stdout, "{}", w.summary);
+    for (const auto& m : w.warnings) fmt::print(stderr, "resotherm calibrate: warning: {}\n", m);
     return exit_ok;
   });
 }

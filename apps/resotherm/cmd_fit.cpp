@@ -42,10 +42,7 @@ void add_fit_command(CLI::App& app, Runner& run) {
       "  resotherm fit --input chamber.csv --x case_temp_c --y rate_dph --order 2 --json\n"
       "  resotherm fit --input longley.csv --x x1,x2,x3,x4,x5,x6 --y y");
   on_run(sub, run, [args] {
-    workflow::FitRequest a = args->request;
-    workflow::set_fit_order(a, args->order_text);
-    const workflow::FitReport report = workflow::fit_columns(a);
-    fmt::print("{}", args->json ? workflow::fit_json(report) : workflow::fit_text(report));
+    fmt::print("{}", workflow::fit_output(args->request, args->order_text, args->json));
     return exit_ok;
   });
 }

@@ -443,6 +443,19 @@ std::vector<std::string> allan_notes(const AllanAnalysis& a) {
   return notes;
 }
 
+AllanOutput allan_output(const AllanRequest& request, bool json, bool timings) {
+  const AllanAnalysis a = analyse_allan(request);
+  AllanOutput o;
+  if (request.stat == analysis::Statistic::hdev)
+    o.messages.push_back("note: hdev is the non-overlapping Hadamard deviation (as in Stable32 and allantools); the "
+                         "overlapping one, which hdev was before, is --stat ohdev");
+  if (timings) o.messages.push_back(allan_timings_text(a.timings));
+  if (json)
+    for (const auto& note : allan_notes(a)) o.messages.push_back("note: " + note);
+  o.out = json ? allan_json(a) : allan_text(a);
+  return o;
+}
+
 std::string allan_timings_text(const AllanTimings& t) {
   return fmt::format(
       "read {:.3f} s, compute {:.3f} s (wall; centring {:.3f}, deviations {:.3f}, noise id {:.3f}, edf + intervals + "

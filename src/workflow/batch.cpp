@@ -89,10 +89,12 @@ std::string batch_unit_id(const std::string& path, const std::string& unit_id_co
   return id;
 }
 
-BatchResult run_batch(const BatchArgs& args, db::CalibrationStore& store, const BatchProgress& progress) {
+namespace {
+
+BatchResult run_batch_of(const BatchArgs& args, const std::vector<std::string>& files, db::CalibrationStore& store,
+                         const BatchProgress& progress) {
   if (args.jobs < 1 || args.jobs > 256) throw RequestError("--jobs: expected 1 to 256");
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<std::string> files = batch_inputs(args);
   BatchResult result;
   result.units.resize(files.size());
   std::atomic<std::size_t> next{0};
@@ -182,6 +184,22 @@ BatchResult run_batch(const BatchArgs& args, db::CalibrationStore& store, const 
   writer.join();
   result.wall_s = seconds_since(t0);
   return result;
+}
+
+}  // namespace
+
+BatchResult run_batch(const BatchArgs& args, db::CalibrationStore& store, const BatchProgress& progress) {
+  return run_batch_of(args, batch_inputs(args), store, progress);
+}
+
+BatchCommandResult batch_command(const BatchArgs& args, const std::string& url,
+                                 const std::function<void(std::size_t units)>& started, const BatchProgress& progress) {
+  const std::vector<std::string> files = batch_inputs(args);  // usage errors before the database
+  auto store = db::open_store(url);
+  if (started) started(files.size());
+  BatchCommandResult r{run_batch_of(args, files, *store, progress), {}};
+  r.summary = batch_summary(r.result, args.jobs, db::redact_url(url));
+  return r;
 }
 
 }  // namespace resotherm::workflow

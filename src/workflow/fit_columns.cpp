@@ -15,6 +15,7 @@
 #include "resotherm/io/json_text.hpp"
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/workflow/request_error.hpp"
+#include "overflow_check.hpp"
 
 namespace resotherm::workflow {
 
@@ -139,14 +140,8 @@ FitReport fit_columns(const FitRequest& request) {
   std::vector<std::string> names = a.x;
   names.push_back(a.y);
   const io::ColumnTable table = io::read_columns(a.input, names, {.delimiter = io::delimiter_option(a.delimiter)});
-  // Squares of values beyond 1e150 overflow: the fit would print NaN.
-  for (std::size_t c = 0; c < names.size(); ++c)
-    for (std::size_t i = 0; i < table.values[c].size(); ++i)
-      if (std::abs(table.values[c][i]) > 1e150)
-        throw io::DataError(fmt::format("{}:{}: column '{}': {} is too large for a least-squares fit (|value| > "
-                                        "1e150: its squares overflow)",
-                                        a.input == "-" ? "<stdin>" : a.input, table.line_numbers[i], names[c],
-                                        table.values[c][i]));
+  for (std::size_t c = 0; c < names.size(); ++c)  // (else the fit prints NaN)
+    detail::refuse_overflowing(table.values[c], table.line_numbers, a.input, names[c], "a least-squares fit");
   const std::span<const double> y = table.values.back();
   fit::FitOptions options;
   options.intercept = !a.no_intercept;
@@ -170,5 +165,11 @@ std::string fit_json(const FitReport& r) {
 }
 
 std::string fit_text(const FitReport& r) { return table_text(r.request, r.polynomial, r.result, r.terms, r.selection); }
+
+std::string fit_output(FitRequest request, const std::string& order_text, bool json) {
+  set_fit_order(request, order_text);
+  const FitReport report = fit_columns(request);
+  return json ? fit_json(report) : fit_text(report);
+}
 
 }  // namespace resotherm::workflow

@@ -12,6 +12,7 @@
 #include "resotherm/io/column_scan.hpp"
 #include "resotherm/io/csv_reader.hpp"
 #include "resotherm/io/data_error.hpp"
+#include "overflow_check.hpp"
 
 namespace resotherm::workflow {
 namespace {
@@ -103,21 +104,18 @@ void record_missing(RateRecord& r, const std::vector<TimeGap>& gaps, const std::
   r.y = std::move(y);
 }
 
-// Squares of differences of samples beyond 1e150 overflow: the deviations
-// would be inf (written as null). Refused up front, naming the first such
-// sample's line.
-void check_magnitudes(const std::vector<double>& y, const std::vector<std::size_t>& lines, const std::string& path,
-                      const std::string& column) {
+}  // namespace
+
+void detail::refuse_overflowing(const std::vector<double>& y, const std::vector<std::size_t>& lines,
+                                const std::string& path, const std::string& column, const char* use) {
   for (std::size_t i = 0; i < y.size(); ++i)
-    if (std::abs(y[i]) > 1e150) {  // (NaN: a missing sample, read only when allowed)
+    if (std::abs(y[i]) > 1e150) {
       const std::size_t line = lines.size() == y.size() ? lines[i] : io::data_row_line(path, i);
-      throw io::DataError(fmt::format("{}:{}: column '{}': {} is too large for the statistics (|value| > 1e150: its "
-                                      "squares overflow)",
-                                      shown(path), line, column, y[i]));
+      throw io::DataError(fmt::format("{}:{}: column '{}': {} is too large for {} (|value| > 1e150: its squares "
+                                      "overflow)",
+                                      shown(path), line, column, y[i], use));
     }
 }
-
-}  // namespace
 
 void require_varying(const RateRecord& r) {
   const auto first = std::find_if(r.y.begin(), r.y.end(), [](double v) { return !std::isnan(v); });
@@ -168,7 +166,7 @@ std::vector<RateRecord> read_rate_records(const std::string& path, const std::ve
     for (std::size_t k = 0; k < columns.size(); ++k) {
       RateRecord& r = out[k];
       r.y = std::move(cols.values[k]);
-      check_magnitudes(r.y, cols.line_numbers, path, r.column);
+      detail::refuse_overflowing(r.y, cols.line_numbers, path, r.column, "the statistics");
       if (skip_missing) record_missing(r, {}, cols.line_numbers);
       r.tau0_s = 1.0 / *rate_hz;
       r.tau0_source = fmt::format("--rate-hz {}", *rate_hz);
@@ -192,7 +190,7 @@ std::vector<RateRecord> read_rate_records(const std::string& path, const std::ve
   if (steps.count < 2)
     throw io::DataError(shown(path) + ": one row: a time column needs at least 2 to give the sample interval");
   for (std::size_t k = 0; k < columns.size(); ++k)
-    check_magnitudes(cols.values[k + 1], cols.line_numbers, path, columns[k]);
+    detail::refuse_overflowing(cols.values[k + 1], cols.line_numbers, path, columns[k], "the statistics");
   std::vector<TimeGap> gaps;
   if (!(steps.min_step > 0 && steps.max_step <= 1.009 * steps.min_step))
     gaps = check_regular_steps(twice ? io::scan_columns(path, {*tcol}, plain).values[0] : cols.values[0],

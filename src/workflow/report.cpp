@@ -1043,9 +1043,13 @@ CalibrationWritten calibrate_to_files(const CalibrateArgs& args, const Calibrati
   io::check_output_not_input(files.model_out, {args.input});
   const fs::path dir = files.report_dir;
   if (!dir.empty()) io::check_output_folder(dir);  // before the model is written
-  CalibrationWritten w{run_calibration(args), std::nullopt};
+  CalibrationWritten w{run_calibration(args), std::nullopt, {}, {}};
   io::write_model(files.model_out, w.run.model);
   if (!dir.empty()) w.report = write_report(calibration_report_request(w.run, files), dir);
+  w.summary = calibration_summary(w.run) +
+              fmt::format("Model written to {}\n", files.model_out == "-" ? "stdout" : files.model_out);
+  if (w.report) w.summary += fmt::format("Report written to {}\n", w.report->index.string());
+  w.warnings = calibration_warnings(w.run);
   return w;
 }
 

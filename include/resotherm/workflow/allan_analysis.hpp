@@ -105,6 +105,15 @@ std::string allan_text(const AllanAnalysis& a);
 std::vector<std::string> allan_notes(const AllanAnalysis& a);
 // "read 0.012 s, compute 0.034 s (wall; centring ...)", one line.
 std::string allan_timings_text(const AllanTimings& t);
+// What `resotherm adev` prints: the JSON or the table for stdout, and the
+// lines for stderr, in order: a note that hdev is the non-overlapping
+// Hadamard deviation (it was the overlapping one before issue 13), the
+// timings if asked, and with JSON the notes (the table has them in it).
+struct AllanOutput {
+  std::string out;
+  std::vector<std::string> messages;
+};
+AllanOutput allan_output(const AllanRequest& request, bool json, bool timings);
 // "overlapping Allan deviation" and the like.
 const char* long_name(analysis::Statistic s);
 

@@ -53,6 +53,16 @@ using BatchProgress = std::function<void(const BatchUnit& unit, std::size_t done
 // them with the calibrations.
 BatchResult run_batch(const BatchArgs& args, db::CalibrationStore& store, const BatchProgress& progress = {});
 
+// `resotherm batch` after its options: the inputs (a usage error before the
+// database is opened), the database, the run; `started` is told how many
+// units there are before the first begins. `summary` is batch_summary's.
+struct BatchCommandResult {
+  BatchResult result;
+  std::string summary;
+};
+BatchCommandResult batch_command(const BatchArgs& args, const std::string& url,
+                                 const std::function<void(std::size_t units)>& started, const BatchProgress& progress);
+
 // What batch prints: one line per unit (status, version, k, time, file or
 // error), and the lot's summary (counts, wall time, the database's share).
 std::string batch_unit_line(const BatchUnit& unit);

@@ -49,4 +49,8 @@ std::string fit_json(const FitReport& report);
 // The readable table.
 std::string fit_text(const FitReport& report);
 
+// `resotherm fit` after its options: set_fit_order, fit_columns, and the
+// JSON or the table.
+std::string fit_output(FitRequest request, const std::string& order_text, bool json);
+
 }  // namespace resotherm::workflow

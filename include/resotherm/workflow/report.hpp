@@ -95,6 +95,8 @@ struct CalibrationFiles {
 struct CalibrationWritten {
   CalibrateRun run;
   std::optional<ReportSummary> report;
+  std::string summary;                // what calibrate prints: calibration_summary, where the model and report went
+  std::vector<std::string> warnings;  // calibration_warnings
 };
 CalibrationWritten calibrate_to_files(const CalibrateArgs& args, const CalibrationFiles& files);
 

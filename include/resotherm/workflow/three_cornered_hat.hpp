@@ -31,8 +31,9 @@ struct HatAnalysis {
 // text after a closing quote, other than three names or an empty one.
 std::array<std::string, 3> hat_columns(std::string_view text);
 
-// RequestError for a bad τ list or statistic, io::DataError for bad data
-// (columns of different lengths or sample intervals).
+// RequestError for a bad τ list or statistic or a column named twice,
+// io::DataError for bad data (a constant column). The three columns are
+// read in one pass (stdin and pipes work).
 HatAnalysis analyse_hat(const HatRequest& request);
 std::string hat_json(const HatAnalysis& h);
 std::string hat_text(const HatAnalysis& h);

@@ -1,0 +1,16 @@
+#pragma once
+// Internal to the workflow module: the values whose squares overflow.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace resotherm::workflow::detail {
+
+// Sums of squares of values beyond 1e150 overflow (deviations inf, fits
+// NaN): an io::DataError "FILE:LINE: column 'C': V is too large for USE
+// (...)" naming the first such value's line (from `lines` when it has a line
+// per value, else by rescanning the file). NaN passes (a missing sample).
+void refuse_overflowing(const std::vector<double>& values, const std::vector<std::size_t>& lines,
+                        const std::string& path, const std::string& column, const char* use);
+
+}  // namespace resotherm::workflow::detail
