@@ -93,7 +93,7 @@ resotherm_module(sim DEPS resotherm::core)
 resotherm_module(report DEPS resotherm::io resotherm::analysis)
 # The model as firmware (C99, PX4/ArduPilot parameters); no JSON, no io.
 # No contraction: the host twins of the exported C round like the C does.
-resotherm_module(firmware DEPS fmt::fmt)
+resotherm_module(firmware DEPS resotherm::core fmt::fmt)
 target_compile_options(resotherm_firmware PRIVATE -ffp-contract=off)
 # The calibration database and the lot's statistics (issue 15): SOCI
 # (libsoci-dev) with its sqlite3 backend linked privately (no public header

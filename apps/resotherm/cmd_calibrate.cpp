@@ -39,6 +39,7 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
     const auto w = workflow::calibrate_to_files(*args, *files);
     // With --out - the model goes to stdout, so the summary moves to stderr.
     fmt::print(files->model_out == "-" ? stderr : stdout, "{}", w.summary);
+    for (const auto& m : w.run.notes) fmt::print(stderr, "resotherm calibrate: note: {}\n", m);
     for (const auto& m : w.warnings) fmt::print(stderr, "resotherm calibrate: warning: {}\n", m);
     return exit_ok;
   });

@@ -27,6 +27,7 @@ void add_stability_command(CLI::App& app, Runner& run) {
   on_run(sub, run, [args] {
     const auto& a = *args;
     const auto s = workflow::assess_stability(a.source, a.tau_s);
+    for (const auto& note : s.record.notes) fmt::print(stderr, "resotherm stability: note: {}\n", note);
     fmt::print("{}", a.json ? workflow::stability_json(s) : workflow::stability_text(s));
     return exit_ok;
   });

@@ -13,10 +13,15 @@ void add_rate_source_options(CLI::App& sub, workflow::RateSource& source) {
   auto* t = sub.add_option("--time-col", source.time_col, "time column, s (default: time_s if present)");
   auto* h = sub.add_option("--rate-hz", source.rate_hz, "sample rate, Hz (instead of a time column)");
   t->excludes(h);
+  sub.add_option("--time-jitter", source.time_jitter,
+                 "a time step within this fraction of the median step is regular sampling (0.05: a 20 ms\n"
+                 "clock with 1 ms jitter); the sample interval is the mean step")
+      ->check(CLI::Range(1e-9, 0.49))
+      ->capture_default_str();
   add_delimiter_option(sub, source.delimiter);
   sub.add_option("--unit", source.unit,
                  "unit of the column, e.g. dph (°/h: noise parameters also in °/√h, °/h/√h); default: the column "
-                 "name's suffix when it is one of dph, dps, radps, mdps");
+                 "name's suffix (dph, dps, degps, mdps, radps, rads, rad_s)");
 }
 
 CLI::Option* add_statistic_option(CLI::App& sub, analysis::Statistic& stat,

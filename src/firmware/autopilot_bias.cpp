@@ -1,18 +1,20 @@
 #include "resotherm/firmware/autopilot_bias.hpp"
 
-#include <numbers>
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
+#include "resotherm/core/rate_unit.hpp"
 #include "resotherm/firmware/float_reexpansion.hpp"
 
 namespace resotherm::firmware {
 
 std::optional<double> rad_per_s_per_unit(const std::string& u) {
-  constexpr double deg = std::numbers::pi / 180.0;
-  if (u == "°/h" || u == "deg/h" || u == "dph") return deg / 3600.0;
-  if (u == "°/s" || u == "deg/s" || u == "dps") return deg;
-  if (u == "rad/s") return 1.0;
-  return std::nullopt;
+  const core::RateUnitInfo* unit = core::info(core::rate_unit_from_name(u));
+  if (!unit) return std::nullopt;
+  return unit->rad_per_s;
 }
 
 void check_autopilot_representable(const ExportModel& m, const char* stack) {
@@ -31,7 +33,24 @@ void check_autopilot_representable(const ExportModel& m, const char* stack) {
   if (m.rate_term) throw ExportError(who + " has no dT/dt term; the model has one");
   if (!rad_per_s_per_unit(m.rate_unit))
     throw ExportError(who + " takes rad/s; the model's rate unit '" + m.rate_unit +
-                      "' is not one of °/h, °/s, rad/s");
+                      "' is not one of °/h, °/s, m°/s, rad/s");
+}
+
+SharedRange check_autopilot_axes(const std::vector<AutopilotAxis>& axes, const char* stack) {
+  if (axes.empty()) throw ExportError(std::string(stack) + ": no axis to export");
+  SharedRange r{-INFINITY, INFINITY};
+  bool used[3] = {false, false, false};
+  for (const AutopilotAxis& a : axes) {
+    if (a.slot < 0 || a.slot > 2) throw ExportError("the gyro axis slot is 0 (x), 1 (y) or 2 (z)");
+    if (used[a.slot]) throw ExportError(fmt::format("two model axes for gyro axis {}", "xyz"[a.slot]));
+    used[a.slot] = true;
+    check_autopilot_representable(a.model, stack);
+    r.min_c = std::max(r.min_c, a.model.range_min);
+    r.max_c = std::min(r.max_c, a.model.range_max);
+  }
+  if (!(r.min_c < r.max_c))
+    throw ExportError(std::string(stack) + " has one temperature range per sensor; the axes' calibrated ranges do not overlap");
+  return r;
 }
 
 std::array<double, 4> bias_about_rad_s(const ExportModel& m, double t_ref_c) {

@@ -35,6 +35,10 @@ ColumnTable read_columns(CsvReader& reader, const std::vector<std::string>& name
     return p == NumberProblem::empty || p == NumberProblem::nan;
   };
   while (reader.next()) {
+    if (options.drop_repeated_times && increasing < names.size() && order.repeats(reader.number(index[increasing]))) {
+      if (table.repeated_times++ == 0) table.first_repeated_line = reader.line_number();
+      continue;
+    }
     for (std::size_t i = 0; i < names.size(); ++i) {
       if (missing_cell(i)) {
         table.values[i].push_back(NAN);
@@ -49,6 +53,11 @@ ColumnTable read_columns(CsvReader& reader, const std::vector<std::string>& name
     table.line_numbers.push_back(reader.line_number());
   }
   if (table.rows() == 0) throw DataError(reader.path() + ": header only, no data rows");
+  if (table.repeated_times * 100 > table.rows() + table.repeated_times)
+    throw DataError(reader.path() + ":" + std::to_string(table.first_repeated_line) + ": column '" +
+                    options.increasing + "': " + std::to_string(table.repeated_times) + " of " +
+                    std::to_string(table.rows() + table.repeated_times) +
+                    " rows repeat the time of the row before (more than 1 %, the first here): not a clock's resolution");
   if (table.rows() < options.min_rows)
     throw DataError(reader.path() + ": " + std::to_string(table.rows()) + " data rows, at least " +
                     std::to_string(options.min_rows) + " needed");

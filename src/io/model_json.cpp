@@ -173,6 +173,7 @@ json provenance_json(const Provenance& p) {
   if (p.rows) j["rows"] = p.rows;
   text("mode", p.mode);
   text("made_by", p.made_by);
+  if (p.device_id) j["device_id"] = *p.device_id;
   if (!p.columns.empty()) j["columns"] = pairs_json(p.columns);
   if (!p.options.empty()) j["options"] = pairs_json(p.options);
   return j;
@@ -355,6 +356,10 @@ Provenance read_provenance(const Reader& r, const json& p) {
   if (p.contains("rows") && p["rows"].is_number_unsigned()) m.rows = p["rows"].get<std::size_t>();
   m.mode = r.text(p, "mode");
   m.made_by = r.text(p, "made_by");
+  if (p.contains("device_id")) {
+    if (!p["device_id"].is_number_integer()) r.fail("model value provenance.device_id is not an integer");
+    m.device_id = p["device_id"].get<std::int64_t>();
+  }
   m.columns = read_pairs(p, "columns");
   m.options = read_pairs(p, "options");
   return m;

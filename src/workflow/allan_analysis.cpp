@@ -441,6 +441,7 @@ AllanOutput allan_output(const AllanRequest& request, bool json, bool timings) {
   if (request.stat == analysis::Statistic::hdev)
     o.messages.push_back("note: hdev is the non-overlapping Hadamard deviation (as in Stable32 and allantools); the "
                          "overlapping one, which hdev was before, is --stat ohdev");
+  for (const auto& note : a.record.notes) o.messages.push_back("note: " + note);
   if (timings) o.messages.push_back(allan_timings_text(a.timings));
   if (json)
     for (const auto& note : allan_notes(a)) o.messages.push_back("note: " + note);

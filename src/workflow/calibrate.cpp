@@ -5,11 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
+#include <cstdint>
 #include <ctime>
+#include <filesystem>
+#include <optional>
 
 #include "resotherm/analysis/bias_stability.hpp"
 #include "resotherm/core/rate_unit.hpp"
+#include "resotherm/io/column_scan.hpp"
 #include "resotherm/io/column_table.hpp"
 #include "resotherm/io/csv_reader.hpp"
 #include "resotherm/io/data_error.hpp"
@@ -24,6 +27,22 @@
 namespace resotherm::workflow {
 
 namespace {
+
+// --rate-unit in any spelling core/rate_unit.hpp knows, else the unit the
+// (first) rate column's name ends in; empty when neither says.
+std::string model_rate_unit_of(const CalibrateArgs& args, const std::string& first_rate_col) {
+  if (!args.rate_unit.empty()) return std::string(core::symbol(core::rate_unit_from_name(args.rate_unit)));
+  return rate_unit_from_column(first_rate_col);
+}
+
+void note_repeated_times(CalibrateRun& run, const io::ColumnTable& table, const std::string& time_col) {
+  if (table.repeated_times == 0) return;
+  run.notes.push_back(fmt::format("{} of {} rows dropped: their '{}' repeats the row before's (a clock's resolution; "
+                                  "the first at line {})",
+                                  table.repeated_times, table.rows() + table.repeated_times, time_col,
+                                  table.first_repeated_line));
+}
+
 
 // A pre-averaged table holds one row per temperature; more rows than this
 // without a time column is far more likely a time series whose time column
@@ -106,7 +125,7 @@ model::GyroModel make_model(const CalibrateRun& run) {
   for (std::size_t i = 0; i < run.points.size(); ++i)
     a.points.push_back({run.points[i].temp_c, run.points[i].freq_hz, run.points[i].rate, b.temp_hat_c[i],
                         t.residuals_hz[i], b.residuals[i]});
-  const std::string rate_unit = rate_unit_from_column(run.args.rate_col);
+  const std::string rate_unit = model_rate_unit_of(run.args, run.args.rate_col);
   m.units.rate = rate_unit.empty() ? "unit of column '" + run.args.rate_col + "'" : rate_unit;
   m.method = run.points_table ? "points" : "plateaus";
   model::Provenance& p = m.provenance;
@@ -259,7 +278,8 @@ void run_series(CalibrateRun& run, io::CsvReader& reader, const std::vector<std:
   for (const auto& r : rate_cols) roles.emplace_back("--rate-col", r);
   if (!a.ref_rate_col.empty()) roles.emplace_back("--ref-rate-col", a.ref_rate_col);
   refuse_shared_columns(roles);
-  io::ColumnTable table = io::read_columns(reader, names, {.increasing = a.time_col, .min_rows = 1, .delimiter = 0, .max_abs = 1e150});
+  io::ColumnTable table = io::read_columns(reader, names, {.increasing = a.time_col, .drop_repeated_times = true, .min_rows = 1, .delimiter = 0, .max_abs = 1e150});
+  note_repeated_times(run, table, a.time_col);
   run.rows = table.rows();
   calib::convert(table.values[0], *calib::time_unit(a.time_unit));
   if (freq_kind) calib::convert(table.values[1], *calib::temp_unit(a.temp_unit));
@@ -302,7 +322,7 @@ std::string rate_unit_from_column(const std::string& column) {
   return std::string(core::symbol(core::rate_unit_of_column(column)));
 }
 
-CalibrateRun run_calibration(const CalibrateArgs& args) {
+static CalibrateRun calibrate_log(const CalibrateArgs& args) {
   CalibrateRun run;
   run.args = args;
   calib::CalibrationOptions options;
@@ -310,8 +330,9 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   if (!calib::time_unit(args.time_unit)) throw RequestError("--time-unit: expected s, ms or us, got '" + args.time_unit + "'");
   if (!calib::freq_unit(args.freq_unit)) throw RequestError("--freq-unit: expected Hz or kHz, got '" + args.freq_unit + "'");
   if (!calib::temp_unit(args.temp_unit)) throw RequestError("--temp-unit: expected C or K, got '" + args.temp_unit + "'");
-  if (!args.rate_unit.empty() && core::rate_unit_from_suffix(args.rate_unit) == core::RateUnit::unknown)
-    throw RequestError("--rate-unit: expected dph, dps, radps or mdps, got '" + args.rate_unit + "'");
+  if (!args.rate_unit.empty() && core::rate_unit_from_name(args.rate_unit) == core::RateUnit::unknown)
+    throw RequestError("--rate-unit: expected deg/h, deg/s, mdeg/s or rad/s (or dph, dps, mdps, radps), got '" +
+                       args.rate_unit + "'");
   if (args.method != "auto" && args.method != "plateaus" && args.method != "ramp")
     throw RequestError("--method: expected auto, plateaus or ramp, got '" + args.method + "'");
   const std::vector<std::string> rate_cols = column_names(args.rate_col, "--rate-col"),
@@ -323,8 +344,7 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   if (freq_cols.size() != 1 && freq_cols.size() != rate_cols.size())
     throw RequestError("--freq-col: give one frequency column for all axes or one per --rate-col (" +
                         std::to_string(rate_cols.size()) + ")");
-  const std::string rate_unit = !args.rate_unit.empty() ? std::string(core::symbol(core::rate_unit_from_suffix(args.rate_unit)))
-                                                        : rate_unit_from_column(rate_cols.front());
+  const std::string rate_unit = model_rate_unit_of(args, rate_cols.front());
 
   // One pass over one reader (stdin works too); its header decides the mode:
   // no time column, a table of pre-averaged points.
@@ -352,7 +372,8 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   refuse_shared_columns({{"--temp-col", args.temp_col}, {"--freq-col", run.args.freq_col},
                          {"--rate-col", run.args.rate_col}, {"--time-col", run.points_table ? "" : args.time_col}});
   const io::ColumnTable table =
-      io::read_columns(reader, names, {.increasing = run.points_table ? "" : args.time_col, .min_rows = 1, .delimiter = 0, .max_abs = 1e150});
+      io::read_columns(reader, names, {.increasing = run.points_table ? "" : args.time_col, .drop_repeated_times = true, .min_rows = 1, .delimiter = 0, .max_abs = 1e150});
+  note_repeated_times(run, table, args.time_col);
   run.rows = table.rows();
   if (run.points_table) {
     if (!args.points && run.rows > max_points_rows) reader.column(args.time_col);  // "no column 'time_s' (...)"
@@ -479,7 +500,7 @@ std::string series_summary(const CalibrateRun& run) {
 std::string calibration_summary(const CalibrateRun& run) {
   if (run.series()) return series_summary(run);
   const calib::Calibration& c = run.calibration;
-  std::string unit = rate_unit_from_column(run.args.rate_col);
+  std::string unit = model_rate_unit_of(run.args, run.args.rate_col);
   if (unit.empty()) unit = "(" + run.args.rate_col + " unit)";
   std::string s;
   auto out = std::back_inserter(s);
@@ -546,6 +567,35 @@ std::vector<std::string> calibration_warnings(const CalibrateRun& run) {
   if (run.series()) return run.warnings;
   if (!run.plateaus.warning.empty()) return {run.plateaus.warning};
   return {};
+}
+
+namespace {
+
+// A `device_id` column constant over the log (PX4's sensor_gyro has one) is
+// the sensor's id: recorded for PX4's TC_G{n}_ID. A regular file only (a
+// pipe cannot be read twice); a column that changes, or is not numbers, is
+// not the id of one sensor.
+std::optional<std::int64_t> constant_device_id(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) return std::nullopt;
+  const std::vector<std::string> header = io::read_header(path);
+  if (std::find(header.begin(), header.end(), "device_id") == header.end()) return std::nullopt;
+  std::vector<double> v;
+  try {
+    v = io::scan_columns(path, {"device_id"}).values.front();
+  } catch (const io::DataError&) {
+    return std::nullopt;  // not numbers: not an id PX4 can hold
+  }
+  if (v.empty() || std::any_of(v.begin(), v.end(), [&](double d) { return d != v.front(); })) return std::nullopt;
+  if (!(v.front() >= 0 && v.front() <= 4294967295.0) || v.front() != std::floor(v.front())) return std::nullopt;
+  return static_cast<std::int64_t>(v.front());
+}
+
+}  // namespace
+
+CalibrateRun run_calibration(const CalibrateArgs& args) {
+  CalibrateRun run = calibrate_log(args);
+  run.model.provenance.device_id = constant_device_id(args.input);
+  return run;
 }
 
 }  // namespace resotherm::workflow

@@ -39,42 +39,94 @@ struct TimeGap {
 };
 
 // Regular sampling is what every statistic here assumes: a step more than
-// 1 % off the median is a gap or jitter, refused naming its cell
-// (io::cell_error: `lines` when the input was streamed).
-// With fill_gaps a step of k·τ0 (k ≥ 2, within 1 % of τ0) is a gap of
+// `jitter` (a fraction) off the median is a gap or jitter, refused naming
+// its cell (io::cell_error: `lines` when the input was streamed). A step of
+// 0 is a row whose time repeats the one before: followed by a step of two
+// τ0, a clock too coarse for the rate (the sample is real: kept); followed
+// by one τ0, a row written twice (dropped, its row returned in `repeated`).
+// With fill_gaps a step of k·τ0 (k ≥ 2, within `jitter` of τ0) is a gap of
 // k − 1 samples, returned; anything else is still refused.
-std::vector<TimeGap> check_regular_steps(const std::vector<double>& t, const std::vector<std::size_t>& lines,
-                                         const std::string& path, char delimiter, const std::string& tcol,
-                                         bool fill_gaps) {
-  const double tau0 = median_step(t);
+struct StepCheck {
   std::vector<TimeGap> gaps;
+  std::vector<std::size_t> repeated;  // data rows (0-based) written twice, to drop
+  std::size_t coarse = 0;             // rows whose time repeats a tick of a coarse clock (kept)
+  std::size_t first_repeat = 0;       // data row of the first of either
+};
+
+StepCheck check_regular_steps(const std::vector<double>& t, const std::vector<std::size_t>& lines,
+                              const std::string& path, char delimiter, const std::string& tcol, bool fill_gaps,
+                              double jitter) {
+  const double tau0 = median_step(t);
+  StepCheck out;
   std::size_t filled = 0;
+  const double mean_rate_hz = static_cast<double>(t.size() - 1) / (t.back() - t.front());
+  auto near = [&](double step, double k) { return tau0 > 0 && std::abs(step - k * tau0) <= jitter * tau0; };
   for (std::size_t i = 0; i + 1 < t.size(); ++i) {
     const double step = t[i + 1] - t[i];
-    if (tau0 > 0 && std::abs(step - tau0) <= 0.01 * tau0) continue;
-    if (!(step > 0))  // backwards or repeated: no median step to compare with
+    if (near(step, 1.0)) continue;
+    if (step == 0.0 && tau0 > 0) {
+      if (out.repeated.empty() && out.coarse == 0) out.first_repeat = i + 1;
+      const bool tick = i + 2 < t.size() && near(t[i + 2] - t[i + 1], 2.0);
+      if (tick) {
+        ++out.coarse;
+        ++i;  // the double step after it is the same tick
+      } else {
+        out.repeated.push_back(i + 1);
+      }
+      continue;
+    }
+    if (!(step > 0))  // backwards: no median step to compare with
       throw io::cell_error(path, delimiter, i + 1, lines, tcol,
                            fmt::format("time does not increase (step {} s after the previous row)", step));
     const double k = tau0 > 0 ? std::round(step / tau0) : 0.0;
     // (More missing than 9 times the samples read: not a record worth filling.)
-    if (fill_gaps && k >= 2 && std::abs(step - k * tau0) <= 0.01 * tau0 &&
+    if (fill_gaps && k >= 2 && std::abs(step - k * tau0) <= jitter * tau0 &&
         k - 1 <= 9.0 * static_cast<double>(t.size()) - static_cast<double>(filled)) {
-      gaps.push_back({i + 1, static_cast<std::size_t>(k) - 1});
-      filled += gaps.back().missing;
+      out.gaps.push_back({i + 1, static_cast<std::size_t>(k) - 1});
+      filled += out.gaps.back().missing;
       continue;
     }
     throw io::cell_error(
         path, delimiter, i + 1, lines, tcol,
         fill_gaps
             ? fmt::format("time step {} s after the previous row is not a whole number of median steps {} s (within "
-                          "1 % of one step), or fills more than 9 samples per sample read: irregular sampling",
-                          step, tau0)
-            : fmt::format("time step {} s after the previous row differs from the median step {} s by more than 1 %: "
-                          "irregular or gapped sampling; give a gap-free, regularly sampled record (or --rate-hz to "
-                          "ignore the time column; adev --missing skip fills gaps of whole steps)",
-                          step, tau0));
+                          "{:g} % of one step), or fills more than 9 samples per sample read: irregular sampling",
+                          step, tau0, 100 * jitter)
+            : fmt::format("time step {} s after the previous row differs from the median step {} s by more than {:g} %: "
+                          "irregular or gapped sampling (mean rate {:.6g} Hz over the record); --time-jitter F accepts "
+                          "steps within F of the median, --rate-hz ignores the time column, adev --missing skip fills "
+                          "gaps of whole steps",
+                          step, tau0, 100 * jitter, mean_rate_hz));
   }
-  return gaps;
+  // A clock's resolution repeats a few rows in a thousand; many more is not that.
+  const std::size_t repeats = out.repeated.size() + out.coarse;
+  if (repeats * 100 > t.size())
+    throw io::cell_error(path, delimiter, out.first_repeat, lines, tcol,
+                         fmt::format("{} of {} rows repeat the time of the row before (more than 1 %, the first here): "
+                                     "not a clock's resolution",
+                                     repeats, t.size()));
+  return out;
+}
+
+// The rows of `v` at `rows` (ascending) left out.
+template <typename T>
+void drop_rows(std::vector<T>& v, const std::vector<std::size_t>& rows) {
+  if (rows.empty() || v.empty()) return;
+  std::size_t w = 0, next = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (next < rows.size() && rows[next] == i) {
+      ++next;
+      continue;
+    }
+    v[w++] = v[i];
+  }
+  v.resize(w);
+}
+
+// The gaps' rows as they are once the repeated rows are dropped.
+void shift_gaps(std::vector<TimeGap>& gaps, const std::vector<std::size_t>& repeated) {
+  for (TimeGap& g : gaps)
+    g.row -= static_cast<std::size_t>(std::lower_bound(repeated.begin(), repeated.end(), g.row) - repeated.begin());
 }
 
 // The missing samples of r.y (NaN cells) counted, the time gaps (of
@@ -137,14 +189,20 @@ void require_varying(const RateRecord& r) {
                                     io::shown_path(r.path), r.column, *first));
 }
 
-std::vector<RateRecord> read_rate_records(const std::string& path, const std::vector<std::string>& columns,
-                                          const std::optional<std::string>& time_col,
-                                          const std::optional<double>& rate_hz, char delimiter, bool skip_missing) {
+std::vector<RateRecord> read_rate_records(const RateSource& source, const std::vector<std::string>& columns) {
+  const std::string& path = source.input;
+  const std::optional<std::string>& time_col = source.time_col;
+  const std::optional<double>& rate_hz = source.rate_hz;
+  const char delimiter = io::delimiter_option(source.delimiter);
+  const bool skip_missing = source.skip_missing;
+  if (!(source.time_jitter > 0 && source.time_jitter < 0.5))
+    throw RequestError(fmt::format("the time jitter must be a fraction of the step above 0 and below 0.5, not {}",
+                                   source.time_jitter));
   std::vector<RateRecord> out(columns.size());
   for (std::size_t k = 0; k < columns.size(); ++k) {
     out[k].path = path;
     out[k].column = columns[k];
-    out[k].unit = unit_of(columns[k]);
+    out[k].unit = source.unit ? *source.unit : unit_of(columns[k]);
   }
   if (time_col && rate_hz) throw RequestError("give either a time column or a sample rate, not both");
   // (Beyond this range the τ of the statistics overflow or vanish.)
@@ -197,40 +255,43 @@ std::vector<RateRecord> read_rate_records(const std::string& path, const std::ve
     throw io::DataError(io::shown_path(path) + ": one row: a time column needs at least 2 to give the sample interval");
   for (std::size_t k = 0; k < columns.size(); ++k)
     detail::refuse_out_of_scale(cols.values[k + 1], cols.line_numbers, path, delimiter, columns[k], "the statistics");
-  std::vector<TimeGap> gaps;
-  if (!(steps.min_step > 0 && steps.max_step <= 1.009 * steps.min_step))
-    gaps = check_regular_steps(twice ? io::scan_columns(path, {*tcol}, plain).values[0] : cols.values[0],
-                               cols.line_numbers, path, delimiter, *tcol, skip_missing);
+  // Every step within 1 + 0.9·jitter of every other is within jitter of the median.
+  StepCheck check;
+  if (!(steps.min_step > 0 && steps.max_step <= (1.0 + 0.9 * source.time_jitter) * steps.min_step))
+    check = check_regular_steps(twice ? io::scan_columns(path, {*tcol}, plain).values[0] : cols.values[0],
+                                cols.line_numbers, path, delimiter, *tcol, skip_missing, source.time_jitter);
+  std::string repeated_note;
+  if (!check.repeated.empty() || check.coarse) {
+    const io::CellPosition at = io::cell_position(path, delimiter, check.first_repeat, *tcol);
+    const std::size_t line = cols.line_numbers.empty() ? at.line : cols.line_numbers[check.first_repeat];
+    repeated_note = fmt::format("{} of {} rows repeat the time of the row before (the first at line {}): ",
+                                check.repeated.size() + check.coarse, steps.count, line);
+    if (check.coarse)
+      repeated_note += fmt::format("{} a tick of a coarse clock, the step after it two samples long (kept)",
+                                   check.coarse);
+    if (!check.repeated.empty())
+      repeated_note += fmt::format("{}{} written twice, one step before the next (dropped)", check.coarse ? "; " : "",
+                                   check.repeated.size());
+  }
+  std::vector<std::size_t> lines = cols.line_numbers;
+  drop_rows(lines, check.repeated);
+  shift_gaps(check.gaps, check.repeated);
   for (std::size_t k = 0; k < columns.size(); ++k) {
     RateRecord& r = out[k];
     r.y = std::move(cols.values[k + 1]);
-    if (skip_missing) record_missing(r, gaps, cols.line_numbers, delimiter, *tcol);
+    drop_rows(r.y, check.repeated);
+    if (!repeated_note.empty()) r.notes.push_back(repeated_note);
+    if (skip_missing) record_missing(r, check.gaps, lines, delimiter, *tcol);
     // The mean step over the whole record (gaps filled): more digits than the median.
-    r.tau0_s = (steps.last - steps.first) / static_cast<double>(steps.count + r.filled_samples - 1);
+    r.tau0_s = (steps.last - steps.first) /
+               static_cast<double>(steps.count - check.repeated.size() + r.filled_samples - 1);
     r.tau0_source = fmt::format("time column '{}'", *tcol);
   }
   return out;
 }
 
-RateRecord read_rate_record(const std::string& path, const std::string& column,
-                            const std::optional<std::string>& time_col, const std::optional<double>& rate_hz,
-                            char delimiter, bool skip_missing) {
-  return std::move(read_rate_records(path, {column}, time_col, rate_hz, delimiter, skip_missing)[0]);
-}
-
-std::vector<RateRecord> read_rate_records(const RateSource& source, const std::vector<std::string>& columns) {
-  auto records = read_rate_records(source.input, columns, source.time_col, source.rate_hz,
-                                   io::delimiter_option(source.delimiter), source.skip_missing);
-  if (source.unit)
-    for (RateRecord& r : records) r.unit = *source.unit;
-  return records;
-}
-
 RateRecord read_rate_record(const RateSource& source) {
-  RateRecord r = read_rate_record(source.input, source.column, source.time_col, source.rate_hz,
-                                  io::delimiter_option(source.delimiter), source.skip_missing);
-  if (source.unit) r.unit = *source.unit;
-  return r;
+  return std::move(read_rate_records(source, {source.column})[0]);
 }
 
 }  // namespace resotherm::workflow

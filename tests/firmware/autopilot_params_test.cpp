@@ -1,6 +1,7 @@
 // PX4 and ArduPilot parameter files parsed back and evaluated with the
 // stacks' own formulas (in float, as they run): within 1e-6 of the rate
 // range of resotherm's model over the clamped temperature range.
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -76,10 +77,14 @@ std::map<std::string, double> parse_ardupilot(const std::string& text) {
   return out;
 }
 
+std::vector<AutopilotAxis> in_slot(const ExportModel& m, int slot = 2) { return {{slot, m}}; }
+
 TEST(RateUnits, ToRadiansPerSecond) {
   EXPECT_DOUBLE_EQ(*rad_per_s_per_unit("°/h"), std::numbers::pi / 180.0 / 3600.0);
   EXPECT_DOUBLE_EQ(*rad_per_s_per_unit("deg/s"), std::numbers::pi / 180.0);
   EXPECT_EQ(*rad_per_s_per_unit("rad/s"), 1.0);
+  EXPECT_EQ(*rad_per_s_per_unit("rads"), 1.0);
+  EXPECT_DOUBLE_EQ(*rad_per_s_per_unit("m°/s"), std::numbers::pi / 180.0 / 1000.0);
   EXPECT_FALSE(rad_per_s_per_unit("mV"));
 }
 
@@ -88,9 +93,8 @@ TEST(Px4Params, ReproduceTheModelInsideTheClampedRange) {
     const ExportModel m = sensor_model(unit);
     Px4ParamsOptions o;
     o.instance = 1;
-    o.axis = 1;
     o.device_id = 2293768;
-    const auto p = parse_px4(export_px4_params(m, o));
+    const auto p = parse_px4(export_px4_params(in_slot(m, 1), o));
     ASSERT_EQ(p.count("TC_G_ENABLE"), 1u);
     EXPECT_EQ(p.at("TC_G_ENABLE").value, 1.0);
     EXPECT_EQ(p.at("TC_G_ENABLE").type, 6);
@@ -126,8 +130,7 @@ TEST(ArduPilotParams, ReproduceTheModelWithTheBootOffsets) {
   const ExportModel m = sensor_model("°/h");
   ArduPilotParamsOptions o;
   o.instance = 2;
-  o.axis = 0;
-  const std::string text = export_ardupilot_params(m, o);
+  const std::string text = export_ardupilot_params(in_slot(m, 0), o);
   const auto p = parse_ardupilot(text);
   EXPECT_EQ(p.at("INS_TCAL2_ENABLE"), 1.0);
   EXPECT_EQ(p.at("INS_TCAL2_TMIN"), -10.0);
@@ -160,11 +163,11 @@ TEST(ArduPilotParams, ReproduceTheModelWithTheBootOffsets) {
 TEST(AutopilotParams, RefuseWhatTheStacksCannotRepresentAndSayWhy) {
   auto reason = [](const ExportModel& m) {
     try {
-      export_px4_params(m);
+      export_px4_params(in_slot(m));
     } catch (const ExportError& e) {
       std::string px4 = e.what();
       try {
-        export_ardupilot_params(m);
+        export_ardupilot_params(in_slot(m));
       } catch (const ExportError& e2) {
         return px4 + " | " + e2.what();
       }
@@ -191,7 +194,7 @@ TEST(AutopilotParams, RefuseWhatTheStacksCannotRepresentAndSayWhy) {
 TEST(AutopilotParams, LowerOrdersLeaveTheHigherCoefficientsZero) {
   ExportModel m = sensor_model("rad/s");
   m.bias_coefficients = {0.001, 2e-5};
-  const auto p = parse_px4(export_px4_params(m));
+  const auto p = parse_px4(export_px4_params(in_slot(m)));
   EXPECT_EQ(p.at("TC_G0_X2_2").value, 0.0);
   EXPECT_EQ(p.at("TC_G0_X3_2").value, 0.0);
   EXPECT_FLOAT_EQ(static_cast<float>(p.at("TC_G0_X1_2").value), 2e-5f);
@@ -199,3 +202,59 @@ TEST(AutopilotParams, LowerOrdersLeaveTheHigherCoefficientsZero) {
 }
 
 }  // namespace
+
+// Three axes of one die sensor: each in its own slot, each reproducing its
+// own model with PX4's and ArduPilot's formulas; TMIN/TMAX are the ranges'
+// intersection (one per sensor).
+TEST(AutopilotParams, WriteEveryAxisInItsOwnSlot) {
+  std::vector<AutopilotAxis> axes;
+  for (int slot = 0; slot < 3; ++slot) {
+    ExportModel m = sensor_model("°/s");
+    for (double& c : m.bias_coefficients) c *= 1e-3 * (slot + 1) * (slot == 1 ? -1.0 : 1.0);
+    m.range_min = -10.0 + slot;  // the shared range: -8 .. 48
+    m.range_max = 50.0 - slot;
+    axes.push_back({slot, m});
+  }
+  const auto p = parse_px4(export_px4_params(axes));
+  EXPECT_EQ(p.at("TC_G0_TMIN").value, -8.0);
+  EXPECT_EQ(p.at("TC_G0_TMAX").value, 48.0);
+  const auto ap = parse_ardupilot(export_ardupilot_params(axes));
+  EXPECT_EQ(ap.at("INS_TCAL1_TMIN"), -8.0);
+  const float tref = static_cast<float>(p.at("TC_G0_TREF").value);
+  for (const AutopilotAxis& a : axes) {
+    float x[4], c[3];
+    for (int k = 0; k < 4; ++k) x[k] = static_cast<float>(p.at(fmt::format("TC_G0_X{}_{}", k, a.slot)).value);
+    for (int k = 0; k < 3; ++k) c[k] = static_cast<float>(ap.at(fmt::format("INS_TCAL1_GYR{}_{}", k + 1, "XYZ"[a.slot])));
+    const double tol = 1e-6 * rate_range_rad_s(a.model);
+    double worst_px4 = 0.0, worst_ap = 0.0;
+    const double q35 = model_bias_rad_s(a.model, 35.0);
+    for (int i = 0; i <= 5600; ++i) {
+      const float t = -8.0f + 0.01f * static_cast<float>(i);
+      const float dt = t - tref;
+      const float offset = x[0] + x[1] * dt + x[2] * dt * dt + x[3] * dt * dt * dt;
+      const float td = t - 35.0f;
+      const float poly = (c[0] + (c[1] + c[2] * td) * td) * td * 1.0e-6f;
+      const double want = model_bias_rad_s(a.model, t);
+      worst_px4 = std::max(worst_px4, std::fabs(static_cast<double>(offset) - want));
+      worst_ap = std::max(worst_ap, std::fabs(q35 + static_cast<double>(poly) - want));
+    }
+    EXPECT_LE(worst_px4, tol) << "slot " << a.slot;
+    EXPECT_LE(worst_ap, tol) << "slot " << a.slot;
+  }
+}
+
+TEST(AutopilotParams, RefuseASlotTwiceAndRangesThatDoNotOverlap) {
+  const ExportModel m = sensor_model();
+  EXPECT_THROW(export_px4_params({{0, m}, {0, m}}), ExportError);
+  EXPECT_THROW(export_px4_params({{3, m}}), ExportError);
+  EXPECT_THROW(export_ardupilot_params({}), ExportError);
+  ExportModel hot = m;
+  hot.range_min = 60.0;
+  hot.range_max = 80.0;
+  try {
+    export_px4_params({{0, m}, {1, hot}});
+    ADD_FAILURE() << "accepted";
+  } catch (const ExportError& e) {
+    EXPECT_NE(std::string(e.what()).find("do not overlap"), std::string::npos) << e.what();
+  }
+}

@@ -1,7 +1,10 @@
 // `resotherm export` end to end: simulate -> calibrate -> export -> gcc,
 // against `resotherm compensate` on the simulated run; and the command-line
 // contract (exit statuses, one-line errors naming the model, outputs untouched).
+#include <fmt/core.h>
 #include <gtest/gtest.h>
+
+#include <map>
 
 #include "firmware_test_support.hpp"
 
@@ -122,6 +125,167 @@ TEST(ExportCli, JsonIsTheModelVerbatim) {
   std::string log;
   ASSERT_EQ(run(exe() + " export --model " + q(dir + "/model.json") + " --out " + q(dir + "/o") + " --prefix copy 2>&1", &log), 0) << log;
   EXPECT_EQ(read_file(dir + "/o/copy.json"), text);
+}
+
+// A three-axis die-sensor model in °/s; axis gz_dps of order 5 (PX4's and
+// ArduPilot's cubic cannot hold it).
+const char* three_axis_model = R"({"format": "resotherm-model", "version": 2, "method": "ramp",
+    "units": {"rate": "°/s", "temperature": "°C"}, "provenance": {"device_id": 2293768},
+    "axes": [
+    {"name": "gx_dps", "rate_col": "gx_dps", "sensor_col": "temp_c", "thermometer": {"kind": "sensor"},
+     "bias": {"coefficients": [-0.407, 0.019127]}, "range": {"temp_hat_min_c": 12.98, "temp_hat_max_c": 49.36}},
+    {"name": "gy_dps", "rate_col": "gy_dps", "sensor_col": "temp_c", "thermometer": {"kind": "sensor"},
+     "bias": {"coefficients": [-0.821, 0.01286, -2e-4]}, "range": {"temp_hat_min_c": 12.98, "temp_hat_max_c": 49.36}},
+    {"name": "gz_dps", "rate_col": "gz_dps", "sensor_col": "temp_c", "thermometer": {"kind": "sensor"},
+     "bias": {"coefficients": [-0.2339, -0.001489, 3e-5, 1e-6, -4e-8, 5e-10]},
+     "range": {"temp_hat_min_c": 12.98, "temp_hat_max_c": 49.36}}]})";
+
+// The model's bias of each axis at die temperatures t (°/s), from
+// `resotherm compensate` on a zero rate: what each exported slot must equal.
+std::vector<std::vector<double>> compensated_bias(const std::string& dir, const std::vector<double>& t) {
+  std::string csv = "temp_c,gx_dps,gy_dps,gz_dps\n";
+  for (double v : t) csv += fmt::format("{:.17g},0,0,0\n", v);
+  write_file(dir + "/grid.csv", csv);
+  std::string log;
+  EXPECT_EQ(run(exe() + " compensate --model " + q(dir + "/model.json") + " --input " + q(dir + "/grid.csv") +
+                    " --out " + q(dir + "/grid_comp.csv") + " 2>&1", &log), 0) << log;
+  std::vector<std::vector<double>> q(3);
+  std::istringstream in(read_file(dir + "/grid_comp.csv"));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<double> f;
+    std::istringstream ls(line);
+    for (std::string v; std::getline(ls, v, ',');) f.push_back(std::strtod(v.c_str(), nullptr));
+    for (std::size_t a = 0; a < 3; ++a) q[a].push_back(-f[4 + a]);  // rate_comp = 0 - q
+  }
+  return q;
+}
+
+std::map<std::string, double> param_values(const std::string& text, char sep, std::size_t name_at) {
+  std::map<std::string, double> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::istringstream ls(line);
+    for (std::string v; std::getline(ls, v, sep);) f.push_back(v);
+    out[f.at(name_at)] = std::strtod(f.at(name_at + 1).c_str(), nullptr);
+  }
+  return out;
+}
+
+// The worst loss `export` printed for the axis it refitted to a cubic.
+double printed_worst_loss(const std::string& log) {
+  const auto at = log.find("°/s rms, ");
+  EXPECT_NE(at, std::string::npos) << log;
+  return at == std::string::npos ? 0.0 : std::strtod(log.c_str() + at + std::strlen("°/s rms, "), nullptr);
+}
+
+double span_of(const std::vector<double>& v) {
+  return *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
+}
+
+TEST(ExportCli, ThreeAxisModelToPx4EveryAxisInItsSlot) {
+  const std::string dir = scratch("cli_three_px4");
+  write_file(dir + "/model.json", three_axis_model);
+  std::string log;
+  ASSERT_EQ(run(exe() + " export --model " + q(dir + "/model.json") + " --format px4-params --out " + q(dir) + " 2>&1", &log), 0)
+      << log;
+  EXPECT_NE(log.find("axis 'gx_dps' -> gyro x"), std::string::npos) << log;
+  EXPECT_NE(log.find("axis 'gz_dps' -> gyro z; order 5 bias replaced by its best cubic"), std::string::npos) << log;
+  const double z_loss = printed_worst_loss(log);
+  const auto p = param_values(read_file(dir + "/resotherm_model.params"), '\t', 2);
+  EXPECT_EQ(p.at("TC_G0_ID"), 2293768.0);  // from the model's provenance
+  std::vector<double> t;
+  for (int i = 0; i <= 400; ++i) t.push_back(12.98 + (49.36 - 12.98) * i / 400.0);
+  const auto want = compensated_bias(dir, t);
+  const double deg = std::acos(-1.0) / 180.0, tref = p.at("TC_G0_TREF");
+  for (int a = 0; a < 3; ++a) {
+    double worst = 0.0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double dt = std::clamp(t[i], p.at("TC_G0_TMIN"), p.at("TC_G0_TMAX")) - tref;
+      double offset = 0.0;
+      for (int k = 3; k >= 0; --k) offset = offset * dt + p.at(fmt::format("TC_G0_X{}_{}", k, a));
+      worst = std::max(worst, std::fabs(offset / deg - want[a][i]));
+    }
+    // x, y are cubics already: to float precision; z loses what its cubic
+    // cannot hold, and no more than `export` said (to its 3 digits).
+    EXPECT_LE(worst, (a < 2 ? 0.0 : 1.005 * z_loss) + 1e-6 * span_of(want[a])) << "axis " << a;
+    std::printf("[measured] PX4 slot %d: worst |offset - model| %.3g deg/s = %.3g of the bias range\n", a, worst,
+                worst / span_of(want[a]));
+  }
+  // --axis picks one model axis by name, into its own slot; a name the model lacks is refused.
+  ASSERT_EQ(run(exe() + " export --model " + q(dir + "/model.json") + " --format px4-params --axis gy_dps --prefix one --out " +
+                    q(dir) + " 2>&1", &log), 0) << log;
+  const auto one = param_values(read_file(dir + "/one.params"), '\t', 2);
+  EXPECT_EQ(one.count("TC_G0_X1_1"), 1u);
+  EXPECT_EQ(one.count("TC_G0_X1_0") + one.count("TC_G0_X1_2"), 0u);
+  EXPECT_EQ(run(exe() + " export --model " + q(dir + "/model.json") + " --format px4-params --axis x --out " + q(dir + "/no") +
+                    " 2>&1", &log), 2);
+  EXPECT_NE(log.find("the model has no axis 'x' (its axes: 'gx_dps', 'gy_dps', 'gz_dps')"), std::string::npos) << log;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/no"));
+}
+
+TEST(ExportCli, ThreeAxisModelToArduPilotEveryAxisInItsSlot) {
+  const std::string dir = scratch("cli_three_ap");
+  write_file(dir + "/model.json", three_axis_model);
+  std::string log;
+  ASSERT_EQ(run(exe() + " export --model " + q(dir + "/model.json") + " --format ardupilot-params --out " + q(dir) + " 2>&1", &log),
+            0) << log;
+  const double z_loss = printed_worst_loss(log);
+  const auto p = param_values(read_file(dir + "/resotherm_model.param"), ',', 0);
+  std::vector<double> t;
+  for (int i = 0; i <= 400; ++i) t.push_back(12.98 + (49.36 - 12.98) * i / 400.0);
+  const auto want = compensated_bias(dir, t);
+  const double deg = std::acos(-1.0) / 180.0;
+  for (int a = 0; a < 3; ++a) {
+    const char axis = "XYZ"[a];
+    auto poly = [&](double td) {
+      return (p.at(fmt::format("INS_TCAL1_GYR1_{}", axis)) +
+              (p.at(fmt::format("INS_TCAL1_GYR2_{}", axis)) + p.at(fmt::format("INS_TCAL1_GYR3_{}", axis)) * td) * td) * td * 1e-6;
+    };
+    // The boot offsets at T_cal hold the model's q(T_cal); the polynomial the rest.
+    const std::size_t cal = 94;  // t[94] ≈ 21.5 °C
+    double worst = 0.0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const double removed = want[a][cal] * deg + poly(t[i] - 35.0) - poly(t[cal] - 35.0);
+      worst = std::max(worst, std::fabs(removed / deg - want[a][i]));
+    }
+    // z: the cubic's loss at T and at T_cal, each at most what `export` said.
+    EXPECT_LE(worst, (a < 2 ? 0.0 : 2 * 1.005 * z_loss) + 1e-6 * span_of(want[a])) << "axis " << a;
+  }
+}
+
+TEST(ExportCli, ThreeAxisModelToCOneFunctionSetPerAxis) {
+  const std::string dir = scratch("cli_three_c");
+  write_file(dir + "/model.json", three_axis_model);
+  std::string log;
+  ASSERT_EQ(run(exe() + " export --model " + q(dir + "/model.json") + " --format c --prefix imu --out " + q(dir) + " 2>&1", &log), 0)
+      << log;
+  std::vector<double> t;
+  for (int i = 0; i <= 40; ++i) t.push_back(12.98 + (49.36 - 12.98) * i / 40.0);
+  const auto want = compensated_bias(dir, t);
+  // All three pairs compiled and linked together (no clashing names), each
+  // axis's double entry point against the command.
+  std::string main_c = "#include <stdio.h>\n#include \"imu_gx_dps.h\"\n#include \"imu_gy_dps.h\"\n#include \"imu_gz_dps.h\"\n"
+                       "int main(void) {\n  static const double t[] = {";
+  for (double v : t) main_c += fmt::format("{:.17g},", v);
+  main_c += "};\n  for (unsigned i = 0; i < sizeof t / sizeof t[0]; ++i)\n"
+            "    printf(\"%.17g %.17g %.17g\\n\", -imu_gx_dps_compensate_sensor_f64(t[i], 0.0),\n"
+            "           -imu_gy_dps_compensate_sensor_f64(t[i], 0.0), -imu_gz_dps_compensate_sensor_f64(t[i], 0.0));\n  return 0;\n}\n";
+  write_file(dir + "/main.c", main_c);
+  ASSERT_EQ(run(std::string(RESOTHERM_HOST_CC) + " -std=c99 -Wall -Wextra -Werror -o " + q(dir + "/three") + " " + q(dir + "/main.c") +
+                    " " + q(dir + "/imu_gx_dps.c") + " " + q(dir + "/imu_gy_dps.c") + " " + q(dir + "/imu_gz_dps.c") + " 2>&1", &log), 0)
+      << log;
+  ASSERT_EQ(run(q(dir + "/three"), &log), 0);
+  std::istringstream in(log);
+  for (std::size_t i = 0; i < t.size(); ++i)
+    for (int a = 0; a < 3; ++a) {
+      double v = 0.0;
+      ASSERT_TRUE(in >> v);
+      EXPECT_NEAR(v, want[a][i], 1e-12 * span_of(want[a])) << "axis " << a << " at " << t[i] << " °C";
+    }
 }
 
 }  // namespace

@@ -6,9 +6,12 @@
 // rad/s, T clamped to [TMIN, TMAX]; T_cal = INS_GYR{n}_CALTEMP, the temperature
 // of the boot-time gyro offsets (INS_GYROFFS_*), which hold the constant term:
 // with offsets q(T_cal) the two together remove q(T).
+// Every axis given is written in its slot (GYR{k}_X/Y/Z); TMIN and TMAX are
+// one per IMU: the axes' shared range.
 #include <string>
+#include <vector>
 
-#include "resotherm/firmware/export_model.hpp"
+#include "resotherm/firmware/autopilot_bias.hpp"
 
 namespace resotherm::firmware {
 
@@ -17,11 +20,10 @@ inline constexpr double ardupilot_scale_factor = 1e6;       // SCALE_FACTOR
 
 struct ArduPilotParamsOptions {
   int instance = 1;  // n of INS_TCAL{n}_*: 1..3
-  int axis = 2;      // 0 = X, 1 = Y, 2 = Z
   std::string generator = "resotherm";
 };
 
-// Throws ExportError (with the reason) for a model ArduPilot cannot represent.
-std::string export_ardupilot_params(const ExportModel& model, const ArduPilotParamsOptions& options = {});
+// Throws ExportError (with the reason) for an axis ArduPilot cannot represent.
+std::string export_ardupilot_params(const std::vector<AutopilotAxis>& axes, const ArduPilotParamsOptions& options = {});
 
 }  // namespace resotherm::firmware

@@ -6,14 +6,34 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "resotherm/firmware/export_model.hpp"
 
 namespace resotherm::firmware {
 
-// rad/s per one rate unit: °/h, °/s, rad/s (and the spellings deg/h, dph,
-// deg/s, dps, rad/s); nullopt for anything else.
+// rad/s per one rate unit, any spelling core/rate_unit.hpp knows (°/h, deg/s,
+// rad/s, dph, ...); nullopt for anything else.
 std::optional<double> rad_per_s_per_unit(const std::string& rate_unit);
+
+// One gyro axis of an autopilot's calibration: the slot it fills (0 = x,
+// 1 = y, 2 = z) and the model for it.
+struct AutopilotAxis {
+  int slot = 2;
+  ExportModel model;
+};
+
+// The temperature range all the axes share (PX4's TC_G{n}_TMIN/TMAX and
+// ArduPilot's INS_TCAL{n}_TMIN/TMAX are one per sensor): the intersection
+// of the axes' calibrated ranges, so that no axis is used beyond its own.
+struct SharedRange {
+  double min_c = 0.0, max_c = 0.0;
+};
+
+// Throws ExportError for no axis, a slot outside 0..2 or given twice, an
+// axis `stack` cannot represent (check_autopilot_representable), or ranges
+// that do not overlap.
+SharedRange check_autopilot_axes(const std::vector<AutopilotAxis>& axes, const char* stack);
 
 // Throws ExportError saying why `stack` ("PX4", "ArduPilot") cannot represent
 // the model: thermometer not a sensor in °C, order > 3, scale factor, rate term,

@@ -5,24 +5,25 @@
 // TemperatureCompensation::calc_thermal_offsets_3D):
 //   offset = X0 + X1·dT + X2·dT² + X3·dT³,  dT = clamp(T, TMIN, TMAX) − TREF,
 //   corrected = raw − offset, rad/s; TC_G_ENABLE = 1 switches it on.
-// Only the chosen axis' coefficients are written, so importing the file
-// leaves the other axes' as they were.
+// The axes given are written, each in its own slot (TC_G{n}_X{k}_{slot});
+// a slot not given is left out, so importing the file leaves it as it was.
+// TREF, TMIN and TMAX are one per sensor: the axes' shared range.
 #include <cstdint>
 #include <string>
+#include <vector>
 
-#include "resotherm/firmware/export_model.hpp"
+#include "resotherm/firmware/autopilot_bias.hpp"
 
 namespace resotherm::firmware {
 
 struct Px4ParamsOptions {
   int instance = 0;            // n of TC_G{n}_*: 0..3
-  int axis = 2;                // 0 = x, 1 = y, 2 = z
   std::int64_t device_id = 0;  // TC_G{n}_ID: the gyro's device id (PX4 applies nothing unless it matches)
   std::string generator = "resotherm";
 };
 
-// TREF is the centre of the calibrated range. Throws ExportError (with the
-// reason) for a model PX4 cannot represent or options out of range.
-std::string export_px4_params(const ExportModel& model, const Px4ParamsOptions& options = {});
+// TREF is the centre of the shared range. Throws ExportError (with the
+// reason) for an axis PX4 cannot represent or options out of range.
+std::string export_px4_params(const std::vector<AutopilotAxis>& axes, const Px4ParamsOptions& options = {});
 
 }  // namespace resotherm::firmware

@@ -18,6 +18,8 @@ class TimeOrder {
       reader.fail(index, "time does not increase (" + format_number(t) + " after " + format_number(last_s_) + ")");
     last_s_ = t;
   }
+  // The time cell `t` equals the one before (a logger's clock resolution).
+  bool repeats(double t) const noexcept { return t == last_s_; }
 
  private:
   double last_s_ = -INFINITY;

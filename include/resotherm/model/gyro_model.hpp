@@ -14,6 +14,7 @@
 // core/temperature_rate.hpp (rate term d, optional) and SF ≡ 1 without a
 // scale-factor model. Quality figures a file does not carry are NaN.
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -139,6 +140,9 @@ struct Provenance {
   std::size_t rows = 0;           // data rows read
   std::string mode;               // "time series" or "points table"
   std::string made_by;            // e.g. "resotherm demo"
+  // The sensor's device id where the log records one (a `device_id` column
+  // constant over the log, as PX4's sensor_gyro has): PX4's TC_G{n}_ID.
+  std::optional<std::int64_t> device_id;
   std::vector<std::pair<std::string, std::string>> columns;  // role → column name, as read
   std::vector<std::pair<std::string, std::string>> options;  // option → value, as given
 };

@@ -24,6 +24,9 @@ struct RateRecord {
   std::size_t first_missing_line = 0;
   std::size_t first_missing_col = 0;
   std::string first_missing_column;
+  // What reading changed, to tell the user (rows whose time repeats the
+  // row before are dropped, and counted here).
+  std::vector<std::string> notes;
 
   // The unit as printed: `unit`, or "column unit" when it is unknown.
   std::string unit_label() const { return unit.empty() ? "column unit" : unit; }
@@ -41,25 +44,22 @@ struct RateSource {
   // sample (NaN), and a step of the time column of k·τ0 (k ≥ 2, within 1 %
   // of τ0; τ0 the median step) is k − 1 missing samples filled in.
   bool skip_missing = false;
+  // A step of the time column within this fraction of the median step is
+  // regular sampling (--time-jitter; 1 %: a host clock's jitter needs more).
+  double time_jitter = 0.01;
 };
 
 // Throws io::DataError for bad data (an irregular or gapped time column names
 // the line; with skip_missing a gap of whole steps is filled with NaN
 // samples instead), RequestError if neither a time column nor a rate is known.
 // With neither option given, a column named time_s is used if present
-// (on stdin, which cannot be read twice, it is assumed).
-RateRecord read_rate_record(const std::string& path, const std::string& column,
-                            const std::optional<std::string>& time_col, const std::optional<double>& rate_hz,
-                            char delimiter = 0, bool skip_missing = false);
-// The same, with the source's unit applied.
+// (on stdin, which cannot be read twice, it is assumed). Rows whose time
+// repeats the row before's are dropped (at most 1 % of the rows; more is
+// refused) and said in the record's notes.
 RateRecord read_rate_record(const RateSource& source);
 // Several columns of one file in one reading (hat's three: a pipe is read
 // once), sharing the time column; RequestError if a column is named twice
 // or is the time column.
-std::vector<RateRecord> read_rate_records(const std::string& path, const std::vector<std::string>& columns,
-                                          const std::optional<std::string>& time_col,
-                                          const std::optional<double>& rate_hz, char delimiter = 0,
-                                          bool skip_missing = false);
 std::vector<RateRecord> read_rate_records(const RateSource& source, const std::vector<std::string>& columns);
 
 // A DataError if every sample is the same (adev: nothing to identify, no
