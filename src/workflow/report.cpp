@@ -194,8 +194,12 @@ RunData read_run(const model::AxisModel& axis, const ReportRequest& req) {
   io::CsvReader reader(req.run_path, {.delimiter = io::delimiter_option(req.delimiter)});
   const auto& c = req.columns;
   const std::size_t i_time = reader.column(c.time);
-  const std::size_t i_freq = reader.column(c.freq);
-  const std::size_t i_rate = reader.column(c.rate);
+  // The thermometer input of each sample: the frequency, or a sensor
+  // model's own temperature column.
+  const bool sensor = axis.thermometer.kind == model::ThermometerKind::sensor;
+  // The axis's own columns where the model records them, as for the chamber log.
+  const std::size_t i_freq = reader.column(sensor ? axis.sensor_col : axis.freq_col.empty() ? c.freq : axis.freq_col);
+  const std::size_t i_rate = reader.column(axis.rate_col.empty() ? c.rate : axis.rate_col);
   const auto i_case = optional_column(reader, c.case_temp, {"case_temp_c"});
   const auto i_true_temp = optional_column(reader, c.true_temp, {"resonator_temp_c", "true_temp_c", "true_resonator_temp_c"});
   const auto i_true_bias = optional_column(reader, c.true_bias, {"true_bias_dph", "bias_true_dph", "true_bias"});
@@ -257,13 +261,15 @@ RunData read_run(const model::AxisModel& axis, const ReportRequest& req) {
     const double f = reader.number(i_freq);
     const double r = reader.number(i_rate);
     order.check(reader, i_time, t);
-    const auto out = compensate(f, r);
+    // A dT/dt term needs the step; the first sample starts its estimator (dt 0).
+    // (f is the sensor temperature for a sensor model.)
+    const auto out = compensate.apply(sensor ? 0.0 : f, sensor ? f : 0.0, r, run.samples ? t - previous_time : 0.0);
     // Squares beyond 1e300 overflow the deviations (and their plots).
     if (std::abs(r) > 1e150) reader.fail(i_rate, "too large for the statistics (|value| > 1e150: its squares overflow)");
     if (std::abs(out.rate) > 1e150)
       reader.fail(i_freq, fmt::format("the compensated rate {} is too large for the statistics (|value| > 1e150): "
-                                      "the frequency is far outside the calibrated range",
-                                      out.rate));
+                                      "the {} is far outside the calibrated range",
+                                      out.rate, sensor ? "sensor temperature" : "frequency"));
     Extras e{t, out.temp_c, 0.0, 0.0, 0.0, 0.0};
     if (i_case) {
       e.case_temp = reader.number(*i_case);
@@ -398,6 +404,7 @@ report::Table model_table(const model::AxisModel& axis, const std::string& unit)
   t.caption = "The model (MODEL.json)";
   t.header = {"quantity", "value", "std. error", "unit"};
   const bool freq_kind = th.kind == model::ThermometerKind::frequency;
+  const char* x_name = th.kind == model::ThermometerKind::sensor ? "T" : th.kind == model::ThermometerKind::none ? "u" : "T̂";
   if (freq_kind) {
     t.rows.push_back({"k, frequency slope", io::format_number(th.k_hz_per_c), or_blank(given(th.k_std_error_hz_per_c)),
                       "Hz/°C"});
@@ -414,19 +421,23 @@ report::Table model_table(const model::AxisModel& axis, const std::string& unit)
                       fmt::format("{} per {}/min", unit, freq_kind || th.kind == model::ThermometerKind::sensor ? "°C" : "Hz")});
   if (axis.scale_factor)
     for (std::size_t i = 0; i < axis.scale_factor->coefficients_ppm.size(); ++i)
-      t.rows.push_back({fmt::format("s{} (scale factor, T̂^{})", i, i), io::format_number(axis.scale_factor->coefficients_ppm[i]),
+      t.rows.push_back({fmt::format("s{} (scale factor, {}^{})", i, x_name, i), io::format_number(axis.scale_factor->coefficients_ppm[i]),
                         i < axis.scale_factor->std_errors_ppm.size() ? sig(axis.scale_factor->std_errors_ppm[i], 3) : "",
                         i == 0 ? "ppm" : fmt::format("ppm/°C^{}", i)});
   for (std::size_t i = 0; i < c.size(); ++i) {
     const std::string u = i == 0 ? unit : (i == 1 ? fmt::format("{}/°C", unit) : fmt::format("{}/°C^{}", unit, i));
-    t.rows.push_back({fmt::format("c{} (bias, T̂^{})", i, i), io::format_number(c[i]),
+    t.rows.push_back({fmt::format("c{} (bias, {}^{})", i, x_name, i), io::format_number(c[i]),
                       i < std_errors.size() ? sig(std_errors[i], 3) : "", u});
   }
   if (axis.range.recorded() && axis.range.freq_max_hz > axis.range.freq_min_hz) {
     t.rows.push_back({"calibrated frequency, min", io::format_number(axis.range.freq_min_hz), "", "Hz"});
     t.rows.push_back({"calibrated frequency, max", io::format_number(axis.range.freq_max_hz), "", "Hz"});
   }
-  t.note = "q(T̂) = Σ cᵢ·T̂ⁱ with T̂ = (f − f0)/k (seed paper eqs. (12)–(16)); compensated rate = rate − q(T̂) (eq. (17)).";
+  t.note = th.kind == model::ThermometerKind::sensor
+               ? "q(T) = Σ cᵢ·Tⁱ with T the sensor temperature (" + axis.sensor_col + "); compensated rate = rate − q(T)."
+           : th.kind == model::ThermometerKind::none
+               ? std::string("q(u) = Σ cᵢ·uⁱ with u = f − f_ref (no thermometer); compensated rate = rate − q(u).")
+               : std::string("q(T̂) = Σ cᵢ·T̂ⁱ with T̂ = (f − f0)/k (seed paper eqs. (12)–(16)); compensated rate = rate − q(T̂) (eq. (17)).");
   // No standard errors in the model: no empty column.
   if (std::all_of(t.rows.begin(), t.rows.end(), [](const auto& row) { return row[2].empty(); })) {
     t.header.erase(t.header.begin() + 2);
@@ -727,13 +738,6 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
   io::check_output_folder(out_dir);  // before the work, not when it is staged
   const model::GyroModel model = req.model ? *req.model : io::read_model(req.model_path);
   const model::AxisModel& axis = model.axis();
-  // The run is compensated from its frequency column sample by sample, with
-  // no sensor column and no sample interval: a model that needs either would
-  // be drawn wrongly, so it is refused rather than shown.
-  if (!req.run_path.empty() && (axis.thermometer.kind == model::ThermometerKind::sensor || axis.bias.rate_term))
-    throw io::DataError(req.run_path + ": the report compensates runs with frequency-thermometer models without a "
-                        "temperature-rate term; compensate this run with `resotherm compensate` and assess it with "
-                        "`stability` and `adev`");
   const std::string unit = rate_unit_for(req, model);
   // Read before any work: a bad limits file leaves nothing behind.
   const std::vector<report::Limit> limits = checked_limits(req.limits_path);
@@ -814,7 +818,9 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
     ts.compensated = report::min_max_envelope(run.time_s, run.comp, envelope_buckets);
     ts.raw_averages = report::block_averages(run.time_s, run.raw, run.m);
     ts.compensated_averages = report::block_averages(run.time_s, run.comp, run.m);
-    ts.temperatures.push_back({"T̂ from the resonance frequency", run.temp_hat.averages()});
+    const bool sensor_model = axis.thermometer.kind == model::ThermometerKind::sensor;
+    ts.temperatures.push_back({sensor_model ? "sensor temperature (" + axis.sensor_col + ")" : "T̂ from the resonance frequency",
+                               run.temp_hat.averages()});
     if (run.has_case) ts.temperatures.push_back({"case sensor", run.case_temp.averages()});
     if (run.has_true_temp) ts.temperatures.push_back({"resonator (truth)", run.true_temp.averages()});
     ts.tau_s = tau_s;
@@ -834,10 +840,11 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
     report::Section s;
     s.heading = "Run: before and after compensation";
     s.paragraphs.push_back(fmt::format(
-        "{}: {} samples every {} s ({} h). {} of them ({:.2f} %) lie outside the calibrated frequency range "
+        "{}: {} samples every {} s ({} h). {} of them ({:.2f} %) lie outside the calibrated {} range "
         "(compensated all the same, by extrapolation).",
         req.run_path, run.samples, sig(run.tau0_s, 6), sig(static_cast<double>(run.samples) * run.tau0_s / 3600.0, 4),
-        run.out_of_range, 100.0 * static_cast<double>(run.out_of_range) / static_cast<double>(run.samples)));
+        run.out_of_range, 100.0 * static_cast<double>(run.out_of_range) / static_cast<double>(run.samples),
+        sensor_model ? "sensor temperature" : "frequency"));
     add_figure(figures, s, [&](const report::FigureLayout& l) { return report::time_series_figure(ts, l); });
 
     report::Table st;
@@ -851,7 +858,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
                          with_change ? change(b.stability) : ""});
     };
     row("before compensation", before, false);
-    row("after compensation (sensorless)", after, true);
+    row(sensor_model ? "after compensation (die sensor)" : "after compensation (sensorless)", after, true);
     headline.caption = fmt::format("Bias stability at τ = {} s", sig(after.tau_s));
     headline.header = {"", "before", "after", "change", "unit"};
     headline.rows.push_back({"bias stability (1σ of τ-averages)", sig(before.stability), sig(after.stability),
@@ -859,7 +866,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
     headline.rows.push_back({"bias (mean)", sig(before.mean), sig(after.mean), "", unit});
     std::vector<report::NamedSeries> comparison;
     if (run.has_case || run.has_ideal) {
-      comparison.push_back({"sensorless (resonance frequency)", ts.compensated_averages});
+      comparison.push_back({sensor_model ? "die sensor" : "sensorless (resonance frequency)", ts.compensated_averages});
       if (run.has_case) {
         row("after, case sensor", analysis::bias_stability(run.case_comp, run.tau0_s, stab_opt), true);
         comparison.push_back({"case sensor", report::block_averages(run.time_s, run.case_comp, run.m)});
@@ -937,11 +944,14 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
 
     if (!comparison.empty()) {
       report::Section c;
-      c.heading = "Sensorless against case sensor against ideal";
+      c.heading = sensor_model ? "Die sensor against case sensor against ideal"
+                               : "Sensorless against case sensor against ideal";
       c.paragraphs.push_back(
-          std::string("The run compensated from three temperatures: T̂ from the resonance frequency (sensorless), "
-                      "the case sensor (which lags the resonator and misses its self-heating), and the truth where "
-                      "the run carries it (a simulated run). ") +
+          std::string("The run compensated from three temperatures: ") +
+          (sensor_model ? "the die sensor the model was calibrated against (" + axis.sensor_col + "), "
+                        : std::string("T̂ from the resonance frequency (sensorless), ")) +
+          "the case sensor (which lags the resonator and misses its self-heating), and the truth where "
+          "the run carries it (a simulated run). " +
           (req.case_bias_coefficients.empty()
                ? "The case sensor drives the model's own bias polynomial."
                : "The case sensor drives a bias polynomial fitted against the case sensor over the same plateaus.") +
@@ -1029,7 +1039,7 @@ ReportRequest calibration_report_request(const CalibrateRun& run, const Calibrat
   ReportRequest req;
   req.model = run.model;
   req.model_path = files.model_out == "-" ? "" : files.model_out;
-  if (!run.points_table && !run.series() && std::filesystem::is_regular_file(a.input)) req.chamber_path = a.input;
+  if (!run.points_table && std::filesystem::is_regular_file(a.input)) req.chamber_path = a.input;
   req.delimiter = a.delimiter;
   req.columns.time = a.time_col;
   req.columns.freq = a.freq_col;

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <regex>
 
+#include <nlohmann/json.hpp>
+
 #include "report_fixture.hpp"
 #include "support/cli.hpp"
 #include "support/svg_text.hpp"
@@ -122,22 +124,37 @@ TEST(ReportCommand, AModelAloneWithAChamberLogGivesTheCalibrationFigures) {
   EXPECT_FALSE(fs::exists(dir / "rep" / "adev.svg"));
 }
 
-TEST(ReportCommand, RefusesToCompensateARunWithAModelItWouldDrawWrongly) {
-  // A sensor-thermometer model needs the sensor column, which the report's
-  // run does not read: refused, not drawn from the frequency.
+// A die-sensor model: the run is compensated from the model's sensor column
+// (as `compensate` does it), the bias drawn against the sensor temperature,
+// and the captions say so (not T̂ = (f − f0)/k).
+TEST(ReportCommand, DrawsADieSensorModelAgainstItsSensorTemperature) {
   const auto dir = scratch_dir();
-  const auto f = write_fixture(dir, 100);
-  write_file(f.model, R"({"format": "resotherm-model", "version": 2, "axes": [{"name": "rate_dph",
-    "thermometer": {"kind": "sensor"}, "bias": {"coefficients": [600.0, 2.0]}}]})");
-  const auto out = dir / "rep";
-  fs::create_directories(out);
-  write_file(out / "index.html", "old report");
-  const auto r = run_resotherm("report --model '" + f.model.string() + "' --run '" + f.run.string() + "' --out '" +
-                               out.string() + "'");
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("frequency-thermometer models"), std::string::npos) << r.err;
-  EXPECT_EQ(count(r.err, "\n"), 1u) << r.err;
-  EXPECT_EQ(read_file(out / "index.html"), "old report");
+  const std::string cal = (dir / "cal.csv").string(), run = (dir / "run.csv").string(), model = (dir / "m.json").string();
+  ASSERT_EQ(run_resotherm("simulate --scenario mems-die-sensor --out '" + cal + "'").status, 0);
+  ASSERT_EQ(run_resotherm("simulate --scenario mems-die-sensor --seed 2 --out '" + run + "'").status, 0);
+  auto r = run_resotherm("calibrate --input '" + cal + "' --sensor-col die_temp_c --rate-col rate_dps --out '" + model +
+                         "' --report '" + (dir / "cal_rep").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string cal_html = read_file(dir / "cal_rep" / "index.html");
+  EXPECT_GE(count(cal_html, "<img class=\"figure\""), 1u);  // the bias against the sensor temperature
+  EXPECT_TRUE(fs::exists(dir / "cal_rep" / "bias.svg"));
+  EXPECT_NE(cal_html.find("T the sensor temperature (die_temp_c)"), std::string::npos);
+
+  r = run_resotherm("report --model '" + model + "' --run '" + run + "' --out '" + (dir / "rep").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string html = read_file(dir / "rep" / "index.html");
+  EXPECT_NE(html.find("after compensation (die sensor)"), std::string::npos);
+  EXPECT_EQ(html.find("T̂ from the resonance frequency"), std::string::npos);
+  // The same compensation as `compensate` with the sensor column: the same stability.
+  const auto c = run_resotherm("compensate --model '" + model + "' --input '" + run +
+                               "' --rate-col rate_dps --sensor-col die_temp_c --out '" + (dir / "comp.csv").string() + "'");
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto s = run_resotherm("stability --input '" + (dir / "comp.csv").string() + "' --col rate_comp --unit dps --json");
+  ASSERT_EQ(s.status, 0) << s.err;
+  const double after = nlohmann::json::parse(s.out)["stability"].get<double>();
+  const auto at = r.out.find("→ ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  EXPECT_NEAR(std::strtod(r.out.c_str() + at + std::strlen("→ "), nullptr), after, 1e-3 * after) << r.out;
 }
 
 TEST(ReportCommand, ABadCellIsOneLineNamingFileLineColumnAndLeavesOutUntouched) {
