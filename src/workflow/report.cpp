@@ -819,7 +819,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
     ts.raw_averages = report::block_averages(run.time_s, run.raw, run.m);
     ts.compensated_averages = report::block_averages(run.time_s, run.comp, run.m);
     const bool sensor_model = axis.thermometer.kind == model::ThermometerKind::sensor;
-    ts.temperatures.push_back({sensor_model ? "sensor temperature (" + axis.sensor_col + ")" : "T̂ from the resonance frequency",
+    ts.temperatures.push_back({sensor_model ? "sensor temperature" : "T̂ from the resonance frequency",
                                run.temp_hat.averages()});
     if (run.has_case) ts.temperatures.push_back({"case sensor", run.case_temp.averages()});
     if (run.has_true_temp) ts.temperatures.push_back({"resonator (truth)", run.true_temp.averages()});
