@@ -39,5 +39,6 @@ void add_export_command(CLI::App& app, Runner& run);
 void add_batch_command(CLI::App& app, Runner& run);
 void add_db_command(CLI::App& app, Runner& run);
 void add_hat_command(CLI::App& app, Runner& run);
+void add_noise_command(CLI::App& app, Runner& run);
 
 }  // namespace resotherm::app

@@ -1,0 +1,87 @@
+#pragma once
+// The noise parameters of one or more gyro axes, what `resotherm noise`
+// runs: per column the overlapping Allan deviation (octave τ), the noise
+// model fitted to the whole curve with 95 % intervals
+// (analysis/noise_model_fit.hpp), the curve's minimum, the IEEE Std 952
+// slope-line readings beside the fit (analysis/noise_parameters.hpp), and
+// the warnings a user needs before putting the figures in a filter.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "resotherm/analysis/deviation.hpp"
+#include "resotherm/analysis/noise_model_fit.hpp"
+#include "resotherm/analysis/noise_parameters.hpp"
+#include "resotherm/workflow/rate_record.hpp"
+
+namespace resotherm::workflow {
+
+struct NoiseRequest {
+  RateSource source;                 // source.column unused: the columns are below
+  std::vector<std::string> columns;  // one axis each
+  double confidence = 0.95;          // of the parameters' intervals
+};
+
+// What an axis turned out to be: noise to fit, a constant (every sample
+// equal), or a readout that only steps between a few levels (≤ 3 distinct
+// values, or only the quantisation term fitted): its "noise" is the
+// quantiser's, not the sensor's.
+enum class AxisKind { noise, constant, quantization_only };
+const char* name(AxisKind k) noexcept;
+
+struct SlopeLineComparison {
+  analysis::NoiseTerm term;
+  double line_value = 0;          // slope-line reading, the column's unit
+  double line_low = 0, line_high = 0;  // its interval from the χ² interval of its best point
+};
+
+struct NoiseAxis {
+  std::string column;
+  std::string unit;          // suffix (dps, dph, ...) or "" when unknown
+  double rad_s_per_unit = 0; // one unit in rad/s; 0 when the unit is unknown
+  std::size_t n_samples = 0;
+  double tau0_s = 0;
+  std::string tau0_source;
+  AxisKind kind = AxisKind::noise;
+  double constant_value = 0;        // kind constant: the value
+  std::size_t distinct_values = 0;  // counted up to 4
+  double level_step = 0;            // quantization_only: the smallest step between levels
+  analysis::DeviationResult curve;  // octave oadev
+  std::optional<analysis::NoiseModelFit> fit;
+  analysis::CurveMinimum minimum;
+  std::optional<analysis::NoiseParameters> slope_line;
+  std::vector<SlopeLineComparison> slope_lines;  // the terms the slope lines read
+  std::vector<std::string> warnings;             // one sentence each
+  // A term shows when it is fitted and holds the support share at ≥ 1 τ.
+  bool shows(analysis::NoiseTerm t) const;
+};
+
+struct NoiseAnalysis {
+  NoiseRequest request;
+  std::vector<NoiseAxis> axes;
+  double rate_hz() const { return axes.empty() ? 0.0 : 1.0 / axes.front().tau0_s; }
+};
+
+// Throws RequestError for bad usage (no column, a confidence outside (0, 1)),
+// io::DataError for bad data (a record too short for three τ points).
+NoiseAnalysis analyse_noise(const NoiseRequest& request);
+// The analysis of records already read (the columns' samples in y; consumed).
+NoiseAxis analyse_noise_axis(RateRecord record, double confidence);
+
+// SI and customary factors: the parameter in the column's unit u (Q u·s,
+// N u·√s, B u, K u/√s, R u/s) times si_factor is SI (rad, rad/s/√Hz, rad/s,
+// rad/s²/√Hz, rad/s²) and times customary_factor the gyro units (°, °/√h,
+// °/h, °/h/√h, °/h²); 0 when the unit is unknown.
+double si_factor(const NoiseAxis& axis);
+double customary_factor(const NoiseAxis& axis, analysis::NoiseTerm t);
+const char* si_unit(analysis::NoiseTerm t);
+const char* customary_unit(analysis::NoiseTerm t);
+// "dps*sqrt(s)" and the like: the column's unit with the term's seconds.
+std::string column_unit(const NoiseAxis& axis, analysis::NoiseTerm t);
+
+// The readable table per axis, and the JSON document (newline-terminated).
+std::string noise_text(const NoiseAnalysis& a);
+std::string noise_json(const NoiseAnalysis& a);
+
+}  // namespace resotherm::workflow
