@@ -19,7 +19,8 @@ namespace {
 
 using analysis::NoiseTerm;
 constexpr double deg_per_rad = 180.0 / std::numbers::pi;
-constexpr std::size_t few_points = 3;  // a term read from fewer τ points gets a warning
+constexpr std::size_t few_points = 3;       // a term read from fewer τ points gets a warning
+constexpr double min_disagreement = 0.02;  // fit vs slope line: relative difference worth a warning
 
 std::size_t index(NoiseTerm t) { return static_cast<std::size_t>(t); }
 
@@ -131,10 +132,12 @@ void add_warnings(NoiseAxis& axis) {
                                           symbol(c.term), c.line_value, column_unit(axis, c.term)));
       continue;
     }
-    if (c.line_high < f.low || c.line_low > f.high)
+    // Beyond both intervals and by more than min_disagreement: a smaller
+    // difference, however significant, changes no filter's tuning.
+    if ((c.line_high < f.low || c.line_low > f.high) && std::abs(c.line_value / f.value - 1) > min_disagreement)
       axis.warnings.push_back(fmt::format(
           "{}: the fit {:.4g} [{:.4g}, {:.4g}] and the slope line {:.4g} [{:.4g}, {:.4g}] {} disagree beyond their "
-          "intervals ({:+.0f} %){}",
+          "intervals ({:+.1f} %){}",
           symbol(c.term), f.value, f.low, f.high, c.line_value, c.line_low, c.line_high, column_unit(axis, c.term),
           100 * (c.line_value / f.value - 1),
           c.term == NoiseTerm::bias_instability
