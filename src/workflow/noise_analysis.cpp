@@ -306,7 +306,7 @@ std::string noise_text(const NoiseAnalysis& a) {
       const auto& f = fit[t];
       out += fmt::format("  {} {:<18}", symbol(t), name(t));
       if (!f.fitted) {
-        out += "not in the fit\n";
+        out += " not in the fit\n";
         continue;
       }
       out += fmt::format(" {} {}", interval_text(f.value, f.low, f.high), column_unit(axis, t));
