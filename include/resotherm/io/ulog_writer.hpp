@@ -1,0 +1,55 @@
+#pragma once
+// A minimal ULog writer (PX4's "ULog File Format", version 1): the header,
+// the flag bits (no appended data), info strings such as `ver_hw`, one
+// format per topic of scalar and array fields, its add_logged subscription
+// and data messages. What the simulator writes and the tests build logs
+// with; io::read_ulog reads it back. Bytes go to a buffer; write the file
+// with io::write_text_file (atomic).
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "resotherm/io/ulog_reader.hpp"
+
+namespace resotherm::io {
+
+// A field of a topic to write: a scalar (array_size 0) or an array.
+struct UlogFieldSpec {
+  UlogType type{};
+  std::string name;
+  std::size_t array_size = 0;
+};
+
+class UlogWriter {
+ public:
+  explicit UlogWriter(std::uint64_t start_timestamp_us = 0);
+
+  // An 'I' message with a char[N] value (before the first topic).
+  void info(std::string_view key, std::string_view value);
+  // A format and its subscription ('F' and 'A'); returns the msg_id.
+  // The first field must be `uint64_t timestamp`, as PX4's are. Formats of
+  // one name share the first definition (several instances).
+  std::uint16_t add_topic(std::string_view name, const std::vector<UlogFieldSpec>& fields, std::uint8_t multi_id = 0);
+  // A data message: one value per scalar (array elements in order), each
+  // converted to the field's type (integers rounded toward zero; one outside
+  // the integer type's range is std::out_of_range).
+  void data(std::uint16_t msg_id, std::span<const double> values);
+  // A logged string ('L'): level '0'..'7'.
+  void log_message(char level, std::uint64_t timestamp_us, std::string_view text);
+
+  const std::string& bytes() const noexcept { return out_; }
+
+ private:
+  void message(char type, std::string_view body);
+  struct Topic {
+    std::vector<UlogType> scalars;
+  };
+  std::string out_;
+  std::vector<std::string> formats_;
+  std::vector<Topic> topics_;  // by msg_id
+  bool data_started_ = false;
+};
+
+}  // namespace resotherm::io
