@@ -55,7 +55,8 @@ void add_all_commands(CLI::App& app, Runner& run, std::string_view only) {
       {"simulate", add_simulate_command}, {"calibrate", add_calibrate_command}, {"compensate", add_compensate_command},
       {"stability", add_stability_command}, {"adev", add_adev_command}, {"fit", add_fit_command},
       {"demo", add_demo_command}, {"report", add_report_command}, {"export", add_export_command},
-      {"batch", add_batch_command}, {"db", add_db_command}, {"hat", add_hat_command}};
+      {"batch", add_batch_command}, {"db", add_db_command}, {"hat", add_hat_command},
+      {"inspect", add_inspect_command}, {"convert", add_convert_command}};
   const bool known =
       std::any_of(std::begin(commands), std::end(commands), [&](const Command& c) { return c.name == only; });
   for (const Command& c : commands)

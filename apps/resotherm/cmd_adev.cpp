@@ -4,6 +4,7 @@
 #include "command.hpp"
 #include "finite_option.hpp"
 #include "rate_options.hpp"
+#include "ulog_option.hpp"
 #include "resotherm/workflow/allan_analysis.hpp"
 
 namespace resotherm::app {
@@ -13,6 +14,7 @@ void add_adev_command(CLI::App& app, Runner& run) {
     workflow::AllanRequest request;  // every option but these two
     bool timings = false;
     bool json = false;
+    std::string topic;
   };
   auto args = std::make_shared<AdevArgs>();
   auto* sub = app.add_subcommand(
@@ -31,6 +33,7 @@ void add_adev_command(CLI::App& app, Runner& run) {
       "interval; oadev/adev curves also the IEEE Std 952 noise parameters (Q, N, B, K, R) with the tau\n"
       "range each was read from.");
   add_rate_source_options(*sub, args->request.source);
+  add_topic_option(*sub, args->topic);
   add_taus_option(*sub, args->request.taus,
                   "octave (m = 1,2,4,…), decade (1,2,4,10,…), dense[:N] (N per decade, 10), all (every m), "
                   "or a list of tau in s: 1,10,100 (a tau off the sample grid is rounded to the nearest m, with a note; all: O(N log^2 N) for oadev/ohdev/tierms, O(N log N) for adev/hdev, O(N^2) for mdev/tdev/pdev/mtie/totdev/theo1/mtotdev/ttotdev/htotdev: about 2 min for mtotdev at 10^5 samples)");
@@ -72,13 +75,15 @@ void add_adev_command(CLI::App& app, Runner& run) {
       "  resotherm adev --input run.csv --col rate_dph --rate-hz 100 --stat mdev --taus dense:20\n"
       "  resotherm adev --input run.csv --col rate_dph --rate-hz 100 --stat totdev --taus decade\n"
       "  resotherm adev --input clock.csv --col phase_s --rate-hz 1 --kind angle --stat mtie\n"
-      "  resotherm adev --input gappy.csv --col rate_dph --time-col time_s --missing skip --stat gradev");
+      "  resotherm adev --input gappy.csv --col rate_dph --time-col time_s --missing skip --stat gradev\n"
+      "  resotherm adev --input warmup.ulg --topic sensor_gyro:1 --col x --unit radps");
   on_run(sub, run, [args] {
     // Notes on stderr, so that a script's output is untouched; after the
     // work, so that an error stays one line.
-    const auto o = workflow::allan_output(args->request, args->json, args->timings);
-    for (const auto& m : o.messages) fmt::print(stderr, "resotherm adev: {}\n", m);
-    fmt::print("{}", o.out);
+    const auto ulog = open_rate_source(args->request.source, args->topic);
+    const auto o = rewriting_errors({ulog.get()}, [&] { return workflow::allan_output(args->request, args->json, args->timings); });
+    for (const auto& m : o.messages) fmt::print(stderr, "resotherm adev: {}\n", shown({ulog.get()}, m));
+    fmt::print("{}", shown({ulog.get()}, o.out));
     return exit_ok;
   });
 }

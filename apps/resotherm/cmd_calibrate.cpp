@@ -9,6 +9,9 @@
 #include "command.hpp"
 #include "progress_bar.hpp"
 #include "typed_command.hpp"
+#include "ulog_option.hpp"
+#include "resotherm/workflow/column_names.hpp"
+#include "resotherm/io/output_file.hpp"
 #include "resotherm/workflow/report.hpp"
 
 namespace resotherm::app {
@@ -22,7 +25,9 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
       "points, one row per temperature.");
   auto args = std::make_shared<workflow::CalibrateArgs>();
   auto files = std::make_shared<workflow::CalibrationFiles>();
-  sub->add_option("--input", args->input, "Chamber log CSV ('-' = stdin)")->required();
+  auto topic = std::make_shared<std::string>();
+  sub->add_option("--input", args->input, "Chamber log CSV ('-' = stdin) or PX4 ULog (with --topic)")->required();
+  add_topic_option(*sub, *topic);
   sub->add_option("--out", files->model_out, "Model file to write (MODEL.json)")->required();
   add_calibration_options(*sub, *args);
   sub->add_option("--unit-id", args->unit_id, "Serial number or name of the unit, recorded in the model");
@@ -32,14 +37,36 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
       "Example:\n"
       "  resotherm calibrate --input chamber.csv --out model.json\n"
       "  resotherm calibrate --input chamber.csv --out model.json --report calib-report\n"
-      "  resotherm calibrate --input points.csv --out model.json --bias-order 2 --rate-col bias_dph");
-  on_run(sub, run, [sub, args, files] {
+      "  resotherm calibrate --input points.csv --out model.json --bias-order 2 --rate-col bias_dph\n"
+      "  resotherm calibrate --input warmup.ulg --topic sensor_gyro --sensor-col temperature --rate-col x,y,z "
+      "--out model.json");
+  on_run(sub, run, [sub, args, files, topic] {
     files->progress = progress_reporter();
     files->command = typed_command(*sub);
-    const auto w = workflow::calibrate_to_files(*args, *files);
+    // A ULog topic: its time column is `timestamp`, in µs, unless told otherwise.
+    const auto ulog = open_ulog_input(args->input, *topic);
+    if (ulog) {
+      io::check_output_not_input(files->model_out, {args->input});
+      if (sub->count("--time-col") == 0) args->time_col = "timestamp";
+      if (sub->count("--time-unit") == 0) args->time_unit = "us";
+      // PX4's gyro fields are rad/s: the model's unit unless --rate-unit says otherwise.
+      if (sub->count("--rate-unit") == 0) {
+        std::string unit;
+        for (const std::string& c : workflow::column_names(args->rate_col, "--rate-col")) {
+          const std::string u = workflow::px4_rate_unit(ulog->topic_name(), c);
+          unit = unit.empty() || unit == u ? u : "";
+          if (u.empty()) break;
+        }
+        if (!unit.empty()) args->rate_unit = unit;
+      }
+      args->source_log = args->input;
+      args->source_notes = ulog->provenance_notes();
+      args->input = ulog->csv_path();
+    }
+    const auto w = rewriting_errors({ulog.get()}, [&] { return workflow::calibrate_to_files(*args, *files); });
     // With --out - the model goes to stdout, so the summary moves to stderr.
-    fmt::print(files->model_out == "-" ? stderr : stdout, "{}", w.summary);
-    for (const auto& m : w.warnings) fmt::print(stderr, "resotherm calibrate: warning: {}\n", m);
+    fmt::print(files->model_out == "-" ? stderr : stdout, "{}", shown({ulog.get()}, w.summary));
+    for (const auto& m : w.warnings) fmt::print(stderr, "resotherm calibrate: warning: {}\n", shown({ulog.get()}, m));
     return exit_ok;
   });
 }

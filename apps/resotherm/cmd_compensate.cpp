@@ -7,6 +7,8 @@
 #include "choice_option.hpp"
 #include "command.hpp"
 #include "delimiter_option.hpp"
+#include "ulog_option.hpp"
+#include "resotherm/io/output_file.hpp"
 #include "resotherm/workflow/compensate.hpp"
 
 namespace resotherm::app {
@@ -20,7 +22,9 @@ void add_compensate_command(CLI::App& app, Runner& run) {
       "reported on stderr.");
   auto a = std::make_shared<workflow::CompensateRequest>();
   sub->add_option("--model", a->model_path, "Model from `resotherm calibrate` (MODEL.json)")->required();
-  sub->add_option("--input", a->input, "Gyro log CSV ('-' = stdin)")->required();
+  auto topic = std::make_shared<std::string>();
+  sub->add_option("--input", a->input, "Gyro log CSV ('-' = stdin) or PX4 ULog (with --topic: the output CSV holds its fields)")->required();
+  add_topic_option(*sub, *topic);
   sub->add_option("--out", a->out, "Output CSV ('-' = stdout)")->required();
   sub->add_option("--freq-col", a->freq_col,
                   "Resonance frequency column, Hz (a model of several axes: the model's, or one per axis "
@@ -46,10 +50,20 @@ void add_compensate_command(CLI::App& app, Runner& run) {
   sub->add_option("--temp-unit", a->temp_unit,
                   "Unit of a sensor model's temperature column: C, K (default: the calibration log's)");
   add_delimiter_option(*sub, a->delimiter, "Input");
-  sub->footer("Example:\n  resotherm compensate --model model.json --input run.csv --out run_comp.csv");
-  on_run(sub, run, [a] {
-    const workflow::CompensateSummary s = workflow::compensate_file(*a);
-    fmt::print(stderr, "resotherm compensate: {}\n", workflow::compensate_summary_text(s));
+  sub->footer(
+      "Example:\n  resotherm compensate --model model.json --input run.csv --out run_comp.csv\n"
+      "  resotherm compensate --model model.json --input flight.ulg --topic sensor_gyro --out gyro_comp.csv");
+  on_run(sub, run, [sub, a, topic] {
+    // A ULog topic: its time column is `timestamp`, in µs, unless told otherwise.
+    const auto ulog = open_ulog_input(a->input, *topic);
+    if (ulog) {
+      io::check_output_not_input(a->out, {a->input});
+      if (sub->count("--time-col") == 0) a->time_col = "timestamp";
+      if (sub->count("--time-unit") == 0) a->time_scale_to_s = 1e-6;
+      a->input = ulog->csv_path();
+    }
+    const workflow::CompensateSummary s = rewriting_errors({ulog.get()}, [&] { return workflow::compensate_file(*a); });
+    fmt::print(stderr, "resotherm compensate: {}\n", shown({ulog.get()}, workflow::compensate_summary_text(s)));
     return exit_ok;
   });
 }

@@ -3,6 +3,7 @@
 
 #include "command.hpp"
 #include "rate_options.hpp"
+#include "ulog_option.hpp"
 #include "resotherm/workflow/request_error.hpp"
 #include "resotherm/workflow/three_cornered_hat.hpp"
 
@@ -12,6 +13,7 @@ void add_hat_command(CLI::App& app, Runner& run) {
   struct HatArgs {
     workflow::HatRequest request;
     bool json = false;
+    std::string topic;
   };
   auto args = std::make_shared<HatArgs>();
   auto* sub = app.add_subcommand(
@@ -21,6 +23,7 @@ void add_hat_command(CLI::App& app, Runner& run) {
       "NIST SP 1065): sigma_a^2 = (s_ab^2 + s_ca^2 - s_bc^2)/2 per tau. A unit much quieter than the\n"
       "others can get a negative variance estimate: shown as such ('neg', null deviation in JSON).");
   add_rate_source_options(*sub, args->request.source);
+  add_topic_option(*sub, args->topic);
   auto cols = [args](const std::string& text) {
     try {
       args->request.columns = workflow::hat_columns(text);
@@ -39,9 +42,10 @@ void add_hat_command(CLI::App& app, Runner& run) {
                 "JSON on stdout (keys tau_s, m, units_deviation {a,b,c}, units_variance, pairs, negative_variances)");
   sub->footer("Example:\n  resotherm hat --input table.csv --cols g1_g2,g2_g3,g3_g1 --rate-hz 100 --unit dph --taus decade");
   on_run(sub, run, [args] {
-    const auto& a = *args;
-    const auto h = workflow::analyse_hat(a.request);
-    fmt::print("{}", a.json ? workflow::hat_json(h) : workflow::hat_text(h));
+    auto& a = *args;
+    const auto ulog = open_rate_source(a.request.source, a.topic);
+    const auto h = rewriting_errors({ulog.get()}, [&] { return workflow::analyse_hat(a.request); });
+    fmt::print("{}", shown({ulog.get()}, a.json ? workflow::hat_json(h) : workflow::hat_text(h)));
     return exit_ok;
   });
 }

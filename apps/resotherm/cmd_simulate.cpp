@@ -20,7 +20,11 @@ void add_simulate_command(CLI::App& app, Runner& run) {
   sub->add_option("--scenario", opt->scenario, "Scenario name (see --list)");
   // NonNegativeNumber: CLI11 would wrap "-1" to 2^64 - 1 in a uint64.
   sub->add_option("--seed", opt->seed, "Random seed (0 .. 2^64 - 1)")->check(CLI::NonNegativeNumber)->capture_default_str();
-  sub->add_option("--out", opt->out, "Output CSV (- for stdout)");
+  sub->add_option("--out", opt->out, "Output CSV (- for stdout), or PX4 ULog when it ends in .ulg");
+  sub->add_option("--format", opt->format,
+                  "csv or ulog (default: ulog for an --out ending in .ulg). ulog: topic sensor_gyro as PX4 logs it "
+                  "(timestamp us, device_id, x, y, z rad/s, temperature degC: the die sensor if the scenario has one, "
+                  "else the case sensor) and topic resotherm_sim with every CSV column (docs/simulator.md)");
   sub->add_option("--profile", opt->profile,
                   "Chamber profile CSV with columns time_s,temp_c (starting at 0, linear between rows); "
                   "replaces the scenario's profile and sets the duration");
@@ -40,6 +44,7 @@ void add_simulate_command(CLI::App& app, Runner& run) {
       "  resotherm simulate --scenario paper-chamber --seed 1 --out chamber.csv\n"
       "  resotherm simulate --scenario paper-static --profile room.csv --out run.csv\n"
       "  resotherm simulate --scenario paper-chamber --lot 30 --lot-outlier 7 --seed 3 --out lot/\n"
+      "  resotherm simulate --scenario mems-die-sensor --out warmup.ulg\n"
       "  resotherm simulate --list");
   on_run(sub, run, [opt, list] {
     if (*list) {

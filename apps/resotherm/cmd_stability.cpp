@@ -4,6 +4,7 @@
 #include "command.hpp"
 #include "finite_option.hpp"
 #include "rate_options.hpp"
+#include "ulog_option.hpp"
 #include "resotherm/workflow/stability.hpp"
 
 namespace resotherm::app {
@@ -13,6 +14,7 @@ void add_stability_command(CLI::App& app, Runner& run) {
     workflow::RateSource source;  // --input, --col, --time-col | --rate-hz, --unit
     double tau_s = 10.0;
     bool json = false;
+    std::string topic;
   };
   auto args = std::make_shared<StabilityArgs>();
   auto* sub = app.add_subcommand(
@@ -21,13 +23,15 @@ void add_stability_command(CLI::App& app, Runner& run) {
       "consecutive non-overlapping windows of tau seconds (GJB 2426A style; tau = 10 s by default).\n"
       "Needs at least 2 windows.");
   add_rate_source_options(*sub, args->source);
+  add_topic_option(*sub, args->topic);
   sub->add_option("--tau", args->tau_s, "window length, s")->capture_default_str()->check(finite_positive);
   sub->add_flag("--json", args->json, "JSON on stdout (keys mean, stability, tau_s, n_windows, ...)");
   sub->footer("Example:\n  resotherm stability --input run_comp.csv --col rate_comp --tau 10 --json");
   on_run(sub, run, [args] {
-    const auto& a = *args;
-    const auto s = workflow::assess_stability(a.source, a.tau_s);
-    fmt::print("{}", a.json ? workflow::stability_json(s) : workflow::stability_text(s));
+    auto& a = *args;
+    const auto ulog = open_rate_source(a.source, a.topic);
+    const auto s = rewriting_errors({ulog.get()}, [&] { return workflow::assess_stability(a.source, a.tau_s); });
+    fmt::print("{}", shown({ulog.get()}, a.json ? workflow::stability_json(s) : workflow::stability_text(s)));
     return exit_ok;
   });
 }

@@ -39,5 +39,7 @@ void add_export_command(CLI::App& app, Runner& run);
 void add_batch_command(CLI::App& app, Runner& run);
 void add_db_command(CLI::App& app, Runner& run);
 void add_hat_command(CLI::App& app, Runner& run);
+void add_inspect_command(CLI::App& app, Runner& run);
+void add_convert_command(CLI::App& app, Runner& run);
 
 }  // namespace resotherm::app

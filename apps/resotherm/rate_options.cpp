@@ -8,7 +8,7 @@
 namespace resotherm::app {
 
 void add_rate_source_options(CLI::App& sub, workflow::RateSource& source) {
-  sub.add_option("--input", source.input, "CSV file ('-' = stdin)")->required();
+  sub.add_option("--input", source.input, "CSV file ('-' = stdin) or PX4 ULog (with --topic)")->required();
   sub.add_option("--col", source.column, "rate column")->capture_default_str();
   auto* t = sub.add_option("--time-col", source.time_col, "time column, s (default: time_s if present)");
   auto* h = sub.add_option("--rate-hz", source.rate_hz, "sample rate, Hz (instead of a time column)");

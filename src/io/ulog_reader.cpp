@@ -123,6 +123,7 @@ class Parser {
   std::vector<UlogTopic> topics_;
   std::vector<bool> keep_;                            // per topic: its rows are kept
   std::vector<std::size_t> full_bytes_;               // per topic: with trailing padding
+  std::vector<bool> data_seen_;                       // per topic: a data message read
   std::uint64_t last_timestamp_us_ = 0;
   std::size_t fields_total_ = 0;
 };
@@ -148,13 +149,16 @@ UlogLog Parser::run() {
       pos_ = static_cast<std::size_t>(offset);
     }
   read_messages(b_.size(), false);
-  for (std::size_t i = 0; i < topics_.size(); ++i)
+  for (std::size_t i = 0; i < topics_.size(); ++i) {
+    if (!keep_[i] && data_seen_[i]) log_.unread_topics.push_back(topics_[i].name);
     if (keep_[i] && topics_[i].row_count() > 0) log_.topics.push_back(std::move(topics_[i]));
-  if (log_.topics.empty()) {
-    if (topics_.empty()) throw DataError(fmt::format("{}: no data: the ULog subscribes no topic", path_));
-    throw DataError(fmt::format("{}: no data: none of its {} subscribed topics{} has a data message", path_,
-                                topics_.size(), opt_.topics.empty() ? "" : " asked for"));
   }
+  if (log_.topics.empty() && log_.unread_topics.empty()) {
+    if (topics_.empty()) throw DataError(fmt::format("{}: no data: the ULog subscribes no topic", path_));
+    throw DataError(fmt::format("{}: no data: none of its {} subscribed topics has a data message", path_, topics_.size()));
+  }
+  std::sort(log_.unread_topics.begin(), log_.unread_topics.end());
+  log_.unread_topics.erase(std::unique(log_.unread_topics.begin(), log_.unread_topics.end()), log_.unread_topics.end());
   std::stable_sort(log_.topics.begin(), log_.topics.end(), [](const UlogTopic& a, const UlogTopic& c) {
     return a.name != c.name ? a.name < c.name : a.multi_id < c.multi_id;
   });
@@ -385,6 +389,7 @@ void Parser::add_logged(std::size_t at, std::size_t body, std::size_t size) {
   subscribed_[t.msg_id] = topics_.size();
   keep_.push_back(opt_.topics.empty() || std::find(opt_.topics.begin(), opt_.topics.end(), t.name) != opt_.topics.end());
   full_bytes_.push_back(full);
+  data_seen_.push_back(false);
   topics_.push_back(std::move(t));
 }
 
@@ -401,16 +406,20 @@ void Parser::data(std::size_t at, std::size_t body, std::size_t size) {
   const std::uint8_t* row = b_.data() + body + 2;
   const std::uint64_t ts = le(row + t.timestamp_offset, 8);
   if (ts > last_timestamp_us_) last_timestamp_us_ = ts;
+  data_seen_[s->second] = true;
   if (keep_[s->second]) t.rows.insert(t.rows.end(), row, row + t.row_bytes);
 }
 
+// The names of the topics with data, read or not, at most 30.
 std::string topic_list(const UlogLog& log) {
+  std::vector<std::string> names = log.unread_topics;
+  for (const UlogTopic& t : log.topics) names.push_back(t.name);
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
   std::string out;
-  std::size_t shown = 0;
-  for (std::size_t i = 0; i < log.topics.size(); ++i) {
-    if (i && log.topics[i].name == log.topics[i - 1].name) continue;
-    if (++shown > 30) return out + ", ...";
-    out += (out.empty() ? "" : ", ") + log.topics[i].name;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i == 30) return out + fmt::format(", ... ({} in all)", names.size());
+    out += (out.empty() ? "" : ", ") + names[i];
   }
   return out;
 }
@@ -423,6 +432,8 @@ const char* type_name(UlogType type) noexcept {
   return "?";
 }
 
+std::size_t type_size(UlogType type) noexcept { return type_bytes(type); }
+
 std::size_t UlogTopic::field_index(std::string_view field) const noexcept {
   for (std::size_t i = 0; i < fields.size(); ++i)
     if (fields[i].name == field) return i;
@@ -431,6 +442,10 @@ std::size_t UlogTopic::field_index(std::string_view field) const noexcept {
 
 double UlogTopic::value(std::size_t field, std::size_t row) const noexcept {
   return decode(fields[field].type, rows.data() + row * row_bytes + fields[field].offset);
+}
+
+std::uint64_t UlogTopic::raw(std::size_t field, std::size_t row) const noexcept {
+  return le(rows.data() + row * row_bytes + fields[field].offset, type_bytes(fields[field].type));
 }
 
 std::uint64_t UlogTopic::timestamp_us(std::size_t row) const noexcept {

@@ -39,6 +39,14 @@ std::string utc_now_iso8601() {
   return text;
 }
 
+// The chamber log in the provenance: the file read, or the ULog it was
+// converted from, with its SHA-256 (a regular file only: a pipe or FIFO
+// cannot be read a second time).
+void record_input(model::Provenance& p, const CalibrateArgs& args) {
+  p.input = args.source_log.empty() ? args.input : args.source_log;
+  if (std::filesystem::is_regular_file(p.input)) p.input_sha256 = io::sha256_hex_of_file(p.input);
+}
+
 // The thermometer's and the bias fit's figures as the model records them
 // (the order scores differ by method and are added by the caller).
 void set_thermometer(model::ThermometerModel& m, const calib::ThermometerFit& t) {
@@ -113,9 +121,7 @@ model::GyroModel make_model(const CalibrateRun& run) {
   p.unit_id = run.args.unit_id;
   p.date = utc_now_iso8601();
   p.resotherm_version = resotherm::version;
-  p.input = run.args.input;
-  // A regular file only: a pipe or FIFO cannot be read a second time.
-  if (std::filesystem::is_regular_file(run.args.input)) p.input_sha256 = io::sha256_hex_of_file(run.args.input);
+  record_input(p, run.args);
   p.rows = run.rows;
   p.mode = run.points_table ? "points table" : "time series";
   p.columns = {{"time", run.points_table ? "" : run.args.time_col},
@@ -123,6 +129,7 @@ model::GyroModel make_model(const CalibrateRun& run) {
                {"rate", run.args.rate_col},
                {"temp", run.args.temp_col}};
   p.options = {{"bias_order", run.args.bias_order == 0 ? "auto" : std::to_string(run.args.bias_order)}};
+  p.options.insert(p.options.end(), run.args.source_notes.begin(), run.args.source_notes.end());
   if (!run.points_table) {
     const calib::PlateauOptions& o = run.args.plateau;
     p.options.emplace_back("window_s", io::format_number(o.window_s));
@@ -189,7 +196,7 @@ model::GyroModel make_series_model(const CalibrateRun& run, const std::vector<st
   p.unit_id = run.args.unit_id;
   p.date = utc_now_iso8601();
   p.resotherm_version = resotherm::version;
-  p.input = run.args.input;
+  record_input(p, run.args);
   p.rows = run.rows;
   p.mode = "time series";
   p.columns = {{"time", run.args.time_col}, {"freq", run.args.freq_col}, {"rate", run.args.rate_col},
@@ -204,6 +211,7 @@ model::GyroModel make_series_model(const CalibrateRun& run, const std::vector<st
                {"freq_unit", run.args.freq_unit},
                {"temp_unit", run.args.temp_unit},
                {"rate_unit", run.args.rate_unit}};
+  p.options.insert(p.options.end(), run.args.source_notes.begin(), run.args.source_notes.end());
   return m;
 }
 

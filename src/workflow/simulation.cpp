@@ -11,6 +11,8 @@
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/io/output_file.hpp"
+#include "resotherm/io/ulog_writer.hpp"
+#include "resotherm/core/rate_unit.hpp"
 #include "resotherm/sim/sim_table.hpp"
 #include "resotherm/workflow/lot_simulation.hpp"
 
@@ -71,6 +73,53 @@ std::size_t write_simulation(const sim::Scenario& scenario, std::uint64_t seed, 
   return rows;
 }
 
+std::size_t write_simulation_ulog(const sim::Scenario& scenario, std::uint64_t seed, const std::string& path) {
+  const sim::SimTable t = sim::simulate_table(scenario, seed);
+  const std::vector<std::string> axes = sim::axis_names(scenario);
+  if (axes.size() > 3)
+    throw RequestError(fmt::format("simulate: scenario {} has {} axes; sensor_gyro holds x, y, z", scenario.name, axes.size()));
+  const std::string u = scenario.rate_unit == "dps" ? "dps" : "dph";
+  // rad/s as PX4 logs it (core/rate_unit.hpp's table).
+  const double to_rad_s = core::conversion_factor(core::rate_unit_from_suffix(u), core::RateUnit::rad_per_s);
+  std::vector<std::span<const double>> rate;
+  for (const std::string& a : axes) rate.push_back(t.column("rate" + (a.empty() ? "" : "_" + a) + "_" + u));
+  const bool die = scenario.gyro.die_sensor.enabled;
+  const std::span<const double> time_s = t.column("time_s"), temp_c = t.column(die ? "die_temp_c" : "case_temp_c");
+
+  io::UlogWriter w(0);
+  w.info("ver_hw", "RESOTHERM_SIM");
+  w.info("sys_name", "resotherm simulate");
+  w.info("resotherm_scenario", scenario.name);
+  w.info("resotherm_seed", std::to_string(seed));
+  using io::UlogType;
+  const auto gyro = w.add_topic("sensor_gyro", {{UlogType::uint64, "timestamp"}, {UlogType::uint32, "device_id"},
+                                                {UlogType::float32, "x"}, {UlogType::float32, "y"},
+                                                {UlogType::float32, "z"}, {UlogType::float32, "temperature"}});
+  std::vector<io::UlogFieldSpec> all = {{UlogType::uint64, "timestamp"}};
+  for (const std::string& n : t.names) all.push_back({UlogType::float64, n});
+  const auto truth = w.add_topic("resotherm_sim", all);
+  io::OutputFile out(path);
+  std::vector<double> row(all.size());
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    const double timestamp_us = std::round(time_s[i] * 1e6);
+    const double g[] = {timestamp_us,
+                        static_cast<double>(simulated_device_id),
+                        rate[0][i] * to_rad_s,
+                        rate.size() > 1 ? rate[1][i] * to_rad_s : 0.0,
+                        rate.size() > 2 ? rate[2][i] * to_rad_s : 0.0,
+                        temp_c[i]};
+    w.data(gyro, g);
+    row[0] = timestamp_us;
+    for (std::size_t c = 0; c < t.columns.size(); ++c) row[c + 1] = t.columns[c][i];
+    w.data(truth, row);
+    out.buffer() += w.take_bytes();
+    out.flush_if_large();
+  }
+  out.buffer() += w.take_bytes();
+  out.commit();
+  return t.rows();
+}
+
 sim::Scenario resolve_scenario(const std::string& name, const std::string& profile_path, double duration_s,
                                double rate_hz, const std::string& profile_delimiter) {
   auto found = sim::find_scenario(name);
@@ -112,7 +161,11 @@ std::string simulate(const SimulateRequest& r) {
   if (r.out.empty()) throw RequestError("simulate: --out is required");
   io::check_output_not_input(r.out, {r.profile});
   const sim::Scenario s = resolve_scenario(r.scenario, r.profile, r.duration_s, r.rate_hz, r.delimiter);
+  const bool ulog = r.format == "ulog" || (r.format.empty() && r.out.size() > 4 && r.out.ends_with(".ulg"));
+  if (!r.format.empty() && r.format != "ulog" && r.format != "csv")
+    throw RequestError("simulate: --format '" + r.format + "': expected csv or ulog");
   if (r.lot > 0) {
+    if (ulog) throw RequestError("simulate --lot writes CSV logs: --format ulog is for one log");
     if (r.out == "-") throw RequestError("simulate --lot: --out is a folder");
     LotRequest lot{.scenario = s, .units = r.lot, .seed = r.seed, .outliers = r.outliers,
                    .outlier_k_factor = r.outlier_k_factor, .out_dir = r.out};
@@ -121,7 +174,7 @@ std::string simulate(const SimulateRequest& r) {
                        s.name, r.seed, r.out);
   }
   if (!r.outliers.empty()) throw RequestError("simulate: --lot-outlier needs --lot");
-  const std::size_t rows = write_simulation(s, r.seed, r.out);
+  const std::size_t rows = ulog ? write_simulation_ulog(s, r.seed, r.out) : write_simulation(s, r.seed, r.out);
   if (r.out == "-") return {};
   return fmt::format("simulate: {} rows, {} s at {} Hz, scenario {}, seed {} -> {}", rows,
                      io::format_number(s.duration_s), io::format_number(s.rate_hz), s.name, r.seed, r.out);

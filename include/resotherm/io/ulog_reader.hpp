@@ -36,6 +36,8 @@ enum class UlogType : std::uint8_t { int8, uint8, int16, uint16, int32, uint32, 
 
 // "float", "uint64_t", ...: the type as a format message spells it.
 const char* type_name(UlogType type) noexcept;
+// Its size in bytes.
+std::size_t type_size(UlogType type) noexcept;
 
 // One flattened field of a topic.
 struct UlogField {
@@ -58,6 +60,9 @@ struct UlogTopic {
   // Index of a field by name; npos if absent.
   std::size_t field_index(std::string_view field) const noexcept;
   double value(std::size_t field, std::size_t row) const noexcept;
+  // The field's bytes as a little-endian unsigned integer (exact 64-bit
+  // values; a signed type's sign is the caller's to extend).
+  std::uint64_t raw(std::size_t field, std::size_t row) const noexcept;
   std::uint64_t timestamp_us(std::size_t row) const noexcept;
 };
 
@@ -93,6 +98,7 @@ struct UlogLog {
   std::array<std::uint8_t, 8> compat_flags{}, incompat_flags{};
   std::vector<std::uint64_t> appended_offsets;  // non-zero offsets of the flag bits
   std::vector<UlogTopic> topics;                // sorted by name, then instance (as pyulog)
+  std::vector<std::string> unread_topics;       // names of topics with data that UlogOptions::topics left out
   std::map<std::string, std::string> info;      // key -> value as text ('I'; 'M' values joined)
   std::map<std::string, double> parameters;     // initial values ('P' in the definitions)
   std::vector<UlogMessage> messages;

@@ -9,6 +9,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "resotherm/io/ulog_reader.hpp"
@@ -40,6 +41,8 @@ class UlogWriter {
   void log_message(char level, std::uint64_t timestamp_us, std::string_view text);
 
   const std::string& bytes() const noexcept { return out_; }
+  // The bytes so far, handed over and cleared (to stream a long log).
+  std::string take_bytes() { return std::exchange(out_, {}); }
 
  private:
   void message(char type, std::string_view body);

@@ -33,6 +33,11 @@ struct CalibrateArgs {
   std::string rate_unit;            // dph | dps | radps | mdps; empty: from the column name
   bool strict = false;              // warnings (drift above the noise) become errors
   calib::SeriesOptions series{};    // the whole-log calibration's options (method/kind/order set from the above)
+  // When `input` is a private CSV converted from a ULog topic: the log the
+  // provenance records instead (path, SHA-256), and what it records of the
+  // topic (topic, its constant fields such as device_id) among its options.
+  std::string source_log;
+  std::vector<std::pair<std::string, std::string>> source_notes;
 };
 
 struct CalibrateRun {

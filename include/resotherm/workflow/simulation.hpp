@@ -19,6 +19,18 @@ void append_sim_row(std::string& out, const sim::SimSample& s);
 // file appears only when complete). Returns the number of rows written.
 std::size_t write_simulation(const sim::Scenario& scenario, std::uint64_t seed, const std::string& path);
 
+// The same as a PX4 ULog (docs/simulator.md, "ULog output"): topic
+// `sensor_gyro` as PX4 logs it (timestamp µs, device_id, x, y, z in rad/s,
+// temperature °C: the die sensor's reading if the scenario has one, else
+// the case sensor's; the axes x, y, z in order, a single axis as x with y
+// and z zero) and topic `resotherm_sim` holding every column of the CSV
+// (doubles, the CSV's names), info ver_hw "RESOTHERM_SIM". Returns rows.
+std::size_t write_simulation_ulog(const sim::Scenario& scenario, std::uint64_t seed, const std::string& path);
+
+// The device_id of the simulated sensor_gyro (fixed, so that a calibration
+// of a simulated log records a known one).
+inline constexpr std::uint32_t simulated_device_id = 1310988;
+
 // The scenario a command asked for: by name, optionally under a chamber
 // profile read from a CSV (columns time_s, temp_c) and with the duration or
 // rate overridden (values ≤ 0 leave them). UsageError for an unknown name.
@@ -31,6 +43,7 @@ struct SimulateRequest {
   std::string scenario;
   std::uint64_t seed = 1;
   std::string out;                     // CSV ("-" = stdout), or the lot's folder
+  std::string format;                  // csv | ulog; "" = ulog for an --out ending in .ulg, else csv
   std::string profile;                 // chamber profile CSV, "" = the scenario's
   std::string delimiter;               // the profile's
   double duration_s = 0.0;             // > 0 overrides

@@ -1,0 +1,266 @@
+#include "resotherm/workflow/ulog_input.hpp"
+
+#include <fmt/core.h>
+#include <stdlib.h>
+
+#include <cctype>
+#include <charconv>
+#include <filesystem>
+#include <system_error>
+
+#include "resotherm/core/rate_unit.hpp"
+#include "resotherm/io/csv_reader.hpp"
+#include "resotherm/io/data_error.hpp"
+#include "resotherm/io/number_text.hpp"
+#include "resotherm/io/output_file.hpp"
+#include "resotherm/workflow/request_error.hpp"
+
+namespace resotherm::workflow {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr std::size_t none = static_cast<std::size_t>(-1);
+
+bool is_integer(io::UlogType t) { return t != io::UlogType::float32 && t != io::UlogType::float64; }
+bool is_signed(io::UlogType t) {
+  using io::UlogType;
+  return t == UlogType::int8 || t == UlogType::int16 || t == UlogType::int32 || t == UlogType::int64 ||
+         t == UlogType::boolean || t == UlogType::character;  // bool and char: pyulog's int8
+}
+
+// A field's value exactly as text: integers in full, floats shortest.
+void append_field(std::string& out, const io::UlogTopic& t, std::size_t field, std::size_t row) {
+  const io::UlogType type = t.fields[field].type;
+  if (type == io::UlogType::float32) {
+    // The shortest text that reads back to the same float (what ulog2csv writes).
+    char text[32];
+    const auto r = std::to_chars(text, text + sizeof text, static_cast<float>(t.value(field, row)));
+    out.append(text, r.ptr);
+    return;
+  }
+  if (type == io::UlogType::float64) {
+    io::append_number(out, t.value(field, row));
+    return;
+  }
+  const std::uint64_t raw = t.raw(field, row);
+  if (!is_signed(type)) {
+    fmt::format_to(std::back_inserter(out), "{}", raw);
+    return;
+  }
+  const unsigned bits = static_cast<unsigned>(8 * io::type_size(type));
+  const std::uint64_t sign = std::uint64_t{1} << (bits - 1);
+  const std::int64_t v = (raw & sign) && bits < 64 ? static_cast<std::int64_t>(raw | ~((sign << 1) - 1))
+                                                    : static_cast<std::int64_t>(raw);
+  fmt::format_to(std::back_inserter(out), "{}", v);
+}
+
+// The unit a CSV column's name ends in, as inspect prints it ("" unknown):
+// the rate units of core/rate_unit.hpp, then time, frequency, temperature.
+std::string unit_of_name(const std::string& column) {
+  if (const std::string_view s = core::symbol(core::rate_unit_of_column(column)); !s.empty()) return std::string(s);
+  std::string lower;
+  for (char c : column) lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  static const std::pair<std::string_view, std::string_view> suffixes[] = {
+      {"_c_per_min", "°C/min"}, {"_ppm", "ppm"}, {"_khz", "kHz"}, {"_hz", "Hz"}, {"_ms", "ms"},
+      {"_us", "µs"},            {"_s", "s"},     {"_c", "°C"},    {"_k", "K"}};
+  for (const auto& [suffix, unit] : suffixes)
+    if (lower.size() > suffix.size() && lower.ends_with(suffix)) return std::string(unit);
+  return "";
+}
+
+std::string delimiter_name(char d) {
+  switch (d) {
+    case ',': return "comma";
+    case ';': return "semicolon";
+    case '\t': return "tab";
+    case '|': return "pipe";
+  }
+  return fmt::format("'{}'", d);
+}
+
+std::string ulog_inspect_text(const io::UlogLog& log) {
+  std::string out = fmt::format("{}: ULog version {}, {} topic instances with data", log.path, log.version, log.topics.size());
+  if (const auto hw = log.info.find("ver_hw"); hw != log.info.end()) out += fmt::format(", ver_hw {}", io::printable(hw->second, 64));
+  if (!log.appended_offsets.empty()) out += fmt::format(", {} appended-data offsets", log.appended_offsets.size());
+  if (!log.dropouts.empty()) out += fmt::format(", {} dropouts", log.dropouts.size());
+  out += "\n";
+  for (const io::UlogTopic& t : log.topics) {
+    const std::size_t rows = t.row_count();
+    const double first = static_cast<double>(t.timestamp_us(0)), last = static_cast<double>(t.timestamp_us(rows - 1));
+    const double duration_s = (last - first) / 1e6;
+    out += fmt::format("{}:{}  {} rows", t.name, t.multi_id, rows);
+    if (rows > 1 && duration_s > 0)
+      out += fmt::format("  {:.6g} Hz  {:.6g} s", static_cast<double>(rows - 1) / duration_s, duration_s);
+    out += "\n ";
+    const auto constants = io::constant_fields(t);
+    for (std::size_t f = 0; f < t.fields.size(); ++f) {
+      out += fmt::format(" {} {}", t.fields[f].name, io::type_name(t.fields[f].type));
+      // A constant integer field is an identity (device_id): shown.
+      if (rows > 1 && is_integer(t.fields[f].type) && t.fields[f].name != "timestamp")
+        for (const auto& c : constants)
+          if (c.first == t.fields[f].name && c.second != 0) out += fmt::format(" = {}", io::format_number(c.second));
+      out += f + 1 < t.fields.size() ? "," : "\n";
+    }
+  }
+  return out;
+}
+
+std::string csv_inspect_text(const std::string& path, const std::string& delimiter) {
+  io::CsvReader reader(path, {.delimiter = io::delimiter_option(delimiter)});
+  std::size_t rows = 0;
+  while (reader.next()) ++rows;
+  std::string out = fmt::format("{}: CSV, {} columns, {} rows, {} delimiter\n", io::shown_path(path),
+                                reader.column_count(), rows, delimiter_name(reader.delimiter()));
+  std::size_t width = 6;
+  for (const auto& n : reader.header()) width = std::max(width, n.size());
+  out += fmt::format("  {:<{}}  unit (from the name)\n", "column", width);
+  for (const auto& n : reader.header()) {
+    const std::string unit = unit_of_name(n);
+    out += fmt::format("  {:<{}}  {}\n", io::printable(n, 64), width, unit.empty() ? "-" : unit);
+  }
+  return out;
+}
+
+}  // namespace
+
+bool is_ulog_input(const std::string& path) {
+  if (path == "-") return false;
+  if (io::is_ulog_file(path)) return true;
+  const std::string ext = fs::path(path).extension().string();
+  return ext == ".ulg" || ext == ".ULG";
+}
+
+void append_topic_csv_header(std::string& out, const io::UlogTopic& t) {
+  for (std::size_t f = 0; f < t.fields.size(); ++f) out += (f ? "," : "") + t.fields[f].name;
+  out.push_back('\n');
+}
+
+void append_topic_csv_row(std::string& out, const io::UlogTopic& t, std::size_t row, std::size_t seconds_field) {
+  for (std::size_t f = 0; f < t.fields.size(); ++f) {
+    if (f) out.push_back(',');
+    if (f == seconds_field) io::append_number(out, t.value(f, row) / 1e6);  // µs → s, correctly rounded
+    else append_field(out, t, f, row);
+  }
+  out.push_back('\n');
+}
+
+std::string px4_rate_unit(std::string_view topic, std::string_view field) {
+  static const std::pair<std::string_view, std::string_view> rates[] = {
+      {"sensor_gyro", "x"},
+      {"sensor_gyro", "y"},
+      {"sensor_gyro", "z"},
+      {"sensor_combined", "gyro_rad[0]"},
+      {"sensor_combined", "gyro_rad[1]"},
+      {"sensor_combined", "gyro_rad[2]"},
+      {"vehicle_angular_velocity", "xyz[0]"},
+      {"vehicle_angular_velocity", "xyz[1]"},
+      {"vehicle_angular_velocity", "xyz[2]"}};
+  for (const auto& [t, f] : rates)
+    if (t == topic && f == field) return "radps";
+  return "";
+}
+
+void parse_topic_option(const std::string& text, std::string& name, unsigned& instance) {
+  if (!io::parse_topic_spec(text, name, instance))
+    throw RequestError(fmt::format("--topic '{}': expected NAME or NAME:INSTANCE (instance 0..255)", io::printable(text)));
+}
+
+UlogScratch::UlogScratch(const std::string& ulog_path, const std::string& topic_spec, const std::string& seconds_field)
+    : ulog_path_(ulog_path) {
+  parse_topic_option(topic_spec, topic_name_, instance_);
+  label_ = fmt::format("{}: topic {}", io::shown_path(ulog_path), topic());
+  const io::UlogLog log = io::read_ulog(ulog_path, {.topics = {topic_name_}, .keep_info = false, .keep_messages = false});
+  const io::UlogTopic& t = log.topic(topic_name_, instance_);
+  std::size_t seconds = none;
+  if (!seconds_field.empty()) {
+    seconds = t.field_index(seconds_field);
+    if (seconds == none || !is_integer(t.fields[seconds].type))
+      (void)io::topic_columns(log, t, {seconds_field});  // the error naming the fields
+    if (seconds != none && !is_integer(t.fields[seconds].type))
+      throw io::DataError(fmt::format("{}: field '{}' is a {}, not a PX4 time in µs", label_, seconds_field,
+                                      io::type_name(t.fields[seconds].type)));
+  }
+  constants_ = io::constant_fields(t);
+  std::string tmpl = (fs::temp_directory_path() / "resotherm-ulog-XXXXXX").string();
+  if (!mkdtemp(tmpl.data())) throw io::DataError(fmt::format("{}: cannot create a temporary folder for it", label_));
+  dir_ = tmpl;
+  csv_path_ = (fs::path(dir_) / (topic_name_ + ".csv")).string();
+  io::OutputFile out(csv_path_);
+  append_topic_csv_header(out.buffer(), t);
+  for (std::size_t r = 0; r < t.row_count(); ++r) {
+    append_topic_csv_row(out.buffer(), t, r, seconds);
+    out.flush_if_large();
+  }
+  out.commit();
+}
+
+UlogScratch::~UlogScratch() {
+  std::error_code ec;
+  if (!dir_.empty()) fs::remove_all(dir_, ec);
+}
+
+std::string UlogScratch::topic() const { return fmt::format("{}:{}", topic_name_, instance_); }
+
+std::vector<std::pair<std::string, std::string>> UlogScratch::provenance_notes() const {
+  std::vector<std::pair<std::string, std::string>> notes = {{"ulog_topic", topic()}};
+  for (const auto& [name, value] : constants_)
+    if (name == "device_id") notes.emplace_back("ulog_device_id", io::format_number(value));
+  return notes;
+}
+
+std::string UlogScratch::shown(std::string_view message) const {
+  std::string out;
+  std::size_t from = 0;
+  for (std::size_t at; (at = message.find(csv_path_, from)) != std::string_view::npos;) {
+    out.append(message.substr(from, at - from));
+    std::size_t p = at + csv_path_.size();
+    // ":LINE" and ":COL" after the path: line L is row L - 1 (the header is line 1).
+    auto digits = [&](std::size_t q) {
+      std::size_t e = q;
+      while (e < message.size() && std::isdigit(static_cast<unsigned char>(message[e]))) ++e;
+      return e;
+    };
+    out += label_;
+    if (p + 1 < message.size() && message[p] == ':' && std::isdigit(static_cast<unsigned char>(message[p + 1]))) {
+      const std::size_t e = digits(p + 1);
+      const std::size_t line = std::stoul(std::string(message.substr(p + 1, e - p - 1)));
+      out += fmt::format(", row {}", line > 1 ? line - 1 : line);
+      p = e;
+      if (p + 1 < message.size() && message[p] == ':' && std::isdigit(static_cast<unsigned char>(message[p + 1])))
+        p = digits(p + 1);  // the column: the message names the field
+    }
+    from = p;
+  }
+  out.append(message.substr(from));
+  for (std::size_t at; (at = out.find("no column '")) != std::string::npos;) out.replace(at, 11, "no field '");
+  for (std::size_t at; (at = out.find("(columns: ")) != std::string::npos;) out.replace(at, 10, "(fields: ");
+  return out;
+}
+
+std::string inspect_text(const std::string& path, const std::string& delimiter) {
+  if (is_ulog_input(path)) {
+    if (!delimiter.empty()) throw RequestError("inspect: --delimiter is for a CSV, not a ULog");
+    return ulog_inspect_text(io::read_ulog(path, {.keep_messages = false}));
+  }
+  return csv_inspect_text(path, delimiter);
+}
+
+std::string convert_topic(const std::string& ulog_path, const std::string& topic_spec, const std::string& out_path) {
+  std::string name;
+  unsigned instance = 0;
+  parse_topic_option(topic_spec, name, instance);
+  io::check_output_not_input(out_path, {ulog_path});
+  const io::UlogLog log = io::read_ulog(ulog_path, {.topics = {name}, .keep_info = false, .keep_messages = false});
+  const io::UlogTopic& t = log.topic(name, instance);
+  io::OutputFile out(out_path);
+  append_topic_csv_header(out.buffer(), t);
+  for (std::size_t r = 0; r < t.row_count(); ++r) {
+    append_topic_csv_row(out.buffer(), t, r);
+    out.flush_if_large();
+  }
+  out.commit();
+  if (out_path == "-") return {};
+  return fmt::format("convert: {} rows of {}:{} ({} fields) -> {}", t.row_count(), name, instance, t.fields.size(), out_path);
+}
+
+}  // namespace resotherm::workflow
