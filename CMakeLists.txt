@@ -80,7 +80,7 @@ endfunction()
 resotherm_module(core)
 # The calibrated model as plain values (header-only; MODEL.json is its serialisation).
 resotherm_module(model)
-resotherm_module(io DEPS resotherm::core resotherm::model nlohmann_json::nlohmann_json Threads::Threads
+resotherm_module(io DEPS resotherm::core resotherm::model nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
   PkgConfig::NETTLE)
 resotherm_module(fit DEPS resotherm::core Eigen3::Eigen)
 resotherm_module(calib DEPS resotherm::fit resotherm::core)

@@ -218,7 +218,7 @@ NoiseAxis analyse_noise_axis(RateRecord record, double confidence) {
   axis.column = record.column;
   axis.unit = record.unit;
   axis.rad_s_per_unit =
-      core::conversion_factor(core::rate_unit_from_suffix(record.unit), core::RateUnit::rad_per_s);
+      core::conversion_factor(core::rate_unit_from_name(record.unit), core::RateUnit::rad_per_s);
   axis.n_samples = record.y.size();
   axis.tau0_s = record.tau0_s;
   axis.tau0_source = record.tau0_source;

@@ -80,7 +80,7 @@ std::size_t write_simulation_ulog(const sim::Scenario& scenario, std::uint64_t s
     throw RequestError(fmt::format("simulate: scenario {} has {} axes; sensor_gyro holds x, y, z", scenario.name, axes.size()));
   const std::string u = scenario.rate_unit == "dps" ? "dps" : "dph";
   // rad/s as PX4 logs it (core/rate_unit.hpp's table).
-  const double to_rad_s = core::conversion_factor(core::rate_unit_from_suffix(u), core::RateUnit::rad_per_s);
+  const double to_rad_s = core::conversion_factor(core::rate_unit_from_name(u), core::RateUnit::rad_per_s);
   std::vector<std::span<const double>> rate;
   for (const std::string& a : axes) rate.push_back(t.column("rate" + (a.empty() ? "" : "_" + a) + "_" + u));
   const bool die = scenario.gyro.die_sensor.enabled;
