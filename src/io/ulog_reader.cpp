@@ -6,6 +6,7 @@
 #include <bit>
 #include <charconv>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <optional>
@@ -465,6 +466,9 @@ const UlogTopic& UlogLog::topic(std::string_view name, unsigned multi_id) const 
 }
 
 bool is_ulog_file(const std::string& path) {
+  // A pipe or FIFO is read once, by the reader it is meant for: not sniffed.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
   std::ifstream in(path, std::ios::binary);
   char head[7] = {};
   if (!in.read(head, 7)) return false;

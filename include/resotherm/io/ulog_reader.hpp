@@ -111,6 +111,7 @@ struct UlogLog {
 };
 
 // True when the file starts with the ULog magic (a missing or short file: false).
+// (A regular file only: a pipe is never sniffed, it is read once by its reader.)
 bool is_ulog_file(const std::string& path);
 
 // Reads a whole file. A DataError when it is not a ULog, is cut short or
