@@ -78,9 +78,11 @@ endfunction()
 # One-way dependencies (design §3): core <- fit <- calib <- workflow <- app;
 # model, io, analysis, sim and report sit beside them.
 resotherm_module(core)
+# Escaping of outside text for HTML, URLs, C source, terminals and shells (no dependencies).
+resotherm_module(text)
 # The calibrated model as plain values (header-only; MODEL.json is its serialisation).
 resotherm_module(model)
-resotherm_module(io DEPS resotherm::core resotherm::model nlohmann_json::nlohmann_json Threads::Threads
+resotherm_module(io DEPS resotherm::core resotherm::model resotherm::text nlohmann_json::nlohmann_json Threads::Threads
   PkgConfig::NETTLE)
 resotherm_module(fit DEPS resotherm::core Eigen3::Eigen)
 resotherm_module(calib DEPS resotherm::fit resotherm::core)
@@ -93,7 +95,7 @@ resotherm_module(sim DEPS resotherm::core)
 resotherm_module(report DEPS resotherm::io resotherm::analysis)
 # The model as firmware (C99, PX4/ArduPilot parameters); no JSON, no io.
 # No contraction: the host twins of the exported C round like the C does.
-resotherm_module(firmware DEPS fmt::fmt)
+resotherm_module(firmware DEPS resotherm::text fmt::fmt)
 target_compile_options(resotherm_firmware PRIVATE -ffp-contract=off)
 # The calibration database and the lot's statistics (issue 15): SOCI
 # (libsoci-dev) with its sqlite3 backend linked privately (no public header

@@ -87,12 +87,12 @@ clean:
 
 # libFuzzer targets (clang, ASan + UBSan; see docs/fuzzing.md): the CSV
 # reader against the scanner, the model reader, the analysis entry points,
-# the command line (every subcommand, in-process).
+# the command line (every subcommand, in-process), the database URL's redaction.
 # Each runs FUZZ_SECONDS from its seed corpus fuzz/corpus/<target>/ (new
 # inputs go to $(BUILD)/fuzz/corpus/<target>/). A crash, a sanitizer report
 # or a disagreement stops the run with a non-zero status and a crash-* file.
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS = csv_reader_fuzz model_reader_fuzz analysis_fuzz cli_options_fuzz
+FUZZ_TARGETS = csv_reader_fuzz model_reader_fuzz analysis_fuzz cli_options_fuzz database_url_fuzz
 FUZZ_BIN = $(BUILD)/fuzz
 # The command-line target links the whole library and app (but main.cpp):
 # objects compiled once each (make -j), then linked with the fuzzer runtime.
@@ -121,6 +121,9 @@ $(FUZZ_BIN)/model_reader_fuzz: fuzz/model_reader_fuzz.cpp $(FUZZ_IO_OBJ)
 
 $(FUZZ_BIN)/analysis_fuzz: fuzz/analysis_fuzz.cpp $(FUZZ_ANALYSIS_OBJ)
 	$(FUZZ_LINK) $^ -lfftw3 -lfmt -lnettle -lpthread -o $@
+
+$(FUZZ_BIN)/database_url_fuzz: fuzz/database_url_fuzz.cpp $(FUZZ_BIN)/obj/src/db/database_url.o
+	$(FUZZ_LINK) $^ -o $@
 
 $(FUZZ_BIN)/include/resotherm/version.hpp: cmake/version.hpp.in CMakeLists.txt
 	mkdir -p $(@D)

@@ -7,6 +7,7 @@ include(GoogleTest)
 set(_module_libs
   core     resotherm::core
   model    resotherm::model
+  text     resotherm::text
   io       resotherm::io
   fit      resotherm::fit
   calib    resotherm::calib

@@ -9,6 +9,7 @@
 
 #include "finite_option.hpp"
 #include "resotherm/io/output_file.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/version.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
@@ -28,6 +29,26 @@ void check_decimal_numbers(CLI::App& app) {
   for (CLI::App* sub : app.get_subcommands({})) check_decimal_numbers(*sub);
 }
 
+// A value that is one of the command's own options ("--out --help"): the
+// value was left out and CLI11 took the next option for it (a file named
+// "--help" was written).
+void refuse_options_as_values(CLI::App& app) {
+  for (CLI::Option* o : app.get_options()) {
+    if (o->get_type_size() == 0) continue;  // a flag takes no value
+    const CLI::App* owner = &app;
+    o->check(CLI::Validator(
+        [owner](std::string& text) -> std::string {
+          if (text.size() < 2 || text[0] != '-') return "";
+          const std::string name = text.substr(0, text.find('='));
+          for (const CLI::Option* other : owner->get_options())
+            if (other->check_name(name)) return "expected a value, not the option " + name;
+          return "";
+        },
+        ""));
+  }
+  for (CLI::App* sub : app.get_subcommands({})) refuse_options_as_values(*sub);
+}
+
 }  // namespace
 
 void add_all_commands(CLI::App& app, Runner& run, std::string_view only) {
@@ -44,7 +65,7 @@ void add_all_commands(CLI::App& app, Runner& run, std::string_view only) {
   // Bad usage is one line, like every other error (CLI11's default adds a
   // second, "Run with --help for more information.").
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
-    return "resotherm: " + std::string(e.what()) + " (see --help)\n";
+    return "resotherm: " + text::terminal(e.what()) + " (see --help)\n";
   });
   app.require_subcommand(1);
   struct Command {
@@ -61,6 +82,7 @@ void add_all_commands(CLI::App& app, Runner& run, std::string_view only) {
   for (const Command& c : commands)
     if (!known || c.name == only) c.add(app, run);
   check_decimal_numbers(app);
+  refuse_options_as_values(app);
 }
 
 int run_cli(int argc, const char* const* argv) {
@@ -78,16 +100,18 @@ int run_cli(int argc, const char* const* argv) {
     io::finish_stdout();  // a full disk loses printed results: an error, not exit 0
     return status;
   } catch (const UsageError& e) {
-    fmt::print(stderr, "resotherm: {}\n", e.what());
+    // Every message through text::terminal: they quote file names and cells.
+    fmt::print(stderr, "resotherm: {}\n", text::terminal(e.what()));
     return exit_usage;
   } catch (const workflow::UnknownSampleInterval& e) {
-    fmt::print(stderr, "resotherm: {}: give --time-col C (a time column in s) or --rate-hz R\n", e.what());
+    fmt::print(stderr, "resotherm: {}: give --time-col C (a time column in s) or --rate-hz R\n",
+               text::terminal(e.what()));
     return exit_usage;
   } catch (const workflow::RequestError& e) {
-    fmt::print(stderr, "resotherm: {}\n", e.what());
+    fmt::print(stderr, "resotherm: {}\n", text::terminal(e.what()));
     return exit_usage;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "resotherm: error: {}\n", e.what());
+    fmt::print(stderr, "resotherm: error: {}\n", text::terminal(e.what()));
     return exit_data;
   }
 }

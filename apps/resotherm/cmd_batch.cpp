@@ -10,6 +10,7 @@
 #include "calibration_options.hpp"
 #include "command.hpp"
 #include "progress_bar.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/batch.hpp"
 
 namespace resotherm::app {
@@ -45,7 +46,8 @@ void add_batch_command(CLI::App& app, Runner& run) {
         [&](const workflow::BatchUnit& u, std::size_t done, std::size_t) {
           bar->clear();
           fmt::print("{}", workflow::batch_unit_line(u));
-          for (const auto& w : u.warnings) fmt::print(stderr, "resotherm batch: {}: warning: {}\n", u.unit_id, w);
+          for (const auto& w : u.warnings)
+            fmt::print(stderr, "resotherm batch: {}: warning: {}\n", text::terminal(u.unit_id), text::terminal(w));
           std::fflush(stdout);
           bar->draw(done);
         });

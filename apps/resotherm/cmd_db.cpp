@@ -3,9 +3,11 @@
 // MODEL.json files.
 #include <fmt/core.h>
 
+#include <limits>
 #include <memory>
 
 #include "command.hpp"
+#include "finite_option.hpp"
 #include "resotherm/workflow/db_request.hpp"
 
 namespace resotherm::app {
@@ -45,7 +47,8 @@ void add_db_command(CLI::App& app, Runner& run) {
 
   auto* model = sub->add_subcommand("model", "Write a unit's model (MODEL.json, as stored) for compensate/export");
   model->add_option("--unit", o->unit, "Unit id")->required();
-  model->add_option("--version", o->version, "Version (default: the latest)")->check(CLI::PositiveNumber);
+  model->add_option("--version", o->version, "Version (default: the latest)")
+      ->check(CLI::Range(1, std::numeric_limits<int>::max()));
   model->add_option("--out", o->out, "Model file to write ('-' = stdout)")->required();
   model->footer("Example:\n  resotherm db --db sqlite:line.db model --unit U007 --out U007.json\n"
                 "  resotherm compensate --model U007.json --input run.csv --out run_comp.csv");
@@ -61,7 +64,7 @@ void add_db_command(CLI::App& app, Runner& run) {
       "stats", "The lot's distributions (median, robust spread 1.4826·MAD, min, max) and its outliers");
   stats->add_flag("--json", o->json, "JSON on stdout");
   stats->add_option("--z", o->z_threshold, "Out of family beyond this robust z")->capture_default_str()->check(
-      CLI::PositiveNumber);
+      finite_positive);
   stats->add_option("--limits", o->limits,
                     "JSON limits, e.g. {\"k_hz_per_c\": {\"min\": 0.05, \"max\": 0.058}}: outside is out of family");
   stats->footer("Example:\n  resotherm db --db sqlite:line.db stats --json --limits limits.json");

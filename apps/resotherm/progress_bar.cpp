@@ -7,10 +7,12 @@
 #include <cstdio>
 #include <memory>
 
+#include "resotherm/text/escape.hpp"
+
 namespace resotherm::app {
 
 ProgressBar::ProgressBar(std::string label, std::uint64_t total, std::string unit, double delay_s)
-    : label_(std::move(label)),
+    : label_(text::terminal(label)),  // a file name: no escape sequence reaches the terminal
       unit_(std::move(unit)),
       total_(total),
       delay_s_(delay_s),

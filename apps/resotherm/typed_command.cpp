@@ -1,6 +1,7 @@
 #include "typed_command.hpp"
 
-#include "resotherm/workflow/report.hpp"
+#include "resotherm/db/database_url.hpp"
+#include "resotherm/text/escape.hpp"
 
 namespace resotherm::app {
 
@@ -12,7 +13,10 @@ std::string typed_command(const CLI::App& sub) {
       for (std::size_t i = 0; i < opt->count(); ++i) cmd += " " + opt->get_name();
       continue;
     }
-    for (const auto& v : opt->results()) cmd += " " + opt->get_name() + " " + workflow::shell_word(v);
+    // A database URL as it may be shown: no password in a report.
+    const bool url = opt->get_name() == "--db";
+    for (const auto& v : opt->results())
+      cmd += " " + opt->get_name() + " " + text::shell_word(url ? db::redact_url(v) : v);
   }
   return cmd;
 }

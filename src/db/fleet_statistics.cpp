@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "resotherm/io/data_error.hpp"
@@ -73,7 +74,16 @@ FleetStatistics fleet_statistics(const std::vector<CalibrationRecord>& latest, c
       ++s.failed;
       continue;
     }
-    const model::GyroModel m = io::model_from_json(r.model_json, r.unit_id + " v" + std::to_string(r.version));
+    const std::string name = r.unit_id + " v" + std::to_string(r.version);
+    std::optional<model::GyroModel> read;
+    try {
+      read = io::model_from_json(r.model_json, name);
+    } catch (const io::DataError& e) {
+      s.unreadable.push_back(io::printable(e.what(), 300));
+      ++s.failed;
+      continue;
+    }
+    const model::GyroModel& m = *read;
     if (s.rate_unit.empty()) s.rate_unit = m.units.rate;
     s.figures.push_back(unit_figures(r.unit_id, r.version, m));
     ++s.calibrated;
@@ -101,12 +111,17 @@ FleetStatistics fleet_statistics(const std::vector<CalibrationRecord>& latest, c
     }
     d.median = median_of(v);
     d.robust_sd = robust_sd_of(v);
+    if (d.count > 0 && d.count < options.min_units)
+      d.z_skipped = fmt::format("{} unit{} with a value, the robust z needs {}", d.count, d.count == 1 ? "" : "s",
+                                options.min_units);
+    else if (!(d.robust_sd > 0.0))
+      d.z_skipped = "MAD = 0 (half the units or more share one value)";
     s.quantities.push_back(d);
     const Limit* limit = nullptr;
     for (const Limit& l : options.limits)
       if (l.quantity == q) limit = &l;
     for (const auto& [id, x] : pairs) {
-      const bool z_known = d.count >= options.min_units && d.robust_sd > 0.0;
+      const bool z_known = d.z_skipped.empty();
       const double z = z_known ? (x - d.median) / d.robust_sd : NAN;
       if (z_known && std::abs(z) > options.z_threshold) {
         s.outliers.push_back({id, q, x, z,

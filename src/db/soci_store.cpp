@@ -13,8 +13,10 @@
 #include <thread>
 
 #include "resotherm/db/calibration_store.hpp"
+#include "resotherm/db/database_url.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/model_json.hpp"
+#include "resotherm/text/escape.hpp"
 
 namespace resotherm::db {
 
@@ -96,6 +98,22 @@ std::vector<std::string> schema_v1(Engine e, const std::string& later_columns) {
 // compensation and its τ (CalibrationRecord), NULL for older rows.
 const std::vector<std::string> columns_v2 = {"bias_stability_after DOUBLE PRECISION", "stability_tau_s DOUBLE PRECISION"};
 
+// An engine's message on one line, without SOCI's own parts: the backend
+// function that raised it ("sqlite3_statement_backend::prepare: ") and the
+// statement quoted after it (" while preparing \"SELECT ...\"").
+std::string engine_message(std::string msg) {
+  for (char& c : msg)
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  for (const char* tail : {" while preparing \"", " while executing \"", " while fetching"})
+    if (const auto at = msg.find(tail); at != std::string::npos) msg.erase(at);
+  const auto colon = msg.find(": ");
+  if (colon != std::string::npos && msg.find("::") < colon &&
+      msg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_:") == colon + 1)
+    msg.erase(0, colon + 2);
+  while (!msg.empty() && (msg.back() == ' ' || msg.back() == '.')) msg.pop_back();
+  return text::terminal(msg);
+}
+
 class Transaction {
  public:
   Transaction(soci::session& sql, Engine engine, long long lock_key) : sql_(sql) {
@@ -129,27 +147,43 @@ class Transaction {
 
 class SociStore final : public CalibrationStore {
  public:
-  SociStore(Engine engine, const std::string& url, const std::string& connect) : engine_(engine), url_(url) {
+  SociStore(Engine engine, const std::string& url, const std::string& connect, OpenMode mode)
+      : engine_(engine), url_(url) {
     guarded("open", [&] {
       if (engine_ == Engine::sqlite) {
         sql_.open(*soci::factory_sqlite3(), connect);
         // Another station may hold the write lock for a while: wait, not fail.
         sql_ << "PRAGMA busy_timeout = " << sqlite_busy_timeout_ms;
-        enter_wal_mode(sql_);
-        // WAL with synchronous NORMAL: no fsync per commit (one per
-        // checkpoint), the database always consistent; a power cut (not a
-        // crash of resotherm) may lose the last commits, whose logs remain.
-        // FULL cost 11 ms a unit, 16 % of its calibration (docs/benchmarks.md).
-        sql_ << "PRAGMA synchronous = NORMAL";
       } else {
         // By name: SOCI loads its backend (libsoci_postgresql, libpq and
         // their 20 libraries) only now, not at every start of the command
         // (10 ms of CPU each time, docs/benchmarks.md).
         sql_.open("postgresql", connect);
         sql_ << "SET client_min_messages = WARNING";  // no NOTICE for IF NOT EXISTS
+        // The commands that read cannot write, whatever they run.
+        if (mode == OpenMode::existing) sql_ << "SET SESSION CHARACTERISTICS AS TRANSACTION READ ONLY";
+      }
+    });
+    // Before anything is written: a database that is someone else's is
+    // left as it is.
+    schema_at_ = owned_schema_version();
+    if (mode == OpenMode::existing) {
+      if (schema_at_ == 0)
+        throw StoreError(redact_url(url_) + ": not a resotherm calibration database (no schema_version table)");
+      return;
+    }
+    guarded("open", [&] {
+      if (engine_ == Engine::sqlite) {
+        enter_wal_mode(sql_);
+        // WAL with synchronous NORMAL: no fsync per commit (one per
+        // checkpoint), the database always consistent; a power cut (not a
+        // crash of resotherm) may lose the last commits, whose logs remain.
+        // FULL cost 11 ms a unit, 16 % of its calibration (docs/benchmarks.md).
+        sql_ << "PRAGMA synchronous = NORMAL";
       }
       migrate();
     });
+    schema_at_ = schema_version;
   }
 
   // SQLite: BEGIN IMMEDIATE, the INSERT, COMMIT (local calls). PostgreSQL:
@@ -213,12 +247,54 @@ class SociStore final : public CalibrationStore {
     } catch (const io::DataError&) {
       throw;
     } catch (const std::exception& e) {
-      std::string msg = e.what();
-      while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
-      for (char& c : msg)
-        if (c == '\n') c = ' ';
-      throw StoreError(redact_url(url_) + ": cannot " + what + " the calibration database: " + msg);
+      throw StoreError(redact_url(url_) + ": cannot " + what + " the calibration database: " +
+                       redact_message(engine_message(e.what()), url_));
     }
+  }
+
+  // The schema version of a database that is resotherm's, 0 for one with
+  // nothing of resotherm's in it (an SQLite file with no table at all, a
+  // PostgreSQL database without resotherm's tables); StoreError, nothing
+  // written, for one that is someone else's or whose schema_version cannot
+  // be read.
+  int owned_schema_version() {
+    bool any_table = false, schema_table = false, calibrations_table = false;
+    std::vector<std::string> versions;
+    guarded("read", [&] {
+      const std::string tables = engine_ == Engine::sqlite
+                                     ? "SELECT name FROM sqlite_master WHERE type = 'table'"
+                                     : "SELECT CAST(table_name AS TEXT) FROM information_schema.tables"
+                                       " WHERE table_schema = current_schema()";
+      soci::rowset<std::string> names = (sql_.prepare << tables);
+      for (const std::string& n : names) {
+        any_table = true;
+        schema_table = schema_table || n == "schema_version";
+        calibrations_table = calibrations_table || n == "calibrations";
+      }
+      if (!schema_table) return;
+      soci::rowset<std::string> rows =
+          (sql_.prepare << "SELECT COALESCE(CAST(version AS TEXT), '') FROM schema_version");
+      for (const std::string& v : rows) versions.push_back(v);
+    });
+    const std::string not_ours = redact_url(url_) + ": not a resotherm calibration database (";
+    if (!schema_table) {
+      if (calibrations_table || (engine_ == Engine::sqlite && any_table))
+        throw StoreError(not_ours + "tables but no schema_version; left as it is)");
+      return 0;
+    }
+    if (versions.empty()) throw StoreError(not_ours + "its schema_version table is empty; left as it is)");
+    int at = 0;
+    for (const std::string& v : versions) {
+      const bool digits = !v.empty() && v.size() < 6 && v.find_first_not_of("0123456789") == std::string::npos;
+      if (!digits || std::stoi(v) < 1)
+        throw StoreError(not_ours + "schema_version holds '" + io::printable(v, 32) + "'; left as it is)");
+      at = std::max(at, std::stoi(v));
+    }
+    if (at > schema_version)
+      throw StoreError(redact_url(url_) + ": the database has schema version " + std::to_string(at) +
+                       ", newer than this resotherm's " + std::to_string(schema_version));
+    if (!calibrations_table) throw StoreError(not_ours + "no calibrations table; left as it is)");
+    return at;
   }
 
   // Creates the schema or brings it to schema_version, one transaction
@@ -252,9 +328,12 @@ class SociStore final : public CalibrationStore {
     tr.commit();
   }
 
-  static std::string columns() {
-    return "unit_id, version, status, error, recorded_at, station, input, input_sha256, calibration_s, model_json,"
-           " bias_stability_after, stability_tau_s";
+  // Read from a version-1 database without migrating it: NULL for the
+  // later columns.
+  std::string columns() const {
+    return std::string("unit_id, version, status, error, recorded_at, station, input, input_sha256, calibration_s,"
+                       " model_json, ") +
+           (schema_at_ >= 2 ? "bias_stability_after, stability_tau_s" : "NULL, NULL");
   }
 
   std::vector<CalibrationRecord> select(const std::string& query, const std::string& unit) {
@@ -352,32 +431,11 @@ class SociStore final : public CalibrationStore {
 
   Engine engine_;
   std::string url_;
+  int schema_at_ = 0;
   soci::session sql_;
   Row row_;
   std::unique_ptr<soci::statement> insert_;  // after sql_: destroyed before the session
 };
-
-}  // namespace
-
-std::string redact_url(const std::string& url) {
-  // scheme://user:password@host → scheme://user:***@host
-  const auto scheme = url.find("://");
-  if (scheme == std::string::npos) return url;
-  const auto at = url.find('@', scheme + 3);
-  if (at == std::string::npos) return url;
-  const auto colon = url.find(':', scheme + 3);
-  if (colon == std::string::npos || colon > at) return url;
-  return url.substr(0, colon + 1) + "***" + url.substr(at);
-}
-
-namespace {
-
-std::string sqlite_path(const std::string& url) {  // "" if not an sqlite: URL
-  if (url.rfind("sqlite:", 0) != 0) return "";
-  std::string path = url.substr(7);
-  if (path.rfind("//", 0) == 0) path = path.substr(2);  // sqlite://PATH as well
-  return path;
-}
 
 }  // namespace
 
@@ -405,12 +463,17 @@ std::unique_ptr<CalibrationStore> open_store(const std::string& url, OpenMode mo
     if (mode == OpenMode::existing && !std::filesystem::exists(path))
       throw StoreError(path + ": no such database (batch and db import make one)");
     // SOCI's sqlite3 backend splits "key=value" pairs at spaces: a path
-    // without '=' goes as it is (spaces and all), one with '=' quoted.
-    const std::string connect = path.find('=') == std::string::npos ? path : "db=\"" + path + "\"";
-    return std::make_unique<SociStore>(Engine::sqlite, url, connect);
+    // without '=' goes as it is (spaces and all), one with '=' quoted; the
+    // commands that read open the file read-only, which takes the quoted form.
+    std::string connect = path.find('=') == std::string::npos ? path : "db=\"" + path + "\"";
+    if (mode == OpenMode::existing) {
+      if (path.find('"') != std::string::npos)
+        throw StoreError(path + ": a database path holding '\"' cannot be opened read-only");
+      connect = "db=\"" + path + "\" readonly=1";
+    }
+    return std::make_unique<SociStore>(Engine::sqlite, url, connect, mode);
   }
-  if (url.rfind("postgresql://", 0) == 0 || url.rfind("postgres://", 0) == 0)
-    return std::make_unique<SociStore>(Engine::postgresql, url, url);
+  if (is_postgresql_url(url)) return std::make_unique<SociStore>(Engine::postgresql, url, url, mode);
   throw StoreError("'" + redact_url(url) + "': not a database URL (sqlite:PATH or postgresql://...)");
 }
 

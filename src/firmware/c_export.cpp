@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "resotherm/firmware/float_reexpansion.hpp"
+#include "resotherm/text/escape.hpp"
 
 namespace resotherm::firmware {
 
@@ -22,13 +23,8 @@ std::string upper(std::string s) {
   return s;
 }
 
-// Text for a C comment: no "*/" and no line breaks from the input.
-std::string comment_text(std::string s) {
-  for (std::size_t at; (at = s.find("*/")) != std::string::npos;) s.replace(at, 2, "* /");
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
-  return s;
-}
+// Text for a C comment: text::c_comment.
+std::string comment_text(const std::string& s) { return text::c_comment(s); }
 
 std::string paren(const std::string& literal) { return literal[0] == '-' ? "(" + literal + ")" : literal; }
 

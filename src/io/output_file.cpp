@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <climits>
@@ -171,8 +172,12 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   const auto slash = target_.rfind('/');
   const std::string dir = slash == std::string::npos ? "" : target_.substr(0, slash + 1);
   const std::string base = slash == std::string::npos ? target_ : target_.substr(slash + 1);
+  // "." + name + ".tmp-" + 16 hex digits adds 22 bytes: a name of up to
+  // NAME_MAX (255) bytes is cut short in its temporary one (the random part
+  // keeps that unique).
+  const std::string stem = base.substr(0, std::min<std::size_t>(base.size(), NAME_MAX - 22));
   for (int attempt = 0; attempt < 100 && fd_ < 0; ++attempt) {
-    temp_path_ = dir + "." + base + ".tmp-" + random_suffix();
+    temp_path_ = dir + "." + stem + ".tmp-" + random_suffix();
     fd_ = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (fd_ < 0 && errno != EEXIST) break;
   }

@@ -6,26 +6,11 @@
 
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/output_file.hpp"
+#include "resotherm/text/escape.hpp"
 
 namespace resotherm::report {
 
 namespace fs = std::filesystem;
-
-std::string html_escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string base64(const std::string& bytes) {
   static constexpr char alphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -160,16 +145,20 @@ bool looks_numeric(const std::string& cell) {
   return std::isdigit(c) || ((c == '-' || c == '+' || c == '.') && cell.size() > 1);
 }
 
-std::string link(const std::string& href, const std::string& text) {
-  return "<a href=\"" + html_escape(href) + "\">" + html_escape(text) + "</a>";
+// `href`: a URL (its path parts already through text::url_path_part).
+std::string link(const std::string& href, const std::string& shown) {
+  return "<a href=\"" + text::html_attribute(href) + "\">" + text::html_text(shown) + "</a>";
 }
+
+// A file beside the page, linked by its name.
+std::string file_link(const std::string& name) { return link(text::url_path_part(name), name); }
 
 void render_table(std::string& out, const Table& t) {
   // In its own box: a table wider than a narrow window scrolls there, not the page.
   out += "<div class=\"table-wrap\"><table>\n";
-  if (!t.caption.empty()) out += "<caption>" + html_escape(t.caption) + "</caption>\n";
+  if (!t.caption.empty()) out += "<caption>" + text::html_text(t.caption) + "</caption>\n";
   out += "<tr>";
-  for (const auto& h : t.header) out += "<th>" + html_escape(h) + "</th>";
+  for (const auto& h : t.header) out += "<th>" + text::html_text(h) + "</th>";
   out += "</tr>\n";
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     out += "<tr>";
@@ -177,12 +166,12 @@ void render_table(std::string& out, const Table& t) {
       const std::string& cell = t.rows[r][c];
       const std::string href = r < t.hrefs.size() && c < t.hrefs[r].size() ? t.hrefs[r][c] : "";
       out += (looks_numeric(cell) ? "<td class=\"num\">" : "<td>") +
-             (href.empty() ? html_escape(cell) : link(href, cell)) + "</td>";
+             (href.empty() ? text::html_text(cell) : link(href, cell)) + "</td>";
     }
     out += "</tr>\n";
   }
   out += "</table></div>\n";
-  if (!t.note.empty()) out += "<p class=\"note\">" + html_escape(t.note) + "</p>\n";
+  if (!t.note.empty()) out += "<p class=\"note\">" + text::html_text(t.note) + "</p>\n";
 }
 
 void render_figure(std::string& out, const FigureEntry& f, const fs::path& dir, int index) {
@@ -196,12 +185,12 @@ void render_figure(std::string& out, const FigureEntry& f, const fs::path& dir, 
   if (!f.narrow_svg_file.empty())
     out += "<source media=\"screen and (max-width: 700px)\" srcset=\"data:image/svg+xml;base64," +
            base64(read_svg(dir / f.narrow_svg_file)) + "\">";
-  out += "<img class=\"figure\" alt=\"" + html_escape(f.caption) + "\" src=\"data:image/svg+xml;base64," + base64(svg) +
-         "\"></picture></label>\n<figcaption>" + html_escape(f.caption);
-  out += "<br><span class=\"files\">full size: " + link(f.svg_file, f.svg_file);
-  if (!f.narrow_svg_file.empty()) out += " (narrow: " + link(f.narrow_svg_file, f.narrow_svg_file) + ")";
-  if (!f.script_file.empty()) out += " · restyle: " + link(f.script_file, f.script_file);
-  for (const auto& d : f.data_files) out += " · " + link(d, d);
+  out += "<img class=\"figure\" alt=\"" + text::html_attribute(f.caption) + "\" src=\"data:image/svg+xml;base64," + base64(svg) +
+         "\"></picture></label>\n<figcaption>" + text::html_text(f.caption);
+  out += "<br><span class=\"files\">full size: " + file_link(f.svg_file);
+  if (!f.narrow_svg_file.empty()) out += " (narrow: " + file_link(f.narrow_svg_file) + ")";
+  if (!f.script_file.empty()) out += " · restyle: " + file_link(f.script_file);
+  for (const auto& d : f.data_files) out += " · " + file_link(d);
   out += "</span></figcaption>\n</figure>\n";
 }
 
@@ -211,43 +200,43 @@ std::string render_html(const HtmlReport& report, const fs::path& dir) {
   std::string out;
   out += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   out += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  out += "<title>" + html_escape(report.title) + "</title>\n<style>" + style + "</style>\n</head>\n<body>\n";
-  out += "<h1>" + html_escape(report.title) + "</h1>\n";
-  if (!report.subtitle.empty()) out += "<p class=\"subtitle\">" + html_escape(report.subtitle) + "</p>\n";
+  out += "<title>" + text::html_text(report.title) + "</title>\n<style>" + style + "</style>\n</head>\n<body>\n";
+  out += "<h1>" + text::html_text(report.title) + "</h1>\n";
+  if (!report.subtitle.empty()) out += "<p class=\"subtitle\">" + text::html_text(report.subtitle) + "</p>\n";
   if (!report.facts.empty() || !report.files.empty()) {
     out += "<dl class=\"facts\">\n";
     for (const auto& [label, value] : report.facts)
-      out += "<dt>" + html_escape(label) + "</dt><dd>" + html_escape(value) + "</dd>\n";
+      out += "<dt>" + text::html_text(label) + "</dt><dd>" + text::html_text(value) + "</dd>\n";
     for (const auto& f : report.files)
-      out += "<dt>" + html_escape(f.label) + "</dt><dd>" + (f.href.empty() ? html_escape(f.text) : link(f.href, f.text)) +
+      out += "<dt>" + text::html_text(f.label) + "</dt><dd>" + (f.href.empty() ? text::html_text(f.text) : link(f.href, f.text)) +
              "</dd>\n";
     out += "</dl>\n";
   }
   int figure_index = 0;
   for (const auto& section : report.sections) {
-    out += "<h2>" + html_escape(section.heading) + "</h2>\n";
+    out += "<h2>" + text::html_text(section.heading) + "</h2>\n";
     if (!section.verdicts.empty()) {
       out += "<ul class=\"verdicts\">\n";
       for (const auto& v : section.verdicts) {
         const bool pass = v.status == Verdict::Status::pass, fail = v.status == Verdict::Status::fail;
         out += std::string("<li class=\"") + (pass ? "pass" : fail ? "fail" : "unmeasured") + "\">" +
-               status_word(v.status) + " " + html_escape(v.line) + "</li>\n";
+               status_word(v.status) + " " + text::html_text(v.line) + "</li>\n";
       }
       out += "</ul>\n";
     }
-    for (const auto& p : section.paragraphs) out += "<p>" + html_escape(p) + "</p>\n";
+    for (const auto& p : section.paragraphs) out += "<p>" + text::html_text(p) + "</p>\n";
     for (const auto& t : section.tables) render_table(out, t);
     for (const auto& f : section.figures) render_figure(out, f, dir, ++figure_index);
-    if (!section.preformatted.empty()) out += "<pre>" + html_escape(section.preformatted) + "</pre>\n";
+    if (!section.preformatted.empty()) out += "<pre>" + text::html_text(section.preformatted) + "</pre>\n";
   }
   if (!report.commands.empty()) {
     out += "<h2>Reproduce</h2>\n<p>These commands rebuild this report from its inputs; each figure can be "
            "restyled by editing its <code>.gp</code> script beside this file and running "
            "<code>gnuplot NAME.gp</code> in this folder.</p>\n<pre>";
-    for (const auto& c : report.commands) out += html_escape(c) + "\n";
+    for (const auto& c : report.commands) out += text::html_text(c) + "\n";
     out += "</pre>\n";
   }
-  out += "<footer>Generated by " + html_escape(report.generator.empty() ? "resotherm" : report.generator) +
+  out += "<footer>Generated by " + text::html_text(report.generator.empty() ? "resotherm" : report.generator) +
          ". Self-contained: opens offline, fetches nothing.</footer>\n";
   out += "<script>" + std::string(mark_script) + "</script>\n</body>\n</html>\n";
   return out;

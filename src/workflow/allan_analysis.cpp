@@ -90,7 +90,9 @@ AdevUncertainty adev_uncertainty(std::vector<analysis::NoiseEstimate> noise, con
   curve.statistic = r.statistic;
   curve.tau0_s = r.tau0_s;
   for (std::size_t i : octave_subset(r.tau_s)) {
-    if (std::isnan(r.deviation[i])) continue;  // a gapped record's τ without a term
+    // A gapped record's τ without a term (NaN), or σ = 0 (a record of
+    // period 2 at even m): no power law to read there.
+    if (!(r.deviation[i] > 0) || !std::isfinite(r.deviation[i])) continue;
     curve.m.push_back(r.m[i]);
     curve.tau_s.push_back(r.tau_s[i]);
     curve.deviation.push_back(r.deviation[i]);

@@ -17,6 +17,7 @@
 #include "resotherm/io/csv_reader.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/model_json.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
 namespace resotherm::workflow {
@@ -40,12 +41,14 @@ std::size_t BatchResult::failed() const {
   return static_cast<std::size_t>(std::count_if(units.begin(), units.end(), [](const BatchUnit& u) { return !u.ok; }));
 }
 
+// For a terminal: the id and the file are file names, which may hold escape sequences.
 std::string batch_unit_line(const BatchUnit& u) {
+  const std::string id = text::terminal(u.unit_id), file = text::terminal(u.file);
   if (u.ok)
-    return fmt::format("{}  ok      v{}  k {:.6g} Hz/°C  {:.2f} s  {}\n", u.unit_id, u.version, u.k_hz_per_c,
-                       u.calibration_s, u.file);
-  return fmt::format("{}  FAILED  {}{}  {}\n", u.unit_id, u.stored ? fmt::format("v{}  ", u.version) : "", u.error,
-                     u.file);
+    return fmt::format("{}  ok      v{}  k {:.6g} Hz/°C  {:.2f} s  {}\n", id, u.version, u.k_hz_per_c, u.calibration_s,
+                       file);
+  return fmt::format("{}  FAILED  {}{}  {}\n", id, u.stored ? fmt::format("v{}  ", u.version) : "",
+                     text::terminal(u.error), file);
 }
 
 std::string batch_summary(const BatchResult& result, int jobs, const std::string& redacted_url) {

@@ -8,7 +8,9 @@
 
 #include "resotherm/db/calibration_store.hpp"
 #include "resotherm/io/model_json.hpp"
+#include "resotherm/io/data_error.hpp"
 #include "resotherm/io/staging_directory.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/version.hpp"
 #include "resotherm/workflow/report.hpp"
 
@@ -19,12 +21,17 @@ report::FleetReportSummary write_fleet_report(FleetReportArgs args) {
   io::check_output_folder(args.out_dir);
   if (!args.limits_path.empty()) args.statistics.limits = db::read_limits(args.limits_path);
   if (args.commands.empty())
-    args.commands = {"resotherm report --db " + shell_word(args.db_url) + " --out " + shell_word(args.out_dir)};
+    args.commands = {"resotherm report --db " + text::shell_word(db::redact_url(args.db_url)) + " --out " +
+                     text::shell_word(args.out_dir)};
   auto store = db::open_store(args.db_url, db::OpenMode::existing);
   const auto latest = store->latest();
   const db::FleetStatistics stats = db::fleet_statistics(latest, args.statistics);
   const fs::path out(args.out_dir);
   const fs::path reports = args.unit_reports.empty() ? out : fs::path(args.unit_reports);
+  // Both absolute: --out may not exist yet, and fs::relative of a path
+  // that does not exist against one that does is empty.
+  std::error_code ec;
+  const fs::path out_abs = fs::weakly_canonical(fs::absolute(out, ec), ec);
   report::FleetReportRequest req;
   req.subtitle = fmt::format("{} units: {} calibrated, {} failed, {} out of family", stats.units, stats.calibrated,
                              stats.failed, stats.outlier_units().size());
@@ -34,14 +41,21 @@ report::FleetReportSummary write_fleet_report(FleetReportArgs args) {
     u.version = r.version;
     u.ok = r.ok() && !r.model_json.empty();
     u.error = r.error;
-    if (u.ok) u.model = io::model_from_json(r.model_json, r.unit_id);
+    if (u.ok) try {
+        u.model = io::model_from_json(r.model_json, r.unit_id);
+      } catch (const io::DataError& e) {  // one unreadable row does not hide the lot
+        u.ok = false;
+        u.error = std::string("stored model unreadable: ") + e.what();
+      }
     for (const auto& o : stats.outliers)
       if (o.unit_id == r.unit_id) u.outlier_reasons.push_back(o.reason);
-    std::error_code ec;
+    // A link only for an id that is a file name (a hand-made database may
+    // hold "..", "a/b"), its path parts percent-encoded: an id is text in
+    // the link, never a scheme ("javascript:"), a host or a fragment.
     const fs::path own = reports / r.unit_id / "index.html";
-    if (fs::is_regular_file(own, ec)) {
-      const fs::path rel = fs::relative(own, out, ec);
-      u.report_href = ec ? own.string() : rel.generic_string();
+    if (!db::unit_id_problem(r.unit_id) && fs::is_regular_file(own, ec)) {
+      const fs::path rel = fs::weakly_canonical(fs::absolute(own, ec), ec).lexically_relative(out_abs);
+      if (!ec && !rel.empty()) u.report_href = text::url_path(rel.generic_string());
     }
     req.units.push_back(std::move(u));
   }

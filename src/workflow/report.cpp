@@ -30,6 +30,7 @@
 #include "resotherm/report/gnuplot_figure.hpp"
 #include "resotherm/report/html_report.hpp"
 #include "resotherm/report/limits.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/version.hpp"
 #include "resotherm/workflow/calibrate.hpp"
 #include "resotherm/workflow/request_error.hpp"
@@ -487,8 +488,19 @@ Allan allan_of(const std::vector<double>& y, double tau0_s, analysis::Statistic 
     a.ci = {};  // a statistic without intervals: drawn without a band
   }
   // The IEEE 952 reading is defined on the Allan variance.
-  if (stat == analysis::Statistic::oadev && a.dev.tau_s.size() >= 3) {
-    a.noise = analysis::read_noise_parameters(a.dev);
+  // Only where σ > 0 (a record of period 2 has σ = 0 at even m).
+  analysis::DeviationResult positive;
+  for (std::size_t i = 0; i < a.dev.tau_s.size(); ++i)
+    if (a.dev.deviation[i] > 0 && std::isfinite(a.dev.deviation[i])) {
+      positive.m.push_back(a.dev.m[i]);
+      positive.tau_s.push_back(a.dev.tau_s[i]);
+      positive.deviation.push_back(a.dev.deviation[i]);
+      positive.n_terms.push_back(a.dev.n_terms[i]);
+    }
+  if (stat == analysis::Statistic::oadev && positive.tau_s.size() >= 3) {
+    positive.statistic = a.dev.statistic;
+    positive.tau0_s = a.dev.tau0_s;
+    a.noise = analysis::read_noise_parameters(positive);
     a.noise_read = true;
   }
   return a;
@@ -609,16 +621,6 @@ report::Table noise_table(const Allan& allan_before, const Allan& allan_after, c
   return t;
 }
 
-// A URL path: unreserved characters and '/' as they are, the rest %XX.
-std::string url_path(const std::string& path) {
-  std::string out;
-  for (unsigned char c : path) {
-    if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~' || c == '/') out += static_cast<char>(c);
-    else out += fmt::format("%{:02X}", c);
-  }
-  return out;
-}
-
 // The relative href from DIR to `file` when the file is beside the report
 // (in DIR, below it, or in the folder that holds DIR), else empty: a link
 // that leaves the report's folder would break when the folder is sent on.
@@ -635,7 +637,7 @@ std::string href_beside(const fs::path& out_dir, const std::string& file) {
   int ups = 0;
   for (const auto& part : rel) ups += part == "..";
   if (ups > 1 || (ups == 1 && std::distance(rel.begin(), rel.end()) != 2)) return "";
-  return url_path(rel.generic_string());
+  return text::url_path(rel.generic_string());
 }
 
 // The header: where the model came from (model::Provenance, where recorded).
@@ -1013,15 +1015,6 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
   return summary;
 }
 
-std::string shell_word(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+") ==
-                        std::string::npos)
-    return s;
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 namespace {
 
 ReportRequest calibration_report_request(const CalibrateRun& run, const CalibrationFiles& files) {
@@ -1037,8 +1030,8 @@ ReportRequest calibration_report_request(const CalibrateRun& run, const Calibrat
   req.columns.chamber_temp = a.temp_col;
   req.title = "resotherm calibration report";
   req.commands = {!files.command.empty() ? files.command
-                                         : "resotherm calibrate --input " + shell_word(a.input) + " --out " +
-                                               shell_word(files.model_out) + " --report " + shell_word(files.report_dir)};
+                                         : "resotherm calibrate --input " + text::shell_word(a.input) + " --out " +
+                                               text::shell_word(files.model_out) + " --report " + text::shell_word(files.report_dir)};
   req.progress = files.progress;
   return req;
 }

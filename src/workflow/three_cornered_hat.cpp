@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -20,6 +21,47 @@ std::array<std::string, 3> hat_columns(std::string_view text) {
   return {names[0], names[1], names[2]};
 }
 
+namespace {
+
+// ab + bc + ca = (a − b) + (b − c) + (c − a) = 0 for pairwise differences:
+// columns whose sum scatters more than the largest of them (one column given
+// three times, a sign flipped, another unit's record) are not the hat's
+// input. Means removed (a constant offset is no stability), missing samples
+// skipped.
+void require_closure(const std::vector<RateRecord>& rec, const std::string& input) {
+  const std::size_t n = rec[0].y.size();
+  if (rec[1].y.size() != n || rec[2].y.size() != n) return;  // the hat names that
+  std::array<long double, 4> mean{}, square{};
+  std::size_t count = 0;
+  const auto values = [&](std::size_t i) {
+    const double x[3] = {rec[0].y[i], rec[1].y[i], rec[2].y[i]};
+    return std::array<double, 4>{x[0], x[1], x[2], x[0] + x[1] + x[2]};
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto v = values(i);
+    if (std::isnan(v[3])) continue;
+    for (int k = 0; k < 4; ++k) mean[k] += v[k];
+    ++count;
+  }
+  if (count < 2) return;
+  for (auto& m : mean) m /= static_cast<long double>(count);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto v = values(i);
+    if (std::isnan(v[3])) continue;
+    for (int k = 0; k < 4; ++k) square[k] += (v[k] - mean[k]) * (v[k] - mean[k]);
+  }
+  const double largest = std::sqrt(static_cast<double>(std::max({square[0], square[1], square[2]}) / count));
+  const double sum = std::sqrt(static_cast<double>(square[3] / count));
+  if (sum > largest)
+    throw io::DataError(fmt::format(
+        "{}: columns '{}', '{}', '{}' do not close: as pairwise differences a − b, b − c, c − a their sum is about "
+        "0, here its RMS is {:.4g}, above the largest column's {:.4g} (check the order and the signs of --cols)",
+        io::shown_path(input), io::printable(rec[0].column, 64), io::printable(rec[1].column, 64),
+        io::printable(rec[2].column, 64), sum, largest));
+}
+
+}  // namespace
+
 HatAnalysis analyse_hat(const HatRequest& request) {
   HatAnalysis h;
   h.request = request;
@@ -34,6 +76,7 @@ HatAnalysis analyse_hat(const HatRequest& request) {
   std::vector<RateRecord> rec =
       read_rate_records(request.source, {request.columns.begin(), request.columns.end()});
   for (const RateRecord& r : rec) require_varying(r);
+  require_closure(rec, request.source.input);
   h.n_samples = rec[0].y.size();
   try {
     h.hat = analysis::three_cornered_hat(rec[0].y, rec[1].y, rec[2].y, rec[0].tau0_s, spec, request.stat);

@@ -70,8 +70,11 @@ TEST(HatCli, ANameWithACommaIsQuotedAsInTheHeader) {
   std::string text = "time_s,\"g1,g2\",g2_g3,\"g3 \"\"c\"\",g1\"\n";
   std::mt19937_64 rng(3);
   std::normal_distribution<double> g(0.0, 1.0);
-  for (int i = 0; i < 2000; ++i) text += std::to_string(0.01 * i) + "," + std::to_string(g(rng)) + "," +
-                                         std::to_string(g(rng)) + "," + std::to_string(g(rng)) + "\n";
+  for (int i = 0; i < 2000; ++i) {  // pairwise differences of three units (they close: ab + bc + ca = 0)
+    const double a = g(rng), b = g(rng), c = g(rng);
+    text += std::to_string(0.01 * i) + "," + std::to_string(a - b) + "," + std::to_string(b - c) + "," +
+            std::to_string(c - a) + "\n";
+  }
   write_file(dir / "q.csv", text);
   const std::string input = "hat --input " + (dir / "q.csv").string() + " --taus 0.01 --cols ";
   const auto r = run_resotherm(input + "'\"g1,g2\",g2_g3,\"g3 \"\"c\"\",g1\"'");

@@ -49,19 +49,30 @@ TEST_F(Postgres, AnUnreachableServerIsOneLineNamingTheUrl) {
   }
 }
 
-// Six stations start at once on a database without the schema: all open
-// it, the schema is made once.
+// Six stations start storing at once on a database without the schema: all
+// open it, the schema is made once. (The commands that only read make
+// nothing: they refuse a database without resotherm's tables.)
 TEST_F(Postgres, SchemaCreationRacedBySixStations) {
   const std::string url = server().create_database("schema_race");
+  const std::string model = server().socket_dir() + "/race_model.json";
+  test::write_file(model, R"({"format": "resotherm-model", "version": 1,
+      "thermometer": {"k_hz_per_c": 0.0536, "f0_hz": 3837.47}, "bias": {"coefficients": [1469.5]}})");
   std::string cmd;
   for (int i = 0; i < 6; ++i)
-    cmd += "'" RESOTHERM_EXE "' db --db '" + url + "' units --json > /dev/null 2>>'" + server().socket_dir() +
-           "/race.err' & ";
+    cmd += "'" RESOTHERM_EXE "' db --db '" + url + "' import --unit S" + std::to_string(i) + " '" + model +
+           "' > /dev/null 2>>'" + server().socket_dir() + "/race.err' & ";
   cmd += "\nfail=0; for j in 1 2 3 4 5 6; do wait -n || fail=1; done; exit $fail\n";
   const std::string script = server().socket_dir() + "/race.sh";
   test::write_file(script, cmd);
   EXPECT_EQ(std::system(("bash '" + script + "'").c_str()), 0) << test::read_file(server().socket_dir() + "/race.err");
   EXPECT_EQ(server().psql("schema_race", "SELECT count(*) FROM schema_version"), "1\n");
+  EXPECT_EQ(server().psql("schema_race", "SELECT count(*) FROM calibrations"), "6\n");
+  const auto read = test::run_resotherm("db --db '" + server().create_database("empty_read") + "' units");
+  EXPECT_EQ(read.status, 1);
+  EXPECT_NE(read.err.find("not a resotherm calibration database (no schema_version table)"), std::string::npos);
+  EXPECT_EQ(server().psql("empty_read", "SELECT count(*) FROM information_schema.tables WHERE table_schema = "
+                                        "current_schema()"),
+            "0\n");
 }
 
 // Two stations, two `batch` processes, one database not yet created: every

@@ -144,6 +144,22 @@ TEST(HostC, EmptyBiasCompilesClean) {
   check_host("empty_bias", m, false);
 }
 
+// Model strings end up in the exported comments: none may end or nest a
+// comment, splice a line (the trigraph ??/ is a backslash in C99) or fail
+// the strict flags.
+TEST(HostC, HostileModelStringsCompileClean) {
+  ExportModel m = paper_gyro();
+  m.rate_unit = "°/h /* ?\?/";
+  m.frequency_unit = "Hz */ int evil;";
+  m.temperature_unit = "degC\\";
+  m.provenance = {"input: /data/run*/x.csv", "?\?/", "a/*b*/c", "line\nbreak \x1b[2J", "bytes \xff\xfe", "tail ?\?/"};
+  const std::string dir = scratch("hostile_strings");
+  const CExport e = export_into(dir, m, make_cases(m, make_float_program(m), 4000, 11, false));
+  EXPECT_EQ(e.header.find("*/ int evil"), std::string::npos);
+  EXPECT_NE(e.header.find("Hz * / int evil;"), std::string::npos) << e.header;
+  EXPECT_FALSE(host_build_and_run(dir).empty());
+}
+
 // The CLI end to end: MODEL.json -> `resotherm export` -> gcc -> harness,
 // against `resotherm compensate` on the same samples.
 TEST(HostC, ExportedDoubleEqualsResothermCompensate) {

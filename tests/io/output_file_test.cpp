@@ -24,6 +24,20 @@ TEST(OutputFile, WithoutCommitTheExistingFileStaysAsItWas) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);  // no temporary left
 }
 
+// Names of 234 to 255 bytes are valid; the temporary name added 22 bytes.
+TEST(OutputFile, NamesUpToTheLongestAFileSystemTakesAreWritten) {
+  auto dir = scratch_dir();
+  for (const std::size_t length : {233, 234, 250, 255}) {
+    const auto path = dir / std::string(length, 'n');
+    write_file(path, "old\n");  // replaced, not only created
+    OutputFile out(path.string());
+    out.write("new\n");
+    out.commit();
+    EXPECT_EQ(read_file(path), "new\n") << length;
+  }
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 4);  // no temporary left
+}
+
 TEST(OutputFile, CommitReplacesTheFile) {
   auto dir = scratch_dir();
   write_file(dir / "out.csv", "old\n");

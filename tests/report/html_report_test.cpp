@@ -28,11 +28,6 @@ TEST(Base64, MatchesTheRfc4648TestVectors) {
   EXPECT_EQ(base64(std::string("\xff\xfe\x00", 3)), "//4A");
 }
 
-TEST(HtmlEscape, EscapesMarkupAndQuotes) {
-  EXPECT_EQ(html_escape("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;");
-  EXPECT_EQ(html_escape("°/h √s"), "°/h √s");
-}
-
 TEST(HtmlReport, InlinesFiguresAndFetchesNothing) {
   const auto dir = scratch_dir();
   write_file(dir / "a.svg", "<svg xmlns=\"http://www.w3.org/2000/svg\"><path d='M0,0 L1,1'/></svg>");

@@ -5,10 +5,14 @@
 //   postgresql://...          a PostgreSQL server, any libpq URI (also postgres://), e.g.
 //                             postgresql:///calib?host=/run/postgresql  (unix socket)
 //                             postgresql://line@db.example/calib
-// Both run through SOCI (Debian libsoci-dev). Opening a store creates the
-// versioned schema or migrates it, safely when several stations open the
-// same database at once (BEGIN IMMEDIATE on SQLite, a transaction-scoped
-// advisory lock on PostgreSQL); every write is one transaction.
+// Both run through SOCI (Debian libsoci-dev). Opening a store to write
+// creates the versioned schema or migrates it, safely when several stations
+// open the same database at once (BEGIN IMMEDIATE on SQLite, a
+// transaction-scoped advisory lock on PostgreSQL); every write is one
+// transaction. Opening one to read writes nothing (SQLite read-only, a
+// read-only PostgreSQL session). A database that is not resotherm's (tables
+// but no schema_version, or a schema_version that is empty or not a
+// version) is refused either way, left as it is.
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -16,6 +20,7 @@
 #include <vector>
 
 #include "resotherm/db/calibration_record.hpp"
+#include "resotherm/db/database_url.hpp"
 
 namespace resotherm::db {
 
@@ -48,8 +53,10 @@ class CalibrationStore {
   virtual std::string engine() const = 0;
 };
 
-// Whether an sqlite: file that is not there is made (batch, db import) or
-// is an error (the commands that only read: no empty database left behind).
+// create: the commands that write (batch, db import): an sqlite: file that
+// is not there is made, the schema created or migrated. existing: the
+// commands that only read: the database must be there and resotherm's,
+// and is opened read-only (no empty database left behind, nothing changed).
 enum class OpenMode { create, existing };
 
 // Opens (creating the file or schema as needed). StoreError for a URL of no
@@ -60,9 +67,6 @@ std::unique_ptr<CalibrationStore> open_store(const std::string& url, OpenMode mo
 // exported: no '/', '\\' or control character, not starting with '.', at
 // most 200 bytes), or nullptr.
 const char* unit_id_problem(const std::string& unit_id);
-
-// The URL with any password replaced by "***" (for messages).
-std::string redact_url(const std::string& url);
 
 // The files of an sqlite: database (the file, its -wal and -shm), none for
 // another URL: what an output must not overwrite.

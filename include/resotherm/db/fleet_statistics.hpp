@@ -37,6 +37,11 @@ struct Distribution {
   double robust_sd = NAN;  // 1.4826·MAD
   double min = NAN, max = NAN;
   std::string min_unit_id, max_unit_id;
+  // Why no robust z was computed for this quantity ("" when it was, or when
+  // no unit has a value): fewer than FleetOptions::min_units values, or
+  // MAD = 0 (half the units or more share one value: z is infinite for
+  // every other unit).
+  std::string z_skipped;
 };
 
 // A range a quantity must stay in (a --limits file): NaN ends are open.
@@ -67,6 +72,9 @@ struct FleetStatistics {
   std::vector<Distribution> quantities;
   std::vector<Outlier> outliers;  // sorted by unit id, one entry per (unit, quantity)
   std::vector<UnitFigures> figures;
+  // Units whose stored model cannot be read ("U007 v3: message"): counted
+  // as failed, the others' statistics computed without them.
+  std::vector<std::string> unreadable;
   // Unit ids flagged at least once.
   std::vector<std::string> outlier_units() const;
 };

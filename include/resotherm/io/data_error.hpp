@@ -6,6 +6,8 @@
 #include <string>
 #include <string_view>
 
+#include "resotherm/text/escape.hpp"
+
 namespace resotherm::io {
 
 class DataError : public std::runtime_error {
@@ -17,12 +19,10 @@ class DataError : public std::runtime_error {
 inline std::string shown_path(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 // A cell's text as an error message may show it: at most `max` bytes,
-// control bytes replaced by '?', so the message stays one printable line.
+// through text::terminal (control characters and bytes that are not UTF-8
+// as '?'), so the message stays one printable line.
 inline std::string printable(std::string_view text, std::size_t max = 40) {
-  std::string out(text.substr(0, max));
-  for (char& c : out)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
-  return out;
+  return text::terminal(text.substr(0, max));
 }
 
 }  // namespace resotherm::io

@@ -17,7 +17,7 @@ struct Table {
   std::vector<std::string> header;             // column titles, units in them: "stability (°/h)"
   std::vector<std::vector<std::string>> rows;  // cells as text, already formatted
   std::string note;                            // a sentence under the table (definitions, τ)
-  std::vector<std::vector<std::string>> hrefs; // optional, per row and cell: a link target ("" none)
+  std::vector<std::vector<std::string>> hrefs; // optional, per row and cell: a link target, a URL ("" none)
 };
 
 struct FigureEntry {
@@ -45,7 +45,7 @@ struct Section {
 struct FileLink {
   std::string label;  // "model", "chamber log", "run"
   std::string text;   // the name shown
-  std::string href;   // relative to DIR (empty: not beside the report, no link)
+  std::string href;   // a relative URL from DIR (text::url_path; empty: not beside the report, no link)
 };
 
 struct HtmlReport {
@@ -59,9 +59,6 @@ struct HtmlReport {
   std::vector<std::string> commands;    // shell commands that reproduce the report
   std::string generator;                // "resotherm 0.1.0"
 };
-
-// Escapes &, <, >, " and ' for HTML text and attributes.
-std::string html_escape(const std::string& text);
 
 // RFC 4648 base64 (for the data URIs).
 std::string base64(const std::string& bytes);

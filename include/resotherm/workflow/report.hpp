@@ -103,8 +103,4 @@ CalibrationWritten calibrate_to_files(const CalibrateArgs& args, const Calibrati
 // "report: DIR/index.html (5 figures; run of N samples, bias stability ...)".
 std::string report_summary_text(const ReportSummary& summary);
 
-// `s` as one word of a POSIX shell command line: as it is when it holds
-// only safe characters, else in single quotes (for the reproducing commands).
-std::string shell_word(const std::string& s);
-
 }  // namespace resotherm::workflow
