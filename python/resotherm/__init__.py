@@ -16,6 +16,7 @@ prints. ``resotherm.allantools`` is a drop-in for the allantools package.
 """
 from __future__ import annotations
 
+import math
 import numbers
 
 import numpy as np
@@ -34,6 +35,41 @@ NOISE_TYPES = {2: "white PM", 1: "flicker PM", 0: "white FM", -1: "flicker FM",
                -2: "random-walk FM", -3: "flicker-walk FM", -4: "random-run FM"}
 
 
+def _array(values, name: str, empty_ok: bool = False) -> np.ndarray:
+    """`values` as a one-dimensional float64 array (an array already so is
+    not copied); TypeError or ValueError naming the argument otherwise, not
+    pybind11's list of signatures."""
+    try:
+        a = np.asarray(values, dtype=float)
+    except (TypeError, ValueError) as e:
+        raise TypeError(f"{name} must be an array of numbers ({e})") from None
+    if a.ndim != 1:
+        raise ValueError(f"{name} must be a one-dimensional array, not {a.ndim}-dimensional")
+    if a.size == 0 and not empty_ok:
+        raise ValueError(f"{name} is empty")
+    return a
+
+
+def _number(value, name: str, positive: bool = False) -> float:
+    """`value` as a finite float (> 0 when `positive`); ValueError naming it."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a number, not {type(value).__name__}") from None
+    if not math.isfinite(v) or (positive and not v > 0):
+        raise ValueError(f"{name} must be a finite number{' > 0' if positive else ''}, not {v!r}")
+    return v
+
+
+def _integer(value, name: str, low: int, high: int) -> int:
+    """`value` as an int in [low, high]; TypeError / ValueError naming it."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an integer, not {type(value).__name__}")
+    if not low <= int(value) <= high:
+        raise ValueError(f"{name} must be an integer in {low} .. {high}, not {int(value)}")
+    return int(value)
+
+
 def statistics() -> list[dict]:
     """The library's statistics: name, long name and variance kind."""
     return _c.statistics()
@@ -50,7 +86,8 @@ def simulate(scenario: str = "paper-chamber", seed: int = 1, duration_s: float =
     chamber_temp_c, case_temp_c, freq_hz, rate_dph and the truth columns) as
     numpy arrays, bit for bit the command's. duration_s / rate_hz ≤ 0 keep the
     scenario's; profile: a CSV of time_s, temp_c for the chamber."""
-    return _c.simulate(scenario, int(seed), float(duration_s), float(rate_hz), profile or "")
+    return _c.simulate(str(scenario), _integer(seed, "seed", 0, 2**64 - 1), _number(duration_s, "duration_s"),
+                       _number(rate_hz, "rate_hz"), profile or "")
 
 
 def calibrate(time_s=None, freq_hz=None, rate=None, chamber_temp_c=None, *, rate_unit: str = "dph",
@@ -66,9 +103,12 @@ def calibrate(time_s=None, freq_hz=None, rate=None, chamber_temp_c=None, *, rate
     if input is None and (freq_hz is None or rate is None):
         raise ValueError("calibrate: give freq_hz and rate (and time_s, chamber_temp_c), or input=")
     dummy = np.zeros(0)
-    r = _c.calibrate(input or "", time_s, dummy if freq_hz is None else freq_hz,
-                     dummy if rate is None else rate, chamber_temp_c, rate_unit, int(bias_order), method,
-                     bool(points), unit_id, "arrays")
+    arrays = {name: None if v is None else _array(v, name, empty_ok=input is not None)
+              for name, v in (("time_s", time_s), ("freq_hz", freq_hz), ("rate", rate),
+                              ("chamber_temp_c", chamber_temp_c))}
+    r = _c.calibrate(input or "", arrays["time_s"], dummy if freq_hz is None else arrays["freq_hz"],
+                     dummy if rate is None else arrays["rate"], arrays["chamber_temp_c"], rate_unit,
+                     _integer(bias_order, "bias_order", 0, 16), method, bool(points), unit_id, "arrays")
     model = r.model
     model.summary = r.summary
     model.warnings = list(r.warnings)
@@ -142,8 +182,9 @@ def deviation(data, rate_hz: float = 1.0, stat: str = "oadev", taus="octave", da
     command's message with "data:<index of the first missing sample>" where
     it names file and line). Phase data with gaps are the command's angle
     column (``--kind angle``)."""
-    return Deviation(_c.deviation_analysis(data, float(rate_hz), stat, _tau_text(taus), data_type,
-                                           float(confidence), unit, "data", missing))
+    return Deviation(_c.deviation_analysis(_array(data, "data"), _number(rate_hz, "rate_hz", positive=True), stat,
+                                           _tau_text(taus), data_type, _number(confidence, "confidence"), unit,
+                                           "data", missing))
 
 
 def stability(rate, rate_hz: float, tau_s: float = 10.0, unit: str = "") -> dict:
@@ -151,7 +192,8 @@ def stability(rate, rate_hz: float, tau_s: float = 10.0, unit: str = "") -> dict
     1σ (n−1) of the means of consecutive non-overlapping τ windows (GJB
     2426A). Keys mean, stability, tau_s, samples_per_window, n_windows,
     n_samples, json (the command's JSON)."""
-    return _c.stability(rate, float(rate_hz), float(tau_s), unit, "rate")
+    return _c.stability(_array(rate, "rate"), _number(rate_hz, "rate_hz", positive=True),
+                        _number(tau_s, "tau_s", positive=True), unit, "rate")
 
 
 def noise_parameters(data=None, rate_hz: float = 1.0, *, tau_s=None, deviation=None, unit: str = "",
@@ -168,7 +210,9 @@ def noise_parameters(data=None, rate_hz: float = 1.0, *, tau_s=None, deviation=N
         tau_s, deviation = d.tau_s, d.deviation
     if tau_s is None or deviation is None:
         raise ValueError("noise_parameters: give data and rate_hz, or tau_s and deviation")
-    return _c.noise_parameters(tau_s, deviation, unit, float(slope_tolerance), int(min_points))
+    return _c.noise_parameters(_array(tau_s, "tau_s"), _array(deviation, "deviation"), unit,
+                               _number(slope_tolerance, "slope_tolerance", positive=True),
+                               _integer(min_points, "min_points", 1, 1000))
 
 
 def report(out_dir: str, model: Model | str | None = None, chamber: str | None = None, run: str | None = None,

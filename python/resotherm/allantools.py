@@ -27,6 +27,7 @@ NotImplementedError naming it.
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 from typing import Callable
 
@@ -140,9 +141,13 @@ _SPECS: dict[str, _Spec] = {
                        "(Stable32 reports 0.75·m·τ0), no bias correction, ns = (N − m)·m/2, "
                        "errs = dev/√(N − m)."),
     "mtie": _Spec(lambda n, m: n - m, doc="Maximum time interval error (s), allantools' definition: "
-                                          "max over windows of m + 1 phase points of max − min."),
-    "tierms": _Spec(lambda n, m: n - m, err=lambda dev, n, n_phase, m: 0.0,
-                    doc="RMS time interval error (s): √mean((x[i+m] − x[i])²). As allantools: errs are 0."),
+                                          "max over windows of m + 1 phase points of max − min. As "
+                                          "allantools: frequency data lose their mean before they are "
+                                          "integrated (frequency2phase); `resotherm adev --stat mtie` keeps "
+                                          "it (NIST SP 1065: the phase as the data give it)."),
+    "tierms": _Spec(lambda n, m: n - m, err=lambda dev, n, n_phase, m: np.zeros(len(dev)),
+                    doc="RMS time interval error (s): √mean((x[i+m] − x[i])²). As allantools: errs are 0 "
+                        "(one per τ), frequency data lose their mean first (see mtie)."),
     "gradev": _Spec(lambda n, m: max(n - 2 * m, 0),
                     doc="Gap-resistant overlapping Allan deviation (NaN gaps skipped); errs are "
                         "[err_lo, err_hi] from allantools' simple edf and a χ² interval at `ci`."),
@@ -152,9 +157,15 @@ _SPECS: dict[str, _Spec] = {
 
 
 def frequency2phase(freqdata, rate):
-    """Phase x (s) from fractional frequency: x[0] = 0, x[k] = Σ_{i<k} y_i / rate."""
+    """Phase x (s) from fractional frequency, as allantools: leading and
+    trailing NaN trimmed, the mean frequency removed (allantools does, for
+    precision), x[0] = 0, x[k] = Σ_{i<k} (y_i − ȳ) / rate."""
     dt = 1.0 / float(rate)
-    return np.insert(np.cumsum(freqdata) * dt, 0, 0)
+    y = np.asarray(freqdata, dtype=float)
+    present = np.flatnonzero(~np.isnan(y))
+    y = y[present[0]:present[-1] + 1] if len(present) else y[:0]
+    y = y - np.nanmean(y) if len(y) else y
+    return np.insert(np.cumsum(y) * dt, 0, 0)
 
 
 def phase2frequency(phase, rate):
@@ -201,6 +212,37 @@ def _check_data_type(data_type):
         raise ValueError("unknown data_type: " + str(data_type))
 
 
+class RateError(ValueError, RuntimeError):
+    """A rate that is not a finite number > 0: a ValueError, and the
+    RuntimeError allantools raises for rate = 0 (code that catches that
+    still does)."""
+
+
+def _check_rate(rate) -> float:
+    """rate as a float; RateError naming it unless a finite number > 0."""
+    try:
+        r = float(rate)
+    except (TypeError, ValueError):
+        raise TypeError(f"rate must be a number (Hz), not {type(rate).__name__}") from None
+    if not (math.isfinite(r) and r > 0):
+        raise RateError(f"rate must be a finite number > 0 (Hz), not {r!r}")
+    return r
+
+
+def _samples(data) -> np.ndarray:
+    """data as a one-dimensional float64 array (no copy of one already so);
+    TypeError or ValueError with a plain message otherwise."""
+    try:
+        a = np.asarray(data, dtype=float)
+    except (TypeError, ValueError) as e:
+        raise TypeError(f"data must be an array of numbers ({e})") from None
+    if a.ndim != 1:
+        raise ValueError(f"data must be a one-dimensional array, not {a.ndim}-dimensional")
+    if a.size == 0:
+        raise ValueError("data is empty")
+    return a
+
+
 def _grid(function: str, n_phase: int, rate: float, taus):
     """allantools' grid for `function` on n_phase points: (m as a list of
     int, m as floats, taus, ns), results with ns ≤ 1 dropped."""
@@ -231,10 +273,12 @@ def _compute(function: str, data, rate, data_type, taus):
             missing = "hdev (non-overlapping; today's library hdev is the overlapping one, see ohdev)"
         raise NotImplementedError(f"resotherm.allantools.{function}: the resotherm library has no statistic "
                                   f"{missing} yet (analysis::Statistic)")
-    if not hasattr(data, "__len__"):
-        data = np.asarray(data)
+    data = _samples(data)
+    rate = _check_rate(rate)
+    if data_type == "freq" and function in ("mtie", "tierms"):
+        # Of the phase: allantools' (the mean frequency removed).
+        data, data_type = frequency2phase(data, rate), "phase"
     n_phase = len(data) + (1 if data_type == "freq" else 0)
-    rate = float(rate)
     grid = _named_grid if taus is None or isinstance(taus, str) else _grid
     ms, m_float, taus_used, ns = grid(function, n_phase, rate, taus)
     if ms:
@@ -323,10 +367,10 @@ def gradev(data, rate=1.0, data_type="phase", taus=None, ci=0.9, noisetype="wp")
     if _provider("gradev") is None:
         raise NotImplementedError("resotherm.allantools.gradev: the resotherm library has no statistic "
                                   "gradev yet (analysis::Statistic)")
-    data = np.asarray(data, dtype=float)
+    data = _samples(data)
+    rate = _check_rate(rate)
     phase = data if data_type == "phase" else frequency2phase(data, rate)
     _, ms, _ = tau_generator(phase, rate, taus)
-    rate = float(rate)
     ms = [int(m) for m in ms if 2 * int(m) <= len(phase) - 1]  # larger m: no term (allantools: n = 1, dropped)
     if ms:
         _, devs, ns = _c.gradev_at(phase, rate, ms, "phase")

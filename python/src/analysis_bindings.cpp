@@ -14,6 +14,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "arrays.hpp"
@@ -105,6 +106,37 @@ Samples samples(const InArray& data, double rate_hz, bool phase, const std::stri
   if (v.size() < 2) throw io::DataError(label + ": phase data needs at least 2 points");
   s.x = v;
   return s;
+}
+
+// A workflow message names the command's options; Python's caller gave
+// arguments: the same message with their names.
+std::string argument_names(std::string message) {
+  static constexpr std::pair<const char*, const char*> names[] = {
+      {"--stat gradev", "stat='gradev'"}, {"--stat ohdev", "stat='ohdev'"}, {"--missing skip", "missing='skip'"},
+      {"--kind angle", "data_type='phase'"}, {"--rate-hz", "rate_hz"}, {"--taus", "taus"}, {"--tau", "tau_s"},
+      {"--confidence", "confidence"}, {"--stat", "stat"}};
+  for (const auto& [flag, argument] : names) {
+    const std::string f(flag), a(argument);
+    for (std::size_t at = message.find(f); at != std::string::npos; at = message.find(f, at + a.size()))
+      message.replace(at, f.size(), a);
+  }
+  return message;
+}
+
+// Values whose squares overflow or underflow (as the command refuses them
+// when it reads a column): a ValueError naming the first.
+void refuse_out_of_scale(std::span<const double> v, const std::string& label) {
+  double largest = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (std::abs(v[i]) > 1e150)
+      throw io::DataError(fmt::format("{}: sample {} is {}: too large for the statistics (|value| > 1e150: its "
+                                      "squares overflow)", label, i, io::format_number(v[i])));
+    if (std::abs(v[i]) > largest) largest = std::abs(v[i]);
+  }
+  if (largest > 0 && largest < 1e-150)
+    throw io::DataError(fmt::format("{}: every value is below 1e-150 in size (the largest {}): their squares "
+                                    "underflow in the statistics; scale the data (another unit)",
+                                    label, io::format_number(largest)));
 }
 
 // The running sums' storage, kept from one call to the next (per thread): a
@@ -279,10 +311,15 @@ py::dict deviation_analysis(const InArray& data, double rate_hz, const std::stri
   if (a.record.missing_cells > 0)
     a.record.first_missing_line =
         static_cast<std::size_t>(std::find_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }) - v.begin());
-  workflow::require_varying(a.record);
-  {
+  refuse_out_of_scale(v, label);
+  try {
+    workflow::require_varying(a.record);
     py::gil_scoped_release release;
     workflow::analyse_record(a, spec);
+  } catch (const io::DataError& e) {
+    throw io::DataError(argument_names(e.what()));
+  } catch (const workflow::RequestError& e) {
+    throw workflow::RequestError(argument_names(e.what()));
   }
   return analysis_dict(a, unit);
 }
@@ -327,7 +364,7 @@ py::dict analysis_dict(const workflow::AllanAnalysis& a, const std::string& unit
 py::dict stability(const InArray& rate, double rate_hz, double tau_s, const std::string& unit,
                    const std::string& label) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw py::value_error("rate_hz must be a finite number > 0");
-  if (!(tau_s > 0)) throw workflow::RequestError("--tau must be > 0 s");
+  if (!(tau_s > 0) || !std::isfinite(tau_s)) throw py::value_error("tau_s must be a finite number > 0 (s)");
   const std::span<const double> y = view(rate, "rate");
   require_finite(y, label);
   workflow::StabilityAssessment s;

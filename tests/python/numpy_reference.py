@@ -11,10 +11,13 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
 
-def to_phase(data, rate, data_type, dtype=float):
+def to_phase(data, rate, data_type, dtype=float, remove_mean=False):
+    """remove_mean: the mean frequency first, as allantools' frequency2phase."""
     data = np.asarray(data, dtype=dtype)
     if data_type == "phase":
         return data
+    if remove_mean:
+        data = data - np.mean(data)
     if data_type == "freq":  # SP 1065 eq. (5): x_k = τ0·Σ_{i<k} y_i, x_0 = 0
         return np.concatenate((np.zeros(1, dtype=dtype), np.cumsum(data) / rate))
     raise ValueError(data_type)
@@ -263,8 +266,9 @@ def theo1(data, rate=1.0, data_type="phase", taus=None):
 
 def mtie(data, rate=1.0, data_type="phase", taus=None):
     """Maximum time interval error: the largest max − min of x over a window
-    of m + 1 points (allantools; ITU-T G.810); ns = N − m."""
-    x = to_phase(data, rate, data_type)
+    of m + 1 points (allantools; ITU-T G.810); ns = N − m. Frequency data
+    lose their mean first, as in allantools."""
+    x = to_phase(data, rate, data_type, remove_mean=True)
     ms = grid(len(x), rate, taus)
     devs, ns = [], []
     for m in ms:
@@ -275,8 +279,9 @@ def mtie(data, rate=1.0, data_type="phase", taus=None):
 
 
 def tierms(data, rate=1.0, data_type="phase", taus=None):
-    """RMS time interval error √mean((x_{i+m} − x_i)²); errs 0 as allantools."""
-    x = to_phase(data, rate, data_type)
+    """RMS time interval error √mean((x_{i+m} − x_i)²); errs 0 as allantools;
+    frequency data lose their mean first, as in allantools."""
+    x = to_phase(data, rate, data_type, remove_mean=True)
     ms = grid(len(x), rate, taus)
     devs, ns = [], []
     for m in ms:

@@ -142,6 +142,8 @@ def test_missing_samples_are_the_adev_commands_missing_skip(tmp_path, resotherm_
     want = p.stderr.strip().removeprefix("resotherm: error: ")
     # (the file's cell is at column 1: the array has no columns to name)
     want = want.replace(f"{path}:{gaps[0] + 2}:1:", f"data:{gaps[0]}:").replace("'rate_dph'", "'data'")
+    # (and the command's option is the function's argument)
+    want = want.replace("--stat gradev", "stat='gradev'")
     with pytest.raises(ValueError) as e:
         resotherm.deviation(y, rate_hz=10.0, stat="oadev", data_type=data_type, missing="skip")
     assert str(e.value) == want
