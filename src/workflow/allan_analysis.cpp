@@ -208,6 +208,29 @@ void angle_to_rate(std::vector<double>& x, double tau0_s) {
   x.pop_back();
 }
 
+// The longest run of present angles x[b], x[b + k], x[b + 2k], ... for the
+// smallest stride k ≥ 2 (up to max_stride) that has one of 3 points (2 rates).
+struct StridedRun {
+  std::size_t stride = 0, begin = 0, points = 0;
+};
+
+StridedRun longest_strided_run(const std::vector<double>& x, std::size_t max_stride) {
+  for (std::size_t k = 2; k <= max_stride; ++k) {
+    StridedRun at_k;
+    for (std::size_t o = 0; o < k; ++o)
+      for (std::size_t i = o, run = 0, start = o; i < x.size(); i += k) {
+        if (std::isnan(x[i])) {
+          run = 0;
+          start = i + k;
+        } else if (++run > at_k.points) {
+          at_k = {k, start, run};
+        }
+      }
+    if (at_k.points >= 3) return at_k;
+  }
+  return {};
+}
+
 // analyse_record for a record with missing samples: gradev only.
 void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec) {
   const std::vector<double>& v = a.record.y;
@@ -252,10 +275,30 @@ void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec) {
   const analysis::Stretch s = analysis::longest_present_stretch(rates);
   g.stretch_begin = s.begin;
   g.stretch_end = s.end;
-  if (s.end - s.begin < 2)
-    throw io::DataError(io::shown_path(a.request.source.input) + ": column '" + a.record.column +
-                        "': no two consecutive samples present: no noise type to identify");
   const auto t1 = std::chrono::steady_clock::now();
+  if (s.end - s.begin < 2) {
+    // Angles: the rates over k τ0 may be there when no rate over τ0 is (a
+    // term needs x[i], x[i+m], x[i+2m] only); α from those, at m/k.
+    const StridedRun run = angle ? longest_strided_run(v, 64) : StridedRun{};
+    if (run.points < 3)
+      throw io::DataError(io::shown_path(a.request.source.input) + ": column '" + a.record.column +
+                          "': no two consecutive samples present: no noise type to identify");
+    const std::size_t k = run.stride;
+    std::vector<double> strided;
+    for (std::size_t j = 0; j + 1 < run.points; ++j)
+      strided.push_back((v[run.begin + (j + 1) * k] - v[run.begin + j * k]) / (static_cast<double>(k) * tau0));
+    std::vector<std::size_t> m_strided;
+    for (std::size_t mi : m) m_strided.push_back(std::max<std::size_t>(1, (mi + k / 2) / k));
+    const analysis::CentredPhase phase = analysis::centred_phase(strided, static_cast<double>(k) * tau0);
+    auto noise = identify_adev_noise(phase, analysis::Statistic::gradev, m_strided);
+    for (std::size_t i = 0; i < m.size(); ++i) noise[i].m = m[i];
+    g.stretch_begin = run.begin;
+    g.stretch_end = run.begin + (run.points - 1) * k + 1;
+    g.stretch_stride = k;
+    a.uncertainty = adev_uncertainty(std::move(noise), a.deviation, a.n_samples, a.request.confidence, true);
+    a.timings.noise_s = seconds_since(t1);
+    return;
+  }
   const analysis::CentredPhase run = analysis::centred_phase(
       std::span<const double>(rates).subspan(s.begin, s.end - s.begin), tau0);
   a.uncertainty = adev_uncertainty(identify_adev_noise(run, analysis::Statistic::gradev, m), a.deviation, a.n_samples,
@@ -373,8 +416,10 @@ std::string allan_json(const AllanAnalysis& a) {
                     {"filled_for_time_gaps", a.gaps.filled_samples},
                     {"first_line", a.gaps.first_line},
                     {"noise_id_samples", {a.gaps.stretch_begin, a.gaps.stretch_end}},
+                    {"noise_id_stride", a.gaps.stretch_stride},
                     {"note", "gradev over the terms whose samples are all present; alpha from the longest stretch "
-                             "without a gap (noise_id_samples: [begin, end) rate samples); no edf: nan"}};
+                             "without a gap (noise_id_samples: [begin, end) rate samples; with noise_id_stride "
+                             "k > 1, of angles k apart); no edf: nan"}};
   return io::json_text(j) + "\n";
 }
 
@@ -417,8 +462,13 @@ std::string allan_text(const AllanAnalysis& a) {
                      unc.ci.confidence,
                      a.gaps.missing > 0
                          ? fmt::format("no edf for a gapped record, Greenhall & Riley's is a gap-free one's: nan; alpha "
-                                       "from the longest gap-free stretch, rate samples {}..{}",
-                                       a.gaps.stretch_begin, a.gaps.stretch_end - 1)
+                                       "from the longest gap-free stretch, {}",
+                                       a.gaps.stretch_stride > 1
+                                           ? fmt::format("angles {}..{} every {} (no two consecutive rates present)",
+                                                         a.gaps.stretch_begin, a.gaps.stretch_end - 1,
+                                                         a.gaps.stretch_stride)
+                                           : fmt::format("rate samples {}..{}", a.gaps.stretch_begin,
+                                                         a.gaps.stretch_end - 1))
                      : own_edf ? std::string("edf of the total family and Theo1, NIST SP 1065 5.2.11-15; see "
                                              "analysis/total_edf.hpp")
                      : analysis::variance_kind(st).d == 0 ? "no edf for " + sname + ": nan"

@@ -27,6 +27,37 @@ TEST(HostileRecords, AdevOfARecordOfPeriodTwo) {
   EXPECT_EQ(j["adev"][1], 0.0);  // m = 2
 }
 
+// Every third angle missing: no two consecutive rates, but every gradev
+// term x[i], x[i+m], x[i+2m] with m a multiple of 3 (and many others) is
+// there; the noise type comes from the angles 3 apart. It was refused.
+TEST(HostileRecords, GradevOfAnglesWithEveryThirdMissing) {
+  const auto dir = scratch_dir();
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::string csv = "time_s,angle_deg\n";
+  double angle = 0;
+  for (int i = 0; i < 3000; ++i) {
+    angle += 0.01 * g(rng);  // white rate
+    csv += std::to_string(i) + "," + (i % 3 == 2 ? std::string() : std::to_string(angle)) + "\n";
+  }
+  write_file(dir / "a.csv", csv);
+  const auto r = run_resotherm("adev --input " + q(dir / "a.csv") +
+                               " --col angle_deg --kind angle --missing skip --stat gradev --taus 3,6,30 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["m"].size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_GT(j["n_terms"][i].get<int>(), 600) << i;
+    EXPECT_GT(j["adev"][i].get<double>(), 0.0) << i;
+    EXPECT_EQ(j["alpha"][i], 0) << i;  // white rate noise: white FM
+  }
+  EXPECT_EQ(j["missing"]["noise_id_stride"], 3);
+  const auto text = run_resotherm("adev --input " + q(dir / "a.csv") +
+                                  " --col angle_deg --kind angle --missing skip --stat gradev --taus 3,6,30");
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("every 3 (no two consecutive rates present)"), std::string::npos) << text.out;
+}
+
 // A valid file name of up to 255 bytes: the temporary name beside it was
 // 22 bytes longer, and the write failed with "File name too long".
 TEST(HostileFiles, TheLongestValidFileNamesAreWritten) {

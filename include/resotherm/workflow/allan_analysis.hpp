@@ -65,6 +65,10 @@ struct GapSummary {
   std::size_t filled_samples = 0;  // of which filled in for gaps of the time column
   std::size_t first_line = 0;      // file line of the first
   std::size_t stretch_begin = 0, stretch_end = 0;  // the longest present stretch [begin, end), in samples
+  // Angle input without two consecutive rates present (every third angle
+  // missing): α from the angles every `stretch_stride` points, the longest
+  // run of them present (begin, end: its first and one past its last angle).
+  std::size_t stretch_stride = 1;
 };
 
 struct AllanTimings {  // wall seconds
