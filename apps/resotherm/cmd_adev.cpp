@@ -4,6 +4,7 @@
 #include "command.hpp"
 #include "finite_option.hpp"
 #include "rate_options.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/allan_analysis.hpp"
 
 namespace resotherm::app {
@@ -78,7 +79,7 @@ void add_adev_command(CLI::App& app, Runner& run) {
     // Notes on stderr, so that a script's output is untouched; after the
     // work, so that an error stays one line.
     const auto o = workflow::allan_output(args->request, args->json, args->timings);
-    for (const auto& m : o.messages) fmt::print(stderr, "resotherm adev: {}\n", m);
+    for (const auto& m : o.messages) fmt::print(stderr, "resotherm adev: {}\n", text::terminal(m));
     fmt::print("{}", o.out);
     return exit_ok;
   });

@@ -9,6 +9,7 @@
 #include "command.hpp"
 #include "progress_bar.hpp"
 #include "typed_command.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/report.hpp"
 
 namespace resotherm::app {
@@ -39,7 +40,7 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
     const auto w = workflow::calibrate_to_files(*args, *files);
     // With --out - the model goes to stdout, so the summary moves to stderr.
     fmt::print(files->model_out == "-" ? stderr : stdout, "{}", w.summary);
-    for (const auto& m : w.warnings) fmt::print(stderr, "resotherm calibrate: warning: {}\n", m);
+    for (const auto& m : w.warnings) fmt::print(stderr, "resotherm calibrate: warning: {}\n", text::terminal(m));
     return exit_ok;
   });
 }

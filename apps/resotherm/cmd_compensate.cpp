@@ -7,6 +7,7 @@
 #include "choice_option.hpp"
 #include "command.hpp"
 #include "delimiter_option.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/compensate.hpp"
 
 namespace resotherm::app {
@@ -49,7 +50,7 @@ void add_compensate_command(CLI::App& app, Runner& run) {
   sub->footer("Example:\n  resotherm compensate --model model.json --input run.csv --out run_comp.csv");
   on_run(sub, run, [a] {
     const workflow::CompensateSummary s = workflow::compensate_file(*a);
-    fmt::print(stderr, "resotherm compensate: {}\n", workflow::compensate_summary_text(s));
+    fmt::print(stderr, "resotherm compensate: {}\n", text::terminal(workflow::compensate_summary_text(s)));
     return exit_ok;
   });
 }

@@ -9,6 +9,7 @@
 #include "command.hpp"
 #include "resotherm/firmware/autopilot_bias.hpp"
 #include "resotherm/firmware/c_export.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/export.hpp"
 
 namespace resotherm::app {
@@ -50,8 +51,8 @@ void add_export_command(CLI::App& app, Runner& run) {
     const workflow::ExportSummary s = workflow::export_model_files(*a);
     std::string written;
     for (const auto& w : s.written) written += (written.empty() ? "" : ", ") + w;
-    fmt::print(stderr, "resotherm export: wrote {}\n", written);
-    if (!s.float_error.empty()) fmt::print(stderr, "resotherm export: {}\n", s.float_error);
+    fmt::print(stderr, "resotherm export: wrote {}\n", text::terminal(written));
+    if (!s.float_error.empty()) fmt::print(stderr, "resotherm export: {}\n", text::terminal(s.float_error));
     return exit_ok;
   });
 }

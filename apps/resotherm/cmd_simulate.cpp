@@ -4,6 +4,7 @@
 #include "command.hpp"
 #include "delimiter_option.hpp"
 #include "finite_option.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/simulation.hpp"
 
 namespace resotherm::app {
@@ -46,7 +47,7 @@ void add_simulate_command(CLI::App& app, Runner& run) {
       fmt::print("{}", workflow::scenario_list_text());
       return exit_ok;
     }
-    if (const std::string done = workflow::simulate(*opt); !done.empty()) fmt::print(stderr, "{}\n", done);
+    if (const std::string done = workflow::simulate(*opt); !done.empty()) fmt::print(stderr, "{}\n", text::terminal(done));
     return exit_ok;
   });
 }
