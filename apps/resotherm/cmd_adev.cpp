@@ -5,6 +5,7 @@
 #include "finite_option.hpp"
 #include "rate_options.hpp"
 #include "ulog_option.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/allan_analysis.hpp"
 
 namespace resotherm::app {
@@ -22,7 +23,8 @@ void add_adev_command(CLI::App& app, Runner& run) {
       "Allan-family deviations of a rate column (NIST SP 1065): overlapping Allan (default), modified\n"
       "Allan, time deviation, the standard non-overlapping Allan deviation, Hadamard (hdev: non-overlapping,\n"
       "as in Stable32 and allantools; ohdev: overlapping, what hdev was before), parabolic (pdev), and the\n"
-      "time interval errors mtie and tierms (of the phase/angle itself, frequency offset included).\n"
+      "time interval errors mtie and tierms (NIST SP 1065: of the phase/angle itself, frequency offset\n"
+      "included; allantools removes the mean frequency of rate data first, resotherm.allantools too).\n"
       "Values are in the column's unit (tdev, mtie, tierms: unit × s); tau in s. With --kind angle the\n"
       "column is the angle (phase; N + 1 points give N rates (x[i+1]-x[i])/tau0, unit/s; tdev, mtie,\n"
       "tierms then in the column's unit). The sample interval comes from a\n"
@@ -82,7 +84,7 @@ void add_adev_command(CLI::App& app, Runner& run) {
     // work, so that an error stays one line.
     const auto ulog = open_rate_source(args->request.source, args->topic);
     const auto o = rewriting_errors({ulog.get()}, [&] { return workflow::allan_output(args->request, args->json, args->timings); });
-    for (const auto& m : o.messages) fmt::print(stderr, "resotherm adev: {}\n", shown({ulog.get()}, m));
+    for (const auto& m : o.messages) fmt::print(stderr, "resotherm adev: {}\n", text::terminal(shown({ulog.get()}, m)));
     fmt::print("{}", shown({ulog.get()}, o.out));
     return exit_ok;
   });

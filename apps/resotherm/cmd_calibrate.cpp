@@ -12,6 +12,7 @@
 #include "ulog_option.hpp"
 #include "resotherm/workflow/column_names.hpp"
 #include "resotherm/io/output_file.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/report.hpp"
 
 namespace resotherm::app {
@@ -66,8 +67,10 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
     const auto w = rewriting_errors({ulog.get()}, [&] { return workflow::calibrate_to_files(*args, *files); });
     // With --out - the model goes to stdout, so the summary moves to stderr.
     fmt::print(files->model_out == "-" ? stderr : stdout, "{}", shown({ulog.get()}, w.summary));
-    for (const auto& m : w.run.notes) fmt::print(stderr, "resotherm calibrate: note: {}\n", shown({ulog.get()}, m));
-    for (const auto& m : w.warnings) fmt::print(stderr, "resotherm calibrate: warning: {}\n", shown({ulog.get()}, m));
+    for (const auto& m : w.run.notes)
+      fmt::print(stderr, "resotherm calibrate: note: {}\n", text::terminal(shown({ulog.get()}, m)));
+    for (const auto& m : w.warnings)
+      fmt::print(stderr, "resotherm calibrate: warning: {}\n", text::terminal(shown({ulog.get()}, m)));
     return exit_ok;
   });
 }

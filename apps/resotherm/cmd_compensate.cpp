@@ -9,6 +9,7 @@
 #include "delimiter_option.hpp"
 #include "ulog_option.hpp"
 #include "resotherm/io/output_file.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/compensate.hpp"
 
 namespace resotherm::app {
@@ -63,7 +64,7 @@ void add_compensate_command(CLI::App& app, Runner& run) {
       a->input = ulog->csv_path();
     }
     const workflow::CompensateSummary s = rewriting_errors({ulog.get()}, [&] { return workflow::compensate_file(*a); });
-    fmt::print(stderr, "resotherm compensate: {}\n", shown({ulog.get()}, workflow::compensate_summary_text(s)));
+    fmt::print(stderr, "resotherm compensate: {}\n", text::terminal(shown({ulog.get()}, workflow::compensate_summary_text(s))));
     return exit_ok;
   });
 }

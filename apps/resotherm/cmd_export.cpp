@@ -8,6 +8,7 @@
 
 #include "command.hpp"
 #include "resotherm/firmware/c_export.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/export.hpp"
 
 namespace resotherm::app {
@@ -53,8 +54,10 @@ void add_export_command(CLI::App& app, Runner& run) {
     const workflow::ExportSummary s = workflow::export_model_files(*a);
     std::string written;
     for (const auto& w : s.written) written += (written.empty() ? "" : ", ") + w;
-    fmt::print(stderr, "resotherm export: wrote {}\n", written);
-    for (const auto& note : s.notes) fmt::print(stderr, "resotherm export: {}\n", note);
+    fmt::print(stderr, "resotherm export: wrote {}
+", text::terminal(written));
+    for (const auto& note : s.notes) fmt::print(stderr, "resotherm export: {}
+", text::terminal(note));
     return exit_ok;
   });
 }
