@@ -31,6 +31,9 @@ void add_adev_command(CLI::App& app, Runner& run) {
       "interval; oadev/adev curves also the IEEE Std 952 noise parameters (Q, N, B, K, R) with the tau\n"
       "range each was read from.");
   add_rate_source_options(*sub, args->request.source);
+  sub->get_option("--col")->description(
+      "rate column; or several, a,b,c (one reading of the file; a name holding a comma in double quotes): a table "
+      "each, or with --json an array of the one-column documents");
   add_taus_option(*sub, args->request.taus,
                   "octave (m = 1,2,4,…), decade (1,2,4,10,…), dense[:N] (N per decade, 10), all (every m), "
                   "or a list of tau in s: 1,10,100 (a tau off the sample grid is rounded to the nearest m, with a note; all: O(N log^2 N) for oadev/ohdev/tierms, O(N log N) for adev/hdev, O(N^2) for mdev/tdev/pdev/mtie/totdev/theo1/mtotdev/ttotdev/htotdev: about 2 min for mtotdev at 10^5 samples)");

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "record_json.hpp"
+#include "resotherm/workflow/column_names.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/json_text.hpp"
 #include "resotherm/analysis/gap_resistant_deviation.hpp"
@@ -435,16 +436,64 @@ std::vector<std::string> allan_notes(const AllanAnalysis& a) {
   return notes;
 }
 
+std::vector<AllanAnalysis> analyse_allan_columns(const AllanRequest& request, const std::vector<std::string>& columns) {
+  if (columns.size() == 1) {
+    AllanRequest one = request;
+    one.source.column = columns.front();
+    return {analyse_allan(one)};
+  }
+  analysis::TauSpec spec;
+  try {
+    spec = analysis::parse_tau_spec(request.taus);
+  } catch (const std::invalid_argument& e) {
+    throw RequestError(e.what());
+  }
+  const auto t_read = std::chrono::steady_clock::now();
+  std::vector<RateRecord> records = read_rate_records(request.source, columns);
+  for (const RateRecord& r : records) require_varying(r);
+  const double read_s = seconds_since(t_read);
+  std::vector<AllanAnalysis> out(records.size());
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    AllanAnalysis& a = out[k];
+    a.request = request;
+    a.request.source.column = columns[k];
+    a.record = std::move(records[k]);
+    a.timings.read_s = read_s;  // (one reading for all the columns)
+    analyse_record(a, spec);
+  }
+  return out;
+}
+
 AllanOutput allan_output(const AllanRequest& request, bool json, bool timings) {
-  const AllanAnalysis a = analyse_allan(request);
+  const std::vector<AllanAnalysis> all =
+      analyse_allan_columns(request, column_names(request.source.column, "--col"));
   AllanOutput o;
   if (request.stat == analysis::Statistic::hdev)
     o.messages.push_back("note: hdev is the non-overlapping Hadamard deviation (as in Stable32 and allantools); the "
                          "overlapping one, which hdev was before, is --stat ohdev");
-  if (timings) o.messages.push_back(allan_timings_text(a.timings));
-  if (json)
-    for (const auto& note : allan_notes(a)) o.messages.push_back("note: " + note);
-  o.out = json ? allan_json(a) : allan_text(a);
+  for (const AllanAnalysis& a : all) {
+    const std::string who = all.size() > 1 ? a.request.source.column + ": " : "";
+    if (timings) o.messages.push_back(who + allan_timings_text(a.timings));
+    if (json)
+      for (const auto& note : allan_notes(a)) o.messages.push_back(who + "note: " + note);
+  }
+  if (all.size() == 1) {
+    o.out = json ? allan_json(all.front()) : allan_text(all.front());
+    return o;
+  }
+  // Several columns: a JSON array of the one-column documents, in order;
+  // the tables one after the other.
+  if (json) {
+    o.out = "[\n";
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      std::string doc = allan_json(all[k]);
+      doc.pop_back();  // its newline
+      o.out += doc + (k + 1 < all.size() ? ",\n" : "\n");
+    }
+    o.out += "]\n";
+  } else {
+    for (std::size_t k = 0; k < all.size(); ++k) o.out += (k ? "\n" : "") + allan_text(all[k]);
+  }
   return o;
 }
 

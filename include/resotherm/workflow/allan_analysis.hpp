@@ -105,7 +105,12 @@ std::string allan_text(const AllanAnalysis& a);
 std::vector<std::string> allan_notes(const AllanAnalysis& a);
 // "read 0.012 s, compute 0.034 s (wall; centring ...)", one line.
 std::string allan_timings_text(const AllanTimings& t);
-// What `resotherm adev` prints: the JSON or the table for stdout, and the
+// The analysis of each of several columns of one file, read once (one
+// column: analyse_allan). Throws as analyse_allan.
+std::vector<AllanAnalysis> analyse_allan_columns(const AllanRequest& request, const std::vector<std::string>& columns);
+// What `resotherm adev` prints (request.source.column a list a,b,c split
+// as a CSV header is: several columns give a JSON array of the one-column
+// documents, or the tables one after another): the JSON or the table for stdout, and the
 // lines for stderr, in order: a note that hdev is the non-overlapping
 // Hadamard deviation (it was the overlapping one before issue 13), the
 // timings if asked, and with JSON the notes (the table has them in it).
