@@ -5,6 +5,8 @@
 #include "command.hpp"
 #include "finite_option.hpp"
 #include "rate_options.hpp"
+#include <filesystem>
+
 #include "resotherm/io/output_file.hpp"
 #include "resotherm/workflow/column_names.hpp"
 #include "resotherm/workflow/filter_noise_file.hpp"
@@ -22,6 +24,7 @@ void add_noise_command(CLI::App& app, Runner& run) {
     workflow::NoiseRequest request;
     NoiseFormat format = NoiseFormat::text;
     std::string out;
+    std::string figure_dir;
   };
   auto args = std::make_shared<NoiseArgs>();
   auto* sub = app.add_subcommand(
@@ -52,6 +55,9 @@ void add_noise_command(CLI::App& app, Runner& run) {
                     "vins (VINS-Fusion), orbslam3, px4 (EKF2 parameter file), ardupilot (EKF3 .param); each file's "
                     "comments give the conversion");
   sub->add_option("--out", args->out, "write to this file (atomically) instead of stdout");
+  sub->add_option("--figure", args->figure_dir,
+                  "also draw the curves and the fitted models into this folder (created): adev.svg, its gnuplot "
+                  "script and data (needs gnuplot)");
   sub->footer(
       "Units: from --unit or the column name's suffix (gx_dps: deg/s); the filter formats need one.\n"
       "Examples:\n"
@@ -79,6 +85,10 @@ void add_noise_command(CLI::App& app, Runner& run) {
     if (a.format != NoiseFormat::text)
       for (const auto& axis : analysis.axes)
         for (const auto& w : axis.warnings) fmt::print(stderr, "resotherm noise: {}: {}\n", axis.column, w);
+    if (!a.figure_dir.empty()) {
+      std::filesystem::create_directories(a.figure_dir);
+      report::render_figures({workflow::noise_figure(analysis)}, a.figure_dir);
+    }
     if (a.out.empty())
       fmt::print("{}", text);
     else

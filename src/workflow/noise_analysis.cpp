@@ -12,6 +12,7 @@
 #include "resotherm/core/rate_unit.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/json_text.hpp"
+#include "resotherm/report/figures.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
 namespace resotherm::workflow {
@@ -403,6 +404,48 @@ std::string noise_json(const NoiseAnalysis& a) {
   }
   doc["axes"] = axes;
   return io::json_text(doc) + "\n";
+}
+
+report::Figure noise_figure(const NoiseAnalysis& a) {
+  // gnuplot's enhanced text reads _ as a subscript: gx_dps keeps its underscore as \_.
+  const auto label = [](const std::string& column) {
+    std::string out;
+    for (char ch : column) out += ch == '_' ? std::string("\\_") : std::string(1, ch);
+    return out;
+  };
+  report::DeviationFigureInput in;
+  in.statistic = "overlapping Allan deviation and the fitted noise model";
+  for (const NoiseAxis& axis : a.axes) {
+    if (axis.kind == AxisKind::constant || !axis.fit) continue;
+    if (in.curves.empty()) in.rate_unit = axis.unit.empty() ? "column unit" : axis.unit;
+    const analysis::NoiseModelFit& fit = *axis.fit;
+    report::DeviationCurve c;
+    c.label = label(axis.column);
+    c.tau_s = fit.tau_s;
+    c.deviation = fit.measured_deviation;
+    for (std::size_t i = 0; i < fit.tau_s.size(); ++i) {
+      const auto ci = analysis::chi2_interval(fit.measured_deviation[i], fit.edf[i], analysis::stable32_confidence);
+      c.lower.push_back(ci.low);
+      c.upper.push_back(ci.high);
+    }
+    in.curves.push_back(c);
+    // The model on 8 points an octave between the curve's ends.
+    std::array<double, analysis::noise_term_count> coef{};
+    for (std::size_t k = 0; k < coef.size(); ++k) coef[k] = fit.terms[k].coefficient;
+    report::SlopeLine model;
+    model.label = label(axis.column) + " model";
+    for (double tau = fit.tau_s.front(); tau <= fit.tau_s.back() * (1 + 1e-9); tau *= std::pow(2.0, 0.125)) {
+      model.tau_s.push_back(tau);
+      model.deviation.push_back(std::sqrt(analysis::model_allan_variance(coef, tau)));
+    }
+    in.slopes.push_back(model);
+  }
+  if (in.curves.empty())
+    throw io::DataError(io::shown_path(a.request.source.input) + ": every axis is constant: no curve to draw");
+  report::Figure fig = report::deviation_figure(in);
+  fig.caption = "Overlapping Allan deviation of each axis with its 68 % confidence band, and the noise model fitted "
+                "to it (dashed; IEEE Std 952 Annex C terms, generalised least squares).";
+  return fig;
 }
 
 }  // namespace resotherm::workflow

@@ -191,6 +191,18 @@ TEST(NoiseCli, TextTableAndAtomicOut) {
   EXPECT_EQ(same.status, 1);
 }
 
+TEST(NoiseCli, FigureHasEachAxisAndItsModel) {
+  if (std::system("gnuplot --version >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not found: no figure to draw";
+  const auto dir = scratch_dir();
+  const auto csv = three_axis_csv(dir / "rec.csv", 30000, 100.0, 5);
+  const auto r = run_resotherm("noise --input " + q(csv) + " --col gx_dps,gy_dps,gz_dps --rate-hz 100 --figure " +
+                               q(dir / "fig"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string svg = read_file(dir / "fig" / "adev.svg");
+  for (const char* s : {"gx_dps model", "gy_dps model", "gz_dps model", "gz_dps, 68 % confidence", "(dps)"})
+    EXPECT_NE(svg.find(s), std::string::npos) << s;
+}
+
 TEST(NoiseCli, ConstantAndQuantisedAxesAreReportedAsSuch) {
   const auto dir = scratch_dir();
   std::mt19937_64 rng(3);

@@ -13,6 +13,7 @@
 #include "resotherm/analysis/deviation.hpp"
 #include "resotherm/analysis/noise_model_fit.hpp"
 #include "resotherm/analysis/noise_parameters.hpp"
+#include "resotherm/report/gnuplot_figure.hpp"
 #include "resotherm/workflow/rate_record.hpp"
 
 namespace resotherm::workflow {
@@ -83,5 +84,11 @@ std::string column_unit(const NoiseAxis& axis, analysis::NoiseTerm t);
 // The readable table per axis, and the JSON document (newline-terminated).
 std::string noise_text(const NoiseAnalysis& a);
 std::string noise_json(const NoiseAnalysis& a);
+
+// The figure: each axis's curve with its 68 % χ² band (Greenhall & Riley
+// edf) and its fitted model over it (dashed), in the first axis's unit
+// (report::deviation_figure; rendered as adev.svg). DataError if every
+// axis is constant.
+report::Figure noise_figure(const NoiseAnalysis& a);
 
 }  // namespace resotherm::workflow
