@@ -145,6 +145,14 @@ void add_warnings(NoiseAxis& axis) {
               ? ": the slope line's B is the curve's minimum/0.664, raised by the N and K terms beside the floor"
               : ": the terms next to it bend the curve where the slope line reads it"));
   }
+  const auto& n = fit[NoiseTerm::angle_random_walk];
+  if (n.fitted && std::isfinite(axis.psd_density) && std::abs(axis.psd_density / n.value - 1) > 0.1)
+    axis.warnings.push_back(fmt::format(
+        "the spectrum's white level over {:.3g}..{:.3g} Hz, {:.4g} {}, differs from the fit's N by {:+.0f} %: the "
+        "noise floor is not flat there (a low-pass filter in the sensor, coloured noise), and a filter's N depends "
+        "on the band it sees",
+        axis.psd_lo_hz, axis.psd_hi_hz, axis.psd_density, column_unit(axis, NoiseTerm::angle_random_walk),
+        100 * (axis.psd_density / n.value - 1)));
   if (fit.dof > 0 && fit.chi2 / static_cast<double>(fit.dof) > 4)
     axis.warnings.push_back(fmt::format(
         "the model fits the curve poorly (chi2 {:.3g} for {} degrees of freedom): the record holds noise the five "
@@ -232,6 +240,16 @@ NoiseAxis analyse_noise_axis(RateRecord record, double confidence) {
     axis.kind = AxisKind::constant;
     axis.constant_value = record.y.front();
     return axis;
+  }
+  {
+    analysis::WelchOptions w;
+    w.segment = 16;
+    while (2 * w.segment <= std::min<std::size_t>(4096, axis.n_samples / 8)) w.segment *= 2;
+    const double rate_hz = 1 / record.tau0_s;
+    axis.psd = analysis::welch_psd(record.y, rate_hz, w);
+    axis.psd_lo_hz = rate_hz / 40;
+    axis.psd_hi_hz = rate_hz / 4;
+    axis.psd_density = analysis::white_density(axis.psd, axis.psd_lo_hz, axis.psd_hi_hz);
   }
   axis.curve = analysis::deviation(analysis::Statistic::oadev, record.y, record.tau0_s);
   record.y = {};
@@ -330,6 +348,11 @@ std::string noise_text(const NoiseAnalysis& a) {
                                             axis.minimum.sigma * customary_factor(axis, NoiseTerm::bias_instability))
                               : "",
                        axis.minimum.sigma / 0.664, axis.unit.empty() ? "unit" : axis.unit);
+    out += fmt::format("  PSD (Welch, Hann, {} segments of {} samples, {:.4g} Hz bins): white level sqrt(S/2) over "
+                       "{:.3g}..{:.3g} Hz = {:.4g} {}{}\n",
+                       axis.psd.segments, axis.psd.segment, axis.psd.resolution_hz, axis.psd_lo_hz, axis.psd_hi_hz,
+                       axis.psd_density, column_unit(axis, NoiseTerm::angle_random_walk),
+                       si > 0 ? fmt::format(" = {:.4g} rad/s/sqrt(Hz)", axis.psd_density * si) : "");
     for (const std::string& w : axis.warnings) out += "  warning: " + w + "\n";
     out += "\n";
   }
@@ -399,6 +422,14 @@ std::string noise_json(const NoiseAnalysis& a) {
       terms[std::string(name(t))] = e;
     }
     j["terms"] = terms;
+    j["psd"] = {{"method", "Welch, Hann window, half overlap, one-sided"},
+                {"segment", axis.psd.segment},
+                {"segments", axis.psd.segments},
+                {"frequency_hz", axis.psd.frequency_hz},
+                {"psd", axis.psd.psd},
+                {"unit", (axis.unit.empty() ? std::string("unit") : axis.unit) + "^2/Hz"},
+                {"white_density", axis.psd_density},
+                {"white_band_hz", {axis.psd_lo_hz, axis.psd_hi_hz}}};
     j["warnings"] = axis.warnings;
     axes.push_back(j);
   }

@@ -129,6 +129,12 @@ TEST(NoiseCli, SimulatedThreeAxesGiveTheTruthWithCoveringIntervals) {
     EXPECT_EQ(n["customary"]["unit"], "deg/sqrt(h)");
     EXPECT_GT(axis["sigma_min"].get<double>(), 0.0);
     EXPECT_EQ(axis["model_deviation"].size(), axis["tau_s"].size());
+    // The Welch spectrum's white level is the same N (°/s/√Hz here).
+    const auto& psd = axis["psd"];
+    EXPECT_EQ(psd["segment"], 4096);
+    EXPECT_EQ(psd["frequency_hz"].size(), 2049u);
+    EXPECT_EQ(psd["psd"].size(), 2049u);
+    EXPECT_NEAR(psd["white_density"].get<double>() / deg / n_true, 1.0, 0.03);
   }
 }
 
@@ -184,7 +190,7 @@ TEST(NoiseCli, TextTableAndAtomicOut) {
   const auto t = run_resotherm("noise --input " + q(csv) + " --col gx_dps,gy_dps,gz_dps --rate-hz 100");
   ASSERT_EQ(t.status, 0) << t.err;
   for (const char* s : {"column 'gx_dps'", "column 'gz_dps'", "N angle_random_walk", "rad/s/sqrt(Hz)", "deg/sqrt(h)",
-                        "sigma_min", "tau_min", "95 % intervals", "slope line"})
+                        "sigma_min", "tau_min", "95 % intervals", "slope line", "PSD (Welch"})
     EXPECT_NE(t.out.find(s), std::string::npos) << s;
   // The output never replaces the input.
   const auto same = run_resotherm("noise --input " + q(csv) + " --col gx_dps --rate-hz 100 --out " + q(csv));

@@ -13,6 +13,7 @@
 #include "resotherm/analysis/deviation.hpp"
 #include "resotherm/analysis/noise_model_fit.hpp"
 #include "resotherm/analysis/noise_parameters.hpp"
+#include "resotherm/analysis/welch_psd.hpp"
 #include "resotherm/report/gnuplot_figure.hpp"
 #include "resotherm/workflow/rate_record.hpp"
 
@@ -53,6 +54,11 @@ struct NoiseAxis {
   analysis::CurveMinimum minimum;
   std::optional<analysis::NoiseParameters> slope_line;
   std::vector<SlopeLineComparison> slope_lines;  // the terms the slope lines read
+  // Welch PSD (segments of at most 4096 samples) and its white level
+  // √(mean S/2) over [f_s/40, f_s/4]: N as a spectrum shows it.
+  analysis::PowerSpectrum psd;
+  double psd_density = 0;  // the column's unit·√s (= unit/√Hz); NaN without a bin
+  double psd_lo_hz = 0, psd_hi_hz = 0;
   std::vector<std::string> warnings;             // one sentence each
   // A term shows when it is fitted and holds the support share at ≥ 1 τ.
   bool shows(analysis::NoiseTerm t) const;
