@@ -1,10 +1,13 @@
 // resotherm adev: the Allan family of a rate column (NIST SP 1065).
 #include <fmt/core.h>
 
+#include <optional>
+
 #include "command.hpp"
 #include "finite_option.hpp"
 #include "rate_options.hpp"
 #include "resotherm/workflow/allan_analysis.hpp"
+#include "resotherm/workflow/dynamic_allan.hpp"
 
 namespace resotherm::app {
 
@@ -13,6 +16,9 @@ void add_adev_command(CLI::App& app, Runner& run) {
     workflow::AllanRequest request;  // every option but these two
     bool timings = false;
     bool json = false;
+    bool dynamic = false;
+    double window_s = 0;
+    std::optional<double> step_s;
   };
   auto args = std::make_shared<AdevArgs>();
   auto* sub = app.add_subcommand(
@@ -60,6 +66,11 @@ void add_adev_command(CLI::App& app, Runner& run) {
   sub->add_flag("--json", args->json,
                 "JSON on stdout (keys tau_s, adev, m, n_terms, stat, units, alpha, edf, ci_low, ci_high, "
                 "noise_parameters, ...)");
+  sub->add_flag("--dynamic", args->dynamic,
+                "dynamic Allan deviation: sigma(tau, t) of sliding windows (--window, --step), one row per window "
+                "(Stable32's DAVAR; Galleani & Tavella 2009)");
+  sub->add_option("--window", args->window_s, "--dynamic: window length, s (octave tau up to a quarter of it)");
+  sub->add_option("--step", args->step_s, "--dynamic: step between windows, s (default: half the window)");
   sub->footer(
       "Grids go to m = N/4 (totdev N/2, mtotdev/ttotdev/htotdev N/3, theo1 N: as Stable32). pdev, mtie and\n"
       "tierms have no edf: edf, ci_low, ci_high are nan (null in JSON). The total family (totdev O(N) per\n"
@@ -77,6 +88,14 @@ void add_adev_command(CLI::App& app, Runner& run) {
       "  resotherm adev --input clock.csv --col phase_s --rate-hz 1 --kind angle --stat mtie\n"
       "  resotherm adev --input gappy.csv --col rate_dph --time-col time_s --missing skip --stat gradev");
   on_run(sub, run, [args] {
+    if (args->dynamic) {
+      workflow::DynamicAllanRequest request{args->request, args->window_s, args->step_s};
+      if (args->window_s == 0) throw UsageError("--dynamic needs --window S (seconds)");
+      const auto d = workflow::analyse_dynamic_allan(request);
+      fmt::print("{}", args->json ? workflow::dynamic_allan_json(d) : workflow::dynamic_allan_text(d));
+      return exit_ok;
+    }
+    if (args->window_s != 0 || args->step_s) throw UsageError("--window and --step go with --dynamic");
     // Notes on stderr, so that a script's output is untouched; after the
     // work, so that an error stays one line.
     const auto o = workflow::allan_output(args->request, args->json, args->timings);
