@@ -23,7 +23,6 @@ constexpr double deg_per_rad = 180.0 / std::numbers::pi;
 constexpr std::size_t few_points = 3;       // a term read from fewer τ points gets a warning
 constexpr double min_disagreement = 0.02;  // fit vs slope line: relative difference worth a warning
 
-std::size_t index(NoiseTerm t) { return static_cast<std::size_t>(t); }
 
 const analysis::ParameterReading& line_reading(const analysis::NoiseParameters& p, NoiseTerm t) {
   switch (t) {
