@@ -221,6 +221,14 @@ std::string column_unit(const NoiseAxis& axis, NoiseTerm t) {
   return u;
 }
 
+void check_noise_axis(NoiseAxis& axis, double confidence) {
+  axis.slope_lines.clear();
+  axis.warnings.clear();
+  if (!axis.fit) return;
+  compare_slope_lines(axis, confidence);
+  add_warnings(axis);
+}
+
 NoiseAxis analyse_noise_axis(RateRecord record, double confidence) {
   NoiseAxis axis;
   axis.column = record.column;
@@ -277,8 +285,7 @@ NoiseAxis analyse_noise_axis(RateRecord record, double confidence) {
   for (NoiseTerm t : analysis::noise_terms)
     if (t != NoiseTerm::quantization && (*axis.fit)[t].fitted) only_q = false;
   if (axis.distinct_values <= 3 || only_q) axis.kind = AxisKind::quantization_only;
-  compare_slope_lines(axis, confidence);
-  add_warnings(axis);
+  check_noise_axis(axis, confidence);
   return axis;
 }
 

@@ -76,6 +76,11 @@ NoiseAnalysis analyse_noise(const NoiseRequest& request);
 // The analysis of records already read (the columns' samples in y; consumed).
 NoiseAxis analyse_noise_axis(RateRecord record, double confidence);
 
+// The slope-line comparisons and the warnings of an axis whose fit,
+// slope_line, n_samples, tau0_s, unit and psd_density are set (what
+// analyse_noise_axis does last).
+void check_noise_axis(NoiseAxis& axis, double confidence);
+
 // SI and customary factors: the parameter in the column's unit u (Q u·s,
 // N u·√s, B u, K u/√s, R u/s) times si_factor is SI (rad, rad/s/√Hz, rad/s,
 // rad/s²/√Hz, rad/s²) and times customary_factor the gyro units (°, °/√h,
