@@ -1,12 +1,15 @@
 // resotherm adev: the Allan family of a rate column (NIST SP 1065).
 #include <fmt/core.h>
 
+#include <optional>
+
 #include "command.hpp"
 #include "finite_option.hpp"
 #include "rate_options.hpp"
 #include "ulog_option.hpp"
 #include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/allan_analysis.hpp"
+#include "resotherm/workflow/dynamic_allan.hpp"
 
 namespace resotherm::app {
 
@@ -16,6 +19,9 @@ void add_adev_command(CLI::App& app, Runner& run) {
     bool timings = false;
     bool json = false;
     std::string topic;
+    bool dynamic = false;
+    double window_s = 0;
+    std::optional<double> step_s;
   };
   auto args = std::make_shared<AdevArgs>();
   auto* sub = app.add_subcommand(
@@ -36,6 +42,9 @@ void add_adev_command(CLI::App& app, Runner& run) {
       "range each was read from.");
   add_rate_source_options(*sub, args->request.source);
   add_topic_option(*sub, args->topic);
+  sub->get_option("--col")->description(
+      "rate column; or several, a,b,c (one reading of the file; a name holding a comma in double quotes): a table "
+      "each, or with --json an array of the one-column documents");
   add_taus_option(*sub, args->request.taus,
                   "octave (m = 1,2,4,…), decade (1,2,4,10,…), dense[:N] (N per decade, 10), all (every m), "
                   "or a list of tau in s: 1,10,100 (a tau off the sample grid is rounded to the nearest m, with a note; all: O(N log^2 N) for oadev/ohdev/tierms, O(N log N) for adev/hdev, O(N^2) for mdev/tdev/pdev/mtie/totdev/theo1/mtotdev/ttotdev/htotdev: about 2 min for mtotdev at 10^5 samples)");
@@ -62,6 +71,11 @@ void add_adev_command(CLI::App& app, Runner& run) {
   sub->add_flag("--json", args->json,
                 "JSON on stdout (keys tau_s, adev, m, n_terms, stat, units, alpha, edf, ci_low, ci_high, "
                 "noise_parameters, ...)");
+  sub->add_flag("--dynamic", args->dynamic,
+                "dynamic Allan deviation: sigma(tau, t) of sliding windows (--window, --step), one row per window "
+                "(Stable32's DAVAR; Galleani & Tavella 2009)");
+  sub->add_option("--window", args->window_s, "--dynamic: window length, s (octave tau up to a quarter of it)");
+  sub->add_option("--step", args->step_s, "--dynamic: step between windows, s (default: half the window)");
   sub->footer(
       "Grids go to m = N/4 (totdev N/2, mtotdev/ttotdev/htotdev N/3, theo1 N: as Stable32). pdev, mtie and\n"
       "tierms have no edf: edf, ci_low, ci_high are nan (null in JSON). The total family (totdev O(N) per\n"
@@ -80,6 +94,14 @@ void add_adev_command(CLI::App& app, Runner& run) {
       "  resotherm adev --input gappy.csv --col rate_dph --time-col time_s --missing skip --stat gradev\n"
       "  resotherm adev --input warmup.ulg --topic sensor_gyro:1 --col x --unit radps");
   on_run(sub, run, [args] {
+    if (args->dynamic) {
+      workflow::DynamicAllanRequest request{args->request, args->window_s, args->step_s};
+      if (args->window_s == 0) throw UsageError("--dynamic needs --window S (seconds)");
+      const auto d = workflow::analyse_dynamic_allan(request);
+      fmt::print("{}", args->json ? workflow::dynamic_allan_json(d) : workflow::dynamic_allan_text(d));
+      return exit_ok;
+    }
+    if (args->window_s != 0 || args->step_s) throw UsageError("--window and --step go with --dynamic");
     // Notes on stderr, so that a script's output is untouched; after the
     // work, so that an error stays one line.
     const auto ulog = open_rate_source(args->request.source, args->topic);

@@ -54,10 +54,8 @@ void add_export_command(CLI::App& app, Runner& run) {
     const workflow::ExportSummary s = workflow::export_model_files(*a);
     std::string written;
     for (const auto& w : s.written) written += (written.empty() ? "" : ", ") + w;
-    fmt::print(stderr, "resotherm export: wrote {}
-", text::terminal(written));
-    for (const auto& note : s.notes) fmt::print(stderr, "resotherm export: {}
-", text::terminal(note));
+    fmt::print(stderr, "resotherm export: wrote {}\n", text::terminal(written));
+    for (const auto& note : s.notes) fmt::print(stderr, "resotherm export: {}\n", text::terminal(note));
     return exit_ok;
   });
 }

@@ -2,6 +2,8 @@
 
 #include <fmt/core.h>
 
+#include "resotherm/text/escape.hpp"
+
 namespace resotherm::firmware {
 
 std::string export_ardupilot_params(const std::vector<AutopilotAxis>& axes, const ArduPilotParamsOptions& o) {
@@ -19,7 +21,7 @@ std::string export_ardupilot_params(const std::vector<AutopilotAxis>& axes, cons
     const std::array<double, 4> b = bias_about_rad_s(a.model, ardupilot_temp_reference_c);
     s += fmt::format("# {}: the constant term, q(35 degC) = {:.9g} rad/s, is not stored: the boot-time gyro offsets\n"
                      "# (INS_GYROFFS_*, measured at INS_GYR_CALTEMP) hold q(T_cal).\n", axis, b[0]);
-    for (const auto& line : a.model.provenance) s += fmt::format("# {}: {}\n", axis, line);
+    for (const auto& line : a.model.provenance) s += fmt::format("# {}: {}\n", axis, text::terminal(line));
     for (int k = 1; k <= 3; ++k)
       lines += fmt::format("{}_GYR{}_{},{:.9g}\n", t, k, axis,
                            static_cast<double>(static_cast<float>(b[static_cast<std::size_t>(k)] * ardupilot_scale_factor)));

@@ -2,6 +2,8 @@
 
 #include <fmt/core.h>
 
+#include "resotherm/text/escape.hpp"
+
 namespace resotherm::firmware {
 
 namespace {
@@ -21,7 +23,7 @@ std::string export_px4_params(const std::vector<AutopilotAxis>& axes, const Px4P
                    slots, g, o.generator);
   s += "# offset = X0 + X1*dT + X2*dT^2 + X3*dT^3 [rad/s], dT = clamp(T, TMIN, TMAX) - TREF [degC]\n";
   for (const AutopilotAxis& a : axes)
-    for (const auto& line : a.model.provenance) s += fmt::format("# {}: {}\n", "xyz"[a.slot], line);
+    for (const auto& line : a.model.provenance) s += fmt::format("# {}: {}\n", "xyz"[a.slot], text::terminal(line));
   if (o.device_id == 0) s += fmt::format("# Set {}_ID to the gyro's device id: PX4 applies the calibration only to that sensor.\n", g);
   s += "#\n# Vehicle-Id\tComponent-Id\tName\tValue\tType\n";
   auto real = [&](const std::string& name, double v) {

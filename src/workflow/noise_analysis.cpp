@@ -12,6 +12,7 @@
 #include "resotherm/core/rate_unit.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/json_text.hpp"
+#include "resotherm/report/figures.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
 namespace resotherm::workflow {
@@ -22,7 +23,6 @@ constexpr double deg_per_rad = 180.0 / std::numbers::pi;
 constexpr std::size_t few_points = 3;       // a term read from fewer τ points gets a warning
 constexpr double min_disagreement = 0.02;  // fit vs slope line: relative difference worth a warning
 
-std::size_t index(NoiseTerm t) { return static_cast<std::size_t>(t); }
 
 const analysis::ParameterReading& line_reading(const analysis::NoiseParameters& p, NoiseTerm t) {
   switch (t) {
@@ -144,6 +144,14 @@ void add_warnings(NoiseAxis& axis) {
               ? ": the slope line's B is the curve's minimum/0.664, raised by the N and K terms beside the floor"
               : ": the terms next to it bend the curve where the slope line reads it"));
   }
+  const auto& n = fit[NoiseTerm::angle_random_walk];
+  if (n.fitted && std::isfinite(axis.psd_density) && std::abs(axis.psd_density / n.value - 1) > 0.1)
+    axis.warnings.push_back(fmt::format(
+        "the spectrum's white level over {:.3g}..{:.3g} Hz, {:.4g} {}, differs from the fit's N by {:+.0f} %: the "
+        "noise floor is not flat there (a low-pass filter in the sensor, coloured noise), and a filter's N depends "
+        "on the band it sees",
+        axis.psd_lo_hz, axis.psd_hi_hz, axis.psd_density, column_unit(axis, NoiseTerm::angle_random_walk),
+        100 * (axis.psd_density / n.value - 1)));
   if (fit.dof > 0 && fit.chi2 / static_cast<double>(fit.dof) > 4)
     axis.warnings.push_back(fmt::format(
         "the model fits the curve poorly (chi2 {:.3g} for {} degrees of freedom): the record holds noise the five "
@@ -213,6 +221,14 @@ std::string column_unit(const NoiseAxis& axis, NoiseTerm t) {
   return u;
 }
 
+void check_noise_axis(NoiseAxis& axis, double confidence) {
+  axis.slope_lines.clear();
+  axis.warnings.clear();
+  if (!axis.fit) return;
+  compare_slope_lines(axis, confidence);
+  add_warnings(axis);
+}
+
 NoiseAxis analyse_noise_axis(RateRecord record, double confidence) {
   NoiseAxis axis;
   axis.column = record.column;
@@ -231,6 +247,16 @@ NoiseAxis analyse_noise_axis(RateRecord record, double confidence) {
     axis.kind = AxisKind::constant;
     axis.constant_value = record.y.front();
     return axis;
+  }
+  {
+    analysis::WelchOptions w;
+    w.segment = 16;
+    while (2 * w.segment <= std::min<std::size_t>(4096, axis.n_samples / 8)) w.segment *= 2;
+    const double rate_hz = 1 / record.tau0_s;
+    axis.psd = analysis::welch_psd(record.y, rate_hz, w);
+    axis.psd_lo_hz = rate_hz / 40;
+    axis.psd_hi_hz = rate_hz / 4;
+    axis.psd_density = analysis::white_density(axis.psd, axis.psd_lo_hz, axis.psd_hi_hz);
   }
   axis.curve = analysis::deviation(analysis::Statistic::oadev, record.y, record.tau0_s);
   record.y = {};
@@ -259,8 +285,7 @@ NoiseAxis analyse_noise_axis(RateRecord record, double confidence) {
   for (NoiseTerm t : analysis::noise_terms)
     if (t != NoiseTerm::quantization && (*axis.fit)[t].fitted) only_q = false;
   if (axis.distinct_values <= 3 || only_q) axis.kind = AxisKind::quantization_only;
-  compare_slope_lines(axis, confidence);
-  add_warnings(axis);
+  check_noise_axis(axis, confidence);
   return axis;
 }
 
@@ -329,6 +354,11 @@ std::string noise_text(const NoiseAnalysis& a) {
                                             axis.minimum.sigma * customary_factor(axis, NoiseTerm::bias_instability))
                               : "",
                        axis.minimum.sigma / 0.664, axis.unit.empty() ? "unit" : axis.unit);
+    out += fmt::format("  PSD (Welch, Hann, {} segments of {} samples, {:.4g} Hz bins): white level sqrt(S/2) over "
+                       "{:.3g}..{:.3g} Hz = {:.4g} {}{}\n",
+                       axis.psd.segments, axis.psd.segment, axis.psd.resolution_hz, axis.psd_lo_hz, axis.psd_hi_hz,
+                       axis.psd_density, column_unit(axis, NoiseTerm::angle_random_walk),
+                       si > 0 ? fmt::format(" = {:.4g} rad/s/sqrt(Hz)", axis.psd_density * si) : "");
     for (const std::string& w : axis.warnings) out += "  warning: " + w + "\n";
     out += "\n";
   }
@@ -398,11 +428,61 @@ std::string noise_json(const NoiseAnalysis& a) {
       terms[std::string(name(t))] = e;
     }
     j["terms"] = terms;
+    j["psd"] = {{"method", "Welch, Hann window, half overlap, one-sided"},
+                {"segment", axis.psd.segment},
+                {"segments", axis.psd.segments},
+                {"frequency_hz", axis.psd.frequency_hz},
+                {"psd", axis.psd.psd},
+                {"unit", (axis.unit.empty() ? std::string("unit") : axis.unit) + "^2/Hz"},
+                {"white_density", axis.psd_density},
+                {"white_band_hz", {axis.psd_lo_hz, axis.psd_hi_hz}}};
     j["warnings"] = axis.warnings;
     axes.push_back(j);
   }
   doc["axes"] = axes;
   return io::json_text(doc) + "\n";
+}
+
+report::Figure noise_figure(const NoiseAnalysis& a) {
+  // gnuplot's enhanced text reads _ as a subscript: gx_dps keeps its underscore as \_.
+  const auto label = [](const std::string& column) {
+    std::string out;
+    for (char ch : column) out += ch == '_' ? std::string("\\_") : std::string(1, ch);
+    return out;
+  };
+  report::DeviationFigureInput in;
+  in.statistic = "overlapping Allan deviation and the fitted noise model";
+  for (const NoiseAxis& axis : a.axes) {
+    if (axis.kind == AxisKind::constant || !axis.fit) continue;
+    if (in.curves.empty()) in.rate_unit = axis.unit.empty() ? "column unit" : axis.unit;
+    const analysis::NoiseModelFit& fit = *axis.fit;
+    report::DeviationCurve c;
+    c.label = label(axis.column);
+    c.tau_s = fit.tau_s;
+    c.deviation = fit.measured_deviation;
+    for (std::size_t i = 0; i < fit.tau_s.size(); ++i) {
+      const auto ci = analysis::chi2_interval(fit.measured_deviation[i], fit.edf[i], analysis::stable32_confidence);
+      c.lower.push_back(ci.low);
+      c.upper.push_back(ci.high);
+    }
+    in.curves.push_back(c);
+    // The model on 8 points an octave between the curve's ends.
+    std::array<double, analysis::noise_term_count> coef{};
+    for (std::size_t k = 0; k < coef.size(); ++k) coef[k] = fit.terms[k].coefficient;
+    report::SlopeLine model;
+    model.label = label(axis.column) + " model";
+    for (double tau = fit.tau_s.front(); tau <= fit.tau_s.back() * (1 + 1e-9); tau *= std::pow(2.0, 0.125)) {
+      model.tau_s.push_back(tau);
+      model.deviation.push_back(std::sqrt(analysis::model_allan_variance(coef, tau)));
+    }
+    in.slopes.push_back(model);
+  }
+  if (in.curves.empty())
+    throw io::DataError(io::shown_path(a.request.source.input) + ": every axis is constant: no curve to draw");
+  report::Figure fig = report::deviation_figure(in);
+  fig.caption = "Overlapping Allan deviation of each axis with its 68 % confidence band, and the noise model fitted "
+                "to it (dashed; IEEE Std 952 Annex C terms, generalised least squares).";
+  return fig;
 }
 
 }  // namespace resotherm::workflow

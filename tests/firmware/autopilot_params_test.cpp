@@ -258,3 +258,13 @@ TEST(AutopilotParams, RefuseASlotTwiceAndRangesThatDoNotOverlap) {
     EXPECT_NE(std::string(e.what()).find("do not overlap"), std::string::npos) << e.what();
   }
 }
+
+// A provenance line (a file name) with a line break cannot add a parameter.
+TEST(AutopilotParams, AProvenanceLineBreakStaysInItsComment) {
+  ExportModel m = sensor_model();
+  m.provenance = {"model: a\n1\t1\tTC_G_ENABLE\t0\t6\nINS_TCAL1_ENABLE,0"};
+  const auto px4 = parse_px4(export_px4_params(in_slot(m)));
+  EXPECT_EQ(px4.at("TC_G_ENABLE").value, 1.0);
+  const auto ap = parse_ardupilot(export_ardupilot_params(in_slot(m)));
+  EXPECT_EQ(ap.at("INS_TCAL1_ENABLE"), 1.0);
+}

@@ -13,6 +13,8 @@
 #include "resotherm/analysis/deviation.hpp"
 #include "resotherm/analysis/noise_model_fit.hpp"
 #include "resotherm/analysis/noise_parameters.hpp"
+#include "resotherm/analysis/welch_psd.hpp"
+#include "resotherm/report/gnuplot_figure.hpp"
 #include "resotherm/workflow/rate_record.hpp"
 
 namespace resotherm::workflow {
@@ -52,6 +54,11 @@ struct NoiseAxis {
   analysis::CurveMinimum minimum;
   std::optional<analysis::NoiseParameters> slope_line;
   std::vector<SlopeLineComparison> slope_lines;  // the terms the slope lines read
+  // Welch PSD (segments of at most 4096 samples) and its white level
+  // √(mean S/2) over [f_s/40, f_s/4]: N as a spectrum shows it.
+  analysis::PowerSpectrum psd;
+  double psd_density = 0;  // the column's unit·√s (= unit/√Hz); NaN without a bin
+  double psd_lo_hz = 0, psd_hi_hz = 0;
   std::vector<std::string> warnings;             // one sentence each
   // A term shows when it is fitted and holds the support share at ≥ 1 τ.
   bool shows(analysis::NoiseTerm t) const;
@@ -69,6 +76,11 @@ NoiseAnalysis analyse_noise(const NoiseRequest& request);
 // The analysis of records already read (the columns' samples in y; consumed).
 NoiseAxis analyse_noise_axis(RateRecord record, double confidence);
 
+// The slope-line comparisons and the warnings of an axis whose fit,
+// slope_line, n_samples, tau0_s, unit and psd_density are set (what
+// analyse_noise_axis does last).
+void check_noise_axis(NoiseAxis& axis, double confidence);
+
 // SI and customary factors: the parameter in the column's unit u (Q u·s,
 // N u·√s, B u, K u/√s, R u/s) times si_factor is SI (rad, rad/s/√Hz, rad/s,
 // rad/s²/√Hz, rad/s²) and times customary_factor the gyro units (°, °/√h,
@@ -83,5 +95,11 @@ std::string column_unit(const NoiseAxis& axis, analysis::NoiseTerm t);
 // The readable table per axis, and the JSON document (newline-terminated).
 std::string noise_text(const NoiseAnalysis& a);
 std::string noise_json(const NoiseAnalysis& a);
+
+// The figure: each axis's curve with its 68 % χ² band (Greenhall & Riley
+// edf) and its fitted model over it (dashed), in the first axis's unit
+// (report::deviation_figure; rendered as adev.svg). DataError if every
+// axis is constant.
+report::Figure noise_figure(const NoiseAnalysis& a);
 
 }  // namespace resotherm::workflow
