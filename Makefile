@@ -86,13 +86,13 @@ clean:
 	rm -rf $(BUILD)
 
 # libFuzzer targets (clang, ASan + UBSan; see docs/fuzzing.md): the CSV
-# reader against the scanner, the model reader, the analysis entry points,
+# reader against the scanner, the model reader, the ULog reader, the analysis entry points,
 # the command line (every subcommand, in-process).
 # Each runs FUZZ_SECONDS from its seed corpus fuzz/corpus/<target>/ (new
 # inputs go to $(BUILD)/fuzz/corpus/<target>/). A crash, a sanitizer report
 # or a disagreement stops the run with a non-zero status and a crash-* file.
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS = csv_reader_fuzz model_reader_fuzz analysis_fuzz cli_options_fuzz
+FUZZ_TARGETS = csv_reader_fuzz model_reader_fuzz ulog_reader_fuzz analysis_fuzz cli_options_fuzz
 FUZZ_BIN = $(BUILD)/fuzz
 # The command-line target links the whole library and app (but main.cpp):
 # objects compiled once each (make -j), then linked with the fuzzer runtime.
@@ -118,6 +118,9 @@ $(FUZZ_BIN)/csv_reader_fuzz: fuzz/csv_reader_fuzz.cpp $(FUZZ_IO_OBJ)
 
 $(FUZZ_BIN)/model_reader_fuzz: fuzz/model_reader_fuzz.cpp $(FUZZ_IO_OBJ)
 	$(FUZZ_LINK) $^ -lnettle -lpthread -o $@
+
+$(FUZZ_BIN)/ulog_reader_fuzz: fuzz/ulog_reader_fuzz.cpp $(FUZZ_IO_OBJ)
+	$(FUZZ_LINK) $^ -lfmt -lnettle -lpthread -o $@
 
 $(FUZZ_BIN)/analysis_fuzz: fuzz/analysis_fuzz.cpp $(FUZZ_ANALYSIS_OBJ)
 	$(FUZZ_LINK) $^ -lfftw3 -lfmt -lnettle -lpthread -o $@

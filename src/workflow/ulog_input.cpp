@@ -125,7 +125,9 @@ std::string csv_inspect_text(const std::string& path, const std::string& delimit
 
 bool is_ulog_input(const std::string& path) {
   if (path == "-") return false;
-  if (io::is_ulog_file(path)) return true;
+  // Only a regular file is looked into: a FIFO's bytes, once read, are gone.
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec) && io::is_ulog_file(path)) return true;
   const std::string ext = fs::path(path).extension().string();
   return ext == ".ulg" || ext == ".ULG";
 }

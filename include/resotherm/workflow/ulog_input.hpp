@@ -14,8 +14,9 @@
 
 namespace resotherm::workflow {
 
-// True when `path` is a ULog: its magic bytes, or (a file that cannot be
-// read yet: the reader says why) a name ending in .ulg.
+// True when `path` is a ULog: a regular file with its magic bytes, or a
+// name ending in .ulg (a file that cannot be read: the reader says why). A
+// FIFO or stdin is never read here (its bytes would be lost to the command).
 bool is_ulog_input(const std::string& path);
 
 // The topic as CSV text appended to `out`: its fields as pyulog names them
