@@ -176,9 +176,8 @@ UlogScratch::UlogScratch(const std::string& ulog_path, const std::string& topic_
   std::size_t seconds = none;
   if (!seconds_field.empty()) {
     seconds = t.field_index(seconds_field);
-    if (seconds == none || !is_integer(t.fields[seconds].type))
-      (void)io::topic_columns(log, t, {seconds_field});  // the error naming the fields
-    if (seconds != none && !is_integer(t.fields[seconds].type))
+    if (seconds == none) (void)io::topic_columns(log, t, {seconds_field});  // throws, listing the fields
+    else if (!is_integer(t.fields[seconds].type))
       throw io::DataError(fmt::format("{}: field '{}' is a {}, not a PX4 time in µs", label_, seconds_field,
                                       io::type_name(t.fields[seconds].type)));
   }

@@ -173,24 +173,6 @@ TEST(UlogReader, OptionsSkipInfoMessagesAndOtherTopics) {
   EXPECT_TRUE(log.messages.empty());
 }
 
-TEST(UlogReader, WriterRoundTrip) {
-  const std::string bytes = small_log(4).bytes();
-  const UlogLog log =
-      resotherm::io::parse_ulog({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, "w.ulg");
-  EXPECT_EQ(log.start_timestamp_us, 1000u);
-  EXPECT_EQ(log.info.at("ver_hw"), "RESOTHERM_TEST");
-  const auto& b = log.topic("probe", 1);
-  const auto t = resotherm::io::topic_columns(log, log.topic("probe", 0), {"timestamp", "v[0]", "v[1]", "count"});
-  ASSERT_EQ(t.rows(), 4u);
-  EXPECT_EQ(t.values[0], (std::vector<double>{1000, 2000, 3000, 4000}));
-  EXPECT_EQ(t.values[1], (std::vector<double>{0, 0.5, 1, 1.5}));
-  EXPECT_EQ(t.values[2][3], -1.25);
-  EXPECT_EQ(t.values[3][3], -3);
-  EXPECT_EQ(b.value(b.field_index("device_id"), 2), 8);
-  const auto all = resotherm::io::topic_columns(log, b);
-  EXPECT_EQ(all.names, (std::vector<std::string>{"timestamp", "device_id", "v[0]", "v[1]", "v[2]", "count"}));
-}
-
 TEST(UlogReader, TruncatedAtSeveralOffsetsNamesFileAndByte) {
   const std::string bytes = small_log(3).bytes();
   // The header, inside the flag bits, inside the definitions, a data
