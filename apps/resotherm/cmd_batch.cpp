@@ -10,6 +10,7 @@
 #include "calibration_options.hpp"
 #include "command.hpp"
 #include "progress_bar.hpp"
+#include "ulog_option.hpp"
 #include "resotherm/workflow/batch.hpp"
 
 namespace resotherm::app {
@@ -28,13 +29,26 @@ void add_batch_command(CLI::App& app, Runner& run) {
   sub->add_option("--jobs", args->jobs, "Calibrations at once")->capture_default_str()->check(CLI::Range(1, 256));
   sub->add_option("--unit-id-col", args->unit_id_col, "Take the unit id from this column's first cell, not the file stem");
   add_calibration_options(*sub, args->calibrate);  // for every unit
+  sub->add_option("--topic", args->topic,
+                  "For the logs that are PX4 ULogs (--pattern '*.ulg'): the topic to calibrate, NAME or NAME:INSTANCE; "
+                  "`timestamp` (µs) is then the time column, and the unit id the file stem");
   sub->footer(
       "Examples:\n"
       "  resotherm simulate --scenario paper-chamber --lot 30 --out lot/\n"
       "  resotherm batch --input-dir lot --db sqlite:line.db --jobs 2 --bias-order 2\n"
       "  resotherm batch --input-dir /data/lot7 --db 'postgresql:///calib?host=/run/postgresql' --jobs 4\n"
+      "  resotherm batch --input-dir warmups --pattern '*.ulg' --topic sensor_gyro --sensor-col temperature "
+      "--rate-col x,y,z --db sqlite:line.db\n"
       "  resotherm db --db sqlite:line.db stats");
-  on_run(sub, run, [args, url] {
+  on_run(sub, run, [sub, args, url] {
+    // With a ULog topic: its time column is `timestamp`, in µs, unless told otherwise.
+    if (!args->topic.empty()) {
+      if (sub->count("--time-col") == 0) args->calibrate.time_col = "timestamp";
+      if (sub->count("--time-unit") == 0) args->calibrate.time_unit = "us";
+      if (sub->count("--rate-unit") == 0)
+        if (const std::string u = px4_rate_unit_of(args->topic, args->calibrate.rate_col); !u.empty())
+          args->calibrate.rate_unit = u;
+    }
     std::optional<ProgressBar> bar;
     const auto r = workflow::batch_command(
         *args, *url,

@@ -10,7 +10,6 @@
 #include "progress_bar.hpp"
 #include "typed_command.hpp"
 #include "ulog_option.hpp"
-#include "resotherm/workflow/column_names.hpp"
 #include "resotherm/io/output_file.hpp"
 #include "resotherm/workflow/report.hpp"
 
@@ -50,15 +49,8 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
       if (sub->count("--time-col") == 0) args->time_col = "timestamp";
       if (sub->count("--time-unit") == 0) args->time_unit = "us";
       // PX4's gyro fields are rad/s: the model's unit unless --rate-unit says otherwise.
-      if (sub->count("--rate-unit") == 0) {
-        std::string unit;
-        for (const std::string& c : workflow::column_names(args->rate_col, "--rate-col")) {
-          const std::string u = workflow::px4_rate_unit(ulog->topic_name(), c);
-          unit = unit.empty() || unit == u ? u : "";
-          if (u.empty()) break;
-        }
-        if (!unit.empty()) args->rate_unit = unit;
-      }
+      if (sub->count("--rate-unit") == 0)
+        if (const std::string u = px4_rate_unit_of(*topic, args->rate_col); !u.empty()) args->rate_unit = u;
       args->source_log = args->input;
       args->source_notes = ulog->provenance_notes();
       args->input = ulog->csv_path();

@@ -1,5 +1,7 @@
 #include "ulog_option.hpp"
 
+#include "resotherm/workflow/column_names.hpp"
+
 namespace resotherm::app {
 
 CLI::Option* add_topic_option(CLI::App& sub, std::string& topic) {
@@ -30,6 +32,19 @@ std::unique_ptr<workflow::UlogScratch> open_rate_source(workflow::RateSource& so
     if (std::string u = workflow::px4_rate_unit(scratch->topic_name(), source.column); !u.empty()) source.unit = u;
   source.input = scratch->csv_path();
   return scratch;
+}
+
+std::string px4_rate_unit_of(const std::string& topic_spec, const std::string& rate_cols) {
+  std::string name;
+  unsigned instance = 0;
+  if (!io::parse_topic_spec(topic_spec, name, instance)) return "";
+  std::string unit;
+  for (const std::string& c : workflow::column_names(rate_cols, "--rate-col")) {
+    const std::string u = workflow::px4_rate_unit(name, c);
+    if (u.empty() || (!unit.empty() && u != unit)) return "";
+    unit = u;
+  }
+  return unit;
 }
 
 std::string shown(std::initializer_list<const workflow::UlogScratch*> scratches, std::string text) {

@@ -32,6 +32,10 @@ std::unique_ptr<workflow::UlogScratch> open_ulog_input(const std::string& input,
 // a PX4 gyro field (workflow::px4_rate_unit) unless --unit is given.
 std::unique_ptr<workflow::UlogScratch> open_rate_source(workflow::RateSource& source, const std::string& topic);
 
+// "radps" when every column of `rate_cols` (comma-separated) is a PX4
+// gyro field of the topic of `topic_spec` (workflow::px4_rate_unit), else "".
+std::string px4_rate_unit_of(const std::string& topic_spec, const std::string& rate_cols);
+
 // `text` with every scratch file named as its log and topic.
 std::string shown(std::initializer_list<const workflow::UlogScratch*> scratches, std::string text);
 

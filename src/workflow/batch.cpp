@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "resotherm/io/blanks.hpp"
@@ -18,6 +19,7 @@
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/workflow/request_error.hpp"
+#include "resotherm/workflow/ulog_input.hpp"
 
 namespace resotherm::workflow {
 
@@ -163,7 +165,23 @@ BatchResult run_batch_of(const BatchArgs& args, const std::vector<std::string>& 
         CalibrateArgs a = args.calibrate;
         a.input = u.file;
         a.unit_id = u.unit_id;
-        const CalibrateRun run = run_calibration(a);
+        // A ULog: its topic as a private CSV, the messages naming the log.
+        std::optional<UlogScratch> ulog;
+        if (is_ulog_input(u.file)) {
+          if (args.topic.empty()) throw io::DataError(u.file + " is a ULog: give --topic NAME[:INSTANCE]");
+          ulog.emplace(u.file, args.topic);
+          a.input = ulog->csv_path();
+          a.source_log = u.file;
+          a.source_notes = ulog->provenance_notes();
+        }
+        const CalibrateRun run = [&] {
+          try {
+            return run_calibration(a);
+          } catch (const std::exception& e) {
+            if (!ulog) throw;
+            throw io::DataError(ulog->shown(e.what()));
+          }
+        }();
         io::check_model_finite(run.model, u.file);
         rec.model_json = io::model_to_json(run.model);
         rec.input_sha256 = run.model.provenance.input_sha256;
@@ -172,6 +190,8 @@ BatchResult run_batch_of(const BatchArgs& args, const std::vector<std::string>& 
         u.k_hz_per_c = run.model.axis().thermometer.k_hz_per_c;
         u.warnings = run.warnings;
         if (!run.series() && !run.plateaus.warning.empty()) u.warnings.push_back(run.plateaus.warning);
+        if (ulog)
+          for (std::string& w : u.warnings) w = ulog->shown(w);
         u.ok = true;
       } catch (const std::exception& e) {
         u.ok = false;

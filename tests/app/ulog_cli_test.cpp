@@ -220,3 +220,25 @@ TEST(UlogCli, AdevAndStabilityReadTimestampInMicroseconds) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(UlogCli, BatchCalibratesAFolderOfUlogs) {
+  const auto dir = scratch_dir();
+  fs::create_directories(dir / "lot");
+  for (int seed : {1, 2})
+    ASSERT_EQ(run_resotherm("simulate --scenario mems-die-sensor --duration 6000 --seed " + std::to_string(seed) +
+                            " --out " + q(dir / "lot" / ("U00" + std::to_string(seed) + ".ulg")))
+                  .status,
+              0);
+  const auto r = run_resotherm("batch --input-dir " + q(dir / "lot") + " --pattern '*.ulg' --topic sensor_gyro "
+                               "--sensor-col temperature --rate-col x --db sqlite:" + (dir / "line.db").string());
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("2 units: 2 calibrated, 0 failed"), std::string::npos) << r.out;
+  const auto bad = run_resotherm("batch --input-dir " + q(dir / "lot") + " --pattern '*.ulg' --sensor-col temperature "
+                                 "--rate-col x --db sqlite:" + (dir / "line2.db").string());
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.out.find("U001.ulg is a ULog: give --topic NAME[:INSTANCE]"), std::string::npos) << bad.out;
+}
+
+}  // namespace

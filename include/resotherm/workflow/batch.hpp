@@ -19,6 +19,7 @@ struct BatchArgs {
   int jobs = 1;                   // calibrations at once
   CalibrateArgs calibrate{};      // options for every unit; input and unit_id are set per file
   std::string unit_id_col;        // non-empty: the unit id is this column's first cell, else the file stem
+  std::string topic;              // a PX4 ULog's topic NAME[:INSTANCE], for the logs that are ULogs
 };
 
 struct BatchUnit {
