@@ -3,7 +3,7 @@
 
 #include "command.hpp"
 #include "delimiter_option.hpp"
-#include "resotherm/workflow/ulog_input.hpp"
+#include "resotherm/workflow/inspect.hpp"
 
 namespace resotherm::app {
 

@@ -3,8 +3,7 @@
 // instance (`--topic NAME[:INSTANCE]`) becomes a column table, written to a
 // private temporary CSV whose path the command reads, and whose name never
 // shows: every message naming it is rewritten to name the log and topic.
-// Also `resotherm inspect` (what a ULog or CSV holds) and `convert` (one
-// topic as CSV).
+// Also `resotherm convert` (one topic as CSV).
 #include <string>
 #include <string_view>
 #include <utility>
@@ -71,11 +70,6 @@ std::string px4_rate_unit(std::string_view topic, std::string_view field);
 
 // A topic spec checked: NAME or NAME:INSTANCE (0..255); RequestError if not.
 void parse_topic_option(const std::string& text, std::string& name, unsigned& instance);
-
-// `resotherm inspect FILE`: a ULog's topics (instance, fields and types,
-// rows, mean rate Hz, duration s), or a CSV's columns (rows, delimiter, the
-// unit read from each name).
-std::string inspect_text(const std::string& path, const std::string& delimiter = "");
 
 // `resotherm convert`: one topic as CSV, written atomically. Returns the
 // line for stderr ("convert: 6 rows of sensor_gyro:0 -> out.csv").
