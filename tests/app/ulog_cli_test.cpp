@@ -200,6 +200,13 @@ TEST(UlogCli, CalibrateSensorGyroOfAWarmupUlogAsItsCsv) {
   const auto mc = nlohmann::json::parse(read_file(w.dir / "c.json"));
   for (std::size_t a = 0; a < 3; ++a)
     EXPECT_EQ(m["axes"][a]["bias"]["coefficients"], mc["axes"][a]["bias"]["coefficients"]) << a;
+  // Compensated from the ULog: the topic's fields, then one column per axis.
+  const auto comp = run_resotherm("compensate --model " + q(w.dir / "m.json") + " --input " + q(w.ulg) +
+                                  " --topic sensor_gyro --out " + q(w.dir / "comp.csv"));
+  ASSERT_EQ(comp.status, 0) << comp.err;
+  const Csv out = parse_csv(read_file(w.dir / "comp.csv"));
+  EXPECT_EQ(out.header, "timestamp,device_id,x,y,z,temperature,x_comp,y_comp,z_comp");
+  EXPECT_EQ(out.rows.size(), 20001u);
 }
 
 TEST(UlogCli, AdevAndStabilityReadTimestampInMicroseconds) {
