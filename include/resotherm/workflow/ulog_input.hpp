@@ -3,8 +3,7 @@
 // instance (`--topic NAME[:INSTANCE]`) becomes a column table, written to a
 // private temporary CSV whose path the command reads, and whose name never
 // shows: every message naming it is rewritten to name the log and topic.
-// Also `resotherm inspect` (what a ULog or CSV holds) and `convert` (one
-// topic as CSV).
+// Also `resotherm convert` (one topic as CSV).
 #include <string>
 #include <string_view>
 #include <utility>
@@ -14,8 +13,9 @@
 
 namespace resotherm::workflow {
 
-// True when `path` is a ULog: its magic bytes, or (a file that cannot be
-// read yet: the reader says why) a name ending in .ulg.
+// True when `path` is a ULog: a regular file with its magic bytes, or a
+// name ending in .ulg (a file that cannot be read: the reader says why). A
+// FIFO or stdin is never read here (its bytes would be lost to the command).
 bool is_ulog_input(const std::string& path);
 
 // The topic as CSV text appended to `out`: its fields as pyulog names them
@@ -70,11 +70,6 @@ std::string px4_rate_unit(std::string_view topic, std::string_view field);
 
 // A topic spec checked: NAME or NAME:INSTANCE (0..255); RequestError if not.
 void parse_topic_option(const std::string& text, std::string& name, unsigned& instance);
-
-// `resotherm inspect FILE`: a ULog's topics (instance, fields and types,
-// rows, mean rate Hz, duration s), or a CSV's columns (rows, delimiter, the
-// unit read from each name).
-std::string inspect_text(const std::string& path, const std::string& delimiter = "");
 
 // `resotherm convert`: one topic as CSV, written atomically. Returns the
 // line for stderr ("convert: 6 rows of sensor_gyro:0 -> out.csv").
