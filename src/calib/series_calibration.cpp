@@ -3,10 +3,13 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 
 #include "format_text.hpp"
 #include "resotherm/fit/f_distribution.hpp"
+#include "resotherm/fit/least_squares.hpp"
+#include "resotherm/fit/order_selection.hpp"
 
 namespace resotherm::calib {
 
@@ -44,7 +47,10 @@ struct CellFit {
 
 // Ordinary least squares on the cells: y = Σ aⱼ uʲ [+ d r] [+ 1e-6 Ω Σ bⱼ uʲ],
 // u = (x − c)/h; columns scaled to unit max, pivoted Householder QR.
-CellFit fit_cells(const std::vector<BinCell>& cells, int order, bool use_r, int sf_order, double c, double h) {
+// weighted: each cell's row scaled by √samples (a log at a few temperatures:
+// the line through the clusters' means, as a fit to the samples gives).
+CellFit fit_cells(const std::vector<BinCell>& cells, int order, bool use_r, int sf_order, double c, double h,
+                  bool weighted = false) {
   CellFit f;
   const auto n = static_cast<Eigen::Index>(cells.size());
   const int p = order + 1 + (use_r ? 1 : 0) + (sf_order >= 0 ? sf_order + 1 : 0);
@@ -66,6 +72,10 @@ CellFit fit_cells(const std::vector<BinCell>& cells, int order, bool use_r, int 
     if (sf_order >= 0)
       for (int j = 0; j <= sf_order; ++j, up *= u) a(i, col++) = 1e-6 * cl.ref_rate * up;
     y(i) = cl.rate - cl.ref_rate;
+    if (weighted) {
+      const double wt = std::sqrt(static_cast<double>(cl.samples));
+      a.row(i) *= wt, y(i) *= wt;
+    }
   }
   Eigen::VectorXd scale(p);
   for (int j = 0; j < p; ++j) {
@@ -157,8 +167,9 @@ std::vector<double> causal_temperature_rate(std::span<const double> t, std::span
   return r;
 }
 
-AxisCalibration calibrate_series(const SeriesInput& in, const SeriesOptions& o) {
+AxisCalibration calibrate_series(const SeriesInput& raw, const SeriesOptions& o) {
   AxisCalibration a;
+  SeriesInput in = raw;
   a.kind = o.thermometer;
   const std::size_t n = in.time_s.size();
   using K = core::ThermometerKind;
@@ -175,6 +186,46 @@ AxisCalibration calibrate_series(const SeriesInput& in, const SeriesOptions& o) 
                   "the frequency as thermometer needs a reference temperature column (or use a sensor thermometer, "
                   "or no reference)");
   const bool table = !in.ref_rate.empty();
+
+  // Glitched samples (outlier_rejection.hpp) in every column the fit reads:
+  // left out of the cells; in the thermometer's columns replaced by the
+  // interpolation of their neighbours, so the lag fit, the plateaus and the
+  // rate estimator do not see them.
+  std::vector<char> bad(n, 0);
+  std::vector<std::vector<double>> repaired;
+  repaired.reserve(3);
+  auto scan = [&](std::span<const double>& col, std::size_t& count, bool repair, std::span<const double> minus = {}) {
+    if (col.empty()) return;
+    OutlierScan s;
+    if (minus.empty()) {
+      s = scan_outliers(col, o.outliers, in.time_s);
+    } else {
+      std::vector<double> d(n);
+      for (std::size_t i = 0; i < n; ++i) d[i] = col[i] - minus[i];
+      s = scan_outliers(d, o.outliers, in.time_s);
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (s.flagged[i]) bad[i] = 1;
+    count += s.count();
+    if (repair && s.count() > 0) {
+      repaired.emplace_back(col.begin(), col.end());
+      interpolate_flagged(repaired.back(), s.flagged);
+      col = repaired.back();
+    }
+  };
+  scan(in.rate, a.outliers.rate, true, in.ref_rate);
+  scan(in.freq_hz, a.outliers.freq, true);
+  scan(in.chamber_temp_c, a.outliers.temperature, true);
+  scan(in.sensor_temp_c, a.outliers.temperature, true);
+  a.outliers.rows = static_cast<std::size_t>(std::count(bad.begin(), bad.end(), 1));
+  if (static_cast<double>(a.outliers.rows) > o.outliers.max_fraction * static_cast<double>(n))
+    return failed(a, SeriesStatus::too_many_outliers,
+                  detail::format_text("%zu of %zu rows (%.2g %%) hold outliers (rate %zu, frequency %zu, temperature "
+                                      "%zu; running median of %zu samples, |deviation| > %g MAD-sigma): more than "
+                                      "%g %% is not a log with a few glitches",
+                                      a.outliers.rows, n, 100.0 * static_cast<double>(a.outliers.rows) / static_cast<double>(n),
+                                      a.outliers.rate, a.outliers.freq, a.outliers.temperature, o.outliers.window,
+                                      o.outliers.threshold, 100 * o.outliers.max_fraction));
 
   // 2. The method.
   a.method = Method::ramp;
@@ -249,15 +300,10 @@ AxisCalibration calibrate_series(const SeriesInput& in, const SeriesOptions& o) 
   }
   for (double v : x)
     if (!std::isfinite(v)) return failed(a, SeriesStatus::bad_input, "the thermometer variable is not finite");
-  a.filter_tau_s = o.filter_tau_s;
-  const std::vector<double> r = causal_temperature_rate(in.time_s, x, o.filter_tau_s);
-
-  // Samples used: after the estimator's start-up (3 τ), away from table steps.
+  // Samples used: not flagged by the robust rule, away from table steps.
   std::vector<char> use(n, 1);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (in.time_s[i] < in.time_s[0] + 3.0 * o.filter_tau_s) use[i] = 0;
-    if (!std::isfinite(in.rate[i])) return failed(a, SeriesStatus::bad_input, "a rate value is not finite");
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (bad[i]) use[i] = 0;
   if (table) {
     double last_change = -HUGE_VAL;
     for (std::size_t i = 0; i < n; ++i) {
@@ -265,25 +311,26 @@ AxisCalibration calibrate_series(const SeriesInput& in, const SeriesOptions& o) 
       if (in.time_s[i] - last_change < o.table_settle_s) use[i] = 0;
     }
   }
+  const double t0 = in.time_s[0], duration_s = in.time_s[n - 1] - t0;
   // Robust statistics from at most ~10⁶ samples (a stride through long logs).
   const std::size_t stride = std::max<std::size_t>(1, n / 1'000'000);
   double xmin = HUGE_VAL, xmax = -HUGE_VAL, fmin = HUGE_VAL, fmax = -HUGE_VAL;
-  std::vector<double> absr;
   std::size_t used = 0;
+  std::vector<double> steps;
   for (std::size_t i = 0; i < n; ++i)
     if (use[i]) {
       ++used;
       xmin = std::min(xmin, x[i]), xmax = std::max(xmax, x[i]);
       if (!in.freq_hz.empty()) fmin = std::min(fmin, in.freq_hz[i]), fmax = std::max(fmax, in.freq_hz[i]);
-      if (i % stride == 0) absr.push_back(std::abs(r[i]));
+      if (i > 0 && i % stride == 0) steps.push_back(in.time_s[i] - in.time_s[i - 1]);
     }
-  if (used < 10 || absr.empty() || !(xmax > xmin))
+  if (used < 10 || !(xmax > xmin))
     return failed(a, SeriesStatus::too_few_temperatures, "the thermometer variable does not change over the log");
   a.x_min = xmin, a.x_max = xmax;
   if (a.kind == K::frequency) a.temp_hat_min_c = xmin, a.temp_hat_max_c = xmax;
   if (!in.freq_hz.empty()) a.freq_min_hz = fmin, a.freq_max_hz = fmax;
-  std::nth_element(absr.begin(), absr.begin() + static_cast<std::ptrdiff_t>(absr.size() * 95 / 100), absr.end());
-  const double r_thr = o.direction_threshold * absr[absr.size() * 95 / 100];
+  // A step longer than this is a pause (a burst log): it adds no time to a cell.
+  const double max_step_s = 10.0 * std::max(median(steps), 1e-300);
 
   // Noise per sample of the output from successive differences (robust, MAD),
   // table steps left out.
@@ -296,7 +343,7 @@ AxisCalibration calibrate_series(const SeriesInput& in, const SeriesOptions& o) 
     a.noise_sd = 1.4826 * median(d) / std::sqrt(2.0);
   }
 
-  // 3. Cells: a flat accumulator indexed by (bin, direction, table level).
+  // 3. Cells: a flat accumulator indexed by (fold, bin, direction, table level).
   const std::size_t nb = std::max<std::size_t>(o.bins, 2);
   const double w = (xmax - xmin) / static_cast<double>(nb);
   std::vector<double> levels{0.0};
@@ -312,135 +359,385 @@ AxisCalibration calibrate_series(const SeriesInput& in, const SeriesOptions& o) 
     if (levels.size() < 2) return failed(a, SeriesStatus::bad_input, "the reference rate never changes: no scale factor");
   }
   const std::size_t nl = levels.size();
-  struct Acc { double x = 0, y = 0, r = 0, dur = 0; std::size_t m = 0; };
-  std::vector<Acc> acc(nb * 3 * nl);
-  std::vector<double> bin_time(nb, 0.0);
-  std::size_t level = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!use[i]) continue;
-    const double xi = x[i];
-    const auto b = std::min(nb - 1, static_cast<std::size_t>((xi - xmin) / w));
-    const std::size_t dir = r[i] > r_thr ? 2 : (r[i] < -r_thr ? 0 : 1);
-    if (table && in.ref_rate[i] != levels[level])
-      level = static_cast<std::size_t>(std::find(levels.begin(), levels.end(), in.ref_rate[i]) - levels.begin());
-    Acc& c = acc[(b * 3 + dir) * nl + level];
+  const std::size_t folds = std::max<std::size_t>(o.cv_folds, 2);
+  auto fold_of = [&](double t) {
+    return std::min(folds - 1, static_cast<std::size_t>((t - t0) / duration_s * static_cast<double>(folds)));
+  };
+  std::vector<std::uint8_t> level_of(n, 0);  // ≤ 64 levels
+  if (table)
+    for (std::size_t i = 0; i < n; ++i)
+      level_of[i] = static_cast<std::uint8_t>(std::find(levels.begin(), levels.end(), in.ref_rate[i]) - levels.begin());
+  auto bin_of = [&](double xi) { return std::min(nb - 1, static_cast<std::size_t>(std::max(0.0, (xi - xmin) / w))); };
+  auto step_s = [&](std::size_t i) {
     const double dt = i + 1 < n ? in.time_s[i + 1] - in.time_s[i] : in.time_s[i] - in.time_s[i - 1];
-    c.x += xi, c.y += in.rate[i], c.r += r[i], c.dur += dt, ++c.m;
-    bin_time[b] += dt;
-  }
-  // Effective distinct temperatures: perplexity of the time spent per bin.
+    return std::min(dt, max_step_s);
+  };
+  // A cell needs min_cell_s of data, or less on a log with little data (a
+  // burst log: 20 s bursts, minutes apart): 1/(2·bins) of the data time.
+  double data_s = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (use[i]) data_s += step_s(i);
+  const double min_cell_s = std::min(o.min_cell_s, data_s / (2.0 * static_cast<double>(nb)));
+  struct Acc { double x = 0, y = 0, r = 0, dur = 0; std::size_t m = 0; };
+  struct CellSet {
+    std::vector<Acc> acc;  // folds × nb × 3 × nl
+    std::vector<double> bin_time;
+  };
+  // The causal estimator's r for τ (0: the direction only, from the default
+  // τ), its direction threshold, and the cells of the samples after t_start.
+  const double direction_tau_s = o.filter_tau_s > 0 ? o.filter_tau_s : 120.0;
+  std::vector<double> r(n);
+  auto rate_of = [&](double tau_s) {  // into r, no new allocation
+    core::TemperatureRateEstimator<double> est;
+    for (std::size_t i = 0; i < n; ++i) r[i] = est.update(x[i], i == 0 ? 0.0 : in.time_s[i] - in.time_s[i - 1], tau_s);
+  };
+  auto build = [&](double tau_s, double t_start) {
+    rate_of(tau_s > 0 ? tau_s : direction_tau_s);
+    std::vector<double> absr;
+    for (std::size_t i = 0; i < n; i += stride)
+      if (use[i] && in.time_s[i] >= t_start) absr.push_back(std::abs(r[i]));
+    double r_thr = 0;
+    if (!absr.empty()) {
+      const auto k = static_cast<std::ptrdiff_t>(absr.size() * 95 / 100);
+      std::nth_element(absr.begin(), absr.begin() + k, absr.end());
+      r_thr = o.direction_threshold * absr[static_cast<std::size_t>(k)];
+    }
+    CellSet s;
+    s.acc.assign(folds * nb * 3 * nl, Acc{});
+    s.bin_time.assign(nb, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!use[i] || in.time_s[i] < t_start) continue;
+      const std::size_t b = bin_of(x[i]);
+      const std::size_t dir = r[i] > r_thr ? 2 : (r[i] < -r_thr ? 0 : 1);
+      Acc& c = s.acc[((fold_of(in.time_s[i]) * nb + b) * 3 + dir) * nl + level_of[i]];
+      const double dt = step_s(i);
+      c.x += x[i], c.y += in.rate[i], c.r += tau_s > 0 ? r[i] : 0.0, c.dur += dt, ++c.m;
+      s.bin_time[b] += dt;
+    }
+    return s;
+  };
+  // The cells of every fold but `left_out` (folds: all).
+  auto cells_of = [&](const CellSet& s, std::size_t left_out) {
+    std::vector<BinCell> cells;
+    const std::size_t per_fold = nb * 3 * nl;
+    for (std::size_t k = 0; k < per_fold; ++k) {
+      Acc c;
+      for (std::size_t f = 0; f < folds; ++f) {
+        if (f == left_out) continue;
+        const Acc& q = s.acc[f * per_fold + k];
+        c.x += q.x, c.y += q.y, c.r += q.r, c.dur += q.dur, c.m += q.m;
+      }
+      if (c.m == 0 || c.dur < min_cell_s) continue;
+      BinCell cell;
+      cell.bin = k / (3 * nl);
+      cell.direction = static_cast<int>((k / nl) % 3) - 1;
+      const double cm = static_cast<double>(c.m);
+      cell.x = c.x / cm, cell.rate = c.y / cm, cell.temp_rate = c.r / cm, cell.ref_rate = levels[k % nl];
+      cell.duration_s = c.dur, cell.samples = c.m;
+      cell.std_error = a.noise_sd / std::sqrt(cm);
+      cells.push_back(cell);
+    }
+    return cells;
+  };
+  auto bins_in = [&](const std::vector<BinCell>& cells) {
+    std::vector<char> seen(nb, 0);
+    for (const auto& cl : cells) seen[cl.bin] = 1;
+    return static_cast<int>(std::count(seen.begin(), seen.end(), 1));
+  };
+
+  // Without a rate term nothing is dropped: the estimator's start-up matters
+  // only to a fit that uses its output.
+  const CellSet plain = build(0.0, t0);
+  a.cells = cells_of(plain, folds);
   {
-    const double total = std::accumulate(bin_time.begin(), bin_time.end(), 0.0);
-    double h = 0;
-    for (double t : bin_time)
-      if (t > 0) h -= t / total * std::log(t / total);
-    a.distinct_temperatures = std::exp(h);
+    const double total = std::accumulate(plain.bin_time.begin(), plain.bin_time.end(), 0.0);
+    double hsum = 0;
+    for (double t : plain.bin_time)
+      if (t > 0) hsum -= t / total * std::log(t / total);
+    a.distinct_temperatures = std::exp(hsum);
   }
-  std::vector<char> bin_used(nb, 0);
-  for (std::size_t k = 0; k < acc.size(); ++k) {
-    const Acc& c = acc[k];
-    if (c.m == 0 || c.dur < o.min_cell_s) continue;
-    BinCell cell;
-    cell.bin = k / (3 * nl);
-    cell.direction = static_cast<int>((k / nl) % 3) - 1;
-    const double cm = static_cast<double>(c.m);
-    cell.x = c.x / cm, cell.rate = c.y / cm, cell.temp_rate = c.r / cm, cell.ref_rate = levels[k % nl];
-    cell.duration_s = c.dur, cell.samples = c.m;
-    cell.std_error = a.noise_sd / std::sqrt(cm);
-    a.cells.push_back(cell);
-    bin_used[cell.bin] = 1;
-  }
-  const int bins_used = static_cast<int>(std::count(bin_used.begin(), bin_used.end(), 1));
+  const int bins_used = bins_in(a.cells);
   const char* xunit = a.kind == K::none ? "Hz" : "°C";
-  if (a.distinct_temperatures < o.min_distinct_temperatures || bins_used < 3)
+  // A log at a few temperatures (two holds) supports a straight line, as
+  // its author would fit one, and no more.
+  const bool few_temperatures = a.distinct_temperatures < o.min_distinct_temperatures;
+  if (bins_used < 2 || a.distinct_temperatures < 1.5)
     return failed(a, SeriesStatus::too_few_temperatures,
                   detail::format_text("too few distinct temperatures: the log spends its time at about %.1f distinct "
                                       "values of the thermometer (%.3g..%.3g %s in %zu bins, %d with data); a model "
-                                      "needs at least %.0f: record a ramp or more plateaus",
-                                      a.distinct_temperatures, xmin, xmax, xunit, nb, bins_used,
-                                      o.min_distinct_temperatures));
+                                      "needs at least two: record a ramp or more plateaus",
+                                      a.distinct_temperatures, xmin, xmax, xunit, nb, bins_used));
+  if (few_temperatures && o.bias_order > 1)
+    return failed(a, SeriesStatus::bias_failed,
+                  detail::format_text("a bias of order %d needs more than the about %.1f distinct temperatures the log "
+                                      "holds (%.3g..%.3g %s): the data cannot support it; record a ramp or more "
+                                      "plateaus",
+                                      o.bias_order, a.distinct_temperatures, xmin, xmax, xunit));
 
-  // 4. Order and rate term.
+  // 4. The structure (bias order, rate term and its τ, scale-factor order)
+  // by blocked cross-validation over time: each of `folds` contiguous blocks
+  // is predicted by the fit to the others, scored on its cv_window_s means
+  // (the bias stability's τ) where its thermometer lies inside the others'
+  // range (an unseen run stays inside the calibrated range).
   const double c = 0.5 * (xmin + xmax), h = 0.5 * (xmax - xmin);
-  const int sf_order = table ? o.scale_factor_order : -1;
-  bool r_candidate = o.rate_term != TermChoice::off;
+  std::vector<int> orders, sf_orders{-1};
+  if (few_temperatures) {
+    orders = {1};
+  } else if (o.bias_order > 0) {
+    orders = {o.bias_order};
+  } else {
+    for (int m = std::max(0, o.order_selection.min_order); m <= std::min(o.order_selection.max_order, bins_used - 2); ++m)
+      orders.push_back(m);
+  }
+  if (orders.empty() || (!few_temperatures && orders.front() > bins_used - 2)) {
+    const int need = orders.empty() ? o.order_selection.min_order : orders.front();
+    return failed(a, SeriesStatus::bias_failed,
+                  detail::format_text("a bias of order %d needs at least %d distinct temperatures (bins with data); the "
+                                      "log has %d: the data cannot support it",
+                                      need, need + 2, bins_used));
+  }
+  if (table) {
+    sf_orders.clear();
+    if (o.scale_factor_order > 0 || few_temperatures) {
+      sf_orders.push_back(few_temperatures ? std::min(std::max(o.scale_factor_order, 1), 1) : o.scale_factor_order);
+    } else {
+      for (int j = 1; j <= std::max(1, o.max_scale_factor_order); ++j) sf_orders.push_back(j);
+    }
+  }
+  std::vector<double> taus;  // 0: no rate term
   {
     bool heat = false, cool = false;
     for (const auto& cl : a.cells) heat |= cl.direction > 0, cool |= cl.direction < 0;
-    if (o.rate_term == TermChoice::automatic && !(heat && cool)) {
-      r_candidate = false;
+    if (o.rate_term != TermChoice::on) taus.push_back(0.0);
+    if (few_temperatures && o.rate_term != TermChoice::on) {
+      a.rate_term_criterion = "not tried: too few distinct temperatures";
+    } else if (o.rate_term == TermChoice::off) {
+      a.rate_term_criterion = "off";
+    } else if (o.rate_term == TermChoice::automatic && !(heat && cool)) {
       a.rate_term_criterion = "not tried: the log does not both heat and cool";
+    } else if (o.filter_tau_s > 0) {
+      if (3 * o.filter_tau_s >= duration_s)
+        return failed(a, SeriesStatus::bad_input,
+                      detail::format_text("the rate term's estimator (tau = %g s) needs 3 tau = %g s to start; the log "
+                                          "lasts %g s: give a shorter --rate-tau or leave the rate term out",
+                                          o.filter_tau_s, 3 * o.filter_tau_s, duration_s));
+      taus.push_back(o.filter_tau_s);
+    } else {
+      for (double t : o.tau_grid_s)
+        if (t > 0 && 3 * t <= 0.25 * duration_s) taus.push_back(t);
+      if (taus.empty() || (taus.size() == 1 && taus[0] == 0))
+        a.rate_term_criterion = "not tried: the log is too short for the estimator's start-up";
+    }
+    if (taus.empty()) taus.push_back(std::min(o.tau_grid_s.front(), duration_s / 12));  // forced on, short log
+  }
+  // The held-out windows: consecutive used samples of one fold and one table
+  // level without a pause, after the longest start-up tried, so that every
+  // structure is scored on the same windows.
+  const double tau_max_s = *std::max_element(taus.begin(), taus.end());
+  const double t_score = t0 + 3.0 * tau_max_s;
+  struct Window { std::size_t begin = 0, end = 0, fold = 0; double x = 0, y = 0, ref = 0, r = 0; std::size_t m = 0; };
+  std::vector<Window> windows;
+  {
+    Window cur;
+    bool open = false;
+    double dur = 0;
+    auto close = [&](std::size_t end) {
+      if (open && dur >= 0.5 * o.cv_window_s) {
+        cur.end = end;
+        const double m = static_cast<double>(cur.m);
+        cur.x /= m, cur.y /= m;
+        windows.push_back(cur);
+      }
+      open = false;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      // A left-out sample is skipped; a pause, a table step or a new block closes the window.
+      if (!use[i] || in.time_s[i] < t_score) continue;
+      if (open && (fold_of(in.time_s[i]) != cur.fold || level_of[i] != level_of[cur.begin] ||
+                   in.time_s[i] - in.time_s[i - 1] > max_step_s || dur >= o.cv_window_s))
+        close(i);
+      if (!open) {
+        cur = Window{i, i, fold_of(in.time_s[i]), 0, 0, levels[level_of[i]], 0, 0};
+        open = true, dur = 0;
+      }
+      cur.x += x[i], cur.y += in.rate[i], ++cur.m;
+      dur += step_s(i);
+    }
+    close(n);
+  }
+  // The thermometer range each fold's training data covers.
+  std::vector<double> fold_lo(folds, HUGE_VAL), fold_hi(folds, -HUGE_VAL);
+  for (std::size_t i = 0; i < n; i += stride)
+    if (use[i]) {
+      const std::size_t f = fold_of(in.time_s[i]);
+      fold_lo[f] = std::min(fold_lo[f], x[i]), fold_hi[f] = std::max(fold_hi[f], x[i]);
+    }
+  auto predict = [](const CellFit& f, int order, bool use_r, int sf_order, double xw, double rw, double ref) {
+    double p = 0, xp = 1;
+    for (int j = 0; j <= order; ++j, xp *= xw) p += f.coef(j) * xp;
+    int col = order + 1;
+    if (use_r) p += f.coef(col++) * rw;
+    xp = 1;
+    if (sf_order >= 0)
+      for (int j = 0; j <= sf_order; ++j, xp *= xw) p += 1e-6 * ref * f.coef(col++) * xp;
+    return p + ref;
+  };
+  struct Best {
+    double score = HUGE_VAL;
+    int order = 0, sf = -1, params = 0;
+    double tau = 0;
+    std::vector<double> fold_mse;  // per held-out block (NaN: not scored)
+  };
+  std::vector<Best> scored;
+  for (double tau : taus) {
+    const CellSet s = tau > 0 ? build(tau, t0 + 3.0 * tau) : plain;  // leaves r of τ (tau > 0)
+    std::vector<double> wr(windows.size(), 0.0);
+    for (std::size_t k = 0; k < windows.size() && tau > 0; ++k) {
+      double sum = 0;
+      for (std::size_t i = windows[k].begin; i < windows[k].end; ++i)
+        if (use[i]) sum += r[i];
+      wr[k] = sum / static_cast<double>(windows[k].m);
+    }
+    std::vector<std::vector<BinCell>> train(folds);
+    for (std::size_t f = 0; f < folds; ++f) train[f] = cells_of(s, f);
+    for (int sf : sf_orders)
+      for (int m : orders) {
+        StructureScore sc{m, sf, tau, NAN};
+        double ss = 0;
+        std::size_t count = 0;
+        std::vector<double> fold_mse(folds, NAN);
+        bool ok = true;
+        for (std::size_t f = 0; f < folds && ok; ++f) {
+          double lo = HUGE_VAL, hi = -HUGE_VAL;
+          for (std::size_t g = 0; g < folds; ++g)
+            if (g != f) lo = std::min(lo, fold_lo[g]), hi = std::max(hi, fold_hi[g]);
+          bool any = false;
+          for (const auto& wd : windows) any |= wd.fold == f && wd.x >= lo && wd.x <= hi;
+          if (!any) continue;
+          const CellFit fit = fit_cells(train[f], m, tau > 0, sf, c, h, few_temperatures);
+          if (!fit.ok) {
+            ok = false;
+            break;
+          }
+          double fs = 0;
+          std::size_t fc = 0;
+          for (std::size_t k = 0; k < windows.size(); ++k) {
+            const Window& wd = windows[k];
+            if (wd.fold != f || wd.x < lo || wd.x > hi) continue;
+            const double e = wd.y - predict(fit, m, tau > 0, sf, wd.x, wr[k], wd.ref);
+            fs += e * e, ++fc;
+          }
+          ss += fs, count += fc;
+          if (fc > 0) fold_mse[f] = fs / static_cast<double>(fc);
+        }
+        if (ok && count > 0) sc.cv_rms = std::sqrt(ss / static_cast<double>(count));
+        a.structure_scores.push_back(sc);
+        if (std::isfinite(sc.cv_rms))
+          scored.push_back({sc.cv_rms, m, sf, m + 1 + (tau > 0) + (sf >= 0 ? sf + 1 : 0), tau, fold_mse});
+      }
+  }
+  // The structure with the lowest CV residual, or the simplest one (fewest
+  // coefficients, then the lowest score) that it does not beat beyond the
+  // blocks' scatter: within cv_tolerance of it, or a paired gain over the
+  // held-out blocks under one standard error of its mean (the one-SE rule,
+  // Hastie, Tibshirani & Friedman, ESL §7.10, on paired block errors). Slow
+  // correlated noise (bias instability over a whole ramp) favours an extra
+  // term on a few blocks only (measured: a τ = 1920 s term on the rate-table
+  // log, gain 1.7 SE over a quadratic SF with it; 0.4 SE without).
+  Best pick;
+  const bool scored_any = !scored.empty();
+  auto indistinct = [&](const Best& simple, const Best& best) {
+    if (simple.score <= best.score * (1 + o.cv_tolerance)) return true;
+    std::vector<double> g;
+    for (std::size_t f = 0; f < folds; ++f)
+      if (std::isfinite(simple.fold_mse[f]) && std::isfinite(best.fold_mse[f])) g.push_back(simple.fold_mse[f] - best.fold_mse[f]);
+    if (g.size() < 3) return false;
+    const double k = static_cast<double>(g.size());
+    const double mean = std::accumulate(g.begin(), g.end(), 0.0) / k;
+    double var = 0;
+    for (double v : g) var += (v - mean) * (v - mean);
+    return mean <= 1.0 * std::sqrt(var / (k - 1) / k);
+  };
+  if (scored_any) {
+    const Best best = *std::min_element(scored.begin(), scored.end(), [](const Best& p, const Best& q) { return p.score < q.score; });
+    pick = best;
+    for (const Best& b : scored)
+      if ((b.params < pick.params || (b.params == pick.params && b.score < pick.score)) && indistinct(b, best)) pick = b;
+  } else {
+    // Too few windows to cross-validate (a short log): the simplest structure.
+    pick.order = orders.front(), pick.sf = sf_orders.front(), pick.tau = taus.front();
+  }
+  a.cv_residual = scored_any ? pick.score : NAN;
+  a.selection = scored_any ? detail::format_text("blocked cross-validation over time (%zu blocks, %g s means; the "
+                                                 "simplest one the best does not beat by 1 SE of the blocks' gain)",
+                                                 folds, o.cv_window_s)
+                           : "too few data to cross-validate: the simplest structure";
+  const bool with_r = pick.tau > 0;
+  const int sf_order = pick.sf;
+  a.filter_tau_s = with_r ? pick.tau : 0.0;
+  if (with_r) {
+    const CellSet s = build(pick.tau, t0 + 3.0 * pick.tau);
+    a.cells = cells_of(s, folds);
+  } else if (few_temperatures && windows.size() > 2) {
+    // At a few temperatures the bins hold one or two cells each: the line
+    // is fitted to the window means instead (weighted by their samples),
+    // which leaves the degrees of freedom its standard errors need.
+    a.cells.clear();
+    for (const auto& wd : windows) {
+      BinCell cell;
+      cell.x = wd.x, cell.rate = wd.y, cell.ref_rate = wd.ref;
+      cell.samples = wd.m, cell.bin = bin_of(wd.x);
+      for (std::size_t i = wd.begin; i < wd.end; ++i)
+        if (use[i]) cell.duration_s += step_s(i);
+      cell.std_error = a.noise_sd / std::sqrt(static_cast<double>(cell.samples));
+      a.cells.push_back(cell);
     }
   }
   const std::size_t ncell = a.cells.size();
-  const int max_by_data = bins_used - 2;
-  auto choose = [&](bool use_r, CellFit& chosen, std::string& why) -> bool {
-    if (o.bias_order > 0) {
-      if (o.bias_order > max_by_data) {
-        why = detail::format_text("a bias of order %d needs at least %d distinct temperatures (bins with data); the log "
-                                  "has %d: the data cannot support it",
-                                  o.bias_order, o.bias_order + 2, bins_used);
-        return false;
+  CellFit fit = fit_cells(a.cells, pick.order, with_r, sf_order, c, h, few_temperatures);
+  if (!fit.ok) return failed(a, SeriesStatus::bias_failed, fit.why);
+  if (few_temperatures && !with_r && sf_order < 0 && pick.order == 1) {
+    // The line itself is the least squares of the used samples (what its
+    // author fits to such a log); its covariance stays the window means'
+    // (successive samples are not independent).
+    long double sx = 0, sy = 0, sxx = 0, sxy = 0, cnt = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (use[i]) {
+        const long double u = x[i] - c, v = in.rate[i];
+        sx += u, sy += v, sxx += u * u, sxy += u * v, ++cnt;
       }
-      chosen = fit_cells(a.cells, o.bias_order, use_r, sf_order, c, h);
-      a.bias.order = o.bias_order, a.bias.forced = true, a.bias.criterion = "forced (--bias-order)";
-      if (!chosen.ok) why = chosen.why;
-      return chosen.ok;
+    const long double du = sxx - sx * sx / cnt;
+    if (du > 0) {
+      const long double slope = (sxy - sx * sy / cnt) / du;
+      fit.coef(1) = static_cast<double>(slope);
+      fit.coef(0) = static_cast<double>((sy - slope * sx) / cnt - slope * c);
     }
-    const int lo = std::max(0, o.order_selection.min_order);
-    const int hi = std::min(o.order_selection.max_order, max_by_data);
-    std::vector<CellFit> fits;
-    std::vector<int> orders;
-    for (int m = lo; m <= hi; ++m) {
-      CellFit f = fit_cells(a.cells, m, use_r, sf_order, c, h);
-      if (!f.ok) break;
-      fits.push_back(std::move(f));
-      orders.push_back(m);
+  }
+  a.bias.order = pick.order;
+  a.bias.forced = o.bias_order > 0 || few_temperatures;
+  a.bias.criterion = few_temperatures ? "a straight line: too few distinct temperatures for more"
+                     : o.bias_order > 0 ? "forced (--bias-order)"
+                                        : "cross-validation on " + std::to_string(ncell) + " cells binned in x";
+  for (const auto& sc : a.structure_scores)
+    if (sc.tau_s == pick.tau && sc.sf_order == pick.sf) {
+      const CellFit f = fit_cells(a.cells, sc.order, with_r, sf_order, c, h, few_temperatures);
+      a.bias.scores.push_back({sc.order, sc.cv_rms, f.ok ? std::sqrt(f.rss / static_cast<double>(ncell - f.params)) : NAN,
+                               NAN});
     }
-    if (fits.empty()) {
-      why = "no bias order could be fitted to the binned log";
-      return false;
-    }
-    a.bias.scores.clear();
-    std::size_t pick = fits.size() - 1;
-    for (std::size_t i = 0; i < fits.size(); ++i) {
-      double pmin = 1.0;
-      for (std::size_t j = i + 1; j < fits.size(); ++j) pmin = std::min(pmin, f_test_p(fits[i], fits[j], ncell));
-      a.bias.scores.push_back({orders[i], NAN, std::sqrt(fits[i].rss / static_cast<double>(ncell - fits[i].params)), pmin});
-      if (pmin >= o.order_selection.alpha && pick == fits.size() - 1 && i < pick) pick = i;
-    }
-    for (std::size_t i = 0; i < fits.size(); ++i) {
-      if (a.bias.scores[i].p_value >= o.order_selection.alpha) {
-        pick = i;
-        break;
-      }
-    }
-    a.bias.order = orders[pick];
-    a.bias.forced = false;
-    a.bias.criterion = detail::format_text("F-test on %zu cells binned in x (alpha %.3g)", ncell, o.order_selection.alpha);
-    chosen = std::move(fits[pick]);
-    return true;
-  };
-  CellFit fit;
-  std::string why;
-  if (!choose(r_candidate, fit, why)) return failed(a, SeriesStatus::bias_failed, why);
-  bool with_r = r_candidate;
-  if (r_candidate) {
-    const CellFit without = fit_cells(a.cells, a.bias.order, false, sf_order, c, h);
+  if (with_r) {
+    const CellFit without = fit_cells(a.cells, a.bias.order, false, sf_order, c, h, few_temperatures);
     a.rate_p_value = without.ok ? f_test_p(without, fit, ncell) : 0.0;
-    if (o.rate_term == TermChoice::automatic && a.rate_p_value >= o.order_selection.alpha) {
-      with_r = false;
-      a.rate_term_criterion = detail::format_text("F-test p = %.3g ≥ %.3g: left out", a.rate_p_value, o.order_selection.alpha);
-      if (!choose(false, fit, why)) return failed(a, SeriesStatus::bias_failed, why);
-    } else {
-      a.rate_term_criterion = o.rate_term == TermChoice::on ? "forced"
-                                                            : detail::format_text("F-test p = %.3g < %.3g: kept",
-                                                                                  a.rate_p_value, o.order_selection.alpha);
-    }
-  } else if (o.rate_term == TermChoice::off) {
-    a.rate_term_criterion = "off";
+    a.rate_term_criterion = detail::format_text("%s; tau chosen %s; F-test p = %.3g", o.rate_term == TermChoice::on ? "forced" : "kept by cross-validation",
+                                                o.filter_tau_s > 0 ? "by --rate-tau" : "by cross-validation", a.rate_p_value);
+  } else if (a.rate_term_criterion.empty()) {
+    a.rate_term_criterion = "left out by cross-validation";
   }
   a.rate_term = with_r;
+  if (few_temperatures)
+    a.warnings.push_back(detail::format_text(
+        "the log holds about %.1f distinct temperatures (%.3g..%.3g %s): a straight line (order 1), which cannot "
+        "show curvature; record a ramp or more plateaus for more",
+        a.distinct_temperatures, xmin, xmax, xunit));
 
   // Unpack.
   const int m = a.bias.order;
@@ -466,7 +763,7 @@ AxisCalibration calibrate_series(const SeriesInput& in, const SeriesOptions& o) 
   ymean /= static_cast<double>(ncell);
   for (std::size_t i = 0; i < ncell; ++i) {
     BinCell& cl = a.cells[i];
-    cl.residual = fit.residuals(static_cast<Eigen::Index>(i));
+    cl.residual = cl.rate - predict(fit, m, with_r, sf_order, cl.x, cl.temp_rate, cl.ref_rate);
     a.bias.temp_hat_c.push_back(cl.x);
     a.bias.residuals.push_back(cl.residual);
     a.bias.max_residual = std::max(a.bias.max_residual, std::abs(cl.residual));
@@ -478,6 +775,22 @@ AxisCalibration calibrate_series(const SeriesInput& in, const SeriesOptions& o) 
   a.bias.r_squared = tss > 0 ? 1.0 - ss / tss : NAN;
   a.drift = std::sqrt(chi / static_cast<double>(ncell));
   a.heating = summarise(a.cells, 1), a.cooling = summarise(a.cells, -1), a.steady = summarise(a.cells, 0);
+  // The same windows as the cross-validation, predicted by the final fit.
+  if (!windows.empty()) {
+    if (with_r) rate_of(a.filter_tau_s);
+    double se = 0;
+    for (const auto& wd : windows) {
+      double rw = 0;
+      if (with_r) {
+        for (std::size_t i = wd.begin; i < wd.end; ++i)
+          if (use[i]) rw += r[i];
+        rw /= static_cast<double>(wd.m);
+      }
+      const double e = wd.y - predict(fit, m, with_r, sf_order, wd.x, rw, wd.ref);
+      se += e * e;
+    }
+    a.in_sample_residual = std::sqrt(se / static_cast<double>(windows.size()));
+  }
 
   // Prediction band over the range.
   const std::size_t bp = std::max<std::size_t>(o.band_points, 2);
@@ -501,13 +814,111 @@ AxisCalibration calibrate_series(const SeriesInput& in, const SeriesOptions& o) 
   }
 
   if (a.drift > o.drift_ratio) {
+    // Which structural choice failed, from the scores and the cells.
+    std::string cause;
+    const double hc = a.heating.mean - a.cooling.mean;
+    const double hc_se = std::sqrt(a.heating.sd * a.heating.sd / static_cast<double>(std::max<std::size_t>(a.heating.cells, 1)) +
+                                   a.cooling.sd * a.cooling.sd / static_cast<double>(std::max<std::size_t>(a.cooling.cells, 1)));
+    const int top_order = orders.back(), top_sf = sf_orders.back();
+    if (few_temperatures) {
+      cause = detail::format_text("order: a log at about %.1f distinct temperatures supports a line only; record a "
+                                  "ramp or more plateaus",
+                                  a.distinct_temperatures);
+    } else if (a.heating.cells > 1 && a.cooling.cells > 1 && std::abs(hc) > 3 * hc_se && std::abs(hc) > 3 * a.steady.sd) {
+      cause = with_r ? detail::format_text("lag: heating and cooling cells still differ by %.3g with the rate term (tau "
+                                           "= %g s): the bias lags the thermometer otherwise; try --rate-tau",
+                                           hc, a.filter_tau_s)
+                     : detail::format_text("rate term: heating and cooling cells differ by %.3g (hysteresis): try "
+                                           "--rate-term on",
+                                           hc);
+    } else if (sf_order >= 0 && sf_order == top_sf && o.scale_factor_order == 0) {
+      cause = detail::format_text("SF: the scale factor took the highest order tried (%d): try --sf-order with more",
+                                  sf_order);
+    } else if (m == top_order) {
+      cause = o.bias_order > 0 ? detail::format_text("order: the bias order %d is forced: try --bias-order auto", m)
+                               : detail::format_text("order: the bias took the highest order tried (%d): try "
+                                                     "--bias-order %d",
+                                                     m, std::min(7, m + 1));
+    } else {
+      cause = "order, rate term and SF all chose below their limits: the log holds an effect outside the model family";
+    }
     const std::string msg = detail::format_text(
         "the fit leaves drift far above the noise: cell residuals are %.1f× their standard errors (rms; max |residual| "
-        "%.3g against noise %.3g per sample): the model family does not fit this log",
-        a.drift, a.bias.max_residual, a.noise_sd);
+        "%.3g against noise %.3g per sample): the model family does not fit this log; %s",
+        a.drift, a.bias.max_residual, a.noise_sd, cause.c_str());
     if (o.strict) return failed(a, SeriesStatus::drift, msg);
     a.warnings.push_back(msg);
   }
+  return a;
+}
+AxisCalibration calibrate_points(std::span<const CalibrationPoint> points, core::ThermometerKind kind,
+                                 const SeriesOptions& o) {
+  AxisCalibration a;
+  a.kind = kind;
+  a.method = Method::plateaus;
+  a.method_reason = "a table of pre-averaged points";
+  std::vector<double> t, y;
+  for (const auto& p : points) t.push_back(p.temp_c), y.push_back(p.rate);
+  if (kind == core::ThermometerKind::frequency) {
+    CalibrationOptions co = o.plateau_calibration;
+    co.bias_order = o.bias_order;
+    co.order_selection = o.order_selection;
+    co.range_widening_sd = 0.0;
+    const Calibration cal = calibrate(points, co);
+    if (!cal.ok())
+      return failed(a, cal.status == CalibrationStatus::thermometer_failed ? SeriesStatus::thermometer_failed
+                                                                            : SeriesStatus::bias_failed,
+                    cal.message);
+    from_plateaus(cal, a);
+  } else if (kind == core::ThermometerKind::sensor) {
+    std::vector<double> sorted = t;
+    std::sort(sorted.begin(), sorted.end());
+    const auto distinct = static_cast<int>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
+    if (distinct < 2)
+      return failed(a, SeriesStatus::too_few_temperatures,
+                    detail::format_text("need points at 2 or more distinct sensor temperatures; there are %d", distinct));
+    fit::FitResult r;
+    if (o.bias_order > 0) {
+      r = fit::fit_polynomial(t, y, o.bias_order);
+      a.bias.order = o.bias_order, a.bias.forced = true, a.bias.criterion = "forced (--bias-order)";
+    } else {
+      fit::OrderSelectionOptions so = o.order_selection;
+      so.max_order = std::min(so.max_order, std::max(so.min_order, distinct - 1));
+      fit::OrderSelection sel = fit::select_polynomial_order(t, y, so);
+      a.bias.order = sel.order, a.bias.criterion = sel.criterion, a.bias.scores = sel.scores;
+      r = sel.fit;
+      if (!r.ok() && distinct == 2) {  // a line through two points: no order can be tested
+        r = fit::fit_polynomial(t, y, 1);
+        a.bias.order = 1, a.bias.criterion = "only order 1 possible with 2 points";
+      }
+    }
+    if (!r.ok())
+      return failed(a, SeriesStatus::bias_failed,
+                    detail::format_text("bias fit of order %d against the sensor temperature failed: %s", a.bias.order,
+                                        r.message.c_str()));
+    a.bias.coefficients = r.coefficients, a.bias.std_errors = r.std_errors, a.bias.residuals = r.residuals;
+    a.bias.temp_hat_c = t;
+    for (double e : r.residuals) a.bias.max_residual = std::max(a.bias.max_residual, std::abs(e));
+    a.bias.residual_sd = r.residual_sd, a.bias.r_squared = r.r_squared;
+    const std::size_t p = a.bias.std_errors.size();
+    a.bias_covariance.assign(p, std::vector<double>(p, 0.0));
+    for (std::size_t i = 0; i < p; ++i) a.bias_covariance[i][i] = a.bias.std_errors[i] * a.bias.std_errors[i];
+    a.x_min = sorted.front(), a.x_max = sorted.back();
+  } else {
+    return failed(a, SeriesStatus::bad_input, "a points table needs a temperature: the frequency with a chamber "
+                                              "column, or a sensor column");
+  }
+  for (double e : a.bias.std_errors)
+    if (!std::isfinite(e))
+      return failed(a, SeriesStatus::bias_failed,
+                    detail::format_text("%zu points for %zu coefficients leave no residual degree of freedom: the "
+                                        "standard errors cannot be computed; give more points or a lower --bias-order",
+                                        points.size(), a.bias.std_errors.size()));
+  if (!std::isfinite(a.thermometer.k_std_error) || !std::isfinite(a.thermometer.f0_std_error))
+    return failed(a, SeriesStatus::thermometer_failed,
+                  detail::format_text("%zu points leave the thermometer f = k·T + f0 no residual degree of freedom: "
+                                      "its standard errors cannot be computed; give at least 3 points",
+                                      points.size()));
   return a;
 }
 

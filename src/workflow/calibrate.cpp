@@ -180,7 +180,7 @@ model::GyroModel make_series_model(const CalibrateRun& run, const std::vector<st
       a.range.temp_hat_max_c = c.x_max;
     }
     a.range.widening = "none (the extremes of the log)";
-    for (const auto& p : run.points) a.points.push_back({p.temp_c, p.freq_hz, p.rate});
+    for (const auto& p : c.points.empty() ? run.points : c.points) a.points.push_back({p.temp_c, p.freq_hz, p.rate});
   }
   m.units.rate = rate_unit;
   if (run.args.temp_unit == "K") m.units.temperature = "°C (read as K)";
@@ -198,12 +198,24 @@ model::GyroModel make_series_model(const CalibrateRun& run, const std::vector<st
                {"method", run.args.method},
                {"no_reference", run.args.no_reference ? "true" : "false"},
                {"strict", run.args.strict ? "true" : "false"},
-               {"filter_tau_s", io::format_number(run.args.series.filter_tau_s)},
+               {"filter_tau_s", run.args.series.filter_tau_s > 0 ? io::format_number(run.args.series.filter_tau_s) : "auto"},
                {"bins", std::to_string(run.args.series.bins)},
                {"time_unit", run.args.time_unit},
                {"freq_unit", run.args.freq_unit},
                {"temp_unit", run.args.temp_unit},
                {"rate_unit", run.args.rate_unit}};
+  // The robust rule and what it left out, per axis (rows flagged in any column).
+  const calib::OutlierOptions& oo = run.args.series.outliers;
+  p.options.emplace_back("outlier_rule", fmt::format("running median of {} samples; |deviation| >= {:g} MAD-sigma and "
+                                                     "an octave above the noise's tail; refused above {:g} %",
+                                                     oo.window, oo.threshold, 100 * oo.max_fraction));
+  std::string counts;
+  for (std::size_t i = 0; i < run.axes.size(); ++i) {
+    const calib::OutlierCounts& c = run.axes[i].outliers;
+    counts += fmt::format("{}{}: rows {} (rate {}, frequency {}, temperature {})", i ? "; " : "", rate_cols[i], c.rows,
+                          c.rate, c.freq, c.temperature);
+  }
+  p.options.emplace_back("outliers", counts);
   return m;
 }
 
@@ -235,6 +247,68 @@ void refuse_shared_columns(const std::vector<std::pair<const char*, std::string>
       if (roles[i].second == roles[j].second && std::string_view(roles[i].first) != roles[j].first)
         throw RequestError(fmt::format("column '{}' is given as both {} and {}", io::printable(roles[i].second, 64),
                                        roles[i].first, roles[j].first));
+}
+
+// A model whose standard errors cannot be computed (as many points as
+// coefficients: a two-point table) is refused, never written: compensate,
+// export and the bindings refuse its NaN.
+void refuse_unknown_std_errors(const calib::Calibration& c, std::size_t points, const std::string& path) {
+  const calib::ThermometerFit& t = c.thermometer;
+  if (!std::isfinite(t.k_std_error) || !std::isfinite(t.f0_std_error))
+    throw io::DataError(fmt::format("{}: {} points leave the thermometer f = k·T + f0 no residual degree of freedom: "
+                                    "its standard errors cannot be computed; give at least 3 points",
+                                    path, points));
+  for (double e : c.bias.std_errors)
+    if (!std::isfinite(e))
+      throw io::DataError(fmt::format("{}: {} points for a bias of order {} ({} coefficients) leave no residual "
+                                      "degree of freedom: its standard errors cannot be computed; give more points "
+                                      "or a lower --bias-order",
+                                      path, points, c.bias.order, c.bias.coefficients.size()));
+}
+
+// A table of pre-averaged points for a sensor thermometer or several axes:
+// one row per temperature, the sensor (or chamber) temperature, the
+// frequency (not for a sensor) and each rate column.
+void run_point_series(CalibrateRun& run, io::CsvReader& reader, const std::vector<std::string>& rate_cols,
+                      const std::vector<std::string>& freq_cols, const std::string& rate_unit) {
+  const CalibrateArgs& a = run.args;
+  const bool sensor = !a.sensor_col.empty();
+  if (a.no_reference || !a.ref_rate_col.empty())
+    throw RequestError(std::string("--points: a table of points cannot be calibrated with ") +
+                       (a.no_reference ? "--no-reference (the bias needs a temperature)"
+                                       : "--ref-rate-col (a scale factor needs the rate-table segments of a log)"));
+  std::vector<std::string> names{sensor ? a.sensor_col : a.temp_col};
+  std::vector<std::pair<const char*, std::string>> roles{{sensor ? "--sensor-col" : "--temp-col", names[0]}};
+  if (!sensor)
+    for (const auto& f : freq_cols) names.push_back(f), roles.emplace_back("--freq-col", f);
+  const std::size_t first_rate = names.size();
+  for (const auto& r : rate_cols) names.push_back(r), roles.emplace_back("--rate-col", r);
+  refuse_shared_columns(roles);
+  io::ColumnTable table = io::read_columns(reader, names, {.min_rows = 1, .delimiter = 0, .max_abs = 1e150});
+  run.rows = table.rows();
+  calib::convert(table.values[0], *calib::temp_unit(a.temp_unit));
+  if (!sensor)
+    for (std::size_t i = 0; i < freq_cols.size(); ++i) calib::convert(table.values[1 + i], *calib::freq_unit(a.freq_unit));
+  calib::SeriesOptions o = a.series;
+  o.bias_order = a.bias_order;
+  for (std::size_t i = 0; i < rate_cols.size(); ++i) {
+    std::vector<calib::CalibrationPoint> pts;
+    const auto& f = sensor ? table.values[0] : table.values[1 + (freq_cols.size() == 1 ? 0 : i)];
+    for (std::size_t k = 0; k < table.rows(); ++k)
+      pts.push_back({table.values[0][k], sensor ? 0.0 : f[k], table.values[first_rate + i][k], 0.0});
+    calib::AxisCalibration c = calib::calibrate_points(pts, sensor ? core::ThermometerKind::sensor
+                                                                     : core::ThermometerKind::frequency, o);
+    const std::string axis = rate_cols.size() > 1 ? "axis " + rate_cols[i] + ": " : "";
+    if (!c.ok()) throw io::DataError(reader.path() + ": " + axis + c.message);
+    if (i == 0) run.points = pts;
+    c.points = std::move(pts);
+    run.axes.push_back(std::move(c));
+  }
+  run.model = make_series_model(run, rate_cols, freq_cols, rate_unit);
+  run.model.method = "points";
+  run.model.provenance.mode = "points table";
+  run.model.provenance.columns.front().second = "";  // no time column
+  for (auto& ax : run.model.axes) ax.range.widening = "none (a points table carries no scatter)";
 }
 
 // Issue-10 path: every rate column calibrated over the whole log.
@@ -344,7 +418,12 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   }
   const std::string model_rate_unit = rate_unit.empty() ? "unit of column '" + rate_cols.front() + "'" : rate_unit;
   if (v2) {
-    run_series(run, reader, rate_cols, freq_cols, false, model_rate_unit);
+    if (args.points || (!reader.has_column(args.time_col) && args.method != "ramp")) {
+      run.points_table = true;
+      run_point_series(run, reader, rate_cols, freq_cols, model_rate_unit);
+    } else {
+      run_series(run, reader, rate_cols, freq_cols, false, model_rate_unit);
+    }
     return run;
   }
   std::vector<std::string> names = {args.temp_col, run.args.freq_col, run.args.rate_col};
@@ -409,6 +488,7 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
   }
   run.calibration = calib::calibrate(run.points, options);
   if (!run.calibration.ok()) throw io::DataError(reader.path() + ": " + run.calibration.message);
+  refuse_unknown_std_errors(run.calibration, run.points.size(), reader.path());
   run.model = make_model(run);
   if (!run.points_table) measure_stability_after(run, table.values[0], table.values[2], {}, table.values[3]);
   return run;
@@ -442,8 +522,12 @@ std::string series_summary(const CalibrateRun& run) {
     } else {
       fmt::format_to(out, "  Thermometer: the sensor column '{}' (°C)\n", run.args.sensor_col);
     }
-    fmt::format_to(out, "  Bias q(x) = Σ cᵢ·xⁱ, x = {}, order {} ({}), {} cells in {} bins, ~{:.1f} distinct temperatures:\n",
-                   xn, c.bias.order, c.bias.criterion, c.cells.size(), run.args.series.bins, c.distinct_temperatures);
+    if (c.cells.empty())
+      fmt::format_to(out, "  Bias q(x) = Σ cᵢ·xⁱ, x = {}, order {} ({}), {} points:\n", xn, c.bias.order, c.bias.criterion,
+                     c.bias.residuals.size());
+    else
+      fmt::format_to(out, "  Bias q(x) = Σ cᵢ·xⁱ, x = {}, order {} ({}), {} cells in {} bins, ~{:.1f} distinct temperatures:\n",
+                     xn, c.bias.order, c.bias.criterion, c.cells.size(), run.args.series.bins, c.distinct_temperatures);
     for (std::size_t k = 0; k < c.bias.coefficients.size(); ++k)
       fmt::format_to(out, "    c{} = {:.8g} ± {:.2g} {}{}\n", k, c.bias.coefficients[k], c.bias.std_errors[k], unit,
                      k == 0 ? "" : k == 1 ? "/" + xu : fmt::format("/{}^{}", xu, k));
@@ -455,6 +539,46 @@ std::string series_summary(const CalibrateRun& run) {
     for (std::size_t k = 0; k < c.scale_factor_ppm.size(); ++k)
       fmt::format_to(out, "  Scale factor s{} = {:.6g} ± {:.2g} ppm{}\n", k, c.scale_factor_ppm[k],
                      c.scale_factor_std_error_ppm[k], k == 0 ? "" : k == 1 ? "/" + xu : fmt::format("/{}^{}", xu, k));
+    if (!c.structure_scores.empty()) {
+      fmt::format_to(out, "  Structure: {}; expected residual on an unseen run {:.3g} {} (rms of {:g} s means, "
+                     "held-out blocks), in-sample {:.3g} {}\n",
+                     c.selection, c.cv_residual, unit, run.args.series.cv_window_s, c.in_sample_residual, unit);
+      // Each rate-term choice at its best orders, then every order and SF order at the chosen τ.
+      std::vector<double> taus;
+      for (const auto& sc : c.structure_scores)
+        if (std::find(taus.begin(), taus.end(), sc.tau_s) == taus.end()) taus.push_back(sc.tau_s);
+      std::string line = "    rate term:";
+      for (double tau : taus) {
+        const calib::StructureScore* best = nullptr;
+        for (const auto& sc : c.structure_scores)
+          if (sc.tau_s == tau && std::isfinite(sc.cv_rms) && (!best || sc.cv_rms < best->cv_rms)) best = &sc;
+        line += tau == 0 ? " none" : fmt::format(" τ {:g} s", tau);
+        line += best ? fmt::format(" {:.4g}", best->cv_rms) : std::string(" -");
+        line += tau == c.filter_tau_s ? " (chosen);" : ";";
+      }
+      line.back() = '\n';
+      s += line;
+      const int sf = c.scale_factor_ppm.empty() ? -1 : static_cast<int>(c.scale_factor_ppm.size()) - 1;
+      line = "    bias order at the chosen rate term:";
+      for (const auto& sc : c.structure_scores)
+        if (sc.tau_s == c.filter_tau_s && sc.sf_order == sf)
+          line += fmt::format(" {} {:.4g}{};", sc.order, sc.cv_rms, sc.order == c.bias.order ? " (chosen)" : "");
+      line.back() = '\n';
+      s += line;
+      if (sf >= 0) {
+        line = "    SF order at the chosen bias:";
+        for (const auto& sc : c.structure_scores)
+          if (sc.tau_s == c.filter_tau_s && sc.order == c.bias.order)
+            line += fmt::format(" {} {:.4g}{};", sc.sf_order, sc.cv_rms, sc.sf_order == sf ? " (chosen)" : "");
+        line.back() = '\n';
+        s += line;
+      }
+    }
+    const calib::OutlierOptions& oo = run.args.series.outliers;
+    fmt::format_to(out, "  Outliers left out: {} rows (rate {}, frequency {}, temperature {}; running median of {} "
+                   "samples, |deviation| ≥ {:g} MAD-σ and an octave above the noise's tail; refused above {:g} %)\n",
+                   c.outliers.rows, c.outliers.rate, c.outliers.freq, c.outliers.temperature, oo.window, oo.threshold,
+                   100 * oo.max_fraction);
     fmt::format_to(out, "  Residuals of the cells: SD {:.3g} {}, max |residual| {:.3g} {}, drift {:.2f}× the noise\n",
                    c.bias.residual_sd, unit, c.bias.max_residual, unit, c.drift);
     fmt::format_to(out, "    heating: {} cells, mean {:.3g}, SD {:.3g}; cooling: {} cells, mean {:.3g}, SD {:.3g}; steady: {} cells, mean {:.3g}, SD {:.3g} ({})\n",

@@ -101,8 +101,9 @@ namespace {
 
 // --out - writes the model to stdout; the summary then goes to stderr.
 TEST(CalibrateCommand, ModelToStdout) {
+  // Three points: two would leave no residual degree of freedom (no standard errors: refused).
   const RunResult r = run_resotherm("calibrate --input - --out - --bias-order 1",
-                                    "chamber_temp_c,freq_hz,rate_dph\n0,3837.47,100\n40,3839.614,20\n");
+                                    "chamber_temp_c,freq_hz,rate_dph\n0,3837.47,100\n20,3838.542,60\n40,3839.614,20\n");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto m = nlohmann::json::parse(r.out);
   EXPECT_NEAR(m["thermometer"]["k_hz_per_c"].get<double>(), 0.0536, 1e-12);

@@ -229,15 +229,29 @@ TEST(SeriesCalibration, ThreeAxesOneFrequencyEachAndShared) {
 
 // --- Never a silent degenerate model.
 
-TEST(SeriesCalibration, TwoTemperatureLogIsAnErrorWithReason) {
+TEST(SeriesCalibration, TwoTemperatureLogIsAStraightLineWithWarning) {
   sim::Scenario s = scenario("ramp-chamber");
   s.gyro.thermal = {60.0, 120.0, 0.6};
   s = sim::with_profile(s, sim::ChamberProfile({{0, 20}, {10800, 20}, {11400, 40}, {21600, 40}}), "two temperatures");
   const sim::SimTable t = sim::simulate_table(s, 14);
   const calib::AxisCalibration c = calib::calibrate_series(input(t, "rate_dph"));
-  EXPECT_EQ(c.status, calib::SeriesStatus::too_few_temperatures);
-  EXPECT_NE(c.message.find("too few distinct temperatures"), std::string::npos) << c.message;
-  std::printf("  %s\n", c.message.c_str());
+  ASSERT_TRUE(c.ok()) << c.message;
+  EXPECT_EQ(c.bias.order, 1);
+  EXPECT_FALSE(c.rate_term);
+  ASSERT_FALSE(c.warnings.empty());
+  EXPECT_NE(c.warnings.front().find("cannot show curvature"), std::string::npos) << c.warnings.front();
+  for (const auto& w : c.warnings) std::printf("  %s\n", w.c_str());
+  // The line through the two holds: the true bias's chord between them
+  // (c0 + c1·T + c2·T² of the simulator at T̂ = 20.6 and 40.6 °C: slope c1 + c2·(T1 + T2)).
+  EXPECT_NEAR(c.bias.coefficients[1], -36.92 - 0.25 * (20.6 + 40.6), 1.0);
+  std::vector<double> std_errors = c.bias.std_errors;
+  for (double e : std_errors) EXPECT_TRUE(std::isfinite(e) && e > 0) << e;
+  // More than a line from two temperatures is refused.
+  calib::SeriesOptions two;
+  two.bias_order = 2;
+  const calib::AxisCalibration c2 = calib::calibrate_series(input(t, "rate_dph"), two);
+  EXPECT_EQ(c2.status, calib::SeriesStatus::bias_failed);
+  EXPECT_NE(c2.message.find("cannot support"), std::string::npos) << c2.message;
   calib::SeriesOptions p;
   p.method = calib::Method::plateaus;
   const calib::AxisCalibration cp = calib::calibrate_series(input(t, "rate_dph"), p);

@@ -38,12 +38,14 @@
 //     about 2) is an error; residual drift of the cells far above their
 //     noise (rms of residual / standard error > drift_ratio) is a warning,
 //     an error when strict.
+#include <cmath>
 #include <cstddef>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "resotherm/calib/calibration.hpp"
+#include "resotherm/calib/outlier_rejection.hpp"
 #include "resotherm/calib/plateau_detection.hpp"
 #include "resotherm/calib/thermal_lag_fit.hpp"
 #include "resotherm/core/compensator.hpp"
@@ -69,8 +71,14 @@ struct SeriesOptions {
   int bias_order = 0;                               // 0: chosen; N ≥ 1 forced
   fit::OrderSelectionOptions order_selection{};     // min 1, max 4, alpha 0.01
   TermChoice rate_term = TermChoice::automatic;
-  double filter_tau_s = 120.0;                      // τ of the causal rate estimator, s
-  int scale_factor_order = 2;                       // with ref_rate: s0..s_order (ppm/°Cʲ)
+  double filter_tau_s = 0.0;                        // τ of the causal rate estimator, s; 0: chosen (CV)
+  std::vector<double> tau_grid_s{5, 10, 20, 40, 80, 120, 240, 480, 960, 1920};  // τ tried when chosen
+  int scale_factor_order = 0;                       // with ref_rate: s0..s_order (ppm/°Cʲ); 0: chosen 1..4
+  int max_scale_factor_order = 4;
+  std::size_t cv_folds = 8;                         // contiguous time blocks of the blocked cross-validation
+  double cv_window_s = 10.0;                        // the held-out residual is scored on means over this, s
+  double cv_tolerance = 0.01;                       // a simpler structure within this fraction of the best CV wins
+  OutlierOptions outliers{};                        // the robust rule on rate, frequency and temperatures
   std::size_t bins = 40;
   double min_cell_s = 30.0;                         // a cell with less data is left out, s
   double direction_threshold = 0.05;                // |r| below this × the 95th percentile of |r|: steady
@@ -85,7 +93,15 @@ struct SeriesOptions {
   std::size_t band_points = 21;                     // prediction band grid over the range
 };
 
-enum class SeriesStatus { ok, bad_input, too_few_temperatures, thermometer_failed, bias_failed, drift };
+enum class SeriesStatus { ok, bad_input, too_few_temperatures, thermometer_failed, bias_failed, drift, too_many_outliers };
+
+// One structure the cross-validation scored: bias order, scale-factor order
+// (−1: none), the rate term's τ (0: no rate term) and the rms of the held-out
+// residual means (cv_window_s), rate unit; NaN when it could not be fitted.
+struct StructureScore {
+  int order = 0, sf_order = -1;
+  double tau_s = 0, cv_rms = NAN;
+};
 
 // One cell of the binned fit.
 struct BinCell {
@@ -131,6 +147,14 @@ struct AxisCalibration {
   double distinct_temperatures = 0;     // effective (perplexity of time per bin)
   double noise_sd = 0;                  // white noise per sample of the output (from differences)
   double drift = 0;                     // rms(cell residual / cell standard error)
+  // Blocked cross-validation over time (cv_folds blocks, each predicted by a
+  // fit to the others): the rms of the residual's cv_window_s means on the
+  // held-out blocks (what an unseen run can expect) and the same figure of
+  // the final fit on the log itself; every structure scored.
+  double cv_residual = NAN, in_sample_residual = NAN;
+  std::string selection;                // how the structure was chosen
+  std::vector<StructureScore> structure_scores;
+  OutlierCounts outliers;               // samples left out by the robust rule, per column
   DirectionResiduals heating, cooling, steady;
   std::vector<BinCell> cells;
   std::vector<BandPoint> band;
@@ -140,6 +164,16 @@ struct AxisCalibration {
 };
 
 AxisCalibration calibrate_series(const SeriesInput& input, const SeriesOptions& options = {});
+
+// A table of pre-averaged points (one row per temperature, no time): kind
+// frequency fits the thermometer and the bias as calibrate() does; kind
+// sensor fits the bias against the points' temp_c (the sensor reading; freq
+// unused). The order as options.bias_order or chosen by nested F-tests
+// (fit::select_polynomial_order). A fit that leaves no residual degree of
+// freedom (as many points as coefficients) has no standard errors and is
+// refused (status bias_failed).
+AxisCalibration calibrate_points(std::span<const CalibrationPoint> points, core::ThermometerKind kind,
+                                 const SeriesOptions& options = {});
 
 // Several axes, one call each (same options).
 std::vector<AxisCalibration> calibrate_axes(std::span<const SeriesInput> axes, const SeriesOptions& options = {});
