@@ -285,6 +285,7 @@ AxisCalibration calibrate_series(const SeriesInput& raw, const SeriesOptions& o)
     if (!lag.ok) return failed(a, SeriesStatus::thermometer_failed, "thermometer from the ramp: " + lag.message);
     a.has_lag = true;
     a.lag_tau1_s = lag.tau1_s, a.lag_tau2_s = lag.tau2_s;
+    a.lag_parallel = lag.parallel, a.lag_weight = lag.path_weight;
     ThermometerFit& th = a.thermometer;
     th.k_hz_per_c = lag.k_hz_per_c, th.f0_hz = lag.f0_hz;
     th.k_std_error = lag.k_std_error, th.f0_std_error = lag.f0_std_error;

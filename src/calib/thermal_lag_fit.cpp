@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "format_text.hpp"
+#include "resotherm/fit/f_distribution.hpp"
 
 namespace resotherm::calib {
 
@@ -35,6 +36,36 @@ Line fit_line(const std::vector<double>& y, const std::vector<double>& f, std::s
   l.f0 = mf - l.k * my;
   l.rss = std::max(0.0, sff - syf * syf / syy);
   return l;
+}
+
+// f = α·y1 + β·y2 + f0 in closed form (centred 2×2 normal equations);
+// collinear y1, y2 (τ1 ≈ τ2) fall back to the line on y1.
+struct Pair {
+  double alpha = 0, beta = 0, f0 = 0, rss = 0, var_k_over_s2 = 0;
+};
+Pair fit_pair(const std::vector<double>& y1, const std::vector<double>& y2, const std::vector<double>& f, std::size_t first) {
+  const auto n = static_cast<double>(y1.size() - first);
+  double m1 = 0, m2 = 0, mf = 0;
+  for (std::size_t i = first; i < y1.size(); ++i) m1 += y1[i], m2 += y2[i], mf += f[i];
+  m1 /= n, m2 /= n, mf /= n;
+  double s11 = 0, s12 = 0, s22 = 0, s1f = 0, s2f = 0, sff = 0;
+  for (std::size_t i = first; i < y1.size(); ++i) {
+    const double a = y1[i] - m1, b = y2[i] - m2, c = f[i] - mf;
+    s11 += a * a, s12 += a * b, s22 += b * b, s1f += a * c, s2f += b * c, sff += c * c;
+  }
+  Pair p;
+  const double det = s11 * s22 - s12 * s12;
+  if (!(det > 1e-10 * s11 * s22)) {
+    const Line l = fit_line(y1, f, first);
+    p.alpha = l.k, p.f0 = l.f0, p.rss = l.rss, p.var_k_over_s2 = s11 > 0 ? 1.0 / s11 : HUGE_VAL;
+    return p;
+  }
+  p.alpha = (s22 * s1f - s12 * s2f) / det;
+  p.beta = (s11 * s2f - s12 * s1f) / det;
+  p.f0 = mf - p.alpha * m1 - p.beta * m2;
+  p.rss = std::max(0.0, sff - p.alpha * s1f - p.beta * s2f);
+  p.var_k_over_s2 = (s22 + s11 - 2 * s12) / det;  // var(α + β)/s² from the inverse
+  return p;
 }
 
 }  // namespace
@@ -113,64 +144,98 @@ ThermalLagFit fit_thermal_lag(std::span<const double> time_s, std::span<const do
     two_pole_lag(bt, bc, t1, t2, y);
     return fit_line(y, bf, first).rss;
   };
-  // Grid: τ ∈ {0} ∪ log-spaced [tau_min, tau_max], τ1 ≤ τ2.
-  std::vector<double> taus{0.0};
-  const int g = std::max(2, o.grid_points);
-  for (int i = 0; i < g; ++i)
-    taus.push_back(o.tau_min_s * std::pow(o.tau_max_s / o.tau_min_s, static_cast<double>(i) / (g - 1)));
-  double best = HUGE_VAL, b1 = 0, b2 = 0;
-  for (std::size_t i = 0; i < taus.size(); ++i)
-    for (std::size_t j = i; j < taus.size(); ++j) {
-      const double v = rss_at(taus[i], taus[j]);
-      if (v < best) best = v, b1 = taus[i], b2 = taus[j];
-    }
   r.no_lag_residual_sd_hz = std::sqrt(rss_at(0, 0) / static_cast<double>(bt.size() - first - 2));
-  // Nelder–Mead on (ln τ1, ln τ2); a τ of 0 enters as tau_min/4 (then maps back to 0 if it wins).
-  const double floor_ln = std::log(o.tau_min_s / 4.0);
-  auto to_tau = [&](double l) { return l <= floor_ln ? 0.0 : std::exp(l); };
-  auto cost = [&](const std::array<double, 2>& p) {
-    const double t1 = to_tau(std::min(p[0], p[1])), t2 = to_tau(std::max(p[0], p[1]));
-    if (t2 > 4.0 * o.tau_max_s) return HUGE_VAL;
-    return rss_at(t1, t2);
-  };
-  auto ln_of = [&](double t) { return t > 0 ? std::log(t) : floor_ln; };
-  std::array<std::array<double, 2>, 3> s{{{ln_of(b1), ln_of(b2)}, {ln_of(b1) + 0.15, ln_of(b2)}, {ln_of(b1), ln_of(b2) + 0.15}}};
-  std::array<double, 3> v{cost(s[0]), cost(s[1]), cost(s[2])};
-  for (int it = 0; it < o.refine_iterations; ++it) {
-    std::array<int, 3> idx{0, 1, 2};
-    std::sort(idx.begin(), idx.end(), [&](int a, int b) { return v[a] < v[b]; });
-    const int lo = idx[0], mid = idx[1], hi = idx[2];
-    if (std::abs(s[hi][0] - s[lo][0]) + std::abs(s[hi][1] - s[lo][1]) < 1e-5) break;
-    const std::array<double, 2> c{0.5 * (s[lo][0] + s[mid][0]), 0.5 * (s[lo][1] + s[mid][1])};
-    auto at = [&](double a) { return std::array<double, 2>{c[0] + a * (s[hi][0] - c[0]), c[1] + a * (s[hi][1] - c[1])}; };
-    const auto xr = at(-1.0);
-    const double vr = cost(xr);
-    if (vr < v[lo]) {
-      const auto xe = at(-2.0);
-      const double ve = cost(xe);
-      if (ve < vr) s[hi] = xe, v[hi] = ve; else s[hi] = xr, v[hi] = vr;
-    } else if (vr < v[mid]) {
-      s[hi] = xr, v[hi] = vr;
-    } else {
-      const auto xc = at(0.5);
-      const double vc = cost(xc);
-      if (vc < v[hi]) {
-        s[hi] = xc, v[hi] = vc;
-      } else {  // shrink towards the best
-        for (int k : {mid, hi}) {
-          s[k] = {0.5 * (s[k][0] + s[lo][0]), 0.5 * (s[k][1] + s[lo][1])};
-          v[k] = cost(s[k]);
+  // The search over (τ1 ≤ τ2) of an rss(τ1, τ2): grid, then Nelder–Mead.
+  auto search = [&](auto&& rss_fn, double& b1, double& b2) {
+    // Grid: τ ∈ {0} ∪ log-spaced [tau_min, tau_max], τ1 ≤ τ2.
+    std::vector<double> taus{0.0};
+    const int g = std::max(2, o.grid_points);
+    for (int i = 0; i < g; ++i)
+      taus.push_back(o.tau_min_s * std::pow(o.tau_max_s / o.tau_min_s, static_cast<double>(i) / (g - 1)));
+    double best = HUGE_VAL;
+    for (std::size_t i = 0; i < taus.size(); ++i)
+      for (std::size_t j = i; j < taus.size(); ++j) {
+        const double v = rss_fn(taus[i], taus[j]);
+        if (v < best) best = v, b1 = taus[i], b2 = taus[j];
+      }
+    // Nelder–Mead on (ln τ1, ln τ2); a τ of 0 enters as tau_min/4 (then maps back to 0 if it wins).
+    const double floor_ln = std::log(o.tau_min_s / 4.0);
+    auto to_tau = [&](double l) { return l <= floor_ln ? 0.0 : std::exp(l); };
+    auto cost = [&](const std::array<double, 2>& p) {
+      const double t1 = to_tau(std::min(p[0], p[1])), t2 = to_tau(std::max(p[0], p[1]));
+      if (t2 > 4.0 * o.tau_max_s) return HUGE_VAL;
+      return rss_fn(t1, t2);
+    };
+    auto ln_of = [&](double t) { return t > 0 ? std::log(t) : floor_ln; };
+    std::array<std::array<double, 2>, 3> s{{{ln_of(b1), ln_of(b2)}, {ln_of(b1) + 0.15, ln_of(b2)}, {ln_of(b1), ln_of(b2) + 0.15}}};
+    std::array<double, 3> v{cost(s[0]), cost(s[1]), cost(s[2])};
+    for (int it = 0; it < o.refine_iterations; ++it) {
+      std::array<int, 3> idx{0, 1, 2};
+      std::sort(idx.begin(), idx.end(), [&](int a, int b) { return v[a] < v[b]; });
+      const int lo = idx[0], mid = idx[1], hi = idx[2];
+      if (std::abs(s[hi][0] - s[lo][0]) + std::abs(s[hi][1] - s[lo][1]) < 1e-5) break;
+      const std::array<double, 2> c{0.5 * (s[lo][0] + s[mid][0]), 0.5 * (s[lo][1] + s[mid][1])};
+      auto at = [&](double a) { return std::array<double, 2>{c[0] + a * (s[hi][0] - c[0]), c[1] + a * (s[hi][1] - c[1])}; };
+      const auto xr = at(-1.0);
+      const double vr = cost(xr);
+      if (vr < v[lo]) {
+        const auto xe = at(-2.0);
+        const double ve = cost(xe);
+        if (ve < vr) s[hi] = xe, v[hi] = ve; else s[hi] = xr, v[hi] = vr;
+      } else if (vr < v[mid]) {
+        s[hi] = xr, v[hi] = vr;
+      } else {
+        const auto xc = at(0.5);
+        const double vc = cost(xc);
+        if (vc < v[hi]) {
+          s[hi] = xc, v[hi] = vc;
+        } else {  // shrink towards the best
+          for (int k : {mid, hi}) {
+            s[k] = {0.5 * (s[k][0] + s[lo][0]), 0.5 * (s[k][1] + s[lo][1])};
+            v[k] = cost(s[k]);
+          }
         }
       }
     }
+    const int best_i = static_cast<int>(std::min_element(v.begin(), v.end()) - v.begin());
+    if (v[best_i] < best) {
+      b1 = to_tau(std::min(s[best_i][0], s[best_i][1]));
+      b2 = to_tau(std::max(s[best_i][0], s[best_i][1]));
+    }
+    return std::min(best, v[best_i]);
+  };
+  double b1 = 0, b2 = 0;
+  const double series_rss = search(rss_at, b1, b2);
+  // Parallel paths: T_res = w·L(τ1) + (1 − w)·L(τ2), w free. It holds the
+  // cascade (w = τ1/(τ1 − τ2)) and a gain with a zero (a case that conducts
+  // to the resonator by two routes); kept when it fits the blocks better
+  // beyond chance (F-test of the one extra coefficient, p < 1e-3).
+  std::vector<double> y1(bt.size()), y2(bt.size());
+  auto pair_at = [&](double t1, double t2) {
+    ++r.evaluations;
+    two_pole_lag(bt, bc, t1, 0.0, y1);
+    two_pole_lag(bt, bc, t2, 0.0, y2);
+    return fit_pair(y1, y2, bf, first);
+  };
+  double p1 = 0, p2 = 0;
+  const double parallel_rss = search([&](double t1, double t2) { return pair_at(t1, t2).rss; }, p1, p2);
+  const std::size_t m_fit = bt.size() - first;
+  const double f_stat = (series_rss - parallel_rss) / (parallel_rss / static_cast<double>(m_fit - 5));
+  const bool parallel = m_fit > 6 && parallel_rss > 0 && series_rss > parallel_rss &&
+                        fit::f_upper_tail(f_stat, 1.0, static_cast<double>(m_fit - 5)) < 1e-3;
+  if (parallel) {
+    const Pair pr = pair_at(p1, p2);
+    const double k = pr.alpha + pr.beta;
+    r.parallel = true;
+    r.path_weight = k != 0 ? pr.alpha / k : NAN;
+    for (std::size_t i = 0; i < bt.size(); ++i) y[i] = k != 0 ? (pr.alpha * y1[i] + pr.beta * y2[i]) / k : y1[i];
+    b1 = p1, b2 = p2;
+    r.k_var_over_s2 = pr.var_k_over_s2;
   }
-  const int best_i = static_cast<int>(std::min_element(v.begin(), v.end()) - v.begin());
-  if (v[best_i] < best) {
-    b1 = to_tau(std::min(s[best_i][0], s[best_i][1]));
-    b2 = to_tau(std::max(s[best_i][0], s[best_i][1]));
+  if (!parallel) {
+    two_pole_lag(bt, bc, b1, b2, y);
+    ++r.evaluations;
   }
-  two_pole_lag(bt, bc, b1, b2, y);
-  ++r.evaluations;
   const Line l = fit_line(y, bf, first);
   const std::size_t m = bt.size() - first;
   r.tau1_s = b1, r.tau2_s = b2;
@@ -185,7 +250,7 @@ ThermalLagFit fit_thermal_lag(std::span<const double> time_s, std::span<const do
     fmin = std::min(fmin, bf[i]), fmax = std::max(fmax, bf[i]);
   }
   // Standard errors of the line given τ (block means: the residual SD is that of a block).
-  r.k_std_error = r.residual_sd_hz / std::sqrt(syy);
+  r.k_std_error = r.parallel ? r.residual_sd_hz * std::sqrt(r.k_var_over_s2) : r.residual_sd_hz / std::sqrt(syy);
   r.f0_std_error = r.residual_sd_hz * std::sqrt(1.0 / static_cast<double>(m) + my * my / syy);
   r.r_squared = sff > 0 ? 1.0 - l.rss / sff : NAN;
   r.nonlinearity = fmax > fmin ? r.max_residual_hz / (fmax - fmin) : 0.0;

@@ -514,7 +514,12 @@ std::string series_summary(const CalibrateRun& run) {
       fmt::format_to(out, "  Thermometer f = k·T_res + f0, T_res = chamber through two lags:\n");
       fmt::format_to(out, "    k  = {:.8g} ± {:.2g} Hz/°C\n    f0 = {:.10g} ± {:.2g} Hz\n", t.k_hz_per_c, t.k_std_error,
                      t.f0_hz, t.f0_std_error);
-      if (c.has_lag) fmt::format_to(out, "    lag time constants = {:.0f} s and {:.0f} s\n", c.lag_tau1_s, c.lag_tau2_s);
+      if (c.has_lag)
+        fmt::format_to(out, "    lag time constants = {:.0f} s and {:.0f} s{}\n", c.lag_tau1_s, c.lag_tau2_s,
+                       c.lag_parallel ? fmt::format(" (two parallel paths, weight {:.3g} on the first: it fits better "
+                                                    "than the cascade)",
+                                                    c.lag_weight)
+                                      : std::string(" (in cascade)"));
       fmt::format_to(out, "    max |residual| = {:.3g} Hz, residual SD = {:.3g} Hz, R² = {:.8f}\n", t.max_residual_hz,
                      t.residual_sd_hz, t.r_squared);
     } else if (none) {

@@ -132,6 +132,8 @@ struct AxisCalibration {
   core::ThermometerKind kind = core::ThermometerKind::frequency;
   ThermometerFit thermometer;           // kind frequency
   double lag_tau1_s = 0, lag_tau2_s = 0;  // ramp thermometer only
+  bool lag_parallel = false;            // T_res = w·L(τ1) + (1 − w)·L(τ2) instead of the cascade
+  double lag_weight = NAN;              // w
   bool has_lag = false;
   double freq_ref_hz = 0;               // kind none
   BiasFit bias;                         // coefficients in plain powers of x

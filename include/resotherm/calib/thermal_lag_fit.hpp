@@ -13,8 +13,14 @@
 // chamber reading (a pre-soaked start; `skip_s` drops a start that is not).
 // The log is averaged into blocks first (block_s, at most max_blocks), which
 // leaves minute-scale lags intact and makes a 10⁷-row log cost milliseconds.
+// A second family is searched the same way: parallel paths T_res = w·L(τ1)
+// + (1 − w)·L(τ2), linear in (k·w, k·(1 − w), f0) for given τ; it contains
+// the cascade (w = τ1/(τ1 − τ2)) and a transfer function with a zero, and is
+// kept when its one extra coefficient passes an F-test at p < 1e-3 (a gyro
+// of the independent test family: k −2.6 % with the cascade alone, 0.00 %).
 // f0 is the frequency at 0 °C of the chamber when soaked (the paper's
 // convention: a steady self-heating rise is in f0, as at a plateau).
+#include <cmath>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -37,6 +43,11 @@ struct ThermalLagFit {
   double k_hz_per_c = 0.0, f0_hz = 0.0;
   double k_std_error = 0.0, f0_std_error = 0.0;  // conditional on the time constants
   double tau1_s = 0.0, tau2_s = 0.0;             // τ1 ≤ τ2
+  // Parallel paths T_res = w·L(τ1) + (1 − w)·L(τ2) when they fit better than
+  // the cascade beyond chance (F-test, p < 1e-3); w = path_weight.
+  bool parallel = false;
+  double path_weight = NAN;
+  double k_var_over_s2 = 0.0;                    // var(k)/s² of the parallel fit
   double residual_sd_hz = 0.0, max_residual_hz = 0.0, r_squared = 0.0;
   double nonlinearity = 0.0;                     // max |residual| / frequency span
   double no_lag_residual_sd_hz = 0.0;            // the same line with τ1 = τ2 = 0, for comparison
