@@ -19,7 +19,6 @@ std::vector<double> running_median(std::span<const double> v, std::size_t window
     const std::size_t want_lo = i - k, want_hi = i + k + 1;
     while (hi < want_hi) w.insert(std::upper_bound(w.begin(), w.end(), v[hi]), v[hi]), ++hi;
     while (lo < want_lo) w.erase(std::lower_bound(w.begin(), w.end(), v[lo])), ++lo;
-    while (hi > want_hi) --hi, w.erase(std::lower_bound(w.begin(), w.end(), v[hi]));
     out[i] = w[w.size() / 2];
   }
   return out;

@@ -387,6 +387,11 @@ AxisCalibration calibrate_series(const SeriesInput& raw, const SeriesOptions& o)
   // The causal estimator's r for τ (0: the direction only, from the default
   // τ), its direction threshold, and the cells of the samples after t_start.
   const double direction_tau_s = o.filter_tau_s > 0 ? o.filter_tau_s : 120.0;
+  std::vector<std::uint32_t> cell_base;
+  struct Window { std::size_t begin = 0, end = 0, fold = 0; double x = 0, y = 0, ref = 0, r = 0; std::size_t m = 0; };
+  std::vector<Window> windows;
+  std::vector<std::int32_t> win_of;  // the window of each sample (−1: none), once the windows are made
+  std::vector<double> wsum;          // Σ r over each window, from the last build with τ > 0
   std::vector<double> r(n);
   auto rate_of = [&](double tau_s) {  // into r, no new allocation
     core::TemperatureRateEstimator<double> est;
@@ -406,14 +411,21 @@ AxisCalibration calibrate_series(const SeriesInput& raw, const SeriesOptions& o)
     CellSet s;
     s.acc.assign(folds * nb * 3 * nl, Acc{});
     s.bin_time.assign(nb, 0.0);
+    if (cell_base.empty()) {  // (fold, bin) of each sample: the same for every τ
+      cell_base.resize(n);
+      for (std::size_t i = 0; i < n; ++i)
+        cell_base[i] = static_cast<std::uint32_t>((fold_of(in.time_s[i]) * nb + bin_of(x[i])) * 3);
+    }
+    const bool windowed = tau_s > 0 && !win_of.empty();
+    if (windowed) wsum.assign(windows.size(), 0.0);
     for (std::size_t i = 0; i < n; ++i) {
       if (!use[i] || in.time_s[i] < t_start) continue;
-      const std::size_t b = bin_of(x[i]);
       const std::size_t dir = r[i] > r_thr ? 2 : (r[i] < -r_thr ? 0 : 1);
-      Acc& c = s.acc[((fold_of(in.time_s[i]) * nb + b) * 3 + dir) * nl + level_of[i]];
+      Acc& c = s.acc[(cell_base[i] + dir) * nl + level_of[i]];
       const double dt = step_s(i);
       c.x += x[i], c.y += in.rate[i], c.r += tau_s > 0 ? r[i] : 0.0, c.dur += dt, ++c.m;
-      s.bin_time[b] += dt;
+      s.bin_time[(cell_base[i] / 3) % nb] += dt;
+      if (windowed && win_of[i] >= 0) wsum[static_cast<std::size_t>(win_of[i])] += r[i];
     }
     return s;
   };
@@ -536,8 +548,6 @@ AxisCalibration calibrate_series(const SeriesInput& raw, const SeriesOptions& o)
   // structure is scored on the same windows.
   const double tau_max_s = *std::max_element(taus.begin(), taus.end());
   const double t_score = t0 + 3.0 * tau_max_s;
-  struct Window { std::size_t begin = 0, end = 0, fold = 0; double x = 0, y = 0, ref = 0, r = 0; std::size_t m = 0; };
-  std::vector<Window> windows;
   {
     Window cur;
     bool open = false;
@@ -565,6 +575,10 @@ AxisCalibration calibrate_series(const SeriesInput& raw, const SeriesOptions& o)
       dur += step_s(i);
     }
     close(n);
+    win_of.assign(n, -1);
+    for (std::size_t k = 0; k < windows.size(); ++k)
+      for (std::size_t i = windows[k].begin; i < windows[k].end; ++i)
+        if (use[i]) win_of[i] = static_cast<std::int32_t>(k);
   }
   // The thermometer range each fold's training data covers.
   std::vector<double> fold_lo(folds, HUGE_VAL), fold_hi(folds, -HUGE_VAL);
@@ -593,12 +607,7 @@ AxisCalibration calibrate_series(const SeriesInput& raw, const SeriesOptions& o)
   for (double tau : taus) {
     const CellSet s = tau > 0 ? build(tau, t0 + 3.0 * tau) : plain;  // leaves r of τ (tau > 0)
     std::vector<double> wr(windows.size(), 0.0);
-    for (std::size_t k = 0; k < windows.size() && tau > 0; ++k) {
-      double sum = 0;
-      for (std::size_t i = windows[k].begin; i < windows[k].end; ++i)
-        if (use[i]) sum += r[i];
-      wr[k] = sum / static_cast<double>(windows[k].m);
-    }
+    for (std::size_t k = 0; k < windows.size() && tau > 0; ++k) wr[k] = wsum[k] / static_cast<double>(windows[k].m);
     std::vector<std::vector<BinCell>> train(folds);
     for (std::size_t f = 0; f < folds; ++f) train[f] = cells_of(s, f);
     for (int sf : sf_orders)
