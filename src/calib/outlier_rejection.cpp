@@ -118,6 +118,26 @@ OutlierScan scan_outliers(std::span<const double> v, const OutlierOptions& o, st
       const std::vector<double> med2 = medians(repaired);
       for (std::size_t i = 0; i < n; ++i)
         flagged[i] = non_finite[i] || std::abs(finite[i] - med2[i]) >= s.cut_sigma * s.sigma;
+      // A glitch enters and leaves by a jump; a median clipping the peak of
+      // a smooth signal (a noiseless chamber profile turning from up to down)
+      // deviates while its samples move by the signal's own step. A run is
+      // kept when a jump at one of its ends is at least half its largest
+      // deviation.
+      for (std::size_t a = 0; a < n;) {
+        if (!flagged[a] || non_finite[a]) {
+          ++a;
+          continue;
+        }
+        std::size_t b = a;
+        double dev = 0;
+        while (b < n && flagged[b] && !non_finite[b]) dev = std::max(dev, std::abs(finite[b] - med2[b])), ++b;
+        double jump = 0;
+        if (a > 0) jump = std::abs(finite[a] - finite[a - 1]);
+        if (b < n) jump = std::max(jump, std::abs(finite[b - 1] - finite[b]));
+        if (jump < 0.5 * dev)
+          for (std::size_t i = a; i < b; ++i) flagged[i] = 0;
+        a = b;
+      }
     }
   }
   for (std::size_t i = 0; i < n; ++i)

@@ -30,6 +30,12 @@ TEST(OutlierRejection, CleanLogLosesNoSample) {
   std::vector<double> step = clean(20'000, 4, 0.5);
   for (std::size_t i = 10'000; i < step.size(); ++i) step[i] += 3.6e5;
   EXPECT_EQ(scan_outliers(step).count(), 0u);
+  // A noiseless chamber profile turning from up to down (σ ≈ 0; the median
+  // clips the peak by several steps) loses nothing either.
+  std::vector<double> peak(20'000);
+  for (std::size_t i = 0; i < peak.size(); ++i)
+    peak[i] = 50.0 - std::abs(static_cast<double>(i) - 7200.0) / 120.0;
+  EXPECT_EQ(scan_outliers(peak).count(), 0u);
   // A quantised sensor (most samples equal their neighbours) is left alone.
   std::vector<double> q = clean(50'000, 5, 0.004);
   for (double& x : q) x = std::round(x / 0.0078125) * 0.0078125;

@@ -18,6 +18,10 @@
 // O(window) a sample. threshold 7: Gaussian noise exceeds 7σ once in 4·10¹¹
 // samples and its largest of 10⁷ is about 5.7σ, so a clean log loses none
 // and a glitch twice that is found.
+// A flagged run is kept only when it enters or leaves by a jump of at least
+// half its largest deviation: the median clips the peak of a smooth signal
+// (a noiseless chamber profile turning from up to down, σ ≈ 1e-15) while its
+// samples move by the signal's own step; a glitch jumps.
 // Stuck values: a run of ≥ stuck_run equal values, in a column whose
 // successive differences are zero in < 1 % of the log (a quantised sensor
 // repeats by itself and is left alone); the run after its first value is
