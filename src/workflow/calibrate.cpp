@@ -18,6 +18,7 @@
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/version.hpp"
 #include "resotherm/calib/log_units.hpp"
+#include "resotherm/calib/outlier_rejection.hpp"
 #include "resotherm/workflow/column_names.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
@@ -125,6 +126,9 @@ model::GyroModel make_model(const CalibrateRun& run) {
   p.options = {{"bias_order", run.args.bias_order == 0 ? "auto" : std::to_string(run.args.bias_order)}};
   if (!run.points_table) {
     const calib::PlateauOptions& o = run.args.plateau;
+    p.options.emplace_back("outliers", fmt::format("{}: rows {} (rate {}, frequency {}, temperature {})",
+                                                   run.args.rate_col, run.outliers.rows, run.outliers.rate,
+                                                   run.outliers.freq, run.outliers.temperature));
     p.options.emplace_back("window_s", io::format_number(o.window_s));
     p.options.emplace_back("settle_rate_c_per_min", io::format_number(o.max_temp_rate_c_per_min));
     p.options.emplace_back("min_settled_s", io::format_number(o.min_settled_s));
@@ -439,7 +443,26 @@ CalibrateRun run_calibration(const CalibrateArgs& args) {
       run.points.push_back({table.values[0][i], table.values[1][i], table.values[2][i], 0.0});
     options.range_widening_sd = 0.0;
   } else {
-    calib::ChamberSeries series{table.values[0], table.values[1], table.values[2], table.values[3]};
+    // Glitches (calib/outlier_rejection.hpp) interpolated before the plateau
+    // detection: one full-scale word moves a plateau's mean, a dropout to 0
+    // Hz breaks a settled stretch.
+    std::vector<std::vector<double>> clean;
+    std::vector<char> flagged_row(table.rows(), 0);
+    for (std::size_t c = 1; c <= 3; ++c) {
+      const calib::OutlierScan sc = calib::scan_outliers(table.values[c], args.series.outliers, table.values[0]);
+      (c == 1 ? run.outliers.temperature : c == 2 ? run.outliers.freq : run.outliers.rate) += sc.count();
+      for (std::size_t i = 0; i < table.rows(); ++i) flagged_row[i] |= sc.flagged[i];
+      clean.emplace_back(table.values[c].begin(), table.values[c].end());
+      calib::interpolate_flagged(clean.back(), sc.flagged);
+    }
+    run.outliers.rows = static_cast<std::size_t>(std::count(flagged_row.begin(), flagged_row.end(), 1));
+    if (static_cast<double>(run.outliers.rows) > args.series.outliers.max_fraction * static_cast<double>(table.rows()))
+      throw io::DataError(fmt::format("{}: {} of {} rows hold outliers (rate {}, frequency {}, temperature {}): more "
+                                      "than {:g} % is not a log with a few glitches",
+                                      reader.path(), run.outliers.rows, table.rows(), run.outliers.rate,
+                                      run.outliers.freq, run.outliers.temperature,
+                                      100 * args.series.outliers.max_fraction));
+    calib::ChamberSeries series{table.values[0], clean[0], clean[1], clean[2]};
     run.plateaus = calib::detect_plateaus(series, args.plateau);
     // Method auto (issue 10): plateaus when at least 3 settled plateaus at
     // distinct temperatures; otherwise the whole log (ramp method).
@@ -643,6 +666,9 @@ std::string calibration_summary(const CalibrateRun& run) {
                      p.settled ? "" : "  (not settled)");
     }
     fmt::format_to(out, "  (± = 1 SD of the samples in the tail; °C/min = fitted |dT̂/dt| over the tail)\n");
+    fmt::format_to(out, "  Outliers interpolated before the plateau detection: {} rows (rate {}, frequency {}, "
+                   "temperature {})\n",
+                   run.outliers.rows, run.outliers.rate, run.outliers.freq, run.outliers.temperature);
     if (!run.plateaus.warning.empty()) fmt::format_to(out, "  WARNING: {}\n", run.plateaus.warning);
   }
   const calib::ThermometerFit& t = c.thermometer;

@@ -47,6 +47,9 @@ struct CalibrateRun {
   // one per rate column; empty when the round-1 plateau/points path ran.
   std::vector<calib::AxisCalibration> axes;
   std::vector<std::string> warnings;
+  // Rows the robust rule flagged before the plateau detection (round-1 path;
+  // the whole-log path keeps its counts per axis).
+  calib::OutlierCounts outliers;
   // Bias stability (GJB 2426A) of the log's rate (the first axis) after the
   // model's own compensation, the model's rate unit, at tau_s (10 s, design
   // §5); NAN for a points table or a log too short for two windows.
