@@ -290,8 +290,22 @@ TEST(SeriesCalibration, DriftFarAboveNoiseWarnsAndStrictFails) {
   ASSERT_TRUE(c.ok()) << c.message;
   ASSERT_FALSE(c.warnings.empty());
   EXPECT_NE(c.warnings.front().find("drift far above the noise"), std::string::npos);
+  // It names the structural choice that failed and the option that helps.
+  EXPECT_NE(c.warnings.front().find("order: the bias order 1 is forced: try --bias-order auto"), std::string::npos)
+      << c.warnings.front();
   o.strict = true;
   EXPECT_EQ(calib::calibrate_series(input(t, "rate_dph"), o).status, calib::SeriesStatus::drift);
+  // The dT/dt term left out of a log that needs it: heating and cooling
+  // cells apart, the rate term named.
+  calib::SeriesOptions no_rate;
+  no_rate.rate_term = calib::TermChoice::off;
+  no_rate.bias_order = 2;
+  const calib::AxisCalibration cr = calib::calibrate_series(input(t, "rate_dph"), no_rate);
+  ASSERT_TRUE(cr.ok()) << cr.message;
+  ASSERT_FALSE(cr.warnings.empty()) << "drift " << cr.drift;
+  EXPECT_NE(cr.warnings.front().find("rate term: heating and cooling cells differ"), std::string::npos)
+      << cr.warnings.front();
+  EXPECT_NE(cr.warnings.front().find("--rate-term on"), std::string::npos);
 }
 
 TEST(SeriesCalibration, StaircaseStillGoesToPlateausAndCovarianceBandIsConsistent) {
