@@ -151,8 +151,9 @@ void from_plateaus(const Calibration& cal, AxisCalibration& a) {
   a.thermometer = cal.thermometer;
   a.bias = cal.bias;
   const std::size_t p = cal.bias.std_errors.size();
-  a.bias_covariance.assign(p, std::vector<double>(p, 0.0));
-  for (std::size_t i = 0; i < p; ++i) a.bias_covariance[i][i] = cal.bias.std_errors[i] * cal.bias.std_errors[i];
+  std::vector<std::vector<double>> cov(p, std::vector<double>(p, 0.0));
+  for (std::size_t i = 0; i < p; ++i) cov[i][i] = cal.bias.std_errors[i] * cal.bias.std_errors[i];
+  a.bias_covariance = std::move(cov);
   a.freq_min_hz = cal.freq_min_hz, a.freq_max_hz = cal.freq_max_hz;
   a.temp_hat_min_c = a.x_min = cal.temp_hat_min_c;
   a.temp_hat_max_c = a.x_max = cal.temp_hat_max_c;
