@@ -18,6 +18,7 @@
 #include "resotherm/io/output_file.hpp"
 #include "resotherm/io/ulog_writer.hpp"
 #include "support/cli.hpp"
+#include "support/gyro_generator.hpp"
 
 namespace {
 
@@ -95,22 +96,7 @@ void write_ulog(const Log& log, const std::string& path) {
   out.commit();
 }
 
-// GJB-style bias stability at 10 s: 1σ (n − 1) of non-overlapping 10 s means.
-double stability_10s(const std::vector<double>& y) {
-  const auto m = static_cast<std::size_t>(10.0 * rate_hz);
-  std::vector<double> means;
-  for (std::size_t i = 0; i + m <= y.size(); i += m) {
-    double s = 0.0;
-    for (std::size_t j = i; j < i + m; ++j) s += y[j];
-    means.push_back(s / static_cast<double>(m));
-  }
-  double mean = 0.0;
-  for (double v : means) mean += v;
-  mean /= static_cast<double>(means.size());
-  double ss = 0.0;
-  for (double v : means) ss += (v - mean) * (v - mean);
-  return std::sqrt(ss / static_cast<double>(means.size() - 1));
-}
+double stability_10s(const std::vector<double>& y) { return resotherm::test::stability(y, rate_hz, 10.0); }
 
 // PX4's TemperatureCompensation offset for one axis: X0 + X1·dT + X2·dT² + X3·dT³,
 // dT = clamp(T, TMIN, TMAX) − TREF, in float as PX4 runs it.
