@@ -1,12 +1,14 @@
 // resotherm adev: the Allan family of a rate column (NIST SP 1065).
 #include <fmt/core.h>
 
+#include <filesystem>
 #include <optional>
 
 #include "command.hpp"
 #include "finite_option.hpp"
 #include "rate_options.hpp"
 #include "ulog_option.hpp"
+#include "resotherm/report/gnuplot_figure.hpp"
 #include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/allan_analysis.hpp"
 #include "resotherm/workflow/dynamic_allan.hpp"
@@ -22,6 +24,7 @@ void add_adev_command(CLI::App& app, Runner& run) {
     bool dynamic = false;
     double window_s = 0;
     std::optional<double> step_s;
+    std::string figure_dir;
   };
   auto args = std::make_shared<AdevArgs>();
   auto* sub = app.add_subcommand(
@@ -76,6 +79,9 @@ void add_adev_command(CLI::App& app, Runner& run) {
                 "(Stable32's DAVAR; Galleani & Tavella 2009)");
   sub->add_option("--window", args->window_s, "--dynamic: window length, s (octave tau up to a quarter of it)");
   sub->add_option("--step", args->step_s, "--dynamic: step between windows, s (default: half the window)");
+  sub->add_option("--figure", args->figure_dir,
+                  "--dynamic: also draw sigma(tau, t) as a heat map into this folder (created): dynamic_adev.svg, its "
+                  "gnuplot script and data (needs gnuplot)");
   sub->footer(
       "Grids go to m = N/4 (totdev N/2, mtotdev/ttotdev/htotdev N/3, theo1 N: as Stable32). pdev, mtie and\n"
       "tierms have no edf: edf, ci_low, ci_high are nan (null in JSON). The total family (totdev O(N) per\n"
@@ -91,6 +97,7 @@ void add_adev_command(CLI::App& app, Runner& run) {
       "  resotherm adev --input run.csv --col rate_dph --rate-hz 100 --stat mdev --taus dense:20\n"
       "  resotherm adev --input run.csv --col rate_dph --rate-hz 100 --stat totdev --taus decade\n"
       "  resotherm adev --input clock.csv --col phase_s --rate-hz 1 --kind angle --stat mtie\n"
+      "  resotherm adev --input run.csv --col rate_dph --time-col time_s --dynamic --window 600 --figure fig\n"
       "  resotherm adev --input gappy.csv --col rate_dph --time-col time_s --missing skip --stat gradev\n"
       "  resotherm adev --input warmup.ulg --topic sensor_gyro:1 --col x --unit radps");
   on_run(sub, run, [args] {
@@ -98,10 +105,15 @@ void add_adev_command(CLI::App& app, Runner& run) {
       workflow::DynamicAllanRequest request{args->request, args->window_s, args->step_s};
       if (args->window_s == 0) throw UsageError("--dynamic needs --window S (seconds)");
       const auto d = workflow::analyse_dynamic_allan(request);
+      if (!args->figure_dir.empty()) {
+        std::filesystem::create_directories(args->figure_dir);
+        report::render_figures({workflow::dynamic_allan_figure(d)}, args->figure_dir);
+      }
       fmt::print("{}", args->json ? workflow::dynamic_allan_json(d) : workflow::dynamic_allan_text(d));
       return exit_ok;
     }
     if (args->window_s != 0 || args->step_s) throw UsageError("--window and --step go with --dynamic");
+    if (!args->figure_dir.empty()) throw UsageError("--figure goes with --dynamic");
     // Notes on stderr, so that a script's output is untouched; after the
     // work, so that an error stays one line.
     const auto ulog = open_rate_source(args->request.source, args->topic);

@@ -56,8 +56,8 @@ void add_noise_command(CLI::App& app, Runner& run) {
                     "comments give the conversion");
   sub->add_option("--out", args->out, "write to this file (atomically) instead of stdout");
   sub->add_option("--figure", args->figure_dir,
-                  "also draw the curves and the fitted models into this folder (created): adev.svg, its gnuplot "
-                  "script and data (needs gnuplot)");
+                  "also draw the curves and the fitted models into this folder (created): adev.svg, and the Welch "
+                  "spectra with each axis's N as psd.svg, with their gnuplot scripts and data (needs gnuplot)");
   sub->footer(
       "Units: from --unit or the column name's suffix (gx_dps: deg/s); the filter formats need one.\n"
       "Examples:\n"
@@ -87,7 +87,7 @@ void add_noise_command(CLI::App& app, Runner& run) {
         for (const auto& w : axis.warnings) fmt::print(stderr, "resotherm noise: {}: {}\n", axis.column, w);
     if (!a.figure_dir.empty()) {
       std::filesystem::create_directories(a.figure_dir);
-      report::render_figures({workflow::noise_figure(analysis)}, a.figure_dir);
+      report::render_figures({workflow::noise_figure(analysis), workflow::noise_psd_figure(analysis)}, a.figure_dir);
     }
     if (a.out.empty())
       fmt::print("{}", text);

@@ -573,6 +573,120 @@ Figure scale_factor_figure(const ScaleFactorFigureInput& in, const FigureLayout&
   return fig;
 }
 
+Figure spectrum_figure(const SpectrumFigureInput& in, const FigureLayout& layout) {
+  Figure fig;
+  fig.name = "psd";
+  apply(fig, layout);
+  fig.caption = "Noise density √(S/2) of each axis from its Welch spectrum S, and the white-noise density N "
+                "(dashed) at which white rate noise sits.";
+  Range x, y;
+  std::vector<std::string> curves, levels;
+  for (std::size_t i = 0; i < in.curves.size(); ++i) {
+    const auto& c = in.curves[i];
+    require_same(c.frequency_hz.size(), c.psd.size(), "spectrum_figure curve");
+    std::vector<double> f, d;
+    for (std::size_t k = 0; k < c.frequency_hz.size(); ++k)
+      if (c.frequency_hz[k] > 0.0 && c.psd[k] > 0.0) {
+        f.push_back(c.frequency_hz[k]);
+        d.push_back(std::sqrt(c.psd[k] / 2.0));
+      }
+    if (f.empty()) continue;
+    const std::string name = "curve" + std::to_string(i + 1);
+    fig.data.push_back({name, {"frequency_hz", "density"}, {f, d}});
+    x.add(f);
+    y.add(d);
+    const std::string colour = palette[i % palette.size()];
+    curves.push_back(q(data_file_name(fig.name, name)) + " using 1:2 with lines lw 1.5 lc rgb '" + colour +
+                     "' title " + q(c.label));
+    if (std::isfinite(c.level) && c.level > 0.0) {
+      const std::string level = name + "_level";
+      fig.data.push_back({level, {"frequency_hz", "density"}, {{f.front(), f.back()}, {c.level, c.level}}});
+      y.add(c.level);
+      // Darker than the curve, so the level stays visible across it.
+      levels.push_back(q(data_file_name(fig.name, level)) + " using 1:2 with lines lw 2.5 dt 2 lc rgb '" +
+                       std::string(i == 0 ? "#000000" : colour) + "' title " + q(c.level_label));
+    }
+  }
+  if (curves.empty()) throw std::invalid_argument("spectrum_figure: no curves");
+  std::vector<std::string> all = curves;
+  all.insert(all.end(), levels.begin(), levels.end());
+  std::string s = preamble(layout);
+  s += "set logscale xy\nset xrange " + decade_range(x) + "\nset yrange " + decade_range(y) + "\n";
+  s += "set format x '10^{%L}'\nset format y '10^{%L}'\nset mxtics 10\nset mytics 10\n";
+  s += "set lmargin 11\nset rmargin 4\n";
+  s += "set title 'Noise spectrum (Welch)'\n";
+  s += "set xlabel 'Frequency (Hz)'\nset ylabel " + q("√(S/2) (" + in.rate_unit + "/√Hz)") + "\n";
+  // The key below the axes at fixed pixels, as in deviation_figure: the
+  // spectra fill the plot's width, and the x label keeps ~62 px of its own.
+  const std::size_t cols = layout.narrow() ? 1 : 2;
+  const std::size_t rows = std::max<std::size_t>(1, (all.size() + cols - 1) / cols);
+  const double key_px = (layout.narrow() ? 20.0 : 18.5) * static_cast<double>(rows) + 10.0;
+  const double key_bottom_px = 12.0, plot_bottom_px = key_bottom_px + key_px + 62.0;
+  fig.height_px = static_cast<int>(std::lround(450.0 + plot_bottom_px));
+  const double h = fig.height_px;
+  s += "set bmargin at screen " + num(std::round(plot_bottom_px / h * 1000) / 1000) + "\n";
+  s += "set key at screen 0.5, screen " + num(std::round((key_bottom_px + key_px / 2) / h * 1000) / 1000) +
+       " center center vertical maxcols " + std::to_string(cols) + " maxrows " + std::to_string(rows) +
+       (layout.narrow() ? " Left reverse width 3\n" : " width -4\n");
+  s += join_plot(all);
+  fig.body = s;
+  return fig;
+}
+
+Figure dynamic_deviation_figure(const DynamicDeviationFigureInput& in, const FigureLayout& layout) {
+  if (in.t_centre_s.empty() || in.tau_s.empty()) throw std::invalid_argument("dynamic_deviation_figure: no windows");
+  require_same(in.deviation.size(), in.t_centre_s.size(), "dynamic_deviation_figure windows");
+  Figure fig;
+  fig.name = "dynamic_adev";
+  apply(fig, layout);
+  fig.caption = "Dynamic " + in.statistic + " σ(τ, t) of sliding windows (Galleani & Tavella 2009): a stationary "
+                "record gives the same colour along t at every τ.";
+  const TimeAxis axis = choose_time_axis(in.t_centre_s.back() - in.t_centre_s.front());
+  // One row per cell: gnuplot's image reads the grid from the order (τ fastest).
+  std::vector<double> t, log_tau, dev;
+  Range r, ly;
+  for (std::size_t w = 0; w < in.t_centre_s.size(); ++w) {
+    require_same(in.deviation[w].size(), in.tau_s.size(), "dynamic_deviation_figure window");
+    for (std::size_t k = 0; k < in.tau_s.size(); ++k) {
+      t.push_back(in.t_centre_s[w] / axis.divisor);
+      log_tau.push_back(std::log10(in.tau_s[k]));
+      dev.push_back(in.deviation[w][k]);
+      if (in.deviation[w][k] > 0.0) r.add(in.deviation[w][k]);
+    }
+  }
+  ly.add(log_tau);
+  fig.data.push_back({"cells", {"t_" + axis.unit, "log10_tau_s", "deviation"}, {t, log_tau, dev}});
+  std::string s = preamble(layout);
+  s += "unset key\nset grid noxtics noytics\nset tics out\n";
+  // Cells are one octave tall: the y range reaches half an octave past the ends.
+  const double half = std::log10(2.0) / 2.0;
+  s += "set yrange [" + num(ly.lo - half) + ":" + num(ly.hi + half) + "]\n";
+  if (in.t_centre_s.size() > 1) {
+    const double half_t = (t.back() - t.front()) / static_cast<double>(in.t_centre_s.size() - 1) / 2.0;
+    s += "set xrange [" + num(t.front() - half_t) + ":" + num(t.back() + half_t) + "]\n";
+  }
+  // τ tics at the decades (and 2, 5 between) on the log10 axis.
+  std::string tics;
+  for (int e = static_cast<int>(std::floor(ly.lo - half)); e <= static_cast<int>(std::ceil(ly.hi + half)); ++e)
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double v = e + std::log10(m);
+      if (v < ly.lo - half || v > ly.hi + half) continue;
+      tics += (tics.empty() ? "" : ", ") + q(short_num(m * std::pow(10.0, e))) + " " + num(v);
+    }
+  s += "set ytics (" + tics + ")\n";
+  if (!r.empty()) s += "set logscale cb\nset cbrange [" + num(r.lo) + ":" + num(r.hi > r.lo ? r.hi : r.lo * 1.01) + "]\n";
+  s += "set format cb '%.2g'\n";
+  // Viridis' ends and middle: ordered in lightness, readable in grey and by most colour-blind readers.
+  s += "set palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21908d', 0.75 '#5dc963', 1 '#fde725')\n";
+  s += "set title " + q("Dynamic " + in.statistic) + "\n";
+  s += "set xlabel " + q("Window centre t (" + axis.unit + ")") + "\nset ylabel 'Averaging time τ (s)'\n";
+  s += "set cblabel " + q("σ(τ, t) (" + in.rate_unit + ")") + "\n";
+  s += "set lmargin 11\nset rmargin 14\n";
+  s += "plot " + q(data_file_name(fig.name, "cells")) + " using 1:2:3 with image\n";
+  fig.body = s;
+  return fig;
+}
+
 Figure comparison_figure(const ComparisonFigureInput& in, const FigureLayout& layout) {
   Figure fig;
   fig.name = "comparison";

@@ -7,6 +7,7 @@
 #include "record_json.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/json_text.hpp"
+#include "resotherm/report/figures.hpp"
 #include "resotherm/workflow/column_names.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
@@ -79,6 +80,25 @@ std::string dynamic_allan_json(const DynamicAllan& d) {
   j["deviation"] = dy.deviation;  // [window][tau]
   j["units"] = {{"tau_s", "s"}, {"t_centre_s", "s"}, {"deviation", d.record.unit_label()}};
   return io::json_text(j) + "\n";
+}
+
+report::Figure dynamic_allan_figure(const DynamicAllan& d) {
+  const auto& dy = d.dynamic;
+  report::DynamicDeviationFigureInput in;
+  in.t_centre_s = dy.t_centre_s;
+  in.tau_s = dy.tau_s;
+  in.deviation = dy.deviation;
+  // gnuplot's enhanced text reads _ as a subscript: rate_dph keeps its underscore as \_.
+  std::string column;
+  for (char ch : d.record.column) column += ch == '_' ? std::string("\\_") : std::string(1, ch);
+  in.statistic = std::string(long_name(dy.statistic)) + " of " + column;
+  in.rate_unit = d.record.unit_label();
+  report::Figure fig = report::dynamic_deviation_figure(in);
+  fig.caption = std::string("Dynamic ") + long_name(dy.statistic) + " of column '" + d.record.column +
+                "': σ(τ, t) of windows of " + fmt::format("{:g}", static_cast<double>(dy.window) * dy.tau0_s) +
+                " s every " + fmt::format("{:g}", static_cast<double>(dy.step) * dy.tau0_s) +
+                " s (Galleani & Tavella 2009); a stationary record keeps one colour along t at every τ.";
+  return fig;
 }
 
 }  // namespace resotherm::workflow

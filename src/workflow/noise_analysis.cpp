@@ -443,13 +443,19 @@ std::string noise_json(const NoiseAnalysis& a) {
   return io::json_text(doc) + "\n";
 }
 
+namespace {
+
+// gnuplot's enhanced text reads _ as a subscript: gx_dps keeps its underscore as \_.
+std::string enhanced_label(const std::string& column) {
+  std::string out;
+  for (char ch : column) out += ch == '_' ? std::string("\\_") : std::string(1, ch);
+  return out;
+}
+
+}  // namespace
+
 report::Figure noise_figure(const NoiseAnalysis& a) {
-  // gnuplot's enhanced text reads _ as a subscript: gx_dps keeps its underscore as \_.
-  const auto label = [](const std::string& column) {
-    std::string out;
-    for (char ch : column) out += ch == '_' ? std::string("\\_") : std::string(1, ch);
-    return out;
-  };
+  const auto label = enhanced_label;
   report::DeviationFigureInput in;
   in.statistic = "overlapping Allan deviation and the fitted noise model";
   for (const NoiseAxis& axis : a.axes) {
@@ -482,6 +488,31 @@ report::Figure noise_figure(const NoiseAnalysis& a) {
   report::Figure fig = report::deviation_figure(in);
   fig.caption = "Overlapping Allan deviation of each axis with its 68 % confidence band, and the noise model fitted "
                 "to it (dashed; IEEE Std 952 Annex C terms, generalised least squares).";
+  return fig;
+}
+
+report::Figure noise_psd_figure(const NoiseAnalysis& a) {
+  report::SpectrumFigureInput in;
+  for (const NoiseAxis& axis : a.axes) {
+    if (axis.kind == AxisKind::constant || axis.psd.psd.empty()) continue;
+    if (in.curves.empty()) in.rate_unit = axis.unit.empty() ? "column unit" : axis.unit;
+    report::SpectrumCurve c;
+    c.label = enhanced_label(axis.column);
+    c.frequency_hz = axis.psd.frequency_hz;
+    c.psd = axis.psd.psd;
+    // The Allan fit's N, which the filter files take; the spectrum's own level where N was not fitted.
+    const bool fitted = axis.fit && (*axis.fit)[NoiseTerm::angle_random_walk].fitted;
+    c.level = fitted ? (*axis.fit)[NoiseTerm::angle_random_walk].value : axis.psd_density;
+    const std::string unit = axis.unit.empty() ? "" : " " + axis.unit + "/√Hz";
+    c.level_label = c.label + " N = " + fmt::format("{:.4g}", c.level) + unit +
+                    (fitted ? " (Allan fit)" : " (spectrum's white level)");
+    in.curves.push_back(std::move(c));
+  }
+  if (in.curves.empty())
+    throw io::DataError(io::shown_path(a.request.source.input) + ": every axis is constant: no spectrum to draw");
+  report::Figure fig = report::spectrum_figure(in);
+  fig.caption = "Noise density √(S/2) of each axis from its Welch spectrum S (Hann window, half overlap), and the "
+                "white-noise density N of the Allan fit (dashed) where white rate noise sits.";
   return fig;
 }
 

@@ -1,7 +1,11 @@
 // `resotherm adev --dynamic --window S`: sigma(tau, t) of sliding windows.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <vector>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
@@ -63,11 +67,72 @@ TEST(AdevDynamicCli, WindowsFollowTheChangeOfNoise) {
   EXPECT_NE(text.out.find("every 5000 samples"), std::string::npos) << text.out;  // step: half the window
 }
 
+TEST(AdevDynamicCli, FigureIsAHeatMapOfTheWindows) {
+  if (std::system("gnuplot --version >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not found: no figure to draw";
+  const auto dir = scratch_dir();
+  const auto csv = louder_later(dir);
+  const auto r = run_resotherm("adev --input " + q(csv) + " --col rate_dph --dynamic --window 40 --step 20 --json "
+                               "--figure " + q(dir / "fig"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);  // stdout still the document
+  const std::size_t windows = j["t_centre_s"].size(), taus = j["tau_s"].size();
+  ASSERT_EQ(windows, 19u);
+  // The cells, τ fastest within each window, t in minutes (a 6 min record), on log10 τ: the data the JSON holds.
+  std::istringstream in(read_file(dir / "fig" / "dynamic_adev_cells.dat"));
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream row(line);
+    std::vector<double> v(3);
+    row >> v[0] >> v[1] >> v[2];
+    rows.push_back(v);
+  }
+  ASSERT_EQ(rows.size(), windows * taus);
+  for (std::size_t w = 0; w < windows; ++w)
+    for (std::size_t k = 0; k < taus; ++k) {
+      const auto& v = rows[w * taus + k];
+      EXPECT_NEAR(v[0] * 60.0, j["t_centre_s"][w].get<double>(), 1e-9);
+      EXPECT_NEAR(v[1], std::log10(j["tau_s"][k].get<double>()), 1e-12);
+      EXPECT_DOUBLE_EQ(v[2], j["deviation"][w][k].get<double>());
+    }
+  const std::string svg = read_file(dir / "fig" / "dynamic_adev.svg");
+  // gnuplot embeds a regular grid as a PNG of one pixel per cell: its IHDR
+  // (bytes 16..23: width, height, big-endian) is windows × τ.
+  const std::string mark = "xlink:href='data:image/png;base64,";
+  const std::size_t at = svg.find(mark);
+  ASSERT_NE(at, std::string::npos) << "no image in the plot";
+  const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::vector<unsigned char> png;
+  unsigned bits = 0;
+  int nbits = 0;
+  for (std::size_t i = at + mark.size(); png.size() < 24; ++i) {
+    const std::size_t v = alphabet.find(svg.at(i));
+    ASSERT_NE(v, std::string::npos);
+    bits = (bits << 6) | static_cast<unsigned>(v);
+    nbits += 6;
+    if (nbits >= 8) {
+      nbits -= 8;
+      png.push_back(static_cast<unsigned char>((bits >> nbits) & 0xFF));
+    }
+  }
+  const auto be32 = [&](std::size_t o) {
+    return (std::size_t{png[o]} << 24) | (std::size_t{png[o + 1]} << 16) | (std::size_t{png[o + 2]} << 8) | png[o + 3];
+  };
+  EXPECT_EQ(std::string(png.begin() + 12, png.begin() + 16), "IHDR");
+  EXPECT_EQ(be32(16), windows);
+  EXPECT_EQ(be32(20), taus);
+  for (const char* s : {"Dynamic overlapping Allan deviation of rate_dph", "σ(τ, t) (dph)", "Window centre t (min)",
+                        "Averaging time τ (s)", ">0.1</tspan>", ">1</tspan>"})
+    EXPECT_NE(svg.find(s), std::string::npos) << s;
+}
+
 TEST(AdevDynamicCli, Errors) {
-  const auto csv = louder_later(scratch_dir());
+  const auto dir = scratch_dir();
+  const auto csv = louder_later(dir);
   const std::string base = "adev --input " + q(csv) + " --col rate_dph ";
   EXPECT_EQ(run_resotherm(base + "--dynamic").status, 2);                 // no window
   EXPECT_EQ(run_resotherm(base + "--window 10").status, 2);               // window without --dynamic
+  EXPECT_EQ(run_resotherm(base + "--figure " + q(dir / "fig")).status, 2);  // figure without --dynamic
   EXPECT_EQ(run_resotherm(base + "--dynamic --window 10 --stat mtie").status, 2);
   EXPECT_EQ(run_resotherm("adev --input " + q(csv) + " --col rate_dph,time_s --rate-hz 100 --dynamic --window 10").status, 2);
   const auto too_long = run_resotherm(base + "--dynamic --window 1000");

@@ -209,6 +209,57 @@ TEST(NoiseCli, FigureHasEachAxisAndItsModel) {
     EXPECT_NE(svg.find(s), std::string::npos) << s;
 }
 
+// The numbers of column `col` of a figure's data file (after its "# ..." header).
+std::vector<double> dat_column(const std::filesystem::path& path, std::size_t col) {
+  std::istringstream in(read_file(path));
+  std::vector<double> out;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream row(line);
+    double v = 0;
+    for (std::size_t c = 0; c <= col; ++c) row >> v;
+    out.push_back(v);
+  }
+  return out;
+}
+
+TEST(NoiseCli, SpectrumFigureHasEachAxisAndItsWhiteLevel) {
+  if (std::system("gnuplot --version >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot not found: no figure to draw";
+  const auto dir = scratch_dir();
+  const auto csv = three_axis_csv(dir / "rec.csv", 30000, 100.0, 5);
+  const std::string base = "noise --input " + q(csv) + " --col gx_dps,gy_dps,gz_dps --rate-hz 100 ";
+  const auto r = run_resotherm(base + "--figure " + q(dir / "fig"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string svg = read_file(dir / "fig" / "psd.svg");
+  const auto j = nlohmann::json::parse(run_resotherm(base + "--format json").out);
+  for (std::size_t a = 0; a < 3; ++a) {
+    const std::string column = j["axes"][a]["column"];
+    const double n = j["axes"][a]["terms"]["angle_random_walk"]["value"].get<double>();
+    // The key names the curve and the level with the Allan fit's N (gnuplot's enhanced text keeps the _).
+    char level[96];
+    std::snprintf(level, sizeof level, "%s N = %.4g dps/√Hz (Allan fit)", column.c_str(), n);
+    EXPECT_NE(svg.find(">" + column + "</tspan>"), std::string::npos) << column;
+    EXPECT_NE(svg.find(level), std::string::npos) << level;
+    const auto stem = dir / "fig" / ("psd_curve" + std::to_string(a + 1));
+    const auto f = dat_column(stem.string() + ".dat", 0), d = dat_column(stem.string() + ".dat", 1);
+    ASSERT_EQ(f.size(), j["axes"][a]["psd"]["frequency_hz"].size() - 1);  // the 0 Hz bin left out of the log axis
+    EXPECT_GT(f.front(), 0.0);
+    EXPECT_DOUBLE_EQ(f.back(), 50.0);
+    // The level is N, and white noise's density √(S/2) sits on it: the mean above 2.5 Hz within 5 %.
+    const auto lv = dat_column(stem.string() + "_level.dat", 1);
+    ASSERT_EQ(lv.size(), 2u);
+    EXPECT_DOUBLE_EQ(lv[0], n);
+    double sum = 0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (f[i] > 2.5) sum += d[i] * d[i], ++count;
+    EXPECT_NEAR(std::sqrt(sum / count) / n, 1.0, 0.05);
+  }
+  EXPECT_NE(svg.find("Noise spectrum (Welch)"), std::string::npos);
+  EXPECT_NE(svg.find("(dps/√Hz)"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "fig" / "adev.svg"));
+}
+
 TEST(NoiseCli, ConstantAndQuantisedAxesAreReportedAsSuch) {
   const auto dir = scratch_dir();
   std::mt19937_64 rng(3);

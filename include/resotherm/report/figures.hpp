@@ -102,6 +102,36 @@ struct DeviationFigureInput {
 };
 Figure deviation_figure(const DeviationFigureInput& in, const FigureLayout& layout = {});
 
+// A noise spectrum on log-log axes: each curve's density √(S/2) from a
+// one-sided PSD S (so that white rate noise of density N, the Allan
+// deviation's N/√τ, sits at N: analysis/welch_psd.hpp), and each curve's
+// white-noise level N as a horizontal dashed line (NaN or ≤ 0: none).
+// Frequencies ≤ 0 are left out (a log axis).
+struct SpectrumCurve {
+  std::string label;
+  std::vector<double> frequency_hz;
+  std::vector<double> psd;          // one-sided, unit²/Hz
+  double level = 0;                 // unit/√Hz
+  std::string level_label;          // e.g. "gx N = 0.0021 dps/√Hz"
+};
+struct SpectrumFigureInput {
+  std::vector<SpectrumCurve> curves;
+  std::string rate_unit = "°/h";
+};
+Figure spectrum_figure(const SpectrumFigureInput& in, const FigureLayout& layout = {});
+
+// The dynamic Allan deviation σ(τ, t) as a heat map (Stable32's DAVAR
+// plot): window centre t across, τ up (octave steps, drawn on log10 τ so
+// that each cell is one octave tall), log colour scale.
+struct DynamicDeviationFigureInput {
+  std::vector<double> t_centre_s;              // the windows' centres
+  std::vector<double> tau_s;                   // octave spaced
+  std::vector<std::vector<double>> deviation;  // [window][τ]
+  std::string statistic = "overlapping Allan deviation";
+  std::string rate_unit = "°/h";
+};
+Figure dynamic_deviation_figure(const DynamicDeviationFigureInput& in, const FigureLayout& layout = {});
+
 // Compensations side by side (sensorless, case sensor, ideal from truth):
 // τ-averages over time, and each one's difference from the reference.
 struct ComparisonFigureInput {

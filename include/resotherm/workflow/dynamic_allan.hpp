@@ -1,11 +1,13 @@
 #pragma once
 // `resotherm adev --dynamic --window S [--step S]`: the dynamic Allan
 // deviation of a rate column (analysis/dynamic_deviation.hpp) as a table
-// (one row per window: its centre time and σ at each τ) or JSON.
+// (one row per window: its centre time and σ at each τ) or JSON, and its
+// heat map.
 #include <optional>
 #include <string>
 
 #include "resotherm/analysis/dynamic_deviation.hpp"
+#include "resotherm/report/gnuplot_figure.hpp"
 #include "resotherm/workflow/allan_analysis.hpp"
 
 namespace resotherm::workflow {
@@ -29,5 +31,8 @@ struct DynamicAllan {
 DynamicAllan analyse_dynamic_allan(const DynamicAllanRequest& request);
 std::string dynamic_allan_text(const DynamicAllan& d);
 std::string dynamic_allan_json(const DynamicAllan& d);  // newline-terminated
+// The heat map of σ(τ, t) (report::dynamic_deviation_figure; rendered as
+// dynamic_adev.svg).
+report::Figure dynamic_allan_figure(const DynamicAllan& d);
 
 }  // namespace resotherm::workflow

@@ -102,4 +102,11 @@ std::string noise_json(const NoiseAnalysis& a);
 // axis is constant.
 report::Figure noise_figure(const NoiseAnalysis& a);
 
+// The spectrum figure: each axis's Welch density √(S/2) and its white-noise
+// density N as a dashed level (the Allan fit's N, or the spectrum's white
+// level where N was not fitted), in the first axis's unit
+// (report::spectrum_figure; rendered as psd.svg). DataError if every axis
+// is constant.
+report::Figure noise_psd_figure(const NoiseAnalysis& a);
+
 }  // namespace resotherm::workflow
