@@ -33,6 +33,7 @@
 #include "resotherm/text/escape.hpp"
 #include "resotherm/version.hpp"
 #include "resotherm/workflow/calibrate.hpp"
+#include "resotherm/workflow/noise_analysis.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
 namespace resotherm::workflow {
@@ -632,6 +633,66 @@ report::Table noise_table(const Allan& allan_before, const Allan& allan_after, c
   return t;
 }
 
+// The noise model fitted to the whole overlapping Allan variance curve of
+// the rate before and after compensation (workflow/noise_analysis.hpp: AVLR,
+// Jurado et al. 2019), each term with its 95 % interval and the τ range that
+// supports it; in °/√h, °/h, ... when the unit is known. Empty when neither
+// record holds a fit (too short, constant).
+report::Table noise_fit_table(const std::vector<double>& raw, const std::vector<double>& comp, double tau0_s,
+                              const std::string& unit) {
+  auto fit = [&](const std::vector<double>& y, const char* which) -> std::optional<NoiseAxis> {
+    RateRecord r;
+    r.column = which;
+    r.unit = unit;
+    r.y = y;
+    r.tau0_s = tau0_s;
+    try {
+      NoiseAxis a = analyse_noise_axis(std::move(r), 0.95);
+      if (a.fit) return a;
+    } catch (const io::DataError&) {
+    }
+    return std::nullopt;
+  };
+  const auto before = fit(raw, "before"), after = fit(comp, "after");
+  report::Table t;
+  if (!before && !after) return t;
+  t.caption = "Noise model fitted to the whole Allan variance curve, with 95 % intervals";
+  t.header = {"term", "before [95 %]", "after [95 %]", "unit", "τ range after (s)"};
+  for (const analysis::NoiseTerm term : analysis::noise_terms) {
+    const NoiseAxis& ref = after ? *after : *before;
+    const double scale = customary_factor(ref, term);
+    const std::string term_unit = scale > 0 ? customary_unit(term) : column_unit(ref, term);
+    const double k = scale > 0 ? scale : 1.0;
+    auto cell = [&](const std::optional<NoiseAxis>& a) {
+      if (!a) return std::string("no fit");
+      if (!a->shows(term)) return std::string("does not show");
+      const auto& f = (*a->fit)[term];
+      return sig(f.value * k) + " [" + sig(f.low * k) + ", " + sig(f.high * k) + "]";
+    };
+    const bool shows = (before && before->shows(term)) || (after && after->shows(term));
+    if (!shows) continue;
+    std::string range;
+    if (after && after->shows(term)) {
+      const auto& f = (*after->fit)[term];
+      range = sig(f.tau_min_s, 3) + " – " + sig(f.tau_max_s, 3) + " (" + std::to_string(f.points) + " τ)";
+    }
+    std::string term_name(analysis::name(term));
+    std::replace(term_name.begin(), term_name.end(), '_', ' ');
+    t.rows.push_back({std::string(analysis::symbol(term)) + ", " + term_name, cell(before),
+                      cell(after), term_unit, range});
+  }
+  // The curve's minimum: the datasheet's "in-run bias stability".
+  auto minimum = [&](const std::optional<NoiseAxis>& a) {
+    return a ? sig(a->minimum.sigma) + " at τ = " + sig(a->minimum.tau_s, 3) + " s" : std::string("no fit");
+  };
+  t.rows.push_back({"σ_min, the curve's minimum", minimum(before), minimum(after), unit, ""});
+  t.note = "Generalised least squares of the IEEE Std 952 model on the octave overlapping Allan variance with "
+           "the estimates' covariance, non-negative terms (what `resotherm noise` reports); a term shows where it "
+           "holds its share of the model's variance at one τ at least. Beside the slope-line table above, which "
+           "reads each term on its own region.";
+  return t;
+}
+
 // The relative href from DIR to `file` when the file is beside the report
 // (in DIR, below it, or in the folder that holds DIR), else empty: a link
 // that leaves the report's folder would break when the folder is sent on.
@@ -926,6 +987,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
         if (r.size() == 5 && (r[0].rfind("N,", 0) == 0 || r[0].rfind("B,", 0) == 0))
           headline.rows.push_back({r[0], r[1], r[2], "", r[3]});
     }
+    if (auto nf = noise_fit_table(run.raw, run.comp, run.tau0_s, unit); !nf.rows.empty()) a.tables.push_back(nf);
 
     report::Table at;
     at.caption = "Overlapping Allan deviation (NIST SP 1065 eq. (10))";

@@ -111,6 +111,20 @@ TEST(ReportCommand, StabilityAfterCompensationMatchesTheNoiseLeftInTheFixture) {
   const std::string html = read_file(dir / "rep" / "index.html");
   EXPECT_NE(html.find("after, case sensor"), std::string::npos);
   EXPECT_NE(html.find("after, ideal (true bias removed)"), std::string::npos);
+  // The fitted noise model with its intervals: after compensation N is the
+  // fixture's 5 °/h·√s = 5/60 °/√h, within 3 % and inside its 95 % interval.
+  ASSERT_NE(html.find("Noise model fitted to the whole Allan variance curve, with 95 % intervals"), std::string::npos);
+  ASSERT_TRUE(std::regex_search(
+      html, m,
+      std::regex(R"(<td>N, angle random walk</td><td[^>]*>[^<]*</td><td class="num">([0-9.e+-]+) \[([0-9.e+-]+), ([0-9.e+-]+)\]</td><td>deg/sqrt\(h\)</td>)")))
+      << html;
+  const double n_true = 5.0 / 60.0, n = std::stod(m[1]), lo = std::stod(m[2]), hi = std::stod(m[3]);
+  EXPECT_NEAR(n / n_true, 1.0, 0.03);
+  EXPECT_LE(lo, n_true);
+  EXPECT_GE(hi, n_true);
+  EXPECT_LT(lo, n);
+  EXPECT_GT(hi, n);
+  EXPECT_NE(html.find("<td>σ_min, the curve&#39;s minimum</td>"), std::string::npos);
 }
 
 TEST(ReportCommand, AModelAloneWithAChamberLogGivesTheCalibrationFigures) {
