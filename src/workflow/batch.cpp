@@ -19,6 +19,7 @@
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/text/escape.hpp"
+#include "resotherm/workflow/figure_check.hpp"
 #include "resotherm/workflow/request_error.hpp"
 #include "resotherm/workflow/ulog_input.hpp"
 
@@ -186,6 +187,8 @@ BatchResult run_batch_of(const BatchArgs& args, const std::vector<std::string>& 
           }
         }();
         io::check_model_finite(run.model, u.file);
+        // A figure computed through a glitch is not a result to store as ok.
+        if (const std::string why = implausible_figure(run); !why.empty()) throw io::DataError(u.file + ": " + why);
         rec.model_json = io::model_to_json(run.model);
         rec.input_sha256 = run.model.provenance.input_sha256;
         rec.stability_after = run.stability_after;
