@@ -447,8 +447,31 @@ report::Table model_table(const model::AxisModel& axis, const std::string& unit)
   return t;
 }
 
-// The fit-quality figures of the calibration, where the model carries them.
-std::optional<report::Table> quality_table(const model::AxisModel& axis, const std::string& unit) {
+// A provenance option's value, "" when not recorded.
+std::string provenance_option(const model::Provenance& p, const std::string& name) {
+  for (const auto& [k, v] : p.options)
+    if (k == name) return v;
+  return "";
+}
+
+// This axis' part of the `outliers` option ("COL: rows N (...); COL2: ..."),
+// or all of it when no part names the axis' rate column.
+std::string axis_outliers(const std::string& outliers, const model::AxisModel& axis) {
+  for (std::size_t at = 0; at < outliers.size();) {
+    const std::size_t end = std::min(outliers.find("; ", at), outliers.size());
+    const std::string part = outliers.substr(at, end - at);
+    for (const std::string& col : {axis.rate_col, axis.name})
+      if (!col.empty() && part.rfind(col + ": ", 0) == 0) return part;
+    at = end + 2;
+  }
+  return outliers;
+}
+
+// The fit-quality figures of the calibration, where the model carries them,
+// and what the robust rule left out of the fit (provenance options
+// `outliers`, `outlier_rule`), where recorded.
+std::optional<report::Table> quality_table(const model::AxisModel& axis, const std::string& unit,
+                                           const model::Provenance& provenance) {
   const model::ThermometerModel& th = axis.thermometer;
   const model::BiasModel& bi = axis.bias;
   report::Table t;
@@ -466,6 +489,10 @@ std::optional<report::Table> quality_table(const model::AxisModel& axis, const s
   add("bias", "max |residual|", given(bi.max_residual), unit);
   add("bias", "residual SD", given(bi.residual_sd), unit);
   add("bias", "R²", given(bi.r_squared), "", 1.0, 10);
+  if (const std::string o = provenance_option(provenance, "outliers"); !o.empty())
+    t.rows.push_back({"robust rule", "samples left out", axis_outliers(o, axis), ""});
+  if (const std::string r = provenance_option(provenance, "outlier_rule"); !r.empty())
+    t.rows.push_back({"robust rule", "rule", r, ""});
   if (t.rows.empty()) return std::nullopt;
   if (!bi.order_criterion.empty()) t.note = "Bias order: " + bi.order_criterion + ".";
   return t;
@@ -777,7 +804,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
     report::Section s;
     s.heading = several ? "Calibration, axis " + axis_label(ax, ai) : "Calibration";
     s.tables.push_back(model_table(ax, unit));
-    if (auto q = quality_table(ax, unit)) s.tables.push_back(*q);
+    if (auto q = quality_table(ax, unit, model.provenance)) s.tables.push_back(*q);
     const bool have_data = calib.log_rows > 0 || calib.plateaus > 0;
     // Each axis' figures under their own names (bias, bias_gyro_y, ...).
     const std::string tag = ai == 0 ? "" : "_" + file_word(axis_label(ax, ai));

@@ -104,5 +104,29 @@ TEST(CalibrateOutliers, PlateauDetectionIsNotFooled) {
   }
 }
 
+// The report's fit-quality table shows what the rule left out and the rule,
+// as the model's provenance records them: the ramp path (counts and rule)
+// and the plateau path (counts).
+TEST(CalibrateOutliers, CountsAndRuleInTheReport) {
+  const auto dir = scratch_dir();
+  write_file(dir / "glitched.csv", glitched_log(dir, 997, 12));
+  write_file(dir / "spiky.csv", glitched_log(dir, 1999, 20, "paper-chamber"));
+  const RunResult r = run_resotherm("calibrate --input " + q(dir / "glitched.csv") + " --out " + q(dir / "m.json") +
+                                    " --report " + q(dir / "rep"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string html = read_file(dir / "rep" / "index.html");
+  const std::size_t quality = html.find("Fit quality");
+  ASSERT_NE(quality, std::string::npos);
+  const std::size_t left_out = html.find("samples left out", quality);
+  ASSERT_NE(left_out, std::string::npos) << html;
+  EXPECT_NE(html.find("rate_dph: rows 12 (rate 12, frequency 0, temperature 0)", left_out), std::string::npos) << html;
+  EXPECT_NE(html.find("running median of 21 samples", left_out), std::string::npos) << html;
+  const RunResult p = run_resotherm("calibrate --input " + q(dir / "spiky.csv") + " --out " + q(dir / "s.json") +
+                                    " --report " + q(dir / "prep"));
+  ASSERT_EQ(p.status, 0) << p.err;
+  const std::string phtml = read_file(dir / "prep" / "index.html");
+  EXPECT_NE(phtml.find("rate_dph: rows 20 (rate 20, frequency 0, temperature 0)"), std::string::npos) << phtml;
+}
+
 }  // namespace
 }  // namespace resotherm::test
