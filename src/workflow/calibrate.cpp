@@ -257,6 +257,28 @@ void measure_stability_after(CalibrateRun& run, std::span<const double> time_s, 
                              std::span<const double> sensor_c, std::span<const double> rate,
                              std::span<const double> ref_rate = {}) {
   if (rate.size() < 2) return;
+  // The samples the fit left out are glitches, not thermal bias: each column
+  // cleaned by the same robust rule before the compensation (a 1e80 Hz word
+  // would give 1e159 °/h through q(T̂), and the rate term's causal filter
+  // would smear it over thousands of samples). Only when the fit found some
+  // (a clean log pays no second scan), and a column copied only when the
+  // rule flags something in it.
+  bool any_flagged = run.outliers.rows > 0;
+  for (const auto& a : run.axes) any_flagged = any_flagged || a.outliers.rows > 0;
+  std::vector<std::vector<double>> cleaned;
+  cleaned.reserve(4);
+  const auto clean = [&](std::span<const double> column) -> std::span<const double> {
+    if (column.empty() || !any_flagged || !run.args.series.outliers.enabled) return column;
+    const calib::OutlierScan sc = calib::scan_outliers(column, run.args.series.outliers, time_s);
+    if (sc.count() == 0) return column;
+    cleaned.emplace_back(column.begin(), column.end());
+    calib::interpolate_flagged(cleaned.back(), sc.flagged);
+    return cleaned.back();
+  };
+  freq_hz = clean(freq_hz);
+  sensor_c = clean(sensor_c);
+  rate = clean(rate);
+  ref_rate = clean(ref_rate);
   std::vector<double> out(rate.size());
   calib::compensate_series(io::to_core<double, 8>(run.model.axis()), time_s, freq_hz, sensor_c, rate, out);
   for (std::size_t i = 0; i < ref_rate.size(); ++i) out[i] -= ref_rate[i];

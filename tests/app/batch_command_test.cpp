@@ -251,50 +251,58 @@ TEST(BatchCommand, TwoLogsOfOneUnitIdAreRefused) {
   EXPECT_FALSE(std::filesystem::exists(d / "line.db"));
 }
 
-// A 1e80 Hz frequency word: the model is fitted around it, but a figure
-// computed through it (a stability of ~1e159 °/h on a log whose rate is
-// ~1800 °/h) was stored as "ok". Stored as failed with the figure named; the
-// clean unit beside it is still ok.
+// 1e80 Hz frequency words. One word: the robust rule leaves it out of the
+// fit and of the stability after compensation (it gave ~1e159 °/h, stored
+// as "ok"); the unit is ok with the clean log's stability. Fifteen in a row
+// at two levels are too long for the rule's running median, and the model
+// fitted around them leaves a stability far beyond the log's rate (~1800
+// °/h): stored as failed with the figure named, not as ok.
 TEST(BatchCommand, AnAbsurdFigureIsStoredAsFailedNotOk) {
   const auto d = scratch_dir();
   ASSERT_EQ(run_resotherm("simulate --scenario paper-chamber --seed 5 --out '" + (d / "sim.csv").string() + "'").status, 0);
-  std::istringstream in(read_file(d / "sim.csv"));
-  std::string clean, glitched, line;
-  for (int row = 0; std::getline(in, line);) {
-    clean += line + "\n";
-    if (!line.empty() && line[0] != '#' && row++ == 20000) {
-      // time_s,chamber_temp_c,case_temp_c,freq_hz,...: the fourth field.
-      std::size_t at = 0;
-      for (int f = 0; f < 3; ++f) at = line.find(',', at) + 1;
-      line = line.substr(0, at) + "1e80" + line.substr(line.find(',', at));
+  const auto glitched = [&](int words) {
+    std::istringstream in(read_file(d / "sim.csv"));
+    std::string out, line;
+    for (int row = 0; std::getline(in, line);) {
+      if (!line.empty() && line[0] != '#' && row++ >= 20000 && row <= 20000 + words) {
+        // time_s,chamber_temp_c,case_temp_c,freq_hz,...: the fourth field.
+        std::size_t at = 0;
+        for (int f = 0; f < 3; ++f) at = line.find(',', at) + 1;
+        line = line.substr(0, at) + (row <= 20004 ? "1.02e80" : "1.02001e80") + line.substr(line.find(',', at));
+      }
+      out += line + "\n";
     }
-    glitched += line + "\n";
-  }
+    return out;
+  };
   std::filesystem::create_directories(d / "lot");
-  write_file(d / "lot" / "A.csv", clean);
-  write_file(d / "lot" / "B.csv", glitched);
+  write_file(d / "lot" / "A.csv", read_file(d / "sim.csv"));
+  write_file(d / "lot" / "B.csv", glitched(15));
+  write_file(d / "lot" / "C.csv", glitched(1));
   const std::string db = "sqlite:'" + (d / "line.db").string() + "'";
   const auto b = run_resotherm("batch --input-dir '" + (d / "lot").string() + "' --db " + db);
   EXPECT_EQ(b.status, 1) << b.out << b.err;
   EXPECT_NE(b.out.find("A  ok"), std::string::npos) << b.out;
   EXPECT_NE(b.out.find("B  FAILED"), std::string::npos) << b.out;
+  EXPECT_NE(b.out.find("C  ok"), std::string::npos) << b.out;
   EXPECT_NE(b.out.find("bias stability after compensation of "), std::string::npos) << b.out;
   EXPECT_NE(b.out.find("the log's rate scale"), std::string::npos) << b.out;
   const json units = json::parse(run_resotherm("db --db " + db + " units --json").out);
-  ASSERT_EQ(units.size(), 2u);
-  for (const auto& u : units) {
-    if (u["unit_id"] == "A") {
-      EXPECT_EQ(u["status"], "ok");
-      ASSERT_TRUE(u["stability_after"].is_number());
-      EXPECT_LT(u["stability_after"].get<double>(), 100.0);  // °/h
-    } else {
-      EXPECT_EQ(u["status"], "failed");
-      EXPECT_TRUE(u["stability_after"].is_null());
-      ASSERT_TRUE(u["error"].is_string());
-      EXPECT_NE(u["error"].get<std::string>().find("B.csv: bias stability after compensation"), std::string::npos)
-          << u["error"];
-    }
+  ASSERT_EQ(units.size(), 3u);
+  std::map<std::string, json> by_id;
+  for (const auto& u : units) by_id[u["unit_id"].get<std::string>()] = u;
+  for (const char* id : {"A", "C"}) {
+    EXPECT_EQ(by_id[id]["status"], "ok") << id;
+    ASSERT_TRUE(by_id[id]["stability_after"].is_number()) << id;
   }
+  const double clean = by_id["A"]["stability_after"].get<double>();
+  EXPECT_LT(clean, 10.0);  // °/h
+  EXPECT_NEAR(by_id["C"]["stability_after"].get<double>(), clean, 1e-2 * clean);
+  const json& bad = by_id["B"];
+  EXPECT_EQ(bad["status"], "failed");
+  EXPECT_TRUE(bad["stability_after"].is_null());
+  ASSERT_TRUE(bad["error"].is_string());
+  EXPECT_NE(bad["error"].get<std::string>().find("B.csv: bias stability after compensation"), std::string::npos)
+      << bad["error"];
 }
 
 TEST(DbCommand, ReadingADatabaseThatIsNotThereMakesNone) {
