@@ -107,18 +107,20 @@ FUZZ_FLAGS_cli_options_fuzz = -max_len=512 -timeout=60
 
 # Each source is compiled once (coverage + sanitizers, `make -j`), then each
 # target links the objects it needs with the fuzzer runtime.
-FUZZ_IO_OBJ = $(filter $(FUZZ_BIN)/obj/src/io/%,$(FUZZ_APP_OBJ))
-FUZZ_ANALYSIS_OBJ = $(filter $(FUZZ_BIN)/obj/src/analysis/% $(FUZZ_BIN)/obj/src/io/%,$(FUZZ_APP_OBJ)) \
-  $(FUZZ_BIN)/obj/src/workflow/allan_analysis.o $(FUZZ_BIN)/obj/src/workflow/rate_record.o
+# (io escapes its messages with text/ and formats the ULog reader's with fmt.)
+FUZZ_IO_OBJ = $(filter $(FUZZ_BIN)/obj/src/io/% $(FUZZ_BIN)/obj/src/text/%,$(FUZZ_APP_OBJ))
+FUZZ_ANALYSIS_OBJ = $(filter $(FUZZ_BIN)/obj/src/analysis/%,$(FUZZ_APP_OBJ)) $(FUZZ_IO_OBJ) \
+  $(FUZZ_BIN)/obj/src/workflow/allan_analysis.o $(FUZZ_BIN)/obj/src/workflow/rate_record.o \
+  $(FUZZ_BIN)/obj/src/workflow/column_names.o
 FUZZ_LINK = $(FUZZ_OBJ_CXX) -fsanitize=fuzzer
 
 fuzz-build: $(addprefix $(FUZZ_BIN)/,$(FUZZ_TARGETS))
 
 $(FUZZ_BIN)/csv_reader_fuzz: fuzz/csv_reader_fuzz.cpp $(FUZZ_IO_OBJ)
-	$(FUZZ_LINK) $^ -lnettle -lpthread -o $@
+	$(FUZZ_LINK) $^ -lfmt -lnettle -lpthread -o $@
 
 $(FUZZ_BIN)/model_reader_fuzz: fuzz/model_reader_fuzz.cpp $(FUZZ_IO_OBJ)
-	$(FUZZ_LINK) $^ -lnettle -lpthread -o $@
+	$(FUZZ_LINK) $^ -lfmt -lnettle -lpthread -o $@
 
 $(FUZZ_BIN)/ulog_reader_fuzz: fuzz/ulog_reader_fuzz.cpp $(FUZZ_IO_OBJ)
 	$(FUZZ_LINK) $^ -lfmt -lnettle -lpthread -o $@
