@@ -4,6 +4,7 @@
 // plain numpy overlapping Allan deviation; constant, quantised and short
 // axes; the usage errors.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -43,7 +44,11 @@ std::string three_axis_csv(const std::filesystem::path& path, std::size_t n, dou
     std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g\n", v[0], v[1], v[2]);
     text += buf;
   }
-  write_file(path, text);
+  // Written aside and renamed into place: ctest runs each test in its own
+  // process, in parallel, and another may be reading the same record.
+  const std::filesystem::path aside = path.string() + "." + std::to_string(::getpid()) + ".tmp";
+  write_file(aside, text);
+  std::filesystem::rename(aside, path);
   return path.string();
 }
 
