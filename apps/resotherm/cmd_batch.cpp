@@ -1,5 +1,5 @@
 // resotherm batch: calibrate every log of a folder into the calibration
-// database, in parallel (issue 15). One line per unit on stdout, a
+// database, in parallel. One line per unit on stdout, a
 // progress bar on stderr when it is a terminal.
 #include <fmt/core.h>
 

@@ -1,4 +1,4 @@
-// resotherm db: the calibration database (issue 15): units, a unit's model
+// resotherm db: the calibration database: units, a unit's model
 // and history, the lot's statistics and outliers, import and export of
 // MODEL.json files.
 #include <fmt/core.h>

@@ -3,7 +3,7 @@
 // (io::parse_number): CLI11 alone takes "0x10" as 16 and "0x0.8" as 0.5.
 // NaN is refused too: CLI11's PositiveNumber and NonNegativeNumber are
 // ranges, and NaN compares false with both ends, so `--duration nan` passed
-// them and was then silently ignored (issue 11).
+// them and was then silently ignored.
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>

@@ -361,7 +361,7 @@ def gradev(data, rate=1.0, data_type="phase", taus=None, ci=0.9, noisetype="wp")
     the non-NaN phase points; noisetype 'wp' α = 2, 'wf' 0, 'fp' −2 as
     allantools maps it, otherwise N − 1 degrees of freedom). allantools'
     own gradev passes ci and edf to ci.confidence_interval in swapped order
-    (its source as read for issue 14), which makes its bounds NaN for
+    (its source as read), which makes its bounds NaN for
     edf > 3; here they are the interval its code means to compute."""
     _check_data_type(data_type)
     if _provider("gradev") is None:

@@ -73,10 +73,10 @@ bool fit_bias(std::span<const CalibrationPoint> points, const CalibrationOptions
                                 o.bias_order, o.bias_order + 1, n);
       return false;
     }
-    // Issue 10: an order ≥ 2 through exactly order + 1 points interpolates
+    // An order ≥ 2 through exactly order + 1 points interpolates
     // them (no residual degree of freedom): nothing says the data support it,
     // and between the points such a polynomial swings freely. A line through
-    // two points stays allowed (the two-point calibration of round 1).
+    // two points stays allowed (the two-point calibration).
     if (o.bias_order >= 2 && o.bias_order + 1 == n) {
       why = detail::format_text("a bias of order %d through %d calibration points interpolates them (no residual "
                                 "degree of freedom), so the data cannot support it: use order %d or less, or add "

@@ -195,7 +195,7 @@ PlateauDetection detect_plateaus(const ChamberSeries& s, const PlateauOptions& o
   }
   // Four windows per sample at most (the stride is a quarter window): a
   // window far shorter than the sample interval holds no sample, and
-  // --window-s 1e-320 made 10^324 of them (the run never ended, issue 11).
+  // --window-s 1e-320 made 10^324 of them (the run never ended).
   const double span_s = s.time_s.back() - s.time_s.front();
   if (!(span_s / (o.window_s / 4.0) <= 4.0 * static_cast<double>(n) + 16.0)) {
     out.status = PlateauStatus::too_few_samples;

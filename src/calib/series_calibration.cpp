@@ -146,7 +146,7 @@ double median(std::vector<double> v) {
   return *mid;
 }
 
-// Round 1's plateau calibration into an AxisCalibration.
+// The plateau calibration into an AxisCalibration.
 void from_plateaus(const Calibration& cal, AxisCalibration& a) {
   a.thermometer = cal.thermometer;
   a.bias = cal.bias;
@@ -232,7 +232,7 @@ AxisCalibration calibrate_series(const SeriesInput& raw, const SeriesOptions& o)
   a.method = Method::ramp;
   if (a.kind == K::frequency && o.method != Method::ramp && !table) {
     a.plateaus = detect_plateaus({in.time_s, in.chamber_temp_c, in.freq_hz, in.rate}, o.plateau);
-    // Only plateaus whose frequency settled count: round 1's fallback to
+    // Only plateaus whose frequency settled count: the old fallback to
     // unsettled holds (soaks shorter than the lag) gives a wrong k, while the
     // whole log through the lag fit does not.
     std::vector<double> settled_temps;

@@ -29,7 +29,7 @@ namespace resotherm::io {
 namespace {
 
 // The input file, read with pread only: a memory map died of SIGBUS when
-// the file shrank while it was read (issue 11); pread then reports a short
+// the file shrank while it was read; pread then reports a short
 // read, which is a DataError.
 class InputFile {
  public:

@@ -63,7 +63,7 @@ bool GyroSimulator::next(SimSample& out) {
   out.true_bias_dph = truth_.bias.bias_dph(th.resonator_temp_c);
   out.true_rate_dph = scenario_.gyro.input_rate_dph;
   const GyroParameters& g = scenario_.gyro;
-  // Issue 10 terms, each only when enabled (round-1 samples stay bit-identical).
+  // The extended terms, each only when enabled (the plain scenarios' samples stay bit-identical).
   const double u_c = th.case_temp_c + g.thermal.self_heating_c;
   out.true_temp_rate_c_per_min = 60.0 * (u_c - th.resonator_temp_c) / g.thermal.resonator_tau_s;
   if (g.gradient_dph_per_c_per_min != 0.0) out.true_bias_dph += g.gradient_dph_per_c_per_min * out.true_temp_rate_c_per_min;

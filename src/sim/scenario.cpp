@@ -75,10 +75,10 @@ Scenario power_on() {
 }
 
 
-// --- Issue 10: the logs real gyros produce (docs/simulator.md, "Issue-10
+// --- The logs real gyros produce (docs/simulator.md, "Extended
 // scenarios"). All assumed, none from the paper.
 
-// The two-stage lag of issue 10's "Must show": chamber → case 8 min, case →
+// The two-stage lag: chamber → case 8 min, case →
 // resonator 25 min.
 ThermalParameters lag_8_25() {
   ThermalParameters t;
@@ -247,21 +247,21 @@ std::vector<ScenarioParameter> describe(const Scenario& s) {
       {"case_sensor_resolution_c", 1.0 / n.case_sensor_counts_per_c, "degC", "assumed (digital sensor class)"},
   };
   if (s.extended()) {
-    p.push_back({"gradient_dph_per_c_per_min", g.gradient_dph_per_c_per_min, "deg/h per degC/min", "assumed (issue 10)"});
-    p.push_back({"scale_factor_s0_ppm", g.scale_factor_ppm[0], "ppm", "assumed (issue 10)"});
-    p.push_back({"scale_factor_s1_ppm_per_c", g.scale_factor_ppm[1], "ppm/degC", "assumed (issue 10)"});
-    p.push_back({"scale_factor_s2_ppm_per_c2", g.scale_factor_ppm[2], "ppm/degC^2", "assumed (issue 10)"});
-    p.push_back({"die_sensor", g.die_sensor.enabled ? 1.0 : 0.0, "bool", "assumed (issue 10)"});
+    p.push_back({"gradient_dph_per_c_per_min", g.gradient_dph_per_c_per_min, "deg/h per degC/min", "assumed"});
+    p.push_back({"scale_factor_s0_ppm", g.scale_factor_ppm[0], "ppm", "assumed"});
+    p.push_back({"scale_factor_s1_ppm_per_c", g.scale_factor_ppm[1], "ppm/degC", "assumed"});
+    p.push_back({"scale_factor_s2_ppm_per_c2", g.scale_factor_ppm[2], "ppm/degC^2", "assumed"});
+    p.push_back({"die_sensor", g.die_sensor.enabled ? 1.0 : 0.0, "bool", "assumed"});
     if (g.die_sensor.enabled) {
-      p.push_back({"die_sensor_tau_s", g.die_sensor.tau_s, "s", "assumed (issue 10)"});
-      p.push_back({"die_sensor_sigma_c", g.die_sensor.sigma_c, "degC", "assumed (issue 10)"});
-      p.push_back({"die_sensor_resolution_c", 1.0 / g.die_sensor.counts_per_c, "degC", "assumed (issue 10)"});
+      p.push_back({"die_sensor_tau_s", g.die_sensor.tau_s, "s", "assumed"});
+      p.push_back({"die_sensor_sigma_c", g.die_sensor.sigma_c, "degC", "assumed"});
+      p.push_back({"die_sensor_resolution_c", 1.0 / g.die_sensor.counts_per_c, "degC", "assumed"});
     }
-    p.push_back({"rate_table_levels", static_cast<double>(s.rate_table.rates_dph.size()), "rates", "assumed (issue 10)"});
+    p.push_back({"rate_table_levels", static_cast<double>(s.rate_table.rates_dph.size()), "rates", "assumed"});
     if (!s.rate_table.rates_dph.empty())
-      p.push_back({"rate_table_segment_s", s.rate_table.segment_s, "s", "assumed (issue 10)"});
-    p.push_back({"rate_unit_dps", s.rate_unit == "dps" ? 1.0 : 0.0, "bool (0: deg/h)", "assumed (issue 10)"});
-    p.push_back({"axes", static_cast<double>(1 + s.extra_axes.size()), "axes", "assumed (issue 10)"});
+      p.push_back({"rate_table_segment_s", s.rate_table.segment_s, "s", "assumed"});
+    p.push_back({"rate_unit_dps", s.rate_unit == "dps" ? 1.0 : 0.0, "bool (0: deg/h)", "assumed"});
+    p.push_back({"axes", static_cast<double>(1 + s.extra_axes.size()), "axes", "assumed"});
   }
   return p;
 }

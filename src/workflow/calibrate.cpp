@@ -364,7 +364,7 @@ void run_point_series(CalibrateRun& run, io::CsvReader& reader, const std::vecto
   for (auto& ax : run.model.axes) ax.range.widening = "none (a points table carries no scatter)";
 }
 
-// Issue-10 path: every rate column calibrated over the whole log.
+// The whole-log path: every rate column calibrated over the whole log.
 void run_series(CalibrateRun& run, io::CsvReader& reader, const std::vector<std::string>& rate_cols,
                 const std::vector<std::string>& freq_cols, bool plateaus_tried, const std::string& rate_unit) {
   const CalibrateArgs& a = run.args;
@@ -515,7 +515,7 @@ static CalibrateRun calibrate_log(const CalibrateArgs& args) {
                                       100 * args.series.outliers.max_fraction));
     calib::ChamberSeries series{table.values[0], clean[0], clean[1], clean[2]};
     run.plateaus = calib::detect_plateaus(series, args.plateau);
-    // Method auto (issue 10): plateaus when at least 3 settled plateaus at
+    // Method auto: plateaus when at least 3 settled plateaus at
     // distinct temperatures; otherwise the whole log (ramp method).
     std::size_t settled = 0;
     {
@@ -536,7 +536,7 @@ static CalibrateRun calibrate_log(const CalibrateArgs& args) {
       o.strict = args.strict;
       calib::AxisCalibration c = calib::calibrate_series(in, o);
       if (!c.ok()) {
-        // Neither method works: say why for both (plateaus first, as round 1 did).
+        // Neither method works: say why for both (plateaus first, as the plateau path always did).
         std::string plateau_why = run.plateaus.message;
         if (run.plateaus.ok()) {
           plateau_why = calib::calibrate(calib::calibration_points(run.plateaus), options).message;

@@ -253,7 +253,7 @@ DemoResult run_demo(const DemoArgs& args) {
   const std::string summary = io::json_text(s) + "\n";
   io::write_text_file((dir / "summary.json").string(), summary);
 
-  // 3b. DIR/index.html, the report of the paper's static test (issue 5); the
+  // 3b. DIR/index.html, the report of the paper's static test; the
   // model given with the plateau points it was fitted to.
   ReportRequest report;
   report.model = model;

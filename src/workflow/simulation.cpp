@@ -36,7 +36,7 @@ void append_sim_row(std::string& out, const sim::SimSample& s) {
   out.push_back('\n');
 }
 
-// Issue-10 scenarios (rate tables, die sensors, °/s, several axes): their
+// The extended scenarios (rate tables, die sensors, °/s, several axes): their
 // columns from sim::simulate_table, the same number format.
 std::size_t write_table(const sim::Scenario& scenario, std::uint64_t seed, const std::string& path) {
   const sim::SimTable t = sim::simulate_table(scenario, seed);

@@ -21,7 +21,7 @@ enum class Statistic {
   ttotdev,  // time total deviation, SP 1065 §5.2.13: τ/√3 · MTOTDEV (unit × s)
   htotdev,  // Hadamard total deviation, SP 1065 §5.2.14 (m = 1: overlapping HDEV, as Stable32)
   theo1,    // Thêo1, SP 1065 §5.2.15 (τ = 0.75·m·τ0, m even ≥ 10)
-  ohdev,  // overlapping Hadamard deviation, SP 1065 eq. (18) (before issue 13: `hdev`)
+  ohdev,  // overlapping Hadamard deviation, SP 1065 eq. (18) (`hdev` is the non-overlapping one)
   pdev,   // parabolic deviation (Vernotte et al. 2015; allantools pdev); = mdev at m = 1
   mtie,   // maximum time interval error, SP 1065 §5.2.16 (unit: the rate's unit × s)
   tierms,  // time interval error, rms, SP 1065 §5.2.17 (unit: the rate's unit × s)

@@ -1,5 +1,5 @@
 #pragma once
-// Units of a log's columns (issue 10: --time-unit, --freq-unit, --temp-unit;
+// Units of a log's columns (--time-unit, --freq-unit, --temp-unit;
 // the rate units are core/rate_unit.hpp's), so that logs need no editing. Each converts a column in place
 // to the unit calibration works in (s, Hz, °C) or names the rate unit the
 // model records; the rate itself stays in the log's unit (the model's

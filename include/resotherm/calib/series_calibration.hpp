@@ -1,5 +1,5 @@
 #pragma once
-// Calibration of a whole log for model v2 (issue 10; notes/model_v2.md):
+// Calibration of a whole log for model v2:
 // ramps as well as plateaus, the thermometer from a lagged ramp, a
 // temperature-rate term, a sensor or no temperature reference, a scale
 // factor from rate-table segments, the coefficient covariance and a
@@ -8,13 +8,13 @@
 // Method.
 //  1. Thermometer variable x (core::ThermometerKind):
 //     frequency: T̂ = (f − f0)/k with (k, f0) from plateau means (method
-//       plateaus, round 1) or from fit_thermal_lag over the whole log (ramp);
+//       plateaus) or from fit_thermal_lag over the whole log (ramp);
 //     sensor: x = the temperature column; none: x = f − f_ref, f_ref the
 //       centre of the log's frequency range (no k or f0 claimed).
 //  2. Method: plateaus when detect_plateaus finds ≥ min_plateaus_for_auto
-//     settled plateaus at distinct temperatures (unsettled holds, round 1's
+//     settled plateaus at distinct temperatures (unsettled holds, the plateau path's
 //     fallback, do not count: their k is off by the lag) (kind frequency with a chamber
-//     column only), else ramp. Plateaus: round 1's calibrate() on the plateau
+//     column only), else ramp. Plateaus: calibrate() on the plateau
 //     means, unchanged. Ramp: the binned fit below.
 //  3. Binned fit (the PX4 resampleWithDeltaX lesson: slow stretches must not
 //     dominate). x is cut into `bins` equal intervals over its range; each
@@ -88,7 +88,7 @@ struct SeriesOptions {
   std::size_t min_plateaus_for_auto = 3;
   double table_settle_s = 2.0;                      // samples this soon after Ω changes are left out, s
   PlateauOptions plateau{};
-  CalibrationOptions plateau_calibration{};         // method plateaus (round 1)
+  CalibrationOptions plateau_calibration{};         // method plateaus
   ThermalLagOptions lag{};
   std::size_t band_points = 21;                     // prediction band grid over the range
 };

@@ -1,5 +1,5 @@
 #pragma once
-// The thermometer from a ramp (issue 10): the resonator lags the chamber by
+// The thermometer from a ramp: the resonator lags the chamber by
 // two stages (chamber → case → resonator), so f against the chamber reading
 // is a hysteresis loop and a straight line through it gives a wrong k. Fit
 //   f(t) = k·T_res(t) + f0,  T_res = the chamber temperature through two

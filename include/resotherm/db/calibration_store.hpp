@@ -1,5 +1,5 @@
 #pragma once
-// The calibration database behind one interface (issue 15). The URL
+// The calibration database behind one interface. The URL
 // chooses the engine:
 //   sqlite:PATH               an SQLite file (one station; WAL, so readers never block the writer)
 //   postgresql://...          a PostgreSQL server, any libpq URI (also postgres://), e.g.

@@ -1,5 +1,5 @@
 #pragma once
-// The lot's distributions and its out-of-family units (issue 15): per
+// The lot's distributions and its out-of-family units: per
 // quantity (k, f0, each bias coefficient, the residual SDs) the median, a
 // robust spread and the extremes over the units whose latest calibration
 // succeeded, and the units beyond a robust z threshold or outside limits.

@@ -1,7 +1,7 @@
 #pragma once
 // A header's names for a "no column" message: each printable() to 64 bytes
 // and at most 32 of them, so a 100 MB or multi-line name cannot make the
-// message 100 MB or several lines (issue 11).
+// message 100 MB or several lines.
 #include <string>
 
 #include "resotherm/io/data_error.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// The fleet report of a lot (issue 15): DIR/index.html with histograms of
+// The fleet report of a lot: DIR/index.html with histograms of
 // k, f0 and each bias coefficient, the lot's bias curves q(T̂) overlaid
 // with the out-of-family units highlighted, and a table of the units with
 // links to each unit's own report where one exists. Built on the gnuplot

@@ -38,7 +38,7 @@ struct SimSample {
   double true_freq_hz = 0.0;      // eq. (6) at the resonator temperature
   double true_bias_dph = 0.0;     // eq. (12) at the resonator temperature
   double true_rate_dph = 0.0;     // input rotation rate
-  // Issue 10 (0 unless the scenario enables them).
+  // Extended terms (0 unless the scenario enables them).
   double die_temp_c = 0.0;            // die sensor reading (die_sensor.enabled)
   double true_die_temp_c = 0.0;       // the die sensor's lagged truth, before noise
   double ref_rate_dph = 0.0;          // rate table's reference rate (= true_rate_dph)

@@ -48,7 +48,7 @@ struct GyroParameters {
   double input_rate_dph = 0.0;   // true rotation rate (static tests: 0)
   ThermalParameters thermal{};
   NoiseSettings noise{};
-  // Issue 10 (all off by default, so the round-1 scenarios are unchanged):
+  // Extended terms (all off by default, so the plain scenarios are unchanged):
   // a bias term proportional to the resonator's rate of temperature change,
   // g·dT/dt (a thermal gradient across it), °/h per °C/min. For the lag
   // τ·dT/dt = u − T it is g·60·(u − T)/τ: the gradient between its input
@@ -77,7 +77,7 @@ struct Scenario {
   std::vector<Soak> plateaus;   // nominal soak plateaus, if the profile is stepped
   bool start_warm = true;          // start in thermal equilibrium, drive already on
   GyroParameters gyro{};
-  // Issue 10 extensions; their defaults leave a scenario as in round 1.
+  // Extensions; their defaults leave a plain scenario unchanged.
   RateTable rate_table{};          // non-empty rates: Ω from the table, a reference column
   std::string rate_unit = "dph";   // "dph" or "dps": the unit of the rate columns written
   bool frequency_output = true;    // false: no frequency columns (a MEMS IMU has none)
@@ -85,7 +85,7 @@ struct Scenario {
   // and thermal path. shared_frequency: one frequency column (axis x's) for all.
   std::vector<GyroParameters> extra_axes;
   bool shared_frequency = false;
-  // The writer needs the extended columns (simulate_table) rather than round 1's ten.
+  // The writer needs the extended columns (simulate_table) rather than the plain ten.
   bool extended() const noexcept {
     return !rate_table.rates_dph.empty() || rate_unit != "dph" || !frequency_output || !extra_axes.empty() ||
            gyro.die_sensor.enabled || gyro.gradient_dph_per_c_per_min != 0.0 || gyro.scale_factor_ppm[0] != 0.0 ||

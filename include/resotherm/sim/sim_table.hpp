@@ -1,5 +1,5 @@
 #pragma once
-// A whole simulated log as named columns, for the issue-10 scenarios: rate
+// A whole simulated log as named columns, for the extended scenarios: rate
 // tables (reference column), die sensors, °/s output, several axes. Round-1
 // scenarios keep their ten-column writer (byte-identical); this serves the
 // rest and the library-level tests.

@@ -1,5 +1,5 @@
 #pragma once
-// Unit-to-unit spread of a production lot (issue 15): each unit's measured
+// Unit-to-unit spread of a production lot: each unit's measured
 // thermometer (k, f0; seed paper eq. 18) and bias coefficients (eq. 19)
 // drawn around a base gyro, seeded per unit so that unit i is the same gyro
 // whatever the lot size. Assumed spreads (not from the paper): 1.5 % in k,

@@ -116,7 +116,7 @@ std::vector<AllanAnalysis> analyse_allan_columns(const AllanRequest& request, co
 // as a CSV header is: several columns give a JSON array of the one-column
 // documents, or the tables one after another): the JSON or the table for stdout, and the
 // lines for stderr, in order: a note that hdev is the non-overlapping
-// Hadamard deviation (it was the overlapping one before issue 13), the
+// Hadamard deviation (the overlapping one is ohdev), the
 // timings if asked, and with JSON the notes (the table has them in it).
 struct AllanOutput {
   std::string out;

@@ -2,7 +2,7 @@
 // `resotherm batch`: every log of a folder calibrated in parallel
 // (run_calibration per file) and stored in the calibration database, one
 // record per unit; a unit that fails is stored as failed with its error and
-// never stops the others (issue 15).
+// never stops the others.
 #include <cstddef>
 #include <functional>
 #include <string>

@@ -23,7 +23,7 @@ struct CalibrateArgs {
   bool points = false;              // the input is a table of pre-averaged points
   calib::PlateauOptions plateau{};
   std::string unit_id;              // recorded in the model's provenance
-  // Issue 10 (model v2). rate_col may list several axes, comma-separated;
+  // Model v2. rate_col may list several axes, comma-separated;
   // freq_col then one per axis or one shared.
   std::string method = "auto";      // auto | plateaus | ramp
   std::string sensor_col;           // non-empty: the bias against this temperature column (kind sensor)
@@ -49,11 +49,11 @@ struct CalibrateRun {
   calib::Calibration calibration;
   model::GyroModel model;            // what MODEL.json holds
   // Whole-log calibration (ramp, sensor, no reference, scale factor, axes):
-  // one per rate column; empty when the round-1 plateau/points path ran.
+  // one per rate column; empty when the plateau/points path ran.
   std::vector<calib::AxisCalibration> axes;
   std::vector<std::string> warnings;
   std::vector<std::string> notes;  // what reading changed (rows dropped for a repeated time)
-  // Rows the robust rule flagged before the plateau detection (round-1 path;
+  // Rows the robust rule flagged before the plateau detection (plateau path;
   // the whole-log path keeps its counts per axis).
   calib::OutlierCounts outliers;
   // Bias stability (GJB 2426A) of the log's rate (the first axis) after the

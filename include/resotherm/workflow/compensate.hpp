@@ -18,7 +18,7 @@ struct CompensateRequest {
   std::string out_col = "rate_comp";  // the appended column
   std::string time_col = "time_s";    // checked to increase strictly when the input has it ("" = no check)
   std::string delimiter;              // of the input: "" detected (sep= line, header), or , ; tab
-  // Model v2 (issue 10).
+  // Model v2.
   std::string sensor_col;             // kind sensor: the temperature column (default: the model's sensor_col)
   std::string out_of_range = "extrapolate";  // extrapolate | clamp | fail
   double time_scale_to_s = 1.0;       // time column unit → s (the rate term's Δt)

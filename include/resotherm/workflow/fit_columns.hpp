@@ -32,7 +32,7 @@ struct FitReport {
 };
 
 // Above NIST's hardest polynomial (Filip, order 10) with room to spare; a
-// huge order would size the design matrix before failing (issue 11).
+// huge order would size the design matrix before failing.
 inline constexpr int max_fit_order = 20;
 
 // Sets request.order (or auto_order) from `order_text`, "N" or "auto", and

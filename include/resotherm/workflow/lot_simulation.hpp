@@ -1,5 +1,5 @@
 #pragma once
-// A simulated production lot (issue 15): N unit logs of one scenario, each
+// A simulated production lot: N unit logs of one scenario, each
 // gyro drawn with unit-to-unit spread (sim/unit_spread.hpp) and its own
 // noise seed, plus the truth of every unit in DIR/lot_truth.json.
 #include <array>
