@@ -163,16 +163,35 @@ fuzz: deps-fuzz
 fuzz-ci:
 	$(MAKE) fuzz FUZZ_SECONDS=30 FUZZ_EXTRA=-seed=1
 
-# The test suite under AddressSanitizer and UndefinedBehaviorSanitizer (in
-# CI: .ci/run). -O1 keeps the instrumented tests fast; UB stops the test
-# that hits it. No Python package: an ASan-built extension cannot load into
-# Debian's uninstrumented python3 (the pytest suite runs in `make test`), and
-# no package tests: a program outside the build cannot link the instrumented
-# library without the sanitizer flags.
+# The test suite under AddressSanitizer and UndefinedBehaviorSanitizer, GCC
+# (in CI: .ci/run; time and cost in docs/fuzzing.md). UB stops the test that
+# hits it. Built: the library and command at -O1 (the instrumented tests stay
+# fast) with line tables only (-g1: file:line in every report, a third less
+# compile time than -g), the test programs at -O0 (their own code is not what
+# is tested; half the compile time). GCC, not clang: clang compiles a third
+# faster but skips the AVX-512F/AVX2 clones of the analysis loops
+# (analysis/target_clones.hpp) that the GCC build runs. Not built: benchmarks,
+# and the Python package (an ASan-built extension cannot load into Debian's
+# uninstrumented python3; the pytest suite runs in `make test`).
+# Not run here (`make test` runs them): tests whose work is done by programs
+# outside the build, which the sanitizers do not instrument:
+#   package.*       build examples and a parent project against the installed
+#                   library; a program outside the build cannot link the
+#                   instrumented library without the sanitizer flags.
+#   ReportInBrowser.* Chromium rendering the report; the reports themselves
+#                   are written by the instrumented command in the report
+#                   tests that are run (report_command, report_capabilities).
+#   CortexM4.*      arm-none-eabi-gcc and QEMU compiling and running the
+#                   exported C; the export is run instrumented by the other
+#                   firmware tests.
+# The PostgreSQL tests are run: their server is outside, but the store, its
+# queries and the URL handling they drive are resotherm's.
 SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+SANITIZE_EXCLUDE = ^package\.|^ReportInBrowser\.|^CortexM4\.
 sanitize: deps-test
-	cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
-	  -DRESOTHERM_BUILD_BENCH=OFF -DRESOTHERM_BUILD_PYTHON=OFF \
+	cmake -S . -B $(BUILD)-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
+	  -DRESOTHERM_TEST_CXX_FLAGS=-O0 -DRESOTHERM_BUILD_BENCH=OFF -DRESOTHERM_BUILD_PYTHON=OFF \
 	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)"
 	cmake --build $(BUILD)-asan -j $(JOBS)
-	cd $(BUILD)-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 ctest --output-on-failure -j $(JOBS) -E '^package\.'
+	cd $(BUILD)-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 ctest --output-on-failure -j $(JOBS) \
+	  -E '$(SANITIZE_EXCLUDE)'

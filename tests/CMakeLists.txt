@@ -4,6 +4,11 @@ include(GoogleTest)
 # linked to that module only. tests/app/ holds the command-line tests, which
 # run the built `resotherm` (linked to io only, for its number formatting). Tests find the binary, the shared reference data
 # and a scratch folder through these definitions.
+# Options for the test programs only, after the build type's (make sanitize
+# gives -O0: the tests' own code compiles in half the time, the library under
+# test keeps -O1).
+set(RESOTHERM_TEST_CXX_FLAGS "" CACHE STRING "Extra compile options of the test programs")
+separate_arguments(RESOTHERM_TEST_CXX_FLAGS)
 set(_module_libs
   core     resotherm::core
   model    resotherm::model
@@ -29,7 +34,7 @@ foreach(_i RANGE 0 ${_last} 2)
     continue()
   endif()
   add_executable(test_${module} ${_tests})
-  target_compile_options(test_${module} PRIVATE -Wall -Wextra)
+  target_compile_options(test_${module} PRIVATE -Wall -Wextra ${RESOTHERM_TEST_CXX_FLAGS})
   target_include_directories(test_${module} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(test_${module} PRIVATE
     RESOTHERM_EXE="$<TARGET_FILE:resotherm>"
