@@ -75,7 +75,7 @@ function(resotherm_module name)
   set(RESOTHERM_MODULES ${RESOTHERM_MODULES} resotherm_${name} PARENT_SCOPE)
 endfunction()
 
-# One-way dependencies (design §3): core <- fit <- calib <- workflow <- app;
+# One-way dependencies (docs/architecture.md): core <- fit <- calib <- workflow <- app;
 # model, io, analysis, sim and report sit beside them.
 resotherm_module(core)
 # Escaping of outside text for HTML, URLs, C source, terminals and shells (no dependencies).
@@ -97,7 +97,7 @@ resotherm_module(report DEPS resotherm::io resotherm::analysis)
 # No contraction: the host twins of the exported C round like the C does.
 resotherm_module(firmware DEPS resotherm::core resotherm::text fmt::fmt)
 target_compile_options(resotherm_firmware PRIVATE -ffp-contract=off)
-# The calibration database and the lot's statistics (issue 15): SOCI
+# The calibration database and the lot's statistics: SOCI
 # (libsoci-dev) with its sqlite3 backend linked privately (no public header
 # includes SOCI) and its postgresql backend loaded by SOCI when a
 # postgresql:// database is opened (found here so that it is known to be

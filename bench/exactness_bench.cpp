@@ -1,4 +1,4 @@
-// Issue 4's exactness at scale, measured: 10^8 white-noise rates with a mean
+// The deviations' exactness at scale, measured: 10^8 white-noise rates with a mean
 // 100× the noise. OADEV at several τ from resotherm's centred running sums
 // against an independent long-double direct sum over the rates themselves
 // (a sliding window of first differences, NIST SP 1065 eq. (7), no running

@@ -1,5 +1,5 @@
-// Google Benchmark: model-v2 calibration of a ramp log (issue 10: "a 10^7-row
-// ramp log calibrates in seconds"). The log is ramp-chamber's gyro (8 + 25 min
+// Google Benchmark: whole-log calibration of a ramp log (a 10^7-row ramp log
+// should calibrate in seconds). The log is ramp-chamber's gyro (8 + 25 min
 // lags, dT/dt term) at 10 Hz over 10^6 s: 10^7 rows, generated once by the
 // simulator. Measured: calibrate_series (auto: plateau detection, then the
 // lag fit and the binned fit), and its parts.

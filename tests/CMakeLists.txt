@@ -55,7 +55,7 @@ if(TARGET test_analysis)
   target_link_libraries(test_analysis PRIVATE ZLIB::ZLIB)
 endif()
 
-# The embeddable core must compile without exceptions or RTTI (design §3).
+# The embeddable core must compile without exceptions or RTTI (docs/architecture.md).
 add_executable(test_core_no_exceptions core/no_exceptions_check.cpp)
 target_link_libraries(test_core_no_exceptions PRIVATE resotherm::core)
 target_compile_options(test_core_no_exceptions PRIVATE -fno-exceptions -fno-rtti ${RESOTHERM_WARNINGS} -Werror)

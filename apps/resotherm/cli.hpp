@@ -13,7 +13,7 @@ namespace resotherm::app {
 void add_all_commands(CLI::App& app, Runner& run, std::string_view only = {});
 
 // main()'s body: parse, run the chosen command, flush stdout, and map what
-// escapes to the exit status (design §5): 0 ok, 1 bad data, 2 bad usage.
+// escapes to the exit status (docs/cli-contract.md): 0 ok, 1 bad data, 2 bad usage.
 int run_cli(int argc, const char* const* argv);
 
 }  // namespace resotherm::app

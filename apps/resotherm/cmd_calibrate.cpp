@@ -1,5 +1,5 @@
 // resotherm calibrate: chamber log (or pre-averaged points) → MODEL.json and
-// a readable summary (design §5).
+// a readable summary (docs/cli-contract.md).
 #include <fmt/core.h>
 
 #include <cstdio>

@@ -1,4 +1,4 @@
-// resotherm fit: least squares on CSV columns (design §5). One x: a
+// resotherm fit: least squares on CSV columns (docs/cli-contract.md). One x: a
 // polynomial of --order; several x: linear in each. Coefficients in plain
 // powers / original units, intercept first.
 #include <fmt/core.h>

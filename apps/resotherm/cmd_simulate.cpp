@@ -1,4 +1,4 @@
-// resotherm simulate: a simulated gyro log (design §4, §5).
+// resotherm simulate: a simulated gyro log (docs/simulator.md, docs/cli-contract.md).
 #include <fmt/core.h>
 
 #include "command.hpp"

@@ -2,7 +2,7 @@
 // How a subcommand plugs into the `resotherm` executable: each cmd_<name>.cpp
 // defines add_<name>_command(), which declares its options on a CLI11
 // subcommand and, when that subcommand is chosen, sets `run`. main() calls
-// run() and maps what escapes it to the exit status (design §5):
+// run() and maps what escapes it to the exit status (docs/cli-contract.md):
 // 0 success, 1 bad data or a failed run, 2 bad usage.
 #include <CLI/CLI.hpp>
 #include <functional>

@@ -57,7 +57,7 @@ bool fit_thermometer(std::span<const CalibrationPoint> points, ThermometerFit& o
   return true;
 }
 
-// Eq. (12) against T̂ (design §2), order forced or chosen.
+// Eq. (12) against T̂ (docs/physics.md, the method), order forced or chosen.
 bool fit_bias(std::span<const CalibrationPoint> points, const CalibrationOptions& o, BiasFit& out,
               std::string& why) {
   std::vector<double> rate;

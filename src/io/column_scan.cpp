@@ -247,8 +247,8 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   // file order by whichever thread completes the next one, then their
   // buffers go back to a pool: the columns (reserved for the file's rows as
   // estimated from its first lines) are the only large memory touched, once
-  // and while the parsing goes on. (Fresh memory is slow here: touching it
-  // the first time costs 0.5–2 ms per MB on this VM, page clearing included.)
+  // and while the parsing goes on. (Memory touched for the first time costs
+  // its page clearing, so the batch buffers are reused.)
   const std::size_t chunk_bytes = std::max<std::size_t>(1, options.chunk_bytes);
   std::vector<std::size_t> cut{data_begin};
   while (cut.back() < size) cut.push_back(line_start_at_or_after(fd, std::min(size, cut.back() + chunk_bytes), size));

@@ -438,7 +438,7 @@ std::string model_to_json(const GyroModel& m) {
   json axes = json::array();
   for (const auto& a : m.axes) axes.push_back(axis_json(a));
   doc["axes"] = axes;
-  // Axis 0 at top level, where design §5 (and version 1) readers look.
+  // Axis 0 at top level, where version 1 readers look (docs/model-format.md).
   if (!m.axes.empty()) {
     for (const char* key : {"thermometer", "bias", "range"})
       if (axes[0].contains(key)) doc[key] = axes[0][key];

@@ -406,7 +406,7 @@ std::string allan_json(const AllanAnalysis& a) {
   j["n_terms"] = r.n_terms;
   j["deviation"] = r.deviation;
   j[sname] = r.deviation;
-  j["adev"] = r.deviation;  // design §5 contract key: the chosen statistic's σ(τ)
+  j["adev"] = r.deviation;  // contract key (docs/cli-contract.md): the chosen statistic's σ(τ)
   j["units"] = {{"tau_s", "s"}, {"deviation", unit}, {"mean", a.rate_unit},
                 {"ci_low", unit}, {"ci_high", unit}};
   add_uncertainty_json(j, a.uncertainty, a.request.kind == InputKind::angle ? a.rate_unit : a.record.unit);

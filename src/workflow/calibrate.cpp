@@ -178,7 +178,7 @@ model::ThermometerKind model_kind(core::ThermometerKind k) {
                                             : model::ThermometerKind::frequency;
 }
 
-// The whole-log calibrations as the typed model v2 (one axis per rate column).
+// The whole-log calibrations as the typed model (one axis per rate column).
 model::GyroModel make_series_model(const CalibrateRun& run, const std::vector<std::string>& rate_cols,
                                    const std::vector<std::string>& freq_cols, const std::string& rate_unit) {
   model::GyroModel m;

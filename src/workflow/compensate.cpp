@@ -150,7 +150,7 @@ CompensateSummary compensate_file(const CompensateRequest& a) {
     for (Axis& ax : axes) {
       const double f = ax.uses_freq ? reader.number(ax.freq) * freq_scale.scale : 0.0;
       const double ts = ax.uses_sensor ? reader.number(ax.sensor) * temp_scale.scale + temp_scale.offset : 0.0;
-      const auto sample = ax.comp.apply(f, ts, reader.number(ax.rate), dt_s);  // eq. (17), model v2
+      const auto sample = ax.comp.apply(f, ts, reader.number(ax.rate), dt_s);  // eq. (17) with the model's terms
       if (!sample.in_range && a.out_of_range == "fail")
         reader.fail(ax.uses_freq ? ax.freq : ax.sensor, "outside the calibrated range (--out-of-range fail)");
       if (!std::isfinite(sample.rate))

@@ -28,7 +28,7 @@ namespace resotherm::workflow {
 
 namespace {
 
-// The seed paper's numbers (design §1): eqs. (18)–(19) and §3.3.
+// The seed paper's numbers (docs/physics.md): eqs. (18)–(19) and §3.3.
 struct PaperNumbers {
   double k_hz_per_c = 0.0536;
   double f0_hz = 3837.47;  // eq. (18) prints 3837.4; 3836.9354 Hz at −10 °C implies 3837.47
@@ -160,7 +160,7 @@ DemoResult run_demo(const DemoArgs& args) {
   CalibrateRun calibrated = run_calibration(calibrate_args);
   const calib::PlateauDetection& plateaus = calibrated.plateaus;
   const calib::Calibration& cal = calibrated.calibration;
-  // What the data would choose by itself (design §2), reported beside the paper's order.
+  // What the data would choose by itself (docs/physics.md, the method), reported beside the paper's order.
   const calib::Calibration auto_cal = calib::calibrate(calibrated.points, {.bias_order = 0});
   model::GyroModel& model = calibrated.model;
   model.provenance.made_by = "resotherm demo";

@@ -74,7 +74,7 @@ double reference(Statistic stat, const std::vector<double>& y, std::size_t m) {
       const double mdev = std::sqrt(sum / (2.0 * static_cast<double>(terms)));
       return stat == Statistic::mdev ? mdev : mdev * static_cast<double>(m) / std::sqrt(3.0);
     }
-    default: break;  // the others: allan_rest_test.cpp, total_deviation_test.cpp
+    default: break;  // the others: hadamard_parabolic_tie_test.cpp, total_deviation_test.cpp
   }
   return NAN;
 }

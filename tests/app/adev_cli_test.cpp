@@ -1,4 +1,4 @@
-// `resotherm adev` and `resotherm stability` end to end (design §5).
+// `resotherm adev` and `resotherm stability` end to end (docs/cli-contract.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

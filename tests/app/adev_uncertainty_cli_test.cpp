@@ -1,5 +1,5 @@
 // `resotherm adev`: noise type, edf, confidence interval and IEEE 952 noise
-// parameters in the output (noise helper's part of issue 4).
+// parameters in the output.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Bad input to calibrate and compensate (design §5, issue 2): every case
+// Bad input to calibrate and compensate (docs/cli-contract.md): every case
 // exits non-zero with a one-line message that names the file (and the line
 // and column where a row is at fault), never crashes, and leaves a file that
 // already sits at --out exactly as it was.

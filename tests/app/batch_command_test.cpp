@@ -1,4 +1,4 @@
-// Issue 15's Must show, end to end through the command: a simulated lot of
+// A production lot end to end through the command: a simulated lot of
 // 30 units with spread, one planted out of family and one broken log,
 // calibrated by `batch` into SQLite; k against each unit's truth, the
 // failed unit, the outliers, and a model taken back out of the database.

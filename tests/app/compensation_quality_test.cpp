@@ -1,8 +1,8 @@
 // End to end on simulated gyros with known truth: calibrate on a chamber
 // staircase, compensate a validation run under a changing temperature, and
 // score the 10 s bias stability of the compensated rate against what the true
-// model leaves (rate − true bias: the noise floor). Issue 2 asks for within
-// 25 % of the floor, and k within 2 %.
+// model leaves (rate − true bias: the noise floor): within 25 % of the
+// floor, and k within 2 %.
 #include <gtest/gtest.h>
 
 #include <cmath>

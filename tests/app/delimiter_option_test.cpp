@@ -1,4 +1,4 @@
-// --delimiter on every command that reads a CSV (issue 11): a '|' file, which
+// --delimiter on every command that reads a CSV: a '|' file, which
 // the header detection (',', ';', tab) does not guess, is read when it is
 // forced; a bad value is bad usage (exit 2, one line), before any file is
 // touched.

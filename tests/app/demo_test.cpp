@@ -1,6 +1,6 @@
 // resotherm demo: the seed paper's result reproduced on the simulator, and
-// its open claim measured (issue 3). Every number is read from the
-// summary.json the command writes; the bounds are the issue's.
+// its open claim measured (docs/physics.md). Every number is read from the
+// summary.json the command writes; the bounds are set from the paper's result.
 #include <gtest/gtest.h>
 
 #include <cmath>

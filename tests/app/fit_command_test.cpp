@@ -1,4 +1,4 @@
-// `resotherm fit` (design §5): its JSON keys, its table, and its refusals.
+// `resotherm fit` (docs/cli-contract.md): its JSON keys, its table, and its refusals.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

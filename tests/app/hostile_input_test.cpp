@@ -1,4 +1,4 @@
-// Hostile input to the commands (issue 11): nothing lost, nothing crashes.
+// Hostile input to the commands: nothing lost, nothing crashes.
 // Every refusal is one line on stderr and a non-zero exit (1 bad data, 2 bad
 // usage), and a file already at the output stays as it was.
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // Hostile options found by trying every command with huge, tiny, NaN and
-// negative values (issue 11, round 3): each is a one-line refusal and a
+// negative values: each is a one-line refusal and a
 // non-zero exit, and the output already there is left as it was.
 #include <gtest/gtest.h>
 

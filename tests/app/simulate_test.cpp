@@ -1,4 +1,4 @@
-// resotherm simulate: the command-line contract (design §5).
+// resotherm simulate: the command-line contract (docs/cli-contract.md).
 #include <gtest/gtest.h>
 
 #include "support/cli.hpp"

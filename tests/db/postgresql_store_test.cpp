@@ -1,7 +1,7 @@
 // The calibration database on a real PostgreSQL server (started by the
 // fixture, tests/db/postgres_server.hpp): the store, schema creation raced
 // by several stations, and two `batch` processes writing one database at
-// once (issue 15's Must show).
+// once.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

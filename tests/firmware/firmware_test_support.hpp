@@ -198,7 +198,7 @@ inline std::vector<Row> parse_rows(const std::string& text, bool step) {
 
 inline std::string target_dir() { return RESOTHERM_FIRMWARE_TARGET_DIR; }
 
-// The strict flags of issue 12 for the exported C.
+// The strict flags the exported C must compile under (C99, pedantic, -Werror).
 inline const char* strict_c_flags() { return "-std=c99 -pedantic -Wall -Wextra -Werror"; }
 
 // Exports `m` with prefix rtm into dir and writes cases.h.

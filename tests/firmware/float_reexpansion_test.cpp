@@ -28,9 +28,9 @@ TEST(FloatProgram, ReferenceIsTheCentreOfTheRange) {
 }
 
 // Why the re-expansion: T̂ formed in float from the absolute frequency loses
-// up to ~0.1 °/h on this gyro (issue 12); the re-expanded path stays far
-// below 0.01 °/h.
-TEST(FloatProgram, PaperGyroFloatErrorIsFarBelowTheIssueBound) {
+// up to ~0.1 °/h on the paper's gyro; the re-expanded path stays far
+// below 0.01 °/h (the bound the float path is held to).
+TEST(FloatProgram, PaperGyroFloatErrorIsFarBelowAHundredthDegreePerHour) {
   const ExportModel m = paper_gyro();
   const FloatProgram p = make_float_program(m);
   const FloatErrorReport r = float_error_sweep(m, p, 1u << 20);
@@ -68,7 +68,7 @@ TEST(FloatProgram, NegativeKAndScaleFactorAndSensorKinds) {
   EXPECT_GT(std::fabs(static_cast<double>(exact) - 100.0), 1e-3);  // the scale factor did something
 }
 
-// model_v2's estimator: on a steady ramp x = a·t, r settles to 60·a per
+// The causal rate estimator (core/temperature_rate.hpp): on a steady ramp x = a·t, r settles to 60·a per
 // minute; the float lag form gives the same within float precision.
 TEST(RateTerm, SteadyRampGivesSixtyTimesTheSlope) {
   ExportModel m;

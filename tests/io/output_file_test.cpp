@@ -49,7 +49,7 @@ TEST(OutputFile, CommitReplacesTheFile) {
 
 }  // namespace
 
-// Issue 11: outputs on hostile paths.
+// Outputs on hostile paths.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>

@@ -1,4 +1,4 @@
-// CSV as spreadsheets write it (issue 11), in both readers: the streaming
+// CSV as spreadsheets write it, in both readers: the streaming
 // CsvReader and the fast scanner, which must give the same values.
 #include <gtest/gtest.h>
 #include <sys/wait.h>

@@ -29,7 +29,7 @@ TEST(ResonatorPhysics, FrequencyIsEquationSixFromEquationsOneToFive) {
 TEST(ResonatorPhysics, PaperMaterialGivesTheEquationSevenSlope) {
   // Eq. (7): β_f = 5/2·α + 1/2·βE = 15.65e-6/°C with the paper's α and βE
   // (the paper prints 15.5e-6); at 3837 Hz that is 0.0600 Hz/°C, not the
-  // measured 0.0536 Hz/°C (design §1).
+  // measured 0.0536 Hz/°C (docs/physics.md).
   const ResonatorPhysics r{3837.0, 6.2e-6, 0.3e-6};
   EXPECT_NEAR(r.slope_hz_per_c() / 3837.0, 15.65e-6, 1e-12);
   // The curvature of eq. (6) is second order: over ±50 °C the line of

@@ -1,5 +1,5 @@
 // (In tests/workflow: scored against the simulator, which calib must not depend on.)
-// Issue 10's "Must show", at library level, scored against simulator truth:
+// Whole-log calibration at library level, scored against simulator truth:
 // calibrate a log (calib::calibrate_series), compensate a validation run
 // under a changing temperature with the core compensator, and compare the
 // 10 s bias stability with what the true model leaves (rate − true bias: the

@@ -1,7 +1,7 @@
 #pragma once
 // Bias and bias stability of a rate record (GJB 2426A style): the mean of
 // all samples, and the 1σ (n − 1) scatter of the means of consecutive,
-// non-overlapping windows of τ seconds. τ = 10 s by default (design §5).
+// non-overlapping windows of τ seconds. τ = 10 s by default (docs/cli-contract.md).
 #include <cstddef>
 #include <span>
 

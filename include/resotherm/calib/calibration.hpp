@@ -7,7 +7,7 @@
 //    the largest |residual| in Hz, and the non-linearity = max |residual| /
 //    full-scale frequency span (the paper's "linearity", eq. (18)).
 // 2. Bias, eqs. (12)/(19), fitted against the temperature runtime computes,
-//    T̂ = (f − f0)/k (eq. (16)), not against the chamber reading (design §2):
+//    T̂ = (f − f0)/k (eq. (16)), not against the chamber reading (docs/physics.md):
 //    q(T̂) = Σ cᵢ·T̂ⁱ. Then q(T̂(f)) is exact in f even where f(T) is not
 //    quite linear or the resonator lags the chamber sensor. The order is
 //    chosen by fit::select_polynomial_order unless forced.

@@ -1,5 +1,5 @@
 #pragma once
-// Temperature plateaus of a chamber log (design §2): where the chamber holds
+// Temperature plateaus of a chamber log (docs/physics.md): where the chamber holds
 // a setpoint AND the resonance frequency has settled, not where the setpoint
 // holds alone. The resonator sits in vacuum and lags the chamber by minutes
 // to tens of minutes, so the first part of every hold is still a transient.

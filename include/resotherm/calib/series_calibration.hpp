@@ -1,5 +1,5 @@
 #pragma once
-// Calibration of a whole log for model v2:
+// Calibration of a whole log for the model's terms (docs/ramp_calibration.md):
 // ramps as well as plateaus, the thermometer from a lagged ramp, a
 // temperature-rate term, a sensor or no temperature reference, a scale
 // factor from rate-table segments, the coefficient covariance and a

@@ -1,6 +1,6 @@
 #pragma once
-// The per-sample compensator of seed paper eq. (17), generalised as model v2
-// (notes/model_v2.md):
+// The per-sample compensator of seed paper eq. (17), generalised by the
+// model's terms (docs/model-format.md):
 //   x   = T̂ = (f − f0)/k  |  T_sensor  |  f − freq_ref_hz   (thermometer kind)
 //   r   = dx/dt by the causal estimator (temperature_rate.hpp), x-unit/min
 //   out = (S − q(x) − d·r) / SF(x),  q(x) = Σ cᵢ·xⁱ,  SF(x) = 1 + 1e-6·Σ sᵢ·xⁱ

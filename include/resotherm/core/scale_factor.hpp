@@ -1,5 +1,5 @@
 #pragma once
-// Scale factor against the thermometer variable (model v2):
+// Scale factor against the thermometer variable (docs/model-format.md):
 //   SF(x) = 1 + 1e-6·Σ sᵢ·xⁱ,  sᵢ in ppm/°Cⁱ (ppm/Hzⁱ for kind "none").
 // count == 0 means SF ≡ 1. Fixed capacity, no allocation.
 #include <cstddef>

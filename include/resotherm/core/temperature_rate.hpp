@@ -1,5 +1,5 @@
 #pragma once
-// The causal temperature-rate estimator of model v2 (notes/model_v2.md), the
+// The causal temperature-rate estimator of the model's rate term (docs/model-format.md), the
 // same code in calib, core and firmware. State: the filtered thermometer
 // variable xf, an exponential moving average of time constant τ:
 //   first sample:  xf = x, r = 0

@@ -1,12 +1,12 @@
 #pragma once
 // The resonator as a thermometer: f = k·T + f0, so T̂ = (f − f0)/k
-// (seed paper eqs. (13)–(16)). Model v2 adds two other thermometers: a
+// (seed paper eqs. (13)–(16)). The model has two other thermometers: a
 // temperature sensor read directly, and none at all (the bias as a function
 // of f − freq_ref_hz). Header-only, no allocation, no exceptions.
 
 namespace resotherm::core {
 
-// What the thermometer variable x of the compensation is (notes/model_v2.md).
+// What the thermometer variable x of the compensation is (docs/model-format.md).
 enum class ThermometerKind {
   frequency,  // x = T̂ = (f − f0)/k, °C
   sensor,     // x = T_sensor, °C (a temperature column, a die sensor)

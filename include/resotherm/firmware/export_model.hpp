@@ -1,13 +1,13 @@
 #pragma once
 // What `resotherm export` turns into firmware: one axis of the compensation
-// of model_v2 (seed paper eq. (17) generalised), as a plain struct so that
+// of the model (seed paper eq. (17) generalised), as a plain struct so that
 // this module does not depend on the JSON layer:
 //   x      = (f − f0)/k (kind frequency, °C) | T_sensor (kind sensor, °C)
 //            | f − freq_ref_hz (kind none, Hz)
 //   q(x)   = Σ cᵢ·xⁱ                              (rate unit)
 //   SF(x)  = 1 + 1e-6·Σ sᵢ·xⁱ                     (absent ⇒ 1)
 //   out    = (rate − q(x) − d·r) / SF(x)          (r = dx/dt in x-unit/min)
-// r is the causal estimator of model_v2: on the first sample xf = x, r = 0;
+// r is the causal estimator (core/temperature_rate.hpp): on the first sample xf = x, r = 0;
 // then alpha = dt/(tau + dt), xf += alpha·(x − xf), r = 60·(x − xf)/tau.
 #include <optional>
 #include <stdexcept>

@@ -42,7 +42,7 @@ FloatProgram make_float_program(const ExportModel& model);
 float compensate_f32(const FloatProgram& p, float input, float rate) noexcept;
 bool in_range_f32(const FloatProgram& p, float input) noexcept;
 
-// The estimator of model_v2 in float, kept as the lag e = u − u_filtered
+// The causal rate estimator in float, kept as the lag e = u − u_filtered
 // (e ← (1 − alpha)·(e + Δu), the same recursion): its rounding is relative to
 // the small lag, not to u, so a tiny alpha does not stall the filter.
 struct FloatRateState {

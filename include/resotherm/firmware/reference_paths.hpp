@@ -17,7 +17,7 @@ double thermometer_x_f64(const ExportModel& m, double input) noexcept;
 double compensate_f64(const ExportModel& m, double input, double rate) noexcept;
 bool in_range_f64(const ExportModel& m, double input) noexcept;
 
-// The estimator of model_v2 as written there (state = filtered x).
+// The causal rate estimator as written there (state = filtered x).
 struct DoubleRateState {
   double xf = 0.0;
   double alpha = 0.0;  // dt/(tau + dt)

@@ -1,5 +1,5 @@
 #pragma once
-// Choosing a polynomial order from the data (design §2: real gyros need
+// Choosing a polynomial order from the data (docs/physics.md: real gyros need
 // orders 1–4; the seed paper's 2 is one case).
 //
 // Criterion: nested-model F-tests (the extra-sum-of-squares test, e.g.

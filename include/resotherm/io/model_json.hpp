@@ -1,5 +1,5 @@
 #pragma once
-// MODEL.json, the calibration result (design §5), format version 2: the
+// MODEL.json, the calibration result (docs/model-format.md), format version 2: the
 // serialisation of model::GyroModel.
 // {"format": "resotherm-model", "version": 2,
 //  "thermometer": {...}, "bias": {"coefficients": [c0, c1, ...], ...}, "range": {...},   <- axis 0, as version 1

@@ -1,5 +1,5 @@
 #pragma once
-// The one "time increases" rule of every reader (design §5): each time cell
+// The one "time increases" rule of every reader (docs/cli-contract.md): each time cell
 // strictly above the one before, else the reader fails at that cell with
 // "time does not increase (T after PREVIOUS)".
 #include <cmath>

@@ -2,7 +2,7 @@
 // A figure as gnuplot draws it: data files plus a script, both kept in the
 // report folder so that a user can restyle the figure and redraw it with
 // `cd DIR && gnuplot NAME.gp`. The SVG comes from gnuplot's svg terminal,
-// never from hand-written SVG (design §3).
+// never from hand-written SVG (docs/architecture.md).
 //
 // The library runs gnuplot as a subprocess (working directory DIR, so the
 // script refers to its data by bare file name) and never prints: a missing

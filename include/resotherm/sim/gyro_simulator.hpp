@@ -1,5 +1,5 @@
 #pragma once
-// The gyro simulator (design §4): chamber → thermal network → resonator
+// The gyro simulator (docs/simulator.md): chamber → thermal network → resonator
 // temperature → eq. (6) frequency and eq. (12) bias, plus the random
 // processes and the readouts. Streaming: one sample per next().
 #include <cstddef>
@@ -26,7 +26,7 @@ struct GyroTruth {
 GyroTruth derive_truth(const GyroParameters& gyro);
 
 struct SimSample {
-  // Measured (the default columns, design §5).
+  // Measured (the default columns, docs/cli-contract.md).
   double time_s = 0.0;
   double chamber_temp_c = 0.0;    // chamber air (its controller's reading)
   double case_temp_c = 0.0;       // the case sensor's reading

@@ -1,5 +1,5 @@
 #pragma once
-// Named simulation scenarios (design §4) and every parameter they set. What
+// Named simulation scenarios (docs/simulator.md) and every parameter they set. What
 // the seed paper fixes and what is assumed is documented in docs/simulator.md;
 // the values live here and nowhere else.
 #include <array>

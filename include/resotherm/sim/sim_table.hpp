@@ -1,7 +1,7 @@
 #pragma once
 // A whole simulated log as named columns, for the extended scenarios: rate
-// tables (reference column), die sensors, °/s output, several axes. Round-1
-// scenarios keep their ten-column writer (byte-identical); this serves the
+// tables (reference column), die sensors, °/s output, several axes. The paper's
+// and ambient scenarios keep their ten-column writer (byte-identical); this serves the
 // rest and the library-level tests.
 //
 // Columns: time_s, chamber_temp_c, case_temp_c, then per axis a (suffix ""

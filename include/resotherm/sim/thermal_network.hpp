@@ -1,5 +1,5 @@
 #pragma once
-// The thermal path chamber → case → resonator (design §4). Each link is a
+// The thermal path chamber → case → resonator (docs/simulator.md). Each link is a
 // first-order lag; the resonator also warms itself (drive power dissipated in
 // vacuum), a steady rise above the case reached through its own lag.
 #include <cmath>

@@ -23,7 +23,7 @@ struct CalibrateArgs {
   bool points = false;              // the input is a table of pre-averaged points
   calib::PlateauOptions plateau{};
   std::string unit_id;              // recorded in the model's provenance
-  // Model v2. rate_col may list several axes, comma-separated;
+  // The model's terms beyond the paper. rate_col may list several axes, comma-separated;
   // freq_col then one per axis or one shared.
   std::string method = "auto";      // auto | plateaus | ramp
   std::string sensor_col;           // non-empty: the bias against this temperature column (kind sensor)

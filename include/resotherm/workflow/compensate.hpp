@@ -2,7 +2,7 @@
 // Compensate a file or stream with a model, sample by sample (seed paper
 // eq. (17)), with bounded memory: every input line is passed through byte for
 // byte and the compensated rate appended in shortest round-trip form
-// (design §5). What `resotherm compensate` runs.
+// (docs/cli-contract.md). What `resotherm compensate` runs.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -18,7 +18,7 @@ struct CompensateRequest {
   std::string out_col = "rate_comp";  // the appended column
   std::string time_col = "time_s";    // checked to increase strictly when the input has it ("" = no check)
   std::string delimiter;              // of the input: "" detected (sep= line, header), or , ; tab
-  // Model v2.
+  // The model's terms beyond the paper (docs/model-format.md).
   std::string sensor_col;             // kind sensor: the temperature column (default: the model's sensor_col)
   std::string out_of_range = "extrapolate";  // extrapolate | clamp | fail
   double time_scale_to_s = 1.0;       // time column unit → s (the rate term's Δt)

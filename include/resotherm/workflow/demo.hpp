@@ -1,6 +1,6 @@
 #pragma once
 // What `resotherm demo` computes: the seed paper's experiment end to end on
-// the simulator (design §1, §4), plus the paper's open claim measured, the
+// the simulator (docs/physics.md, docs/simulator.md), plus the paper's open claim measured, the
 // resonator against a case sensor as the thermometer.
 #include <cstdint>
 #include <map>

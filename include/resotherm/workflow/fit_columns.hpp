@@ -1,5 +1,5 @@
 #pragma once
-// Least squares on CSV columns (design §5): one x gives a polynomial of the
+// Least squares on CSV columns (docs/cli-contract.md): one x gives a polynomial of the
 // given order (or the order chosen by F-tests), several x a linear fit.
 // Coefficients in plain powers / original units, intercept first. What
 // `resotherm fit` runs.

@@ -9,7 +9,7 @@
 
 namespace resotherm::workflow {
 
-// The CSV header of a simulated log: the default columns of design §5, then
+// The CSV header of a simulated log: the default columns of docs/cli-contract.md, then
 // the truth columns.
 std::string sim_csv_header();
 // One sample as a CSV row (shortest round-trip numbers), appended to `out`.

@@ -1,12 +1,12 @@
 #!/usr/bin/python3
-"""The numpy way of the statistics issue 13 added to `resotherm adev`, for
-bench/compare_allan_rest.sh (numpy.loadtxt, then): hdev, ohdev, pdev, mtie, tierms, mdev, tdev of a
+"""The numpy way of the Hadamard, parabolic and time-error statistics of `resotherm adev`, for
+bench/compare_deviations.sh (numpy.loadtxt, then): hdev, ohdev, pdev, mtie, tierms, mdev, tdev of a
 rate column
 (allantools style: phase by cumulative sum, one vectorised pass per tau; pdev
 and mdev/tdev with cumulative sums, O(N) per tau, not allantools' O(N*m) loop; mtie with the
 same doubling of range maxima/minima as resotherm, in numpy).
 
-usage: allan_rest_numpy.py CSV COL STAT RATE_HZ octave|all [EVERY]   prints JSON
+usage: deviations_numpy.py CSV COL STAT RATE_HZ octave|all [EVERY]   prints JSON
 With `all` and EVERY > 1 only every EVERY-th tau is computed and the time
 scaled by EVERY (an estimate: said in the JSON as "estimated").
 """

@@ -1,4 +1,4 @@
-// The issue-10 simulator terms against their definitions: the gradient term
+// The extended scenarios' simulator terms against their definitions: the gradient term
 // is g·dT/dt of the resonator (checked against a numerical derivative of the
 // truth column), the scale factor multiplies the table rate, the die sensor
 // follows the die within its noise, axes are independent gyros.
@@ -14,7 +14,7 @@ namespace {
 
 using namespace resotherm::sim;
 
-TEST(Issue10Scenarios, GradientTermIsTheResonatorsTemperatureRate) {
+TEST(ExtendedScenarios, GradientTermIsTheResonatorsTemperatureRate) {
   Scenario s = *find_scenario("ramp-chamber");
   s.duration_s = 9000.0;
   const SimTable t = simulate_table(s, 1);
@@ -33,7 +33,7 @@ TEST(Issue10Scenarios, GradientTermIsTheResonatorsTemperatureRate) {
   EXPECT_LT(max_rate, 0.5);  // but not faster than the chamber's 0.5 °C/min
 }
 
-TEST(Issue10Scenarios, TwoStageLagOfTheRampIsTheSumOfTheTimeConstants) {
+TEST(ExtendedScenarios, TwoStageLagOfTheRampIsTheSumOfTheTimeConstants) {
   // A ramp a·t from equilibrium through two lags τ1, τ2: the output lags by
   //   a·[τ1 + τ2 − (τ2²·e^(−t/τ2) − τ1²·e^(−t/τ1))/(τ2 − τ1)],
   // settling to a·(τ1 + τ2) (= 33 min of ramp).
@@ -46,7 +46,7 @@ TEST(Issue10Scenarios, TwoStageLagOfTheRampIsTheSumOfTheTimeConstants) {
   EXPECT_NEAR(tc - (tr - s.gyro.thermal.self_heating_c), lag, 1e-4);
 }
 
-TEST(Issue10Scenarios, RateTableScaleFactorAndReferenceColumn) {
+TEST(ExtendedScenarios, RateTableScaleFactorAndReferenceColumn) {
   Scenario s = *find_scenario("rate-table");
   s.duration_s = 1200.0;
   s.gyro.noise = NoiseSettings{};
@@ -63,7 +63,7 @@ TEST(Issue10Scenarios, RateTableScaleFactorAndReferenceColumn) {
   }
 }
 
-TEST(Issue10Scenarios, MemsDieSensorInDegreesPerSecond) {
+TEST(ExtendedScenarios, MemsDieSensorInDegreesPerSecond) {
   Scenario s = *find_scenario("mems-die-sensor");
   s.duration_s = 3000.0;
   const SimTable t = simulate_table(s, 4);
@@ -81,7 +81,7 @@ TEST(Issue10Scenarios, MemsDieSensorInDegreesPerSecond) {
   EXPECT_NEAR(sum / t.rows(), 0.0, 0.005);           // noise about the truth, °/s
 }
 
-TEST(Issue10Scenarios, ThreeAxesEachTheirOwnGyro) {
+TEST(ExtendedScenarios, ThreeAxesEachTheirOwnGyro) {
   Scenario s = *find_scenario("three-axis");
   s.duration_s = 600.0;
   const SimTable t = simulate_table(s, 5);
@@ -97,7 +97,7 @@ TEST(Issue10Scenarios, ThreeAxesEachTheirOwnGyro) {
   EXPECT_THROW(shared.column("freq_y_hz"), std::out_of_range);
 }
 
-TEST(Issue10Scenarios, RoundOneScenariosAreNotExtended) {
+TEST(ExtendedScenarios, PaperAndAmbientScenariosAreNotExtended) {
   for (const char* n : {"paper-chamber", "paper-static", "ambient-swing", "power-on"})
     EXPECT_FALSE(find_scenario(n)->extended()) << n;
   for (const char* n : {"ramp-chamber", "ramp-validation", "mems-die-sensor", "rate-table", "three-axis"})

@@ -91,7 +91,7 @@ double direct_mtie(const std::vector<double>& x, std::size_t m) {
 
 const std::vector<std::size_t> factors = {1, 2, 3, 4, 5, 7, 8, 16, 33, 64, 100, 250, 333, 499};
 
-TEST(AllanRest, HadamardAndParabolicMatchDirectImplementationsOnRandomData) {
+TEST(HadamardParabolicTie, HadamardAndParabolicMatchDirectImplementationsOnRandomData) {
   for (double tau0 : {1.0, 0.01}) {
     const auto y = noisy_rates(1500, 7);
     const auto x = integrate(y, tau0);
@@ -111,7 +111,7 @@ TEST(AllanRest, HadamardAndParabolicMatchDirectImplementationsOnRandomData) {
   }
 }
 
-TEST(AllanRest, NTermsCountTheTermsTheDefinitionsSum) {
+TEST(HadamardParabolicTie, NTermsCountTheTermsTheDefinitionsSum) {
   const std::size_t n = 1000;
   EXPECT_EQ(n_terms(Statistic::hdev, n, 1), 998u);  // Stable32's PHASE.DAT table
   EXPECT_EQ(n_terms(Statistic::hdev, n, 3), 331u);
@@ -123,7 +123,7 @@ TEST(AllanRest, NTermsCountTheTermsTheDefinitionsSum) {
   EXPECT_EQ(max_averaging_factor(Statistic::mtie, n), 1000u);
 }
 
-TEST(AllanRest, PdevIsMdevAtOneAndNotAtLargerM) {
+TEST(HadamardParabolicTie, PdevIsMdevAtOneAndNotAtLargerM) {
   const auto y = noisy_rates(2000, 3);
   const auto phase = centred_phase(y, 1.0);
   const std::vector<std::size_t> m = {1, 8};
@@ -133,7 +133,7 @@ TEST(AllanRest, PdevIsMdevAtOneAndNotAtLargerM) {
   EXPECT_GT(std::abs(p.deviation[1] / md.deviation[1] - 1), 1e-3);
 }
 
-TEST(AllanRest, PdevOfWhitePhaseNoiseFallsAsTauToTheMinusThreeHalves) {
+TEST(HadamardParabolicTie, PdevOfWhitePhaseNoiseFallsAsTauToTheMinusThreeHalves) {
   // White PM: PVAR = 3·σ_x²·... ∝ τ^-3 (Vernotte et al. Table I), like MVAR.
   std::mt19937_64 rng(5);
   std::normal_distribution<double> g(0.0, 1.0);
@@ -148,7 +148,7 @@ TEST(AllanRest, PdevOfWhitePhaseNoiseFallsAsTauToTheMinusThreeHalves) {
   EXPECT_NEAR(std::log(p.deviation[1] / p.deviation[0]) / std::log(8.0), -1.5, 0.05);
 }
 
-TEST(AllanRest, TimeIntervalErrorsMatchDirectImplementationsMtieExactly) {
+TEST(HadamardParabolicTie, TimeIntervalErrorsMatchDirectImplementationsMtieExactly) {
   const auto y = noisy_rates(1200, 11);
   const auto xl = integrate(y, 0.5);
   std::vector<double> x(xl.begin(), xl.end());
@@ -177,7 +177,7 @@ TEST(AllanRest, TimeIntervalErrorsMatchDirectImplementationsMtieExactly) {
   }
 }
 
-TEST(AllanRest, MtieOfAStepIsTheStepAndTiermsSeesTheOffset) {
+TEST(HadamardParabolicTie, MtieOfAStepIsTheStepAndTiermsSeesTheOffset) {
   std::vector<double> x(100, 0.0);
   for (std::size_t i = 60; i < x.size(); ++i) x[i] = 2.5;
   const auto r = time_interval_error(Statistic::mtie, x, 1.0, std::vector<std::size_t>{1, 10, 99});
@@ -189,7 +189,7 @@ TEST(AllanRest, MtieOfAStepIsTheStepAndTiermsSeesTheOffset) {
   EXPECT_NEAR(t.deviation[1], 1.0, 1e-12);
 }
 
-TEST(AllanRest, TimeIntervalErrorRefusesBadInput) {
+TEST(HadamardParabolicTie, TimeIntervalErrorRefusesBadInput) {
   const std::vector<double> x = {0, 1, 3};
   EXPECT_THROW(time_interval_error(Statistic::mtie, x, 1.0, std::vector<std::size_t>{3}), std::invalid_argument);
   EXPECT_THROW(time_interval_error(Statistic::mtie, x, 1.0, std::vector<std::size_t>{0}), std::invalid_argument);
@@ -199,7 +199,7 @@ TEST(AllanRest, TimeIntervalErrorRefusesBadInput) {
 
 // tierms at every m: the FFT path (many factors) against the direct sums,
 // on a record with a frequency offset (the line is taken out and put back).
-TEST(AllanRest, TiermsFftPathMatchesTheDirectSumsAtEveryM) {
+TEST(HadamardParabolicTie, TiermsFftPathMatchesTheDirectSumsAtEveryM) {
   for (unsigned seed : {1u, 2u}) {
     const auto y = noisy_rates(seed == 1 ? 3001 : 4096, seed, seed == 1 ? 50.0 : -0.2);
     const auto xl = integrate(y, 1.0);
@@ -221,7 +221,7 @@ TEST(AllanRest, TiermsFftPathMatchesTheDirectSumsAtEveryM) {
 // edf and noise identification treat ohdev as hdev was treated (GR's
 // overlapping d = 3 kind, d_max 2), hdev as the non-overlapping kind, and
 // give pdev, mtie, tierms no made-up interval.
-TEST(AllanRest, EdfAndNoiseIdKindsFollowTheNewNames) {
+TEST(HadamardParabolicTie, EdfAndNoiseIdKindsFollowTheNewNames) {
   EXPECT_EQ(variance_kind(Statistic::ohdev).d, 3);
   EXPECT_TRUE(variance_kind(Statistic::ohdev).overlapping);
   EXPECT_EQ(variance_kind(Statistic::hdev).d, 3);
@@ -243,7 +243,7 @@ TEST(AllanRest, EdfAndNoiseIdKindsFollowTheNewNames) {
 }
 
 // Every m, the τ of one level spread over two threads: still the exact MTIE.
-TEST(AllanRest, MtieOfEveryFactorOverTwoThreadsIsExact) {
+TEST(HadamardParabolicTie, MtieOfEveryFactorOverTwoThreadsIsExact) {
   const auto y = noisy_rates(600, 5);
   const auto xl = integrate(y, 1.0);
   const std::vector<double> x(xl.begin(), xl.end());
@@ -255,7 +255,7 @@ TEST(AllanRest, MtieOfEveryFactorOverTwoThreadsIsExact) {
 
 // On 10^5 samples, a τ past the thread split and m large: the parallel
 // ranges of mtie and pdev give what one range gives.
-TEST(AllanRest, ThreadedRangesAgreeWithOneThread) {
+TEST(HadamardParabolicTie, ThreadedRangesAgreeWithOneThread) {
   const auto y = noisy_rates(300000, 2);
   const auto phase = centred_phase(y, 1.0);
   const auto x = phase_of(phase);

@@ -1,11 +1,11 @@
 #!/bin/sh
-# resotherm adev against numpy (bench/allan_rest_numpy.py) for the statistics
-# of issue 13: hdev, ohdev, pdev, mtie, tierms, and mdev, tdev (STATS="..." for a subset). Octave taus on 10^6 rows and
+# resotherm adev against numpy (bench/deviations_numpy.py) for the statistics
+# hdev, ohdev, pdev, mtie, tierms, and mdev, tdev (STATS="..." for a subset). Octave taus on 10^6 rows and
 # --taus all on 10^5 rows (numpy there: every EVERY-th tau, time scaled up,
 # default 50, said "estimated"); wall time end to end (/usr/bin/time), best
 # of REPEAT (default 1) after one unmeasured warm-up; the results must agree
 # (printed: worst relative difference over the taus numpy computed).
-# usage: bench/compare_allan_rest.sh [BUILD_DIR]   (data cached in /tmp/resotherm-bench)
+# usage: bench/compare_deviations.sh [BUILD_DIR]   (data cached in /tmp/resotherm-bench)
 set -eu
 BUILD=${1:-build}
 DIR=/tmp/resotherm-bench
@@ -33,7 +33,7 @@ for s in ${STATS:-hdev ohdev pdev mtie tierms mdev tdev}; do
   for g in octave all; do
     if [ $g = octave ]; then csv=$DIR/rate_1000000.csv; every=1; else csv=$DIR/rate_100k.csv; every=$EVERY; fi
     r=$(wall "$DIR/r_${s}_$g.json" "$BUILD/resotherm" adev --input "$csv" --col rate_dph --rate-hz 100 --stat $s --taus $g --json)
-    n=$(wall "$DIR/n_${s}_$g.json" /usr/bin/python3 "$HERE/allan_rest_numpy.py" "$csv" rate_dph $s 100 $g $every)
+    n=$(wall "$DIR/n_${s}_$g.json" /usr/bin/python3 "$HERE/deviations_numpy.py" "$csv" rate_dph $s 100 $g $every)
     /usr/bin/python3 - "$DIR/r_${s}_$g.json" "$DIR/n_${s}_$g.json" "$s" "$g" "$r" "$n" <<'PY'
 import json, sys
 r, n = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))

@@ -1,4 +1,4 @@
-// Model v2's terms in the embeddable compensator (notes/model_v2.md): the
+// The model's terms in the embeddable compensator (docs/model-format.md): the
 // causal temperature-rate estimator, the rate term, the scale factor, the
 // sensor and no-reference thermometers, clamping. Checked against the
 // formulas evaluated by hand (analytic cases).
@@ -17,11 +17,11 @@ template <typename S>
 constexpr bool is_float = std::is_same_v<S, float>;
 
 template <typename Scalar>
-class ModelV2Test : public ::testing::Test {};
+class CompensatorTermsTest : public ::testing::Test {};
 using Scalars = ::testing::Types<float, double>;
-TYPED_TEST_SUITE(ModelV2Test, Scalars);
+TYPED_TEST_SUITE(CompensatorTermsTest, Scalars);
 
-TYPED_TEST(ModelV2Test, RateEstimatorGivesTheRampSlopeOnceSettled) {
+TYPED_TEST(CompensatorTermsTest, RateEstimatorGivesTheRampSlopeOnceSettled) {
   using S = TypeParam;
   TemperatureRateEstimator<S> est;
   const S a = S(0.02);  // °C/s = 1.2 °C/min
@@ -34,7 +34,7 @@ TYPED_TEST(ModelV2Test, RateEstimatorGivesTheRampSlopeOnceSettled) {
   EXPECT_NEAR(double(r), 60.0 * 0.02, is_float<S> ? 1e-3 : 1e-9);
 }
 
-TEST(ModelV2, RateEstimatorStepFollowsTheRecursionByHand) {
+TEST(CompensatorTerms, RateEstimatorStepFollowsTheRecursionByHand) {
   TemperatureRateEstimator<double> est;
   est.update(10.0, 0.0, 100.0);
   const double r = est.update(11.0, 2.0, 100.0);
@@ -44,7 +44,7 @@ TEST(ModelV2, RateEstimatorStepFollowsTheRecursionByHand) {
   EXPECT_EQ(est.update(12.0, 1.0, 0.0), 0.0);  // no filter time constant: no rate
 }
 
-TYPED_TEST(ModelV2Test, FullModelMatchesTheFormula) {
+TYPED_TEST(CompensatorTermsTest, FullModelMatchesTheFormula) {
   using S = TypeParam;
   CompensationModel<S> m;
   m.thermometer = {S(0.05), S(4000)};
@@ -73,7 +73,7 @@ TYPED_TEST(ModelV2Test, FullModelMatchesTheFormula) {
   EXPECT_NEAR(double(comp(S(4000.0 + 0.05 * 5.0), S(0), S(1)).temp_rate), 0.6, is_float<S> ? 0.1 : 0.01);
 }
 
-TYPED_TEST(ModelV2Test, SensorThermometerIgnoresTheFrequencyAndJudgesRangeOnX) {
+TYPED_TEST(CompensatorTermsTest, SensorThermometerIgnoresTheFrequencyAndJudgesRangeOnX) {
   using S = TypeParam;
   CompensationModel<S> m;
   m.thermometer.kind = ThermometerKind::sensor;
@@ -93,7 +93,7 @@ TYPED_TEST(ModelV2Test, SensorThermometerIgnoresTheFrequencyAndJudgesRangeOnX) {
   EXPECT_EQ(comp.out_of_range(), 1u);
 }
 
-TYPED_TEST(ModelV2Test, NoReferenceUsesFrequencyOffsetAndClampHoldsTheEnd) {
+TYPED_TEST(CompensatorTermsTest, NoReferenceUsesFrequencyOffsetAndClampHoldsTheEnd) {
   using S = TypeParam;
   CompensationModel<S> m;
   m.thermometer.kind = ThermometerKind::none;

@@ -1,4 +1,4 @@
-// `resotherm adev` with the statistics of issue 13 (hdev non-overlapping,
+// `resotherm adev` with the Hadamard, parabolic and time-error statistics (hdev non-overlapping,
 // ohdev, pdev, mtie, tierms) and --kind rate|angle, end to end against
 // Stable32's tables: the same phase record as a column of angles (phase)
 // and as a column of rates (its differences) gives the printed values,
@@ -60,7 +60,7 @@ const Table tables[] = {
     {"tic", "tierms", "tic/tic_tierms.txt", true},
 };
 
-TEST(AdevRestCli, AngleAndRateColumnsGiveStable32sTablesAndTheSameNumbers) {
+TEST(AdevStable32Cli, AngleAndRateColumnsGiveStable32sTablesAndTheSameNumbers) {
   const auto dir = scratch_dir();
   std::map<std::string, std::pair<std::string, std::string>> csv;  // set -> (angle, rate)
   for (const char* set : {"phasedat", "tic"}) {
@@ -96,7 +96,7 @@ TEST(AdevRestCli, AngleAndRateColumnsGiveStable32sTablesAndTheSameNumbers) {
   }
 }
 
-TEST(AdevRestCli, PdevFromAnglesAndRatesAgreeAndHasNoEdf) {
+TEST(AdevStable32Cli, PdevFromAnglesAndRatesAgreeAndHasNoEdf) {
   const auto dir = scratch_dir();
   const auto x = reference_phase("phasedat");
   const auto angle = adev_json(column_csv(dir / "a.csv", x), "--stat pdev --kind angle");
@@ -113,7 +113,7 @@ TEST(AdevRestCli, PdevFromAnglesAndRatesAgreeAndHasNoEdf) {
   EXPECT_NEAR(rate["deviation"][0].get<double>(), 2.922319e-01, 0.5e-7);
 }
 
-TEST(AdevRestCli, UnitsOfAnAngleColumnAndTheHdevNote) {
+TEST(AdevStable32Cli, UnitsOfAnAngleColumnAndTheHdevNote) {
   const auto dir = scratch_dir();
   const auto x = reference_phase("phasedat");
   const auto csv = column_csv(dir / "deg.csv", x);
