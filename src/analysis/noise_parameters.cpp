@@ -11,8 +11,6 @@
 namespace resotherm::analysis {
 namespace {
 
-constexpr double floor_factor = 0.664;  // IEEE 952 C.1: σ_floor = 0.664·B
-
 // One IEEE 952 term: nominal log-log slope p of σ and the constant a in
 // σ²(τ) = a·X²·τ^(2p) for the parameter X.
 struct Term {
@@ -20,8 +18,8 @@ struct Term {
   double variance_factor;
 };
 // Order: Q, N, B, K, R.
-constexpr std::array<Term, 5> terms{{{-1.0, 3.0}, {-0.5, 1.0}, {0.0, floor_factor * floor_factor},
-                                     {0.5, 1.0 / 3.0}, {1.0, 0.5}}};
+constexpr double floor2 = bias_instability_floor_factor * bias_instability_floor_factor;
+constexpr std::array<Term, 5> terms{{{-1.0, 3.0}, {-0.5, 1.0}, {0.0, floor2}, {0.5, 1.0 / 3.0}, {1.0, 0.5}}};
 
 // Least-squares slope of log σ on log τ over points [lo, hi].
 double ls_slope(const std::vector<double>& lt, const std::vector<double>& ls, std::size_t lo, std::size_t hi) {
@@ -131,7 +129,7 @@ NoiseParameters read_noise_parameters(const DeviationResult& allan, const NoiseP
     if (k == 2) {  // flat: the minimum σ in the region
       double lowest = allan.deviation[best_lo];
       for (std::size_t i = best_lo; i < best_lo + best_len; ++i) lowest = std::min(lowest, allan.deviation[i]);
-      r.line_value = lowest / floor_factor;
+      r.line_value = lowest / bias_instability_floor_factor;
     } else {  // fixed-slope line: log C = mean(log σ − p·log τ); σ² = a·X²·τ^(2p)
       double log_c = 0;
       for (std::size_t i = best_lo; i < best_lo + best_len; ++i) log_c += ls[i] - terms[k].slope * lt[i];
@@ -151,18 +149,68 @@ NoiseParameters read_noise_parameters(const DeviationResult& allan, const NoiseP
 }
 
 DegPerHourNoiseParameters in_deg_per_hour(const NoiseParameters& p) {
-  const auto scaled = [](ParameterReading r, double factor) {
-    r.value *= factor;
-    r.line_value *= factor;
+  const auto scaled = [&p](NoiseTerm t) {
+    ParameterReading r = reading(p, t);
+    r.value *= deg_per_hour_factor(t);
+    r.line_value *= deg_per_hour_factor(t);
     return r;
   };
   DegPerHourNoiseParameters d;
-  d.quantization_deg = scaled(p.quantization_u_s, 1.0 / 3600);
-  d.angle_random_walk_deg_per_rth = scaled(p.angle_random_walk_u_rts, 1.0 / 60);
-  d.bias_instability_deg_per_h = p.bias_instability_u;
-  d.rate_random_walk_deg_per_h_per_rth = scaled(p.rate_random_walk_u_per_rts, 60);
-  d.rate_ramp_deg_per_h2 = scaled(p.rate_ramp_u_per_s, 3600);
+  d.quantization_deg = scaled(NoiseTerm::quantization);
+  d.angle_random_walk_deg_per_rth = scaled(NoiseTerm::angle_random_walk);
+  d.bias_instability_deg_per_h = scaled(NoiseTerm::bias_instability);
+  d.rate_random_walk_deg_per_h_per_rth = scaled(NoiseTerm::rate_random_walk);
+  d.rate_ramp_deg_per_h2 = scaled(NoiseTerm::rate_ramp);
   return d;
+}
+
+const ParameterReading& reading(const NoiseParameters& p, NoiseTerm t) noexcept {
+  switch (t) {
+    case NoiseTerm::quantization: return p.quantization_u_s;
+    case NoiseTerm::angle_random_walk: return p.angle_random_walk_u_rts;
+    case NoiseTerm::bias_instability: return p.bias_instability_u;
+    case NoiseTerm::rate_random_walk: return p.rate_random_walk_u_per_rts;
+    case NoiseTerm::rate_ramp: break;
+  }
+  return p.rate_ramp_u_per_s;
+}
+
+double slope_line_deviation(NoiseTerm t, double value, double tau_s) noexcept {
+  switch (t) {
+    case NoiseTerm::quantization: return std::sqrt(3.0) * value / tau_s;
+    case NoiseTerm::angle_random_walk: return value / std::sqrt(tau_s);
+    case NoiseTerm::bias_instability: return bias_instability_floor_factor * value;
+    case NoiseTerm::rate_random_walk: return value * std::sqrt(tau_s / 3.0);
+    case NoiseTerm::rate_ramp: break;
+  }
+  return value * tau_s / std::sqrt(2.0);
+}
+
+double reading_tau_s(NoiseTerm t) noexcept {
+  return t == NoiseTerm::angle_random_walk ? 1.0 : t == NoiseTerm::rate_random_walk ? 3.0 : 0.0;
+}
+
+// (°/h)·s = °/3600; √s = √h/60; per √s = 60 per √h; per s = 3600 per h.
+double deg_per_hour_factor(NoiseTerm t) noexcept {
+  switch (t) {
+    case NoiseTerm::quantization: return 1.0 / 3600;
+    case NoiseTerm::angle_random_walk: return 1.0 / 60;
+    case NoiseTerm::bias_instability: return 1.0;
+    case NoiseTerm::rate_random_walk: return 60;
+    case NoiseTerm::rate_ramp: break;
+  }
+  return 3600;
+}
+
+std::string_view deg_per_hour_unit(NoiseTerm t) noexcept {
+  switch (t) {
+    case NoiseTerm::quantization: return "°";
+    case NoiseTerm::angle_random_walk: return "°/√h";
+    case NoiseTerm::bias_instability: return "°/h";
+    case NoiseTerm::rate_random_walk: return "°/h/√h";
+    case NoiseTerm::rate_ramp: break;
+  }
+  return "°/h²";
 }
 
 }  // namespace resotherm::analysis

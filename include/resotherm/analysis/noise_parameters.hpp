@@ -34,8 +34,10 @@
 // repeated). The combined value is the parameter; the slope-line value and
 // its τ range say where the term shows.
 #include "resotherm/analysis/deviation.hpp"
+#include "resotherm/analysis/noise_model_fit.hpp"
 
 #include <cstddef>
+#include <string_view>
 
 namespace resotherm::analysis {
 
@@ -83,5 +85,22 @@ struct DegPerHourNoiseParameters {
   ParameterReading rate_ramp_deg_per_h2;
 };
 DegPerHourNoiseParameters in_deg_per_hour(const NoiseParameters& p_u_deg_per_h);
+
+// The flicker floor σ_floor = bias_instability_floor_factor·B (Annex C.1):
+// sqrt(2 ln2/π) = 0.6643 as the standard rounds it.
+inline constexpr double bias_instability_floor_factor = 0.664;
+
+// The reading of one term.
+const ParameterReading& reading(const NoiseParameters& p, NoiseTerm t) noexcept;
+// σ(τ) on the slope line of term t for its parameter `value` (the table at
+// the top: Q √3·Q/τ, N N/√τ, B 0.664·B, K K·√(τ/3), R R·τ/√2).
+double slope_line_deviation(NoiseTerm t, double value, double tau_s) noexcept;
+// The τ at which the standard reads a term off its line: N at 1 s, K at
+// 3 s; 0 for Q, B and R (read over their region).
+double reading_tau_s(NoiseTerm t) noexcept;
+// in_deg_per_hour's factor for term t (1/3600, 1/60, 1, 60, 3600) and the
+// customary unit it gives ("°", "°/√h", "°/h", "°/h/√h", "°/h²").
+double deg_per_hour_factor(NoiseTerm t) noexcept;
+std::string_view deg_per_hour_unit(NoiseTerm t) noexcept;
 
 }  // namespace resotherm::analysis
