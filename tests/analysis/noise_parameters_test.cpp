@@ -158,3 +158,38 @@ TEST(NoiseParameters, RejectsCurvesItCannotRead) {
   d.deviation = {1, INFINITY, 1};
   EXPECT_THROW(ra::read_noise_parameters(d), std::invalid_argument);
 }
+
+// The slope lines the report draws are the terms' σ(τ) of Annex C.1: N is σ
+// at τ = 1 s on its line, K at τ = 3 s, the flicker floor 0.664·B; each
+// line's slope is the term's (one decade of τ moves σ by 10^slope).
+TEST(NoiseParameters, SlopeLinesAreTheTermsOfAnnexC) {
+  EXPECT_DOUBLE_EQ(ra::slope_line_deviation(ra::NoiseTerm::angle_random_walk, 0.05,
+                                            ra::reading_tau_s(ra::NoiseTerm::angle_random_walk)), 0.05);
+  EXPECT_DOUBLE_EQ(ra::slope_line_deviation(ra::NoiseTerm::rate_random_walk, 0.2,
+                                            ra::reading_tau_s(ra::NoiseTerm::rate_random_walk)), 0.2);
+  EXPECT_EQ(ra::reading_tau_s(ra::NoiseTerm::bias_instability), 0.0);
+  EXPECT_DOUBLE_EQ(ra::slope_line_deviation(ra::NoiseTerm::bias_instability, 2.0, 123.0), 2.0 * 0.664);
+  EXPECT_NEAR(ra::bias_instability_floor_factor, std::sqrt(2 * std::log(2.0) / 3.14159265358979), 5e-4);
+  for (const ra::NoiseTerm t : ra::noise_terms) {
+    const double decade = ra::slope_line_deviation(t, 1.5, 100.0) / ra::slope_line_deviation(t, 1.5, 10.0);
+    EXPECT_NEAR(std::log10(decade), ra::log_slope(t), 1e-12) << ra::name(t);
+  }
+}
+
+// in_deg_per_hour applies deg_per_hour_factor to every term, value and slope-line value alike.
+TEST(NoiseParameters, DegPerHourFactorsAreTheConversionsOfInDegPerHour) {
+  const ra::ParameterReading r{true, 7.0, 11.0, 1.0, 10.0, 3};
+  const ra::NoiseParameters p{r, r, r, r, r};
+  const auto d = ra::in_deg_per_hour(p);
+  const ra::ParameterReading* converted[] = {&d.quantization_deg, &d.angle_random_walk_deg_per_rth,
+                                             &d.bias_instability_deg_per_h, &d.rate_random_walk_deg_per_h_per_rth,
+                                             &d.rate_ramp_deg_per_h2};
+  for (std::size_t i = 0; i < ra::noise_term_count; ++i) {
+    const ra::NoiseTerm t = ra::noise_terms[i];
+    EXPECT_DOUBLE_EQ(converted[i]->value, 7.0 * ra::deg_per_hour_factor(t)) << ra::name(t);
+    EXPECT_DOUBLE_EQ(converted[i]->line_value, 11.0 * ra::deg_per_hour_factor(t)) << ra::name(t);
+  }
+  EXPECT_DOUBLE_EQ(ra::deg_per_hour_factor(ra::NoiseTerm::angle_random_walk), 1.0 / 60);
+  EXPECT_DOUBLE_EQ(ra::deg_per_hour_factor(ra::NoiseTerm::rate_ramp), 3600.0);
+  EXPECT_EQ(ra::deg_per_hour_unit(ra::NoiseTerm::angle_random_walk), "°/√h");
+}

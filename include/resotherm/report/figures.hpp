@@ -1,7 +1,6 @@
 #pragma once
-// The report's figures, one function per kind, from plain vectors (the app
-// fills them from calib, analysis and the run; this module knows nothing of
-// calibration). Each returns a Figure for render_figures(); it draws only
+// The report's figures, one function per kind, from plain vectors
+// (report/unit_report.hpp fills them from the model and the run's results). Each returns a Figure for render_figures(); it draws only
 // the curves that have data, labels every axis with its unit and keys every
 // figure that has more than one curve.
 #include <cmath>

@@ -1,8 +1,9 @@
 #pragma once
 // write_report(): the HTML report of a calibration and/or a run, the one call
 // that `report`, `calibrate --report` and `demo` make. It reads the files,
-// compensates the run (eq. (17)), computes τ-averages and the Allan
-// deviation, draws the figures with gnuplot and writes DIR/index.html with
+// compensates the run (eq. (17)), computes τ-averages, bias stability, the
+// Allan deviation and the noise parameters, has report::unit_page compose
+// the page, draws the figures with gnuplot and writes DIR/index.html with
 // the SVGs, their data and scripts beside it. Files appear in DIR only when
 // everything succeeded.
 #include <cstdint>
