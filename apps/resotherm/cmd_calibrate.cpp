@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "calibration_options.hpp"
 #include "command.hpp"
@@ -12,7 +13,7 @@
 #include "ulog_option.hpp"
 #include "resotherm/io/output_file.hpp"
 #include "resotherm/text/escape.hpp"
-#include "resotherm/workflow/report.hpp"
+#include "resotherm/workflow/calibration_files.hpp"
 
 namespace resotherm::app {
 
@@ -44,25 +45,23 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
     files->progress = progress_reporter();
     files->command = typed_command(*sub);
     // A ULog topic: its time column is `timestamp`, in µs, unless told otherwise.
-    const auto ulog = open_ulog_input(args->input, *topic);
-    if (ulog) {
-      io::check_output_not_input(files->model_out, {args->input});
+    std::optional<workflow::LogRecord> ulog;
+    if (ulog_input(args->input, *topic)) {
+      ulog = workflow::read_ulog_topic(args->input, *topic);
       if (sub->count("--time-col") == 0) args->time_col = "timestamp";
       if (sub->count("--time-unit") == 0) args->time_unit = "us";
       // PX4's gyro fields are rad/s: the model's unit unless --rate-unit says otherwise.
       if (sub->count("--rate-unit") == 0)
         if (const std::string u = px4_rate_unit_of(*topic, args->rate_col); !u.empty()) args->rate_unit = u;
-      args->source_log = args->input;
-      args->source_notes = ulog->provenance_notes();
-      args->input = ulog->csv_path();
     }
-    const auto w = rewriting_errors({ulog.get()}, [&] { return workflow::calibrate_to_files(*args, *files); });
+    workflow::check_calibration_files(args->input, *files);
+    workflow::CalibrationLog log = ulog ? workflow::calibration_log(*ulog, *args) : workflow::read_calibration_log(*args);
+    ulog.reset();
+    const auto w = workflow::calibrate_to_files(std::move(log), *args, *files);
     // With --out - the model goes to stdout, so the summary moves to stderr.
-    fmt::print(files->model_out == "-" ? stderr : stdout, "{}", shown({ulog.get()}, w.summary));
-    for (const auto& m : w.run.notes)
-      fmt::print(stderr, "resotherm calibrate: note: {}\n", text::terminal(shown({ulog.get()}, m)));
-    for (const auto& m : w.warnings)
-      fmt::print(stderr, "resotherm calibrate: warning: {}\n", text::terminal(shown({ulog.get()}, m)));
+    fmt::print(files->model_out == "-" ? stderr : stdout, "{}", w.summary);
+    for (const auto& m : w.run.notes) fmt::print(stderr, "resotherm calibrate: note: {}\n", text::terminal(m));
+    for (const auto& m : w.warnings) fmt::print(stderr, "resotherm calibrate: warning: {}\n", text::terminal(m));
     return exit_ok;
   });
 }

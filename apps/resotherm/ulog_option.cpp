@@ -11,16 +11,21 @@ CLI::Option* add_topic_option(CLI::App& sub, std::string& topic) {
                         "`timestamp` (µs) the time column (see `resotherm inspect FILE.ulg`)");
 }
 
-std::unique_ptr<workflow::UlogScratch> open_ulog_input(const std::string& input, const std::string& topic,
-                                                       const std::string& seconds_field) {
+bool ulog_input(const std::string& input, const std::string& topic) {
   if (!workflow::is_ulog_input(input)) {
     if (!topic.empty()) throw UsageError("--topic is for a ULog input (FILE.ulg); " + io::shown_path(input) + " is not one");
-    return nullptr;
+    return false;
   }
   // A DataError (exit 1): the input, a ULog, is no table without a topic.
   if (topic.empty())
     throw io::DataError(io::shown_path(input) + " is a ULog: give --topic NAME[:INSTANCE] (the topics: resotherm inspect " +
                      io::shown_path(input) + ")");
+  return true;
+}
+
+std::unique_ptr<workflow::UlogScratch> open_ulog_input(const std::string& input, const std::string& topic,
+                                                       const std::string& seconds_field) {
+  if (!ulog_input(input, topic)) return nullptr;
   return std::make_unique<workflow::UlogScratch>(input, topic, seconds_field);
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // `--topic NAME[:INSTANCE]` on every command that reads a log: when its
-// --input is a PX4 ULog, that topic instance is converted to a private CSV
-// (workflow::UlogScratch) which the command reads, and every message that
-// would name the private file names the log and topic instead.
+// --input is a PX4 ULog, that topic instance is read into memory
+// (workflow::read_ulog_topic: calibrate, compensate) or converted to a
+// private CSV (workflow::UlogScratch) which the command reads, every message
+// that would name the private file naming the log and topic instead.
 #include <CLI/CLI.hpp>
 
 #include <initializer_list>
@@ -19,7 +20,13 @@ namespace resotherm::app {
 
 CLI::Option* add_topic_option(CLI::App& sub, std::string& topic);
 
-// The topic of `input` as a scratch CSV, or null when `input` is not a
+// True when `input` is a ULog (read it with workflow::read_ulog_topic), false
+// for a CSV. A DataError for a ULog without --topic, UsageError for --topic
+// without a ULog.
+bool ulog_input(const std::string& input, const std::string& topic);
+
+// The topic of `input` as a scratch CSV (the commands not yet reading
+// records), or null when `input` is not a
 // ULog. A DataError for a ULog without --topic, UsageError for --topic
 // without a ULog.
 // `seconds_field`: that field (a PX4 time in µs) is handed over in s.

@@ -169,23 +169,14 @@ BatchResult run_batch_of(const BatchArgs& args, const std::vector<std::string>& 
         CalibrateArgs a = args.calibrate;
         a.input = u.file;
         a.unit_id = u.unit_id;
-        // A ULog: its topic as a private CSV, the messages naming the log.
-        std::optional<UlogScratch> ulog;
+        // A ULog: its topic read into memory, the messages naming the log and topic.
+        CalibrateRun run;
         if (is_ulog_input(u.file)) {
           if (args.topic.empty()) throw io::DataError(u.file + " is a ULog: give --topic NAME[:INSTANCE]");
-          ulog.emplace(u.file, args.topic);
-          a.input = ulog->csv_path();
-          a.source_log = u.file;
-          a.source_notes = ulog->provenance_notes();
+          run = calibrate_log(calibration_log(read_ulog_topic(u.file, args.topic), a), a);
+        } else {
+          run = run_calibration(a);
         }
-        const CalibrateRun run = [&] {
-          try {
-            return run_calibration(a);
-          } catch (const std::exception& e) {
-            if (!ulog) throw;
-            throw io::DataError(ulog->shown(e.what()));
-          }
-        }();
         io::check_model_finite(run.model, u.file);
         // A figure computed through a glitch is not a result to store as ok.
         if (const std::string why = implausible_figure(run); !why.empty()) throw io::DataError(u.file + ": " + why);
@@ -196,8 +187,6 @@ BatchResult run_batch_of(const BatchArgs& args, const std::vector<std::string>& 
         u.k_hz_per_c = run.model.axis().thermometer.k_hz_per_c;
         u.warnings = run.warnings;
         if (!run.series() && !run.plateaus.warning.empty()) u.warnings.push_back(run.plateaus.warning);
-        if (ulog)
-          for (std::string& w : u.warnings) w = ulog->shown(w);
         u.ok = true;
       } catch (const std::exception& e) {
         u.ok = false;

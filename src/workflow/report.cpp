@@ -1114,43 +1114,6 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
   return summary;
 }
 
-namespace {
-
-ReportRequest calibration_report_request(const CalibrateRun& run, const CalibrationFiles& files) {
-  const CalibrateArgs& a = run.args;
-  ReportRequest req;
-  req.model = run.model;
-  req.model_path = files.model_out == "-" ? "" : files.model_out;
-  if (!run.points_table && std::filesystem::is_regular_file(a.input)) req.chamber_path = a.input;
-  req.delimiter = a.delimiter;
-  req.columns.time = a.time_col;
-  req.columns.freq = a.freq_col;
-  req.columns.rate = a.rate_col;
-  req.columns.chamber_temp = a.temp_col;
-  req.title = "resotherm calibration report";
-  req.commands = {!files.command.empty() ? files.command
-                                         : "resotherm calibrate --input " + text::shell_word(a.input) + " --out " +
-                                               text::shell_word(files.model_out) + " --report " + text::shell_word(files.report_dir)};
-  req.progress = files.progress;
-  return req;
-}
-
-}  // namespace
-
-CalibrationWritten calibrate_to_files(const CalibrateArgs& args, const CalibrationFiles& files) {
-  io::check_output_not_input(files.model_out, {args.input});
-  const fs::path dir = files.report_dir;
-  if (!dir.empty()) io::check_output_folder(dir);  // before the model is written
-  CalibrationWritten w{run_calibration(args), std::nullopt, {}, {}};
-  io::write_model(files.model_out, w.run.model);
-  if (!dir.empty()) w.report = write_report(calibration_report_request(w.run, files), dir);
-  w.summary = calibration_summary(w.run) +
-              fmt::format("Model written to {}\n", files.model_out == "-" ? "stdout" : files.model_out);
-  if (w.report) w.summary += fmt::format("Report written to {}\n", w.report->index.string());
-  w.warnings = calibration_warnings(w.run);
-  return w;
-}
-
 std::string report_summary_text(const ReportSummary& s) {
   std::string out = fmt::format("report: {} ({} figures", s.index.string(), s.figures);
   if (s.run_samples)

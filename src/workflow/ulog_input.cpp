@@ -5,6 +5,7 @@
 
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <system_error>
 
@@ -98,20 +99,90 @@ void parse_topic_option(const std::string& text, std::string& name, unsigned& in
     throw RequestError(fmt::format("--topic '{}': expected NAME or NAME:INSTANCE (instance 0..255)", io::printable(text)));
 }
 
+namespace {
+
+// The topic instance of `topic_spec`, read (only its data), and the index
+// of `seconds_field` (none when empty): a DataError naming the log for a
+// bad file, an unknown topic or instance, or a field it does not have.
+struct TopicRead {
+  io::UlogLog log;
+  const io::UlogTopic* topic = nullptr;
+  std::size_t seconds = none;
+  std::string name, label;
+  unsigned instance = 0;
+};
+
+TopicRead read_topic(const std::string& ulog_path, const std::string& topic_spec, const std::string& seconds_field) {
+  TopicRead r;
+  parse_topic_option(topic_spec, r.name, r.instance);
+  r.label = fmt::format("{}: topic {}:{}", io::shown_path(ulog_path), r.name, r.instance);
+  r.log = io::read_ulog(ulog_path, {.topics = {r.name}, .keep_info = false, .keep_messages = false});
+  r.topic = &r.log.topic(r.name, r.instance);
+  const io::UlogTopic& t = *r.topic;
+  if (!seconds_field.empty()) {
+    r.seconds = t.field_index(seconds_field);
+    if (r.seconds == none) (void)io::topic_columns(r.log, t, {seconds_field});  // throws, listing the fields
+    else if (!is_integer(t.fields[r.seconds].type))
+      throw io::DataError(fmt::format("{}: field '{}' is a {}, not a PX4 time in µs", r.label, seconds_field,
+                                      io::type_name(t.fields[r.seconds].type)));
+  }
+  return r;
+}
+
+std::vector<std::pair<std::string, std::string>> topic_notes(const std::string& topic,
+                                                             const std::vector<std::pair<std::string, double>>& constants) {
+  std::vector<std::pair<std::string, std::string>> notes = {{"ulog_topic", topic}};
+  for (const auto& [name, value] : constants)
+    if (name == "device_id") notes.emplace_back("ulog_device_id", io::format_number(value));
+  return notes;
+}
+
+// A field's value as its CSV text reads back: a float through its shortest
+// text (what ulog2csv and `convert` write), the others exactly.
+std::vector<double> field_values(const io::UlogTopic& t, std::size_t field, bool seconds) {
+  std::vector<double> v(t.row_count());
+  const io::UlogType type = t.fields[field].type;
+  for (std::size_t r = 0; r < v.size(); ++r) {
+    if (seconds) {
+      v[r] = t.value(field, r) / 1e6;  // µs → s, correctly rounded
+    } else if (type == io::UlogType::float32) {
+      char text[32];
+      const auto end = std::to_chars(text, text + sizeof text, static_cast<float>(t.value(field, r))).ptr;
+      v[r] = std::isfinite(t.value(field, r)) ? io::parse_number(std::string_view(text, end - text)).value
+                                              : t.value(field, r);
+    } else {
+      v[r] = t.value(field, r);
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+LogRecord read_ulog_topic(const std::string& ulog_path, const std::string& topic_spec, const std::string& seconds_field) {
+  const TopicRead r = read_topic(ulog_path, topic_spec, seconds_field);
+  const io::UlogTopic& t = *r.topic;
+  if (t.row_count() == 0) throw io::DataError(r.label + ": no data rows");
+  LogRecord record;
+  record.source = r.label;
+  record.file = ulog_path;
+  record.column_word = "field";
+  record.first_row = 1;
+  for (std::size_t f = 0; f < t.fields.size(); ++f) {
+    record.names.push_back(t.fields[f].name);
+    record.values.push_back(field_values(t, f, f == r.seconds));
+  }
+  record.notes = topic_notes(fmt::format("{}:{}", r.name, r.instance), io::constant_fields(t));
+  return record;
+}
+
 UlogScratch::UlogScratch(const std::string& ulog_path, const std::string& topic_spec, const std::string& seconds_field)
     : ulog_path_(ulog_path) {
-  parse_topic_option(topic_spec, topic_name_, instance_);
-  label_ = fmt::format("{}: topic {}", io::shown_path(ulog_path), topic());
-  const io::UlogLog log = io::read_ulog(ulog_path, {.topics = {topic_name_}, .keep_info = false, .keep_messages = false});
-  const io::UlogTopic& t = log.topic(topic_name_, instance_);
-  std::size_t seconds = none;
-  if (!seconds_field.empty()) {
-    seconds = t.field_index(seconds_field);
-    if (seconds == none) (void)io::topic_columns(log, t, {seconds_field});  // throws, listing the fields
-    else if (!is_integer(t.fields[seconds].type))
-      throw io::DataError(fmt::format("{}: field '{}' is a {}, not a PX4 time in µs", label_, seconds_field,
-                                      io::type_name(t.fields[seconds].type)));
-  }
+  const TopicRead r = read_topic(ulog_path, topic_spec, seconds_field);
+  topic_name_ = r.name;
+  instance_ = r.instance;
+  label_ = r.label;
+  const io::UlogTopic& t = *r.topic;
   constants_ = io::constant_fields(t);
   std::string tmpl = (fs::temp_directory_path() / "resotherm-ulog-XXXXXX").string();
   if (!mkdtemp(tmpl.data())) throw io::DataError(fmt::format("{}: cannot create a temporary folder for it", label_));
@@ -119,8 +190,8 @@ UlogScratch::UlogScratch(const std::string& ulog_path, const std::string& topic_
   csv_path_ = (fs::path(dir_) / (topic_name_ + ".csv")).string();
   io::OutputFile out(csv_path_);
   append_topic_csv_header(out.buffer(), t);
-  for (std::size_t r = 0; r < t.row_count(); ++r) {
-    append_topic_csv_row(out.buffer(), t, r, seconds);
+  for (std::size_t row = 0; row < t.row_count(); ++row) {
+    append_topic_csv_row(out.buffer(), t, row, r.seconds);
     out.flush_if_large();
   }
   out.commit();
@@ -134,10 +205,7 @@ UlogScratch::~UlogScratch() {
 std::string UlogScratch::topic() const { return fmt::format("{}:{}", topic_name_, instance_); }
 
 std::vector<std::pair<std::string, std::string>> UlogScratch::provenance_notes() const {
-  std::vector<std::pair<std::string, std::string>> notes = {{"ulog_topic", topic()}};
-  for (const auto& [name, value] : constants_)
-    if (name == "device_id") notes.emplace_back("ulog_device_id", io::format_number(value));
-  return notes;
+  return topic_notes(topic(), constants_);
 }
 
 std::string UlogScratch::shown(std::string_view message) const {

@@ -1,6 +1,7 @@
 #pragma once
 // Calibrate a chamber log (or a table of pre-averaged points) into a model:
-// what `resotherm calibrate`, `demo` and `calibrate --report` run.
+// what `resotherm calibrate`, `demo` and `calibrate --report` run. The log
+// is read first (calibration_log.hpp: a file, stdin, a ULog topic, arrays).
 #include <cmath>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "resotherm/calib/plateau_detection.hpp"
 #include "resotherm/calib/series_calibration.hpp"
 #include "resotherm/model/gyro_model.hpp"
+#include "resotherm/workflow/calibration_log.hpp"
 
 namespace resotherm::workflow {
 
@@ -33,15 +35,11 @@ struct CalibrateArgs {
   std::string rate_unit;            // dph | dps | radps | mdps; empty: from the column name
   bool strict = false;              // warnings (drift above the noise) become errors
   calib::SeriesOptions series{};    // the whole-log calibration's options (method/kind/order set from the above)
-  // When `input` is a private CSV converted from a ULog topic: the log the
-  // provenance records instead (path, SHA-256), and what it records of the
-  // topic (topic, its constant fields such as device_id) among its options.
-  std::string source_log;
-  std::vector<std::pair<std::string, std::string>> source_notes;
 };
 
 struct CalibrateRun {
   CalibrateArgs args;
+  CalibrationSource source;          // the log, as the summary and the provenance name it
   bool points_table = false;         // read as pre-averaged points (no plateau detection)
   std::size_t rows = 0;              // data rows read
   calib::PlateauDetection plateaus;  // time-series mode only
@@ -64,14 +62,13 @@ struct CalibrateRun {
   bool series() const noexcept { return !axes.empty(); }
 };
 
-// Reads, detects plateaus, fits. Throws io::DataError for bad data.
+// The run half: detects plateaus, fits, builds the model, from a log read
+// by calibration_log.hpp with the same `args`. Throws io::DataError for bad
+// data (naming the log's source), RequestError for options it cannot meet.
+CalibrateRun calibrate_log(CalibrationLog log, const CalibrateArgs& args);
+
+// Both halves: read_calibration_log(args) (a CSV file or stdin), then calibrate_log.
 CalibrateRun run_calibration(const CalibrateArgs& args);
-
-// The readable summary (plateaus, fits, residuals, range; units throughout).
-std::string calibration_summary(const CalibrateRun& run);
-
-// The warnings to show the user: the whole-log calibration's, or the plateau detection's.
-std::vector<std::string> calibration_warnings(const CalibrateRun& run);
 
 // "°/h" for rate_dph and the like; empty when the name says nothing.
 std::string rate_unit_from_column(const std::string& column);

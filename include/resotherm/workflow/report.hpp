@@ -81,25 +81,6 @@ const std::vector<LimitQuantity>& limit_quantities();
 
 ReportSummary write_report(const ReportRequest& request, const std::filesystem::path& out_dir);
 
-// `calibrate --out MODEL [--report DIR]`: calibrates, writes the model
-// ("-" = stdout) and, with a report folder, its report (the chamber log is
-// drawn when it is a time series read from a file; a points table, stdin or
-// a pipe leave the model's points). An output that is the input, or a report
-// path that is not a folder, is refused before any file changes.
-struct CalibrationFiles {
-  std::string model_out;
-  std::string report_dir;  // empty: no report
-  std::string command;     // the report's reproducing command; empty: calibrate with --input, --out, --report
-  std::function<void(const std::string& label, std::uint64_t done, std::uint64_t total)> progress;  // of the report
-};
-struct CalibrationWritten {
-  CalibrateRun run;
-  std::optional<ReportSummary> report;
-  std::string summary;                // what calibrate prints: calibration_summary, where the model and report went
-  std::vector<std::string> warnings;  // calibration_warnings
-};
-CalibrationWritten calibrate_to_files(const CalibrateArgs& args, const CalibrationFiles& files);
-
 // "report: DIR/index.html (5 figures; run of N samples, bias stability ...)".
 std::string report_summary_text(const ReportSummary& summary);
 

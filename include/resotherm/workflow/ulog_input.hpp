@@ -1,15 +1,17 @@
 #pragma once
 // A PX4 ULog as the input of the commands that read a CSV log: one topic
-// instance (`--topic NAME[:INSTANCE]`) becomes a column table, written to a
-// private temporary CSV whose path the command reads, and whose name never
-// shows: every message naming it is rewritten to name the log and topic.
-// Also `resotherm convert` (one topic as CSV).
+// instance (`--topic NAME[:INSTANCE]`) becomes a record in memory
+// (log_record.hpp) whose messages name the log, topic and row. The commands
+// not yet reading records take it as a private temporary CSV (UlogScratch)
+// whose messages are rewritten to name the log and topic. Also `resotherm
+// convert` (one topic as CSV).
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
 #include "resotherm/io/ulog_reader.hpp"
+#include "resotherm/workflow/log_record.hpp"
 
 namespace resotherm::workflow {
 
@@ -27,6 +29,17 @@ bool is_ulog_input(const std::string& path);
 void append_topic_csv_header(std::string& out, const io::UlogTopic& topic);
 void append_topic_csv_row(std::string& out, const io::UlogTopic& topic, std::size_t row,
                           std::size_t seconds_field = static_cast<std::size_t>(-1));
+
+// One topic instance of a ULog as a record: its fields as pyulog names them
+// (the columns, "field" in messages), one row per data message, each value
+// as the topic's CSV (`convert`, ulog2csv) reads back: a float field through
+// its shortest text, integers exact; `seconds_field`, if not empty, in s
+// instead of µs. Its notes: ("ulog_topic", "sensor_gyro:0") and
+// ("ulog_device_id", "2424842") when the topic has a constant device_id.
+// A DataError naming the log for a bad file, an unknown topic or instance,
+// a topic without data, or a `seconds_field` the topic does not have.
+LogRecord read_ulog_topic(const std::string& ulog_path, const std::string& topic_spec,
+                          const std::string& seconds_field = "");
 
 // One topic of a ULog as a private CSV, removed with this object.
 class UlogScratch {
