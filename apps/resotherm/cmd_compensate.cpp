@@ -56,15 +56,16 @@ void add_compensate_command(CLI::App& app, Runner& run) {
       "  resotherm compensate --model model.json --input flight.ulg --topic sensor_gyro --out gyro_comp.csv");
   on_run(sub, run, [sub, a, topic] {
     // A ULog topic: its time column is `timestamp`, in µs, unless told otherwise.
-    const auto ulog = open_ulog_input(a->input, *topic);
-    if (ulog) {
-      io::check_output_not_input(a->out, {a->input});
+    if (ulog_input(a->input, *topic)) {
+      const workflow::LogRecord log = workflow::read_ulog_topic(a->input, *topic);
       if (sub->count("--time-col") == 0) a->time_col = "timestamp";
       if (sub->count("--time-unit") == 0) a->time_scale_to_s = 1e-6;
-      a->input = ulog->csv_path();
+      const workflow::CompensateSummary s = workflow::compensate_record_to_file(*a, log);
+      fmt::print(stderr, "resotherm compensate: {}\n", text::terminal(workflow::compensate_summary_text(s)));
+      return exit_ok;
     }
-    const workflow::CompensateSummary s = rewriting_errors({ulog.get()}, [&] { return workflow::compensate_file(*a); });
-    fmt::print(stderr, "resotherm compensate: {}\n", text::terminal(shown({ulog.get()}, workflow::compensate_summary_text(s))));
+    const workflow::CompensateSummary s = workflow::compensate_file(*a);
+    fmt::print(stderr, "resotherm compensate: {}\n", text::terminal(workflow::compensate_summary_text(s)));
     return exit_ok;
   });
 }

@@ -23,8 +23,9 @@ import numpy as np
 
 from . import _resotherm as _c
 from ._resotherm import Model, __version__
+from ._pipelines import calibrate, compensate
 
-__all__ = ["Model", "Deviation", "simulate", "scenarios", "calibrate", "stability", "deviation",
+__all__ = ["Model", "Deviation", "simulate", "scenarios", "calibrate", "compensate", "stability", "deviation",
            "noise_parameters", "report", "statistics", "STABLE32_CONFIDENCE", "__version__"]
 
 # Stable32's confidence factor: ±1σ of a normal law, erf(1/√2) (analysis/confidence.hpp).
@@ -88,31 +89,6 @@ def simulate(scenario: str = "paper-chamber", seed: int = 1, duration_s: float =
     scenario's; profile: a CSV of time_s, temp_c for the chamber."""
     return _c.simulate(str(scenario), _integer(seed, "seed", 0, 2**64 - 1), _number(duration_s, "duration_s"),
                        _number(rate_hz, "rate_hz"), profile or "")
-
-
-def calibrate(time_s=None, freq_hz=None, rate=None, chamber_temp_c=None, *, rate_unit: str = "dph",
-              bias_order: int = 0, method: str = "auto", points: bool = False, unit_id: str = "",
-              input: str | None = None) -> Model:
-    """Calibrate a chamber log into a Model (``resotherm calibrate``).
-
-    Either arrays (time_s, freq_hz, rate in `rate_unit`, chamber_temp_c; no
-    time_s and points=True: a table of pre-averaged points) or ``input=`` a
-    CSV file with the command's default columns. bias_order 0 chooses the
-    order from the data; method "auto", "plateaus" or "ramp". The model's
-    ``summary`` and ``warnings`` are the command's."""
-    if input is None and (freq_hz is None or rate is None):
-        raise ValueError("calibrate: give freq_hz and rate (and time_s, chamber_temp_c), or input=")
-    dummy = np.zeros(0)
-    arrays = {name: None if v is None else _array(v, name, empty_ok=input is not None)
-              for name, v in (("time_s", time_s), ("freq_hz", freq_hz), ("rate", rate),
-                              ("chamber_temp_c", chamber_temp_c))}
-    r = _c.calibrate(input or "", arrays["time_s"], dummy if freq_hz is None else arrays["freq_hz"],
-                     dummy if rate is None else arrays["rate"], arrays["chamber_temp_c"], rate_unit,
-                     _integer(bias_order, "bias_order", 0, 16), method, bool(points), unit_id, "arrays")
-    model = r.model
-    model.summary = r.summary
-    model.warnings = list(r.warnings)
-    return model
 
 
 def _tau_text(taus) -> str:

@@ -1,19 +1,18 @@
 // The calibration side for Python: simulate a log, calibrate a model (the
-// `calibrate` workflow, on arrays or a file), the model object (MODEL.json
+// `calibrate` workflow's run half on arrays, or a file), compensate arrays
+// (the `compensate` workflow's in-memory run half), the model object (MODEL.json
 // v2 round trip) and its vectorised compensation (seed paper eq. (17)), the
 // HTML report.
 #include <pybind11/stl.h>
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "column_data.hpp"
 #include "resotherm/core/compensator.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/model_json.hpp"
@@ -23,6 +22,9 @@
 #include "resotherm/sim/scenario.hpp"
 #include "resotherm/sim/sim_table.hpp"
 #include "resotherm/workflow/calibrate.hpp"
+#include "resotherm/workflow/calibration_summary.hpp"
+#include "resotherm/workflow/compensate.hpp"
+#include "resotherm/workflow/log_record.hpp"
 #include "resotherm/workflow/report.hpp"
 #include "resotherm/workflow/request_error.hpp"
 #include "resotherm/workflow/simulation.hpp"
@@ -31,7 +33,6 @@ namespace resotherm::python {
 
 namespace {
 
-namespace fs = std::filesystem;
 
 py::dict simulate(const std::string& scenario, std::uint64_t seed, double duration_s, double rate_hz,
                   const std::string& profile) {
@@ -71,90 +72,116 @@ py::dict simulate(const std::string& scenario, std::uint64_t seed, double durati
   return out;
 }
 
-// A scratch folder removed on every way out.
-struct ScratchDir {
-  fs::path path;
-  ScratchDir() {
-    std::random_device rd;
-    path = fs::temp_directory_path() / ("resotherm-py-" + std::to_string(rd()) + std::to_string(rd()));
-    fs::create_directory(path);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
-std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  for (std::size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size())) s.replace(p, from.size(), to);
-  return s;
-}
-
 struct Calibrated {
   model::GyroModel model;
   std::string summary;
-  std::vector<std::string> warnings;
+  std::vector<std::string> warnings, notes;
+  std::size_t rows = 0;
+  double stability_after = NAN, stability_tau_s = NAN;
 };
 
-// The arrays are written as the CSV `resotherm calibrate` would read
-// (shortest round-trip numbers, so the doubles read back exactly) and the
-// same workflow runs on it: the model is the command's, and errors are its
-// messages with the scratch file's name replaced by `label`.
-Calibrated calibrate(const std::string& input, py::object time_s, const InArray& freq_hz, const InArray& rate,
-                     py::object chamber_temp_c, const std::string& rate_unit, int bias_order,
-                     const std::string& method, bool points, const std::string& unit_id, const std::string& label) {
-  workflow::CalibrateArgs args;
-  args.bias_order = bias_order;
-  args.method = method;
-  args.points = points;
-  args.unit_id = unit_id;
-  args.rate_col = "rate_" + rate_unit;
-  std::unique_ptr<ScratchDir> scratch;
+// The options of `resotherm calibrate`, as resotherm/_pipelines.py hands
+// them over (checked there, in the command's spelling: "x,y,z" for several
+// columns, 0 for an automatic order or time constant).
+workflow::CalibrateArgs calibrate_args(const py::dict& options) {
+  workflow::CalibrateArgs a;
+  for (const auto& [k, v] : options) {
+    const std::string key = py::str(k);
+    const auto text = [&] { return v.cast<std::string>(); };
+    if (key == "time_col") a.time_col = text();
+    else if (key == "freq_col") a.freq_col = text();
+    else if (key == "rate_col") a.rate_col = text();
+    else if (key == "temp_col") a.temp_col = text();
+    else if (key == "sensor_col") a.sensor_col = text();
+    else if (key == "ref_rate_col") a.ref_rate_col = text();
+    else if (key == "method") a.method = text();
+    else if (key == "time_unit") a.time_unit = text();
+    else if (key == "freq_unit") a.freq_unit = text();
+    else if (key == "temp_unit") a.temp_unit = text();
+    else if (key == "rate_unit") a.rate_unit = text();
+    else if (key == "unit_id") a.unit_id = text();
+    else if (key == "bias_order") a.bias_order = v.cast<int>();
+    else if (key == "sf_order") a.series.scale_factor_order = v.cast<int>();
+    else if (key == "rate_tau") a.series.filter_tau_s = v.cast<double>();
+    else if (key == "rate_term")
+      a.series.rate_term = text() == "on" ? calib::TermChoice::on : text() == "off" ? calib::TermChoice::off
+                                                                                   : calib::TermChoice::automatic;
+    else if (key == "no_reference") a.no_reference = v.cast<bool>();
+    else if (key == "strict") a.strict = v.cast<bool>();
+    else if (key == "points") a.points = v.cast<bool>();
+    else if (key == "outlier_threshold") a.series.outliers.threshold = v.cast<double>();
+    else if (key == "max_outliers") a.series.outliers.max_fraction = v.cast<double>();
+    else if (key == "window_s") a.plateau.window_s = v.cast<double>();
+    else if (key == "settle_rate") a.plateau.max_temp_rate_c_per_min = v.cast<double>();
+    else if (key == "min_settled_s") a.plateau.min_settled_s = v.cast<double>();
+    else throw py::type_error("calibrate() got an unexpected keyword argument '" + key + "'");
+  }
+  return a;
+}
+
+// A mapping of column name → 1-D array (column_data.hpp) as a record in
+// memory: messages name "data, row I" (0-based, Python's index).
+workflow::LogRecord data_record(py::handle data) {
+  ColumnData d = columns_from_python(data, {.argument = "data", .skip_non_numeric = true});
+  workflow::LogRecord r;
+  r.source = "data";
+  r.first_row = 0;
+  r.names = std::move(d.names);
+  r.values = std::move(d.columns);
+  return r;
+}
+
+Calibrated calibrated(const workflow::CalibrateRun& run) {
+  return {run.model, workflow::calibration_summary(run), workflow::calibration_warnings(run), run.notes, run.rows,
+          run.stability_after, run.stability_tau_s};
+}
+
+// `resotherm calibrate` on arrays: the command's run half (calibrate_log)
+// on the arrays as a record, no file written; or, with `input`, the
+// command's own read of that CSV file.
+Calibrated calibrate(py::handle data, const py::dict& options, const std::string& input) {
+  workflow::CalibrateArgs args = calibrate_args(options);
   if (!input.empty()) {
     args.input = input;
-  } else {
-    std::vector<std::span<const double>> cols;
-    std::vector<std::string> names;
-    std::vector<InArray> keep;  // the converted arrays live until written
-    const auto add = [&](py::object o, const char* name) {
-      if (o.is_none()) return;
-      keep.push_back(InArray::ensure(o));
-      if (!keep.back()) throw py::error_already_set();
-      cols.push_back(view(keep.back(), name));
-      names.push_back(name);
-    };
-    add(time_s, "time_s");
-    cols.push_back(view(freq_hz, "freq_hz"));
-    names.push_back("freq_hz");
-    cols.push_back(view(rate, "rate"));
-    names.push_back(args.rate_col);
-    add(chamber_temp_c, "chamber_temp_c");
-    for (const auto& c : cols)
-      if (c.size() != cols.front().size())
-        throw py::value_error("time_s, freq_hz, rate and chamber_temp_c must have the same length");
-    scratch = std::make_unique<ScratchDir>();
-    args.input = (scratch->path / "log.csv").string();
-    std::string text;
-    for (std::size_t c = 0; c < names.size(); ++c) text += (c ? "," : "") + names[c];
-    text += '\n';
-    for (std::size_t i = 0; i < cols.front().size(); ++i) {
-      for (std::size_t c = 0; c < cols.size(); ++c) {
-        if (c) text += ',';
-        io::append_number(text, cols[c][i]);
-      }
-      text += '\n';
+    workflow::CalibrateRun run;
+    {
+      py::gil_scoped_release release;
+      run = workflow::run_calibration(args);
     }
-    std::ofstream(args.input, std::ios::binary) << text;
+    return calibrated(run);
   }
-  try {
-    workflow::CalibrateRun run = workflow::run_calibration(args);
-    if (scratch) run.model.provenance.input = label;
-    return {run.model, workflow::calibration_summary(run), run.warnings};
-  } catch (const workflow::RequestError& e) {
-    throw workflow::RequestError(scratch ? replace_all(e.what(), args.input, label) : e.what());
-  } catch (const io::DataError& e) {
-    throw io::DataError(scratch ? replace_all(e.what(), args.input, label) : e.what());
+  const workflow::LogRecord record = data_record(data);
+  py::gil_scoped_release release;
+  return calibrated(workflow::calibrate_log(workflow::calibration_log(record, args), args));
+}
+
+// `resotherm compensate` on arrays: the command's in-memory run half
+// (compensate_record, the per-sample step of the file path); returns the
+// compensated columns' names, arrays and the summary line.
+py::tuple compensate_data(const model::GyroModel& model, py::handle data, const py::dict& options) {
+  workflow::CompensateRequest r;
+  for (const auto& [k, v] : options) {
+    const std::string key = py::str(k);
+    if (key == "freq_col") r.freq_col = v.cast<std::string>();
+    else if (key == "rate_col") r.rate_col = v.cast<std::string>();
+    else if (key == "out_col") r.out_col = v.cast<std::string>();
+    else if (key == "time_col") r.time_col = v.cast<std::string>();
+    else if (key == "sensor_col") r.sensor_col = v.cast<std::string>();
+    else if (key == "out_of_range") r.out_of_range = v.cast<std::string>();
+    else if (key == "time_scale_to_s") r.time_scale_to_s = v.cast<double>();
+    else if (key == "freq_unit") r.freq_unit = v.cast<std::string>();
+    else if (key == "temp_unit") r.temp_unit = v.cast<std::string>();
+    else throw py::type_error("compensate() got an unexpected keyword argument '" + key + "'");
   }
+  const workflow::LogRecord record = data_record(data);
+  workflow::CompensatedColumns c;
+  {
+    py::gil_scoped_release release;
+    c = workflow::compensate_record(model, r, record);
+  }
+  py::list arrays;
+  for (const auto& v : c.values) arrays.append(to_numpy(v));
+  return py::make_tuple(c.names, arrays, workflow::compensate_summary_text(c.summary));
 }
 
 const model::AxisModel& axis_of(const model::GyroModel& m, std::size_t axis) {
@@ -263,6 +290,8 @@ void add_model(py::module_& m) {
           py::arg("text"), "The model from MODEL.json text (version 1 or 2).")
       .def_static("read", &io::read_model, py::arg("path"), "The model from a MODEL.json file.")
       .def("to_json", &io::model_to_json, "The MODEL.json v2 text, as `resotherm calibrate` writes it.")
+      .def("to_dict", [](const model::GyroModel& g) { return py::module_::import("json").attr("loads")(io::model_to_json(g)); },
+           "MODEL.json's structure as Python objects (json.loads of to_json()).")
       .def("write", [](const model::GyroModel& g, const std::string& path) { io::write_model(path, g); },
            py::arg("path"))
       .def_property_readonly("n_axes", [](const model::GyroModel& g) { return g.axes.size(); })
@@ -301,10 +330,13 @@ void add_model(py::module_& m) {
   py::class_<Calibrated>(m, "_Calibrated")
       .def_readonly("model", &Calibrated::model)
       .def_readonly("summary", &Calibrated::summary)
-      .def_readonly("warnings", &Calibrated::warnings);
-  m.def("calibrate", &calibrate, py::arg("input"), py::arg("time_s"), py::arg("freq_hz"), py::arg("rate"),
-        py::arg("chamber_temp_c"), py::arg("rate_unit"), py::arg("bias_order"), py::arg("method"),
-        py::arg("points"), py::arg("unit_id"), py::arg("label"));
+      .def_readonly("warnings", &Calibrated::warnings)
+      .def_readonly("notes", &Calibrated::notes)
+      .def_readonly("rows", &Calibrated::rows)
+      .def_readonly("stability_after", &Calibrated::stability_after)
+      .def_readonly("stability_tau_s", &Calibrated::stability_tau_s);
+  m.def("calibrate", &calibrate, py::arg("data"), py::arg("options"), py::arg("input"));
+  m.def("compensate", &compensate_data, py::arg("model"), py::arg("data"), py::arg("options"));
   m.def("simulate", &simulate, py::arg("scenario"), py::arg("seed"), py::arg("duration_s"), py::arg("rate_hz"),
         py::arg("profile"));
   m.def("scenarios", &sim::scenario_names);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "resotherm/calib/log_units.hpp"
 #include "resotherm/core/compensator.hpp"
@@ -54,40 +55,87 @@ std::pair<std::string, calib::LinearUnit> log_unit(const std::string& given, con
   return {unit, *u};
 }
 
-}  // namespace
+// The policy of --out-of-range; RequestError for a word it does not know.
+core::OutOfRangePolicy range_policy(const std::string& text) {
+  if (text == "clamp") return core::OutOfRangePolicy::clamp;
+  if (text != "extrapolate" && text != "fail")
+    throw RequestError("--out-of-range: expected extrapolate, clamp or fail, got '" + text + "'");
+  return core::OutOfRangePolicy::extrapolate;
+}
 
-CompensateSummary compensate_file(const CompensateRequest& a) {
-  io::check_output_not_input(a.out, {a.model_path, a.input});
-  const model::GyroModel model = io::read_model(a.model_path);
-  core::OutOfRangePolicy policy = core::OutOfRangePolicy::extrapolate;
-  if (a.out_of_range == "clamp") policy = core::OutOfRangePolicy::clamp;
-  else if (a.out_of_range != "extrapolate" && a.out_of_range != "fail")
-    throw RequestError("--out-of-range: expected extrapolate, clamp or fail, got '" + a.out_of_range + "'");
-  const auto [freq_unit, freq_scale] =
-      log_unit(a.freq_unit, model, "freq_unit", "Hz", calib::freq_unit, "--freq-unit", "Hz or kHz");
-  const auto [temp_unit, temp_scale] =
-      log_unit(a.temp_unit, model, "temp_unit", "C", calib::temp_unit, "--temp-unit", "C or K");
-  io::CsvReader reader(a.input, {.delimiter = io::delimiter_option(a.delimiter)});
-  struct Axis {
-    core::Compensator<double> comp;
-    std::size_t freq = 0, sensor = 0, rate = 0;
-    bool uses_freq = true, uses_sensor = false, rate_term = false;
-    std::string out_col;
-  };
+// One axis of the model bound to its columns (indices in the source).
+struct Axis {
+  core::Compensator<double> comp;
+  std::size_t freq = 0, sensor = 0, rate = 0;
+  bool uses_freq = true, uses_sensor = false, rate_term = false;
+  std::string out_col;
+};
+
+// The model bound to a source's columns: what every sample runs through.
+struct Plan {
   std::vector<Axis> axes;
+  std::vector<std::string> rate_cols;
+  bool timed = false, fail = false, clamp = false;
+  std::size_t time = 0;
+  std::string freq_unit, temp_unit;
+  calib::LinearUnit freq_scale, temp_scale;
+};
+
+// The per-sample step of eq. (17), one axis, the columns' units made Hz and
+// °C (the streaming file path and the in-memory path both run it). Returns
+// why the sample cannot be written (and sets `blame` to the column at
+// fault), or nullptr with `out` set.
+const char* compensate_sample(Axis& ax, const Plan& p, double freq, double sensor, double rate, double dt_s,
+                              double& out, std::size_t& blame) {
+  const double f = ax.uses_freq ? freq * p.freq_scale.scale : 0.0;
+  const double ts = ax.uses_sensor ? sensor * p.temp_scale.scale + p.temp_scale.offset : 0.0;
+  const auto sample = ax.comp.apply(f, ts, rate, dt_s);  // eq. (17), model v2
+  const std::size_t thermometer = ax.uses_freq ? ax.freq : ax.sensor;
+  if (!sample.in_range && p.fail) {
+    blame = thermometer;
+    return "outside the calibrated range (--out-of-range fail)";
+  }
+  if (!std::isfinite(sample.rate)) {
+    blame = std::isfinite(sample.bias) ? ax.rate : thermometer;
+    return "compensated rate is not finite";
+  }
+  out = sample.rate;
+  return nullptr;
+}
+
+// The plan from the model, the request and a source's header (`Source`:
+// has(name), column(name) → index, a DataError naming it when absent; name()
+// for messages).
+// The plan's policy and units (RequestError for a word they do not know),
+// before any input is opened.
+Plan plan_units(const model::GyroModel& model, const CompensateRequest& a) {
+  Plan p;
+  p.fail = a.out_of_range == "fail";
+  p.clamp = range_policy(a.out_of_range) == core::OutOfRangePolicy::clamp;
+  std::tie(p.freq_unit, p.freq_scale) =
+      log_unit(a.freq_unit, model, "freq_unit", "Hz", calib::freq_unit, "--freq-unit", "Hz or kHz");
+  std::tie(p.temp_unit, p.temp_scale) = log_unit(a.temp_unit, model, "temp_unit", "C", calib::temp_unit, "--temp-unit", "C or K");
+  return p;
+}
+
+template <class Source>
+Plan make_plan(const model::GyroModel& model, const std::string& model_name, const CompensateRequest& a,
+               const Source& src) {
+  Plan p = plan_units(model, a);
+  const core::OutOfRangePolicy policy = range_policy(a.out_of_range);
   const bool several = model.axes.size() > 1;
   // Each axis's input and output columns.
   const CompensateRequest defaults;
-  std::vector<std::string> rate_cols, freq_cols, out_cols;
+  std::vector<std::string> freq_cols, out_cols;
   for (const model::AxisModel& m : model.axes) {
-    rate_cols.push_back(several ? m.rate_col : a.rate_col);
+    p.rate_cols.push_back(several ? m.rate_col : a.rate_col);
     freq_cols.push_back(several && !m.freq_col.empty() ? m.freq_col : a.freq_col);
   }
   if (several) {
-    rate_cols = per_axis(a.rate_col, defaults.rate_col, rate_cols, "--rate-col");
-    refuse_repeated_names(rate_cols, "--rate-col");
+    p.rate_cols = per_axis(a.rate_col, defaults.rate_col, p.rate_cols, "--rate-col");
+    refuse_repeated_names(p.rate_cols, "--rate-col");
     freq_cols = per_axis(a.freq_col, defaults.freq_col, freq_cols, "--freq-col", true);
-    for (const std::string& r : rate_cols) out_cols.push_back(r + "_comp");
+    for (const std::string& r : p.rate_cols) out_cols.push_back(r + "_comp");
     out_cols = per_axis(a.out_col, defaults.out_col, out_cols, "--out-col");
     refuse_repeated_names(out_cols, "--out-col");
   } else {
@@ -97,7 +145,7 @@ CompensateSummary compensate_file(const CompensateRequest& a) {
     try {
       return io::to_core<double>(m);
     } catch (const io::DataError& e) {
-      throw io::DataError(a.model_path + ": " + e.what());  // "model has 20 bias coefficients; ..."
+      throw io::DataError(model_name + ": " + e.what());  // "model has 20 bias coefficients; ..."
     }
   };
   for (std::size_t i = 0; i < model.axes.size(); ++i) {
@@ -107,75 +155,167 @@ CompensateSummary compensate_file(const CompensateRequest& a) {
     ax.uses_freq = !sensor;
     ax.uses_sensor = sensor;
     ax.rate_term = m.bias.rate_term.has_value();
-    if (ax.uses_freq) ax.freq = reader.column(freq_cols[i]);
+    if (ax.uses_freq) ax.freq = src.column(freq_cols[i]);
     if (sensor) {
       const std::string col = !a.sensor_col.empty() ? a.sensor_col : m.sensor_col;
       if (col.empty()) throw RequestError("the model's thermometer is a sensor: name its column with --sensor-col");
-      ax.sensor = reader.column(col);
+      ax.sensor = src.column(col);
     }
-    ax.rate = reader.column(rate_cols[i]);
+    ax.rate = src.column(p.rate_cols[i]);
     ax.out_col = out_cols[i];
     if (const char* why = io::column_name_problem(ax.out_col)) throw RequestError("--out-col: " + std::string(why));
-    if (reader.has_column(ax.out_col))
-      throw io::DataError(reader.path() + ": already has a column '" + ax.out_col + "'; name another output column");
-    axes.push_back(std::move(ax));
+    if (src.has(ax.out_col))
+      throw io::DataError(src.name() + ": already has a column '" + ax.out_col + "'; name another output column");
+    p.axes.push_back(std::move(ax));
   }
-  const bool timed = !a.time_col.empty() && reader.has_column(a.time_col);
-  for (const Axis& ax : axes)
-    if (ax.rate_term && !timed)
-      throw io::DataError(reader.path() + ": the model has a temperature-rate term, which needs the time column '" +
+  p.timed = !a.time_col.empty() && src.has(a.time_col);
+  for (const Axis& ax : p.axes)
+    if (ax.rate_term && !p.timed)
+      throw io::DataError(src.name() + ": the model has a temperature-rate term, which needs the time column '" +
                           a.time_col + "' (name it with --time-col)");
-  const std::size_t time = timed ? reader.column(a.time_col) : 0;
-  io::TimeOrder order;
-  double last_time_s = 0.0;
-  io::OutputFile out(a.out);
-  std::string& buf = out.buffer();
-  reader.append_plain(buf);  // the header, as it was (plain comma-separated CSV)
-  for (const Axis& ax : axes) {
-    buf += ',';
-    buf += ax.out_col;
-  }
-  buf += '\n';
-  bool first = true;
-  while (reader.next()) {
-    double dt_s = 0.0;
-    if (timed) {
-      const double t = reader.number(time) * a.time_scale_to_s;
-      order.check(reader, time, t);
-      dt_s = first ? 0.0 : t - last_time_s;
-      last_time_s = t;
-    }
-    first = false;
-    reader.append_plain(buf);
-    for (Axis& ax : axes) {
-      const double f = ax.uses_freq ? reader.number(ax.freq) * freq_scale.scale : 0.0;
-      const double ts = ax.uses_sensor ? reader.number(ax.sensor) * temp_scale.scale + temp_scale.offset : 0.0;
-      const auto sample = ax.comp.apply(f, ts, reader.number(ax.rate), dt_s);  // eq. (17), model v2
-      if (!sample.in_range && a.out_of_range == "fail")
-        reader.fail(ax.uses_freq ? ax.freq : ax.sensor, "outside the calibrated range (--out-of-range fail)");
-      if (!std::isfinite(sample.rate))
-        reader.fail(std::isfinite(sample.bias) ? ax.rate : (ax.uses_freq ? ax.freq : ax.sensor),
-                    "compensated rate is not finite");
-      buf += ',';
-      io::append_number(buf, sample.rate);
-    }
-    buf += '\n';
-    out.flush_if_large();
-  }
-  if (axes.front().comp.samples() == 0) throw io::DataError(reader.path() + ": header only, no data rows");
-  out.commit();
-  CompensateSummary summary{axes.front().comp.samples(), {}, freq_unit, temp_unit,
-                            policy == core::OutOfRangePolicy::clamp};
-  for (std::size_t i = 0; i < axes.size(); ++i) {
+  if (p.timed) p.time = src.column(a.time_col);
+  return p;
+}
+
+struct CsvSource {
+  const io::CsvReader& reader;
+  bool has(const std::string& name) const { return reader.has_column(name); }
+  std::size_t column(const std::string& name) const { return reader.column(name); }
+  const std::string& name() const { return reader.path(); }
+};
+struct RecordSource {
+  const LogRecord& record;
+  bool has(const std::string& name) const { return record.has(name); }
+  std::size_t column(const std::string& name) const { return record.index(name); }
+  const std::string& name() const { return record.source; }
+};
+
+CompensateSummary summary_of(const Plan& p, const model::GyroModel& model) {
+  CompensateSummary summary{p.axes.front().comp.samples(), {}, p.freq_unit, p.temp_unit, p.clamp};
+  for (std::size_t i = 0; i < p.axes.size(); ++i) {
     const model::AxisModel& m = model.axes[i];
-    const bool sensor = axes[i].uses_sensor;
+    const bool sensor = p.axes[i].uses_sensor;
     const auto given = [](double v, double none) { return std::isnan(v) ? none : v; };  // not_given
-    summary.axes.push_back({rate_cols[i], axes[i].comp.out_of_range(),
+    summary.axes.push_back({p.rate_cols[i], p.axes[i].comp.out_of_range(),
                             sensor ? given(m.range.temp_hat_min_c, -INFINITY) : m.range.freq_min_hz,
                             sensor ? given(m.range.temp_hat_max_c, INFINITY) : m.range.freq_max_hz,
                             sensor ? "°C" : "Hz"});
   }
   return summary;
+}
+
+// A record's value as a CSV reader reads a cell: finite, else the error the
+// reader gives a NaN or infinite cell.
+double finite_value(const LogRecord& log, std::size_t column, std::size_t row) {
+  const double v = log.values[column][row];
+  if (std::isfinite(v)) return v;
+  const io::NumberProblem why = std::isnan(v) ? io::NumberProblem::nan : io::NumberProblem::infinite;
+  throw log.error(row, log.names[column],
+                  fmt::format("'{}' {}", std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf", io::describe(why)));
+}
+
+}  // namespace
+
+CompensateSummary compensate_file(const CompensateRequest& a) {
+  io::check_output_not_input(a.out, {a.model_path, a.input});
+  const model::GyroModel model = io::read_model(a.model_path);
+  (void)plan_units(model, a);  // a bad word before the input is opened
+  io::CsvReader reader(a.input, {.delimiter = io::delimiter_option(a.delimiter)});
+  Plan p = make_plan(model, a.model_path, a, CsvSource{reader});
+  io::TimeOrder order;
+  double last_time_s = 0.0;
+  io::OutputFile out(a.out);
+  std::string& buf = out.buffer();
+  reader.append_plain(buf);  // the header, as it was (plain comma-separated CSV)
+  for (const Axis& ax : p.axes) buf += ',' + ax.out_col;
+  buf += '\n';
+  bool first = true;
+  while (reader.next()) {
+    double dt_s = 0.0;
+    if (p.timed) {
+      const double t = reader.number(p.time) * a.time_scale_to_s;
+      order.check(reader, p.time, t);
+      dt_s = first ? 0.0 : t - last_time_s;
+      last_time_s = t;
+    }
+    first = false;
+    reader.append_plain(buf);
+    for (Axis& ax : p.axes) {
+      const double f = ax.uses_freq ? reader.number(ax.freq) : 0.0;
+      const double ts = ax.uses_sensor ? reader.number(ax.sensor) : 0.0;
+      double v = 0.0;
+      std::size_t blame = 0;
+      if (const char* why = compensate_sample(ax, p, f, ts, reader.number(ax.rate), dt_s, v, blame)) reader.fail(blame, why);
+      buf += ',';
+      io::append_number(buf, v);
+    }
+    buf += '\n';
+    out.flush_if_large();
+  }
+  if (p.axes.front().comp.samples() == 0) throw io::DataError(reader.path() + ": header only, no data rows");
+  out.commit();
+  return summary_of(p, model);
+}
+
+CompensatedColumns compensate_record(const model::GyroModel& model, const CompensateRequest& a, const LogRecord& log) {
+  Plan p = make_plan(model, a.model_path.empty() ? std::string("model") : a.model_path, a, RecordSource{log});
+  CompensatedColumns out;
+  for (const Axis& ax : p.axes) {
+    out.names.push_back(ax.out_col);
+    out.values.emplace_back(log.rows());
+  }
+  double last_time_s = -INFINITY;
+  for (std::size_t r = 0; r < log.rows(); ++r) {
+    double dt_s = 0.0;
+    if (p.timed) {
+      const double t = finite_value(log, p.time, r) * a.time_scale_to_s;
+      if (!(t > last_time_s))  // io::TimeOrder's rule and words
+        throw log.error(r, log.names[p.time], "time does not increase (" + io::format_number(t) + " after " +
+                                                  io::format_number(last_time_s) + ")");
+      dt_s = r == 0 ? 0.0 : t - last_time_s;
+      last_time_s = t;
+    }
+    for (std::size_t i = 0; i < p.axes.size(); ++i) {
+      Axis& ax = p.axes[i];
+      const double f = ax.uses_freq ? finite_value(log, ax.freq, r) : 0.0;
+      const double ts = ax.uses_sensor ? finite_value(log, ax.sensor, r) : 0.0;
+      std::size_t blame = 0;
+      if (const char* why = compensate_sample(ax, p, f, ts, finite_value(log, ax.rate, r), dt_s, out.values[i][r], blame))
+        throw log.error(r, log.names[blame], why);
+    }
+  }
+  if (p.axes.front().comp.samples() == 0) throw io::DataError(log.source + ": no data rows");
+  out.summary = summary_of(p, model);
+  return out;
+}
+
+CompensateSummary compensate_record_to_file(const CompensateRequest& a, const LogRecord& log) {
+  io::check_output_not_input(a.out, {a.model_path, log.file});
+  const model::GyroModel model = io::read_model(a.model_path);
+  const CompensatedColumns c = compensate_record(model, a, log);
+  io::OutputFile out(a.out);
+  std::string& buf = out.buffer();
+  for (std::size_t i = 0; i < log.names.size(); ++i) buf += (i ? "," : "") + log.names[i];
+  for (const std::string& name : c.names) buf += ',' + name;
+  buf += '\n';
+  for (std::size_t r = 0; r < log.rows(); ++r) {
+    if (log.row_text) {
+      log.row_text(buf, r);
+    } else {
+      for (std::size_t i = 0; i < log.values.size(); ++i) {
+        if (i) buf += ',';
+        io::append_number(buf, log.values[i][r]);
+      }
+    }
+    for (const auto& v : c.values) {
+      buf += ',';
+      io::append_number(buf, v[r]);
+    }
+    buf += '\n';
+    out.flush_if_large();
+  }
+  out.commit();
+  return c.summary;
 }
 
 std::string compensate_summary_text(const CompensateSummary& s) {

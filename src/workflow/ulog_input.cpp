@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <system_error>
 
 #include "resotherm/io/data_error.hpp"
@@ -160,7 +161,8 @@ std::vector<double> field_values(const io::UlogTopic& t, std::size_t field, bool
 }  // namespace
 
 LogRecord read_ulog_topic(const std::string& ulog_path, const std::string& topic_spec, const std::string& seconds_field) {
-  const TopicRead r = read_topic(ulog_path, topic_spec, seconds_field);
+  const auto read = std::make_shared<const TopicRead>(read_topic(ulog_path, topic_spec, seconds_field));
+  const TopicRead& r = *read;
   const io::UlogTopic& t = *r.topic;
   if (t.row_count() == 0) throw io::DataError(r.label + ": no data rows");
   LogRecord record;
@@ -173,6 +175,10 @@ LogRecord read_ulog_topic(const std::string& ulog_path, const std::string& topic
     record.values.push_back(field_values(t, f, f == r.seconds));
   }
   record.notes = topic_notes(fmt::format("{}:{}", r.name, r.instance), io::constant_fields(t));
+  record.row_text = [read](std::string& out, std::size_t row) {
+    append_topic_csv_row(out, *read->topic, row, read->seconds);
+    out.pop_back();  // the line end
+  };
   return record;
 }
 

@@ -87,3 +87,30 @@ TEST(UlogInput, Px4RateUnits) {
 }
 
 }  // namespace
+
+TEST(UlogInput, TopicRecordHoldsWhatItsCsvReadsBack) {
+  const auto dir = scratch_dir();
+  write_file(dir / "x.ulg", extremes_log());
+  const std::string log = (dir / "x.ulg").string();
+  const resotherm::workflow::LogRecord r = resotherm::workflow::read_ulog_topic(log, "probe", "timestamp");
+  EXPECT_EQ(r.source, log + ": topic probe:0");
+  EXPECT_EQ(r.file, log);
+  EXPECT_EQ(r.names, (std::vector<std::string>{"timestamp", "i16", "i64", "device_id", "x"}));
+  ASSERT_EQ(r.rows(), 2u);
+  EXPECT_EQ(r.values[0], (std::vector<double>{1.0, 1.2}));  // µs → s
+  EXPECT_EQ(r.values[2][0], -9.2233720368547758e18);
+  // A float as its shortest text reads back (0.1, not 0.100000001490116...), as `convert` writes it.
+  EXPECT_EQ(r.values[4][0], 0.1);
+  EXPECT_EQ(r.values[4][1], -2.5);
+  ASSERT_EQ(r.notes.size(), 2u);
+  EXPECT_EQ(r.notes[1], (std::pair<std::string, std::string>{"ulog_device_id", "4294967295"}));
+  std::string row;
+  r.row_text(row, 1);
+  EXPECT_EQ(row, "1.2,32767,9007199254740992,4294967295,-2.5");
+  try {
+    (void)r.index("q");
+    ADD_FAILURE() << "no field 'q'";
+  } catch (const resotherm::io::DataError& e) {
+    EXPECT_EQ(std::string(e.what()), log + ": topic probe:0: no field 'q' (fields: timestamp, i16, i64, device_id, x)");
+  }
+}

@@ -1,11 +1,15 @@
 #pragma once
-// Compensate a file or stream with a model, sample by sample (seed paper
-// eq. (17)), with bounded memory: every input line is passed through byte for
-// byte and the compensated rate appended in shortest round-trip form
-// (design §5). What `resotherm compensate` runs.
+// Compensate a log with a model, sample by sample (seed paper eq. (17)): a
+// CSV file or stream with bounded memory (every input line passed through
+// byte for byte, the compensated rate appended in shortest round-trip form),
+// or a record in memory (a ULog topic, Python's arrays). Both run one
+// per-sample step. What `resotherm compensate` runs.
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "resotherm/model/gyro_model.hpp"
+#include "resotherm/workflow/log_record.hpp"
 
 namespace resotherm::workflow {
 
@@ -45,6 +49,23 @@ struct CompensateSummary {
 // Throws io::DataError for bad data or a bad model, RequestError for a bad
 // --out-col or an output that is one of the inputs.
 CompensateSummary compensate_file(const CompensateRequest& request);
+
+// The run half on a record in memory: the compensated columns (one per
+// axis, named as compensate_file appends them) and the summary. The
+// request's model_path names the model in messages ("model" when empty);
+// input, out and delimiter are not used. Messages name the record's rows.
+struct CompensatedColumns {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> values;
+  CompensateSummary summary;
+};
+CompensatedColumns compensate_record(const model::GyroModel& model, const CompensateRequest& request,
+                                     const LogRecord& log);
+
+// A record compensated into request.out (CSV, "-" = stdout, atomic): its
+// columns (each row as the record's row_text spells it) and the compensated
+// ones, as compensate_file writes a CSV input's. The model from model_path.
+CompensateSummary compensate_record_to_file(const CompensateRequest& request, const LogRecord& log);
 
 // "N samples, M out of the calibrated range f1 .. f2 Hz (p %), compensated
 // anyway", an axis at a time for several.

@@ -6,6 +6,7 @@
 // source's own place ("log.ulg: topic sensor_gyro:0, row 12: column 'x':
 // ...", "data, row 11: column 'gx': ...").
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -26,6 +27,10 @@ struct LogRecord {
   // What a calibration's provenance records of the source (a ULog's topic
   // and device id), as (option, value).
   std::vector<std::pair<std::string, std::string>> notes;
+  // Row `row` as CSV cells (no line end) in the source's own spelling (a
+  // ULog's integers in full, floats shortest, as `convert` writes them);
+  // empty: each value in shortest round-trip form.
+  std::function<void(std::string& out, std::size_t row)> row_text;
 
   std::size_t rows() const noexcept { return values.empty() ? 0 : values.front().size(); }
   bool has(std::string_view name) const noexcept;
