@@ -122,7 +122,7 @@ workflow::CalibrateArgs calibrate_args(const py::dict& options) {
 // A mapping of column name → 1-D array (column_data.hpp) as a record in
 // memory: messages name "data, row I" (0-based, Python's index).
 workflow::LogRecord data_record(py::handle data) {
-  ColumnData d = columns_from_python(data, {.argument = "data", .skip_non_numeric = true});
+  ColumnData d = columns_from_python(data, {.argument = "data", .columns = {}, .accept_bool = false, .allow_empty = false, .skip_non_numeric = true});
   workflow::LogRecord r;
   r.source = "data";
   r.first_row = 0;

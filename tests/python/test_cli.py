@@ -220,7 +220,7 @@ def test_calibrate_errors_are_the_commands(chamber, tmp_path):
     with pytest.raises(ValueError) as e:
         resotherm.calibrate(input=str(bad))
     assert str(e.value) == p.stderr.strip().removeprefix("resotherm: error: ")
-    # Arrays: the same message, naming the arrays instead of a file.
+    # Arrays: the same message, naming `data` instead of a file.
     few = tmp_path / "few.csv"
     write_csv(few, {"time_s": [0.0, 1.0], "freq_hz": [3837.0, 3837.0], "rate_dph": [1.0, 1.0],
                     "chamber_temp_c": [20.0, 20.0]})
@@ -228,4 +228,4 @@ def test_calibrate_errors_are_the_commands(chamber, tmp_path):
     assert p.returncode == 1
     with pytest.raises(ValueError) as e:
         resotherm.calibrate(time_s=[0.0, 1.0], freq_hz=[3837.0, 3837.0], rate=[1.0, 1.0], chamber_temp_c=[20.0, 20.0])
-    assert str(e.value) == p.stderr.strip().removeprefix("resotherm: error: ").replace(str(few), "arrays")
+    assert str(e.value) == p.stderr.strip().removeprefix("resotherm: error: ").replace(str(few), "data")

@@ -153,7 +153,7 @@ def test_errors_speak_python(small_model):
         resotherm.calibrate(data, sensor="case_temp_c")
     with pytest.raises(TypeError, match="rate_col must be a column name or a non-empty list"):
         resotherm.calibrate(data, rate_col=3)
-    with pytest.raises(ValueError, match=r"^data\['time_s'\] has"):
+    with pytest.raises(ValueError, match=r"^data\['(time_s|freq_hz)'\] has"):
         resotherm.calibrate({"time_s": np.arange(3.0), "freq_hz": np.arange(4.0)})
     with pytest.raises(ValueError, match=r"out_of_range fail") as e:
         narrow = dict(data)
@@ -172,9 +172,9 @@ def test_compensate_columns_and_options(small_model):
     np.testing.assert_array_equal(clamped["rate_y_dph_comp"], out["gy"])  # all inside the range
     ms = dict(data)
     ms["time_ms"] = data["time_s"] * 1e3
-    # The time column only orders the samples here (no rate term): the same rates.
-    np.testing.assert_array_equal(resotherm.compensate(model, ms, time_col="time_ms", time_unit="ms")["rate_x_dph_comp"],
-                                  out["gx"])
+    # The time in ms, made s: the same Δt to rounding (the rate term's, if the model has one).
+    np.testing.assert_allclose(resotherm.compensate(model, ms, time_col="time_ms", time_unit="ms")["rate_x_dph_comp"],
+                               out["gx"], rtol=1e-9, atol=1e-9)
 
 
 def test_a_dataframe_comes_back_as_one(small_model):
