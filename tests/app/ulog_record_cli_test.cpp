@@ -55,7 +55,7 @@ TEST(UlogRecordCli, CalibrateAndCompensateNeedNoTemporaryFile) {
   setenv("TMPDIR", (dir / "no-such-folder").c_str(), 1);
   const auto c = run_resotherm("calibrate --input " + q(dir / "w.ulg") + calibrate_args + q(dir / "m.json"));
   const auto k = run_resotherm("compensate --model " + q(dir / "m.json") + " --input " + q(dir / "w.ulg") +
-                               " --topic sensor_gyro --out " + q(dir / "comp.csv"));
+                               " --topic sensor_gyro --rate-col x --out " + q(dir / "comp.csv"));
   unsetenv("TMPDIR");
   ASSERT_EQ(c.status, 0) << c.err;
   ASSERT_EQ(k.status, 0) << k.err;
@@ -63,7 +63,7 @@ TEST(UlogRecordCli, CalibrateAndCompensateNeedNoTemporaryFile) {
   const std::string model = read_file(dir / "m.json");
   EXPECT_NE(model.find("\"ulog_device_id\": \"2424842\""), std::string::npos) << model;
   const std::string comp = read_file(dir / "comp.csv");
-  EXPECT_EQ(comp.substr(0, comp.find('\n')), "timestamp,device_id,x,temperature,x_comp");
+  EXPECT_EQ(comp.substr(0, comp.find('\n')), "timestamp,device_id,x,temperature,rate_comp");
   EXPECT_EQ(std::count(comp.begin(), comp.end(), '\n'), 401);
   // The topic's cells as `convert` writes them: integers in full, floats shortest.
   EXPECT_EQ(comp.substr(comp.find('\n') + 1, 16), "1000000,2424842,");
@@ -78,12 +78,12 @@ TEST(UlogRecordCli, BadDataIsNamedByTopicRowAndField) {
   ASSERT_EQ(run_resotherm("calibrate --input " + q(dir / "ok.ulg") + calibrate_args + q(dir / "m.json")).status, 0);
   write_file(dir / "inf.ulg", warmup_ulog(9, INFINITY));
   expect_one_line_error(run_resotherm("compensate --model " + q(dir / "m.json") + " --input " + q(dir / "inf.ulg") +
-                                      " --topic sensor_gyro --out " + q(dir / "c.csv")),
+                                      " --topic sensor_gyro --rate-col x --out " + q(dir / "c.csv")),
                         "inf.ulg: topic sensor_gyro:0, row 10: column 'x': 'inf' is");
   EXPECT_FALSE(fs::exists(dir / "c.csv"));
   write_file(dir / "time.ulg", warmup_ulog(200, 0.03, true));
   expect_one_line_error(run_resotherm("compensate --model " + q(dir / "m.json") + " --input " + q(dir / "time.ulg") +
-                                      " --topic sensor_gyro --out " + q(dir / "c.csv")),
+                                      " --topic sensor_gyro --rate-col x --out " + q(dir / "c.csv")),
                         "time.ulg: topic sensor_gyro:0, row 201: column 'timestamp': time does not increase (");
   expect_one_line_error(run_resotherm("calibrate --input " + q(dir / "ok.ulg") +
                                       " --topic sensor_gyro --sensor-col temp --rate-col x --out " + q(dir / "m2.json")),
