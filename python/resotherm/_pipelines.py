@@ -119,13 +119,16 @@ def _legacy_data(time_s, freq_hz, rate, chamber_temp_c, rate_unit: str) -> tuple
     return data, {"rate_col": "rate_" + rate_unit}
 
 
-def calibrate(data=None, *, input: str | None = None, time_s=None, freq_hz=None, rate=None, chamber_temp_c=None,
-              **options) -> Model:
+def calibrate(data=None, *, input: str | None = None, topic: str | None = None, delimiter: str = "", time_s=None,
+              freq_hz=None, rate=None, chamber_temp_c=None, **options) -> Model:
     """Calibrate a chamber log into a Model, as ``resotherm calibrate`` does.
 
     ``data``: a mapping of column name to array (a DataFrame works), read by
     the command's rules (finite numbers, a time that increases) and
-    calibrated by its run half; or ``input=`` a CSV file the command reads.
+    calibrated by its run half; or ``input=`` a file the command reads: a
+    CSV (``delimiter=`` as --delimiter) or a PX4 ULog with ``topic=``
+    "NAME[:INSTANCE]" (its time `timestamp` in µs, PX4's gyro fields in
+    rad/s, unless time_col / time_unit / rate_unit say otherwise).
     Options: the command's, snake_case (time_col, freq_col, rate_col — a
     name or a list, one per axis —, temp_col, sensor_col, no_reference,
     ref_rate_col, method, bias_order, rate_term, rate_tau, sf_order,
@@ -147,7 +150,7 @@ def calibrate(data=None, *, input: str | None = None, time_s=None, freq_hz=None,
     if input is not None:
         input = _text(input, "input")
     try:
-        r = _c.calibrate(data, args, input or "")
+        r = _c.calibrate(data, args, input or "", _text(topic or "", "topic"), _text(delimiter, "delimiter"))
     except ValueError as e:
         raise ValueError(_python_words(str(e))) from None
     model = r.model

@@ -23,11 +23,13 @@
 #include "resotherm/sim/sim_table.hpp"
 #include "resotherm/workflow/calibrate.hpp"
 #include "resotherm/workflow/calibration_summary.hpp"
+#include "resotherm/workflow/column_names.hpp"
 #include "resotherm/workflow/compensate.hpp"
 #include "resotherm/workflow/log_record.hpp"
 #include "resotherm/workflow/report.hpp"
 #include "resotherm/workflow/request_error.hpp"
 #include "resotherm/workflow/simulation.hpp"
+#include "resotherm/workflow/ulog_input.hpp"
 
 namespace resotherm::python {
 
@@ -139,8 +141,40 @@ Calibrated calibrated(const workflow::CalibrateRun& run) {
 // `resotherm calibrate` on arrays: the command's run half (calibrate_log)
 // on the arrays as a record, no file written; or, with `input`, the
 // command's own read of that CSV file.
-Calibrated calibrate(py::handle data, const py::dict& options, const std::string& input) {
+// A ULog's topic as the command reads it: time `timestamp` in µs and PX4's
+// gyro fields in rad/s unless the options say otherwise.
+Calibrated calibrate_ulog(workflow::CalibrateArgs args, const py::dict& options, const std::string& topic) {
+  if (topic.empty())
+    throw py::value_error(args.input + " is a ULog: give topic='NAME[:INSTANCE]' (the topics: resotherm inspect " +
+                          args.input + ")");
+  if (!options.contains("time_col")) args.time_col = "timestamp";
+  if (!options.contains("time_unit")) args.time_unit = "us";
+  std::string name;
+  unsigned instance = 0;
+  workflow::parse_topic_option(topic, name, instance);
+  if (!options.contains("rate_unit")) {
+    std::string unit;
+    for (const std::string& c : workflow::column_names(args.rate_col, "rate_col")) {
+      const std::string u = workflow::px4_rate_unit(name, c);
+      unit = u.empty() || (!unit.empty() && u != unit) ? "-" : u;
+      if (unit == "-") break;
+    }
+    if (unit != "-") args.rate_unit = unit;
+  }
+  py::gil_scoped_release release;
+  const workflow::LogRecord record = workflow::read_ulog_topic(args.input, topic);
+  return calibrated(workflow::calibrate_log(workflow::calibration_log(record, args), args));
+}
+
+Calibrated calibrate(py::handle data, const py::dict& options, const std::string& input, const std::string& topic,
+                     const std::string& delimiter) {
   workflow::CalibrateArgs args = calibrate_args(options);
+  args.delimiter = delimiter;
+  if (!input.empty() && workflow::is_ulog_input(input)) {
+    args.input = input;
+    return calibrate_ulog(args, options, topic);
+  }
+  if (!topic.empty()) throw py::value_error("topic is for a ULog input (FILE.ulg)");
   if (!input.empty()) {
     args.input = input;
     workflow::CalibrateRun run;
@@ -335,7 +369,8 @@ void add_model(py::module_& m) {
       .def_readonly("rows", &Calibrated::rows)
       .def_readonly("stability_after", &Calibrated::stability_after)
       .def_readonly("stability_tau_s", &Calibrated::stability_tau_s);
-  m.def("calibrate", &calibrate, py::arg("data"), py::arg("options"), py::arg("input"));
+  m.def("calibrate", &calibrate, py::arg("data"), py::arg("options"), py::arg("input"), py::arg("topic"),
+        py::arg("delimiter"));
   m.def("compensate", &compensate_data, py::arg("model"), py::arg("data"), py::arg("options"));
   m.def("simulate", &simulate, py::arg("scenario"), py::arg("seed"), py::arg("duration_s"), py::arg("rate_hz"),
         py::arg("profile"));

@@ -190,3 +190,21 @@ def test_a_dataframe_comes_back_as_one(small_model):
     np.testing.assert_array_equal(out["rate_z_dph_comp"].to_numpy(),
                                   resotherm.compensate(model, data)["rate_z_dph_comp"])
     assert "samples" in out.attrs["summary"]
+
+
+def test_a_ulog_topic_is_calibrated_as_the_command_does(tmp_path, resotherm_exe):
+    ulg = tmp_path / "warmup.ulg"
+    run_cli("simulate", "--scenario", "three-axis", "--duration", 4000, "--seed", 4, "--out", ulg)
+    run_cli("calibrate", "--input", ulg, "--topic", "sensor_gyro", "--sensor-col", "temperature", "--rate-col", "x,y,z",
+            "--bias-order", 2, "--out", tmp_path / "m.json")
+    cli = json.loads((tmp_path / "m.json").read_text())
+    py = resotherm.calibrate(input=str(ulg), topic="sensor_gyro", sensor_col="temperature", rate_col=["x", "y", "z"],
+                             bias_order=2).to_dict()
+    cli["provenance"].pop("date")
+    py["provenance"].pop("date")
+    assert py == cli
+    assert py["units"]["rate"] == "rad/s"
+    with pytest.raises(ValueError, match="is a ULog: give topic="):
+        resotherm.calibrate(input=str(ulg), sensor_col="temperature", rate_col="x")
+    with pytest.raises(ValueError, match=r"topic sensor_gyro:0: no field 'temp' \(fields: timestamp"):
+        resotherm.calibrate(input=str(ulg), topic="sensor_gyro", sensor_col="temp", rate_col="x")
