@@ -5,7 +5,7 @@
 
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/sim/scenario.hpp"
-#include "resotherm/workflow/calibrate.hpp"
+#include "resotherm/workflow/calibration_summary.hpp"
 #include "resotherm/workflow/simulation.hpp"
 
 int main() try {
