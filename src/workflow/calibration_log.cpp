@@ -76,8 +76,8 @@ struct RecordSource {
   }
 };
 
-// The whole-log and point layouts of model v2 (a sensor, no reference, a
-// rate table, several axes, the ramp, other units).
+// The whole-log and point layouts of the model's terms beyond the paper (a
+// sensor, no reference, a rate table, several axes, the ramp, other units).
 template <class Source>
 void read_series(const Source& src, const CalibrateArgs& a, const CalibrationColumns& cols, CalibrationLog& log) {
   const bool sensor = !a.sensor_col.empty();
@@ -116,7 +116,7 @@ void read_series(const Source& src, const CalibrateArgs& a, const CalibrationCol
 template <class Source>
 void read_layout(const Source& src, const CalibrateArgs& a, const CalibrationColumns& cols, CalibrationLog& log) {
   const bool sensor = !a.sensor_col.empty();
-  const bool v2 = sensor || a.no_reference || !a.ref_rate_col.empty() || cols.rate.size() > 1 || a.method == "ramp" ||
+  const bool beyond_paper = sensor || a.no_reference || !a.ref_rate_col.empty() || cols.rate.size() > 1 || a.method == "ramp" ||
                   a.time_unit != "s" || a.freq_unit != "Hz" || a.temp_unit != "C";
   if (!sensor && !a.no_reference && !src.has(a.temp_col)) {
     try {
@@ -127,7 +127,7 @@ void read_layout(const Source& src, const CalibrateArgs& a, const CalibrationCol
                           "or use --sensor-col or --no-reference");
     }
   }
-  if (v2) return read_series(src, a, cols, log);
+  if (beyond_paper) return read_series(src, a, cols, log);
   // One axis, a frequency thermometer: points (no time column) or plateaus.
   const bool points = a.points || !src.has(a.time_col);
   log.layout = points ? CalibrationLayout::points : CalibrationLayout::plateaus;
