@@ -86,7 +86,7 @@ resotherm_module(io DEPS resotherm::core resotherm::model resotherm::text nlohma
   PkgConfig::NETTLE)
 resotherm_module(fit DEPS resotherm::core Eigen3::Eigen)
 resotherm_module(calib DEPS resotherm::fit resotherm::core)
-resotherm_module(analysis DEPS Eigen3::Eigen Boost::headers PkgConfig::FFTW3 Threads::Threads)
+resotherm_module(analysis DEPS Eigen3::Eigen Boost::headers PkgConfig::FFTW3 Threads::Threads fmt::fmt)
 # No contraction: the AVX-512F clones of the deviations' loops (lane_sum.hpp)
 # would otherwise fuse into FMA and round unlike the AVX2 and baseline ones.
 target_compile_options(resotherm_analysis PRIVATE -ffp-contract=off)

@@ -2,8 +2,8 @@
 // on arbitrary finite records. The first bytes choose the statistic, the
 // sample interval, the tau grid and the window; the rest are the samples
 // (8 bytes each; NaN, infinities and |v| > 1e100 replaced).
-// Allowed outcomes: a result, or std::invalid_argument (the app turns it
-// into a one-line error). A crash, a sanitizer report, another exception or
+// Allowed outcomes: a result, or a resotherm::Error (a DataError or a
+// RequestError: the app turns it into a one-line error). A crash, a sanitizer report, another exception or
 // a non-finite deviation is a bug. `make fuzz-ci` runs it briefly.
 #include <cmath>
 #include <cstdint>
@@ -19,6 +19,7 @@
 #include "resotherm/analysis/bias_stability.hpp"
 #include "resotherm/analysis/centred_phase.hpp"
 #include "resotherm/analysis/tau_grid.hpp"
+#include "resotherm/error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace resotherm;
@@ -47,7 +48,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (y.empty()) return 0;
   try {
     (void)analysis::bias_stability(y, tau0_s, {.tau_s = window_s});
-  } catch (const std::invalid_argument&) {
+  } catch (const resotherm::Error&) {
   }
   try {
     const std::vector<std::size_t> m =
@@ -58,7 +59,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (!std::isfinite(d)) std::abort();
     std::vector<analysis::NoiseEstimate> noise = workflow::identify_adev_noise(phase, stat, m);
     (void)workflow::adev_uncertainty(std::move(noise), r, y.size(), 0.683);
-  } catch (const std::invalid_argument&) {
+  } catch (const resotherm::Error&) {
   }
   return 0;
 }

@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "../apps/resotherm/cli.hpp"
+#include "resotherm/error.hpp"
 #include "resotherm/firmware/export_model.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/output_file.hpp"
@@ -231,13 +232,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       app.parse(static_cast<int>(argv.size()), argv.data());
       status = run ? run() : 2;
       resotherm::io::finish_stdout();
-    } catch (const resotherm::app::UsageError&) {
+    } catch (const resotherm::RequestError&) {  // UsageError too
       status = 2;
-    } catch (const resotherm::workflow::RequestError&) {
-      status = 2;
-    } catch (const resotherm::io::DataError&) {
-      status = 1;
-    } catch (const resotherm::firmware::ExportError&) {
+    } catch (const resotherm::DataError&) {  // firmware::ExportError and db::StoreError too
       status = 1;
     } catch (const std::exception& e) {
       if (fchdir(old_cwd) != 0) std::abort();

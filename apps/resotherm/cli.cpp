@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "finite_option.hpp"
+#include "resotherm/error.hpp"
 #include "resotherm/io/output_file.hpp"
 #include "resotherm/text/escape.hpp"
 #include "resotherm/version.hpp"
@@ -47,6 +48,34 @@ void refuse_options_as_values(CLI::App& app) {
         ""));
   }
   for (CLI::App* sub : app.get_subcommands({})) refuse_options_as_values(*sub);
+}
+
+// The one place where what escapes a command meets the command-line
+// contract: its exit status and one line on stderr, through text::terminal
+// (messages quote file names and cells).
+//   RequestError (UsageError too)  2  "resotherm: <message>"
+//   DataError                      1  "resotherm: error: <message>"
+//   anything else                  1  "resotherm: error: <message>" (a failed run)
+int exit_status_of(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const workflow::UnknownSampleInterval& e) {
+    fmt::print(stderr, "resotherm: {}: give --time-col C (a time column in s) or --rate-hz R\n",
+               text::terminal(e.what()));
+    return exit_usage;
+  } catch (const RequestError& e) {
+    fmt::print(stderr, "resotherm: {}\n", text::terminal(e.what()));
+    return exit_usage;
+  } catch (const DataError& e) {
+    fmt::print(stderr, "resotherm: error: {}\n", text::terminal(e.what()));
+    return exit_data;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "resotherm: error: {}\n", text::terminal(e.what()));
+    return exit_data;
+  } catch (...) {
+    fmt::print(stderr, "resotherm: error: an exception that is not a std::exception\n");
+    return exit_data;
+  }
 }
 
 }  // namespace
@@ -100,20 +129,8 @@ int run_cli(int argc, const char* const* argv) {
     const int status = run ? run() : exit_usage;
     io::finish_stdout();  // a full disk loses printed results: an error, not exit 0
     return status;
-  } catch (const UsageError& e) {
-    // Every message through text::terminal: they quote file names and cells.
-    fmt::print(stderr, "resotherm: {}\n", text::terminal(e.what()));
-    return exit_usage;
-  } catch (const workflow::UnknownSampleInterval& e) {
-    fmt::print(stderr, "resotherm: {}: give --time-col C (a time column in s) or --rate-hz R\n",
-               text::terminal(e.what()));
-    return exit_usage;
-  } catch (const workflow::RequestError& e) {
-    fmt::print(stderr, "resotherm: {}\n", text::terminal(e.what()));
-    return exit_usage;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "resotherm: error: {}\n", text::terminal(e.what()));
-    return exit_data;
+  } catch (...) {
+    return exit_status_of(std::current_exception());
   }
 }
 

@@ -2,10 +2,12 @@
 // How a subcommand plugs into the `resotherm` executable: each cmd_<name>.cpp
 // defines add_<name>_command(), which declares its options on a CLI11
 // subcommand and, when that subcommand is chosen, sets `run`. main() calls
-// run() and maps what escapes it to the exit status (design §5):
+// run() and maps what escapes it to the exit status (run_cli, cli.cpp):
 // 0 success, 1 bad data or a failed run, 2 bad usage.
 #include <CLI/CLI.hpp>
 #include <functional>
+
+#include "resotherm/error.hpp"
 
 namespace resotherm::app {
 
@@ -16,10 +18,9 @@ inline constexpr int exit_ok = 0;
 inline constexpr int exit_data = 1;
 inline constexpr int exit_usage = 2;
 
-// Bad usage found after parsing (conflicting flags, say): exit status 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// Bad usage found after parsing (conflicting flags, say): a request that
+// cannot be met, exit status 2.
+using UsageError = RequestError;
 
 // Sets `run` to `job` when `sub` is the subcommand chosen.
 template <typename Job>

@@ -19,7 +19,7 @@ inline CLI::Option* add_delimiter_option(CLI::App& sub, std::string& delimiter, 
             try {
               (void)io::delimiter_option(text);
               return {};
-            } catch (const io::DataError& e) {
+            } catch (const RequestError& e) {
               std::string why = e.what();  // "--delimiter must be ...": CLI11 names the option itself
               const std::string own = "--delimiter ";
               return why.rfind(own, 0) == 0 ? why.substr(own.size()) : why;

@@ -40,7 +40,7 @@ CLI::Option* add_taus_option(CLI::App& sub, std::string& taus, const std::string
     try {
       analysis::parse_tau_spec(text);
       return {};
-    } catch (const std::invalid_argument& e) {
+    } catch (const RequestError& e) {
       const std::string why = e.what();  // "taus: ...": CLI11 names the option itself
       return why.rfind("taus: ", 0) == 0 ? why.substr(6) : why;
     }

@@ -45,14 +45,14 @@ template <typename Job>
 auto rewriting_errors(std::initializer_list<const workflow::UlogScratch*> scratches, Job job) -> decltype(job()) {
   try {
     return job();
-  } catch (const UsageError& e) {
-    throw UsageError(shown(scratches, e.what()));
   } catch (const workflow::UnknownSampleInterval& e) {
     throw workflow::UnknownSampleInterval(shown(scratches, e.what()));
-  } catch (const workflow::RequestError& e) {
-    throw workflow::RequestError(shown(scratches, e.what()));
+  } catch (const RequestError& e) {
+    throw RequestError(shown(scratches, e.what()));
+  } catch (const DataError& e) {
+    throw DataError(shown(scratches, e.what()));
   } catch (const std::exception& e) {
-    throw io::DataError(shown(scratches, e.what()));
+    throw Error(shown(scratches, e.what()));
   }
 }
 

@@ -278,12 +278,7 @@ py::dict deviation_analysis(const InArray& data, double rate_hz, const std::stri
   if (missing != "error" && missing != "skip")
     throw workflow::RequestError("missing must be error or skip, not '" + missing + "'");
   if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw py::value_error("rate_hz must be a finite number > 0");
-  analysis::TauSpec spec;
-  try {
-    spec = analysis::parse_tau_spec(taus);
-  } catch (const std::invalid_argument& e) {
-    throw workflow::RequestError(e.what());  // "taus: ..."
-  }
+  const analysis::TauSpec spec = analysis::parse_tau_spec(taus);  // RequestError "taus: ..."
   workflow::AllanAnalysis a;
   a.request.stat = stat;
   a.request.taus = taus;
@@ -375,7 +370,7 @@ py::dict stability(const InArray& rate, double rate_hz, double tau_s, const std:
   s.record.tau0_source = "rate_hz " + io::format_number(rate_hz);
   try {
     s.result = analysis::bias_stability(y, s.record.tau0_s, {.tau_s = tau_s});
-  } catch (const std::invalid_argument& e) {
+  } catch (const io::DataError& e) {
     throw io::DataError(label + ": column 'rate': " + e.what());
   }
   py::dict d;
@@ -399,12 +394,8 @@ py::dict noise_parameters(const InArray& tau_s, const InArray& sigma, const std:
   r.deviation.assign(s.begin(), s.end());
   r.m.resize(t.size(), 1);
   r.n_terms.resize(t.size(), 1);
-  analysis::NoiseParameters p;
-  try {
-    p = analysis::read_noise_parameters(r, {.slope_tolerance = slope_tolerance, .min_points = min_points});
-  } catch (const std::invalid_argument& e) {
-    throw py::value_error(e.what());
-  }
+  const analysis::NoiseParameters p =
+      analysis::read_noise_parameters(r, {.slope_tolerance = slope_tolerance, .min_points = min_points});
   return parameters_dict(p, unit);
 }
 
@@ -450,11 +441,8 @@ void add_analysis(py::module_& m) {
         if (range != "sp1065" && range != "allantools")
           throw py::value_error("range must be 'sp1065' or 'allantools', not '" + range + "'");
         const auto r = range == "allantools" ? analysis::EdfRange::allantools : analysis::EdfRange::sp1065;
-        try {  // (None: a noise type outside Table 5)
-          return analysis::simple_edf(alpha.value_or(std::numeric_limits<int>::min()), m, n_phase, r);
-        } catch (const std::invalid_argument& e) {
-          throw py::value_error(e.what());
-        }
+        // (None: a noise type outside Table 5)
+        return analysis::simple_edf(alpha.value_or(std::numeric_limits<int>::min()), m, n_phase, r);
       },
       py::arg("alpha"), py::arg("m"), py::arg("n_phase"), py::arg("range") = "sp1065",
       "NIST SP 1065 Table 5 edf (analysis::simple_edf); range 'allantools': any m, N − 1 outside the table.");

@@ -1,13 +1,14 @@
 // _resotherm: the compiled half of the `resotherm` Python package (the
 // Pythonic API is in resotherm/__init__.py and resotherm/allantools.py).
-// Errors: bad data (io::DataError) and requests the workflow cannot carry
-// out (workflow::RequestError) become ValueError with the command's message.
+// Errors, in one place (the translator below): resotherm's DataError (bad
+// data) and RequestError (a request that cannot be met) become ValueError
+// with the command's message; an argument of the wrong type is pybind11's
+// TypeError.
 #include <pybind11/pybind11.h>
 
 #include "bindings.hpp"
-#include "resotherm/io/data_error.hpp"
+#include "resotherm/error.hpp"
 #include "resotherm/version.hpp"
-#include "resotherm/workflow/request_error.hpp"
 
 PYBIND11_MODULE(_resotherm, m) {
   m.doc() = "resotherm's library (C++): Allan family, calibration, compensation, simulation, report";
@@ -15,9 +16,9 @@ PYBIND11_MODULE(_resotherm, m) {
   pybind11::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
-    } catch (const resotherm::io::DataError& e) {
+    } catch (const resotherm::DataError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
-    } catch (const resotherm::workflow::RequestError& e) {
+    } catch (const resotherm::RequestError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     }
   });

@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "resotherm/error.hpp"
+
 namespace resotherm::analysis {
 namespace {
 
@@ -153,8 +155,8 @@ std::vector<double> all_tau_difference_sums(std::span<const double> a, std::span
                                             std::size_t m_max) {
   const std::size_t L = a.size();
   const std::size_t K = c.size() - 1;
-  if (c.size() < 2) throw std::invalid_argument("all_tau_difference_sums: need at least 2 coefficients");
-  if (K * m_max > L - 1 || L == 0) throw std::invalid_argument("all_tau_difference_sums: m_max too large");
+  if (c.size() < 2) throw RequestError("all_tau_difference_sums: need at least 2 coefficients");
+  if (K * m_max > L - 1 || L == 0) throw DataError("all_tau_difference_sums: m_max too large");
   std::vector<double> q(m_max + 1, 0.0);
   if (m_max == 0) return q;
 

@@ -1,5 +1,7 @@
 #include "resotherm/analysis/allan_deviation.hpp"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -11,6 +13,7 @@
 #include "parabolic_deviation.hpp"
 #include "resotherm/analysis/theo1.hpp"
 #include "resotherm/analysis/total_deviation.hpp"
+#include "resotherm/error.hpp"
 #include "lane_sum.hpp"
 #include "parallel_for.hpp"
 #include "phase_sums.hpp"
@@ -350,9 +353,7 @@ void check_factors(Statistic stat, std::size_t n, std::span<const std::size_t> m
   const std::size_t m_top = max_averaging_factor(stat, n, reach);
   for (std::size_t v : m)
     if (v < 1 || v > m_top || n_terms(stat, n, v, reach) == 0)  // (theo1: m even, ≥ 10 or 2)
-      throw std::invalid_argument("averaging factor " + std::to_string(v) + " outside 1.." +
-                                  std::to_string(m_top) + " for " + std::string(name(stat)) + " of " +
-                                  std::to_string(n) + " samples");
+      throw DataError(fmt::format("averaging factor {} outside 1..{} for {} of {} samples", v, m_top, name(stat), n));
 }
 
 bool uses_fft(Statistic stat, std::span<const std::size_t> m, const DeviationOptions& options) {
@@ -364,8 +365,8 @@ bool uses_fft(Statistic stat, std::span<const std::size_t> m, const DeviationOpt
 
 DeviationResult phase_deviation(Statistic stat, std::span<const double> x, double tau0_s,
                                 std::span<const std::size_t> m, const DeviationOptions& options) {
-  if (!(tau0_s > 0.0)) throw std::invalid_argument("sample interval tau0 must be > 0 s");
-  if (x.size() < 2) throw std::invalid_argument("phase data needs at least 2 points");
+  if (!(tau0_s > 0.0)) throw DataError("sample interval tau0 must be > 0 s");
+  if (x.size() < 2) throw DataError("phase data needs at least 2 points");
   const std::size_t n = x.size() - 1;
   check_factors(stat, n, m, options.reach);
   const Statistic as = stat == Statistic::gradev ? Statistic::oadev : stat;  // without gaps: oadev's terms

@@ -1,31 +1,30 @@
 #include "resotherm/analysis/bias_stability.hpp"
 
+#include <fmt/core.h>
+
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "resotherm/error.hpp"
+
 namespace resotherm::analysis {
 
 BiasStability bias_stability(std::span<const double> y, double tau0_s, const BiasStabilityOptions& options) {
-  if (!(tau0_s > 0.0)) throw std::invalid_argument("sample interval tau0 must be > 0 s");
+  if (!(tau0_s > 0.0)) throw DataError("sample interval tau0 must be > 0 s");
   if (!(options.tau_s > 0.0) || !std::isfinite(options.tau_s))
-    throw std::invalid_argument("tau must be > 0 s");
+    throw RequestError("tau must be > 0 s");
   const double ratio = std::round(options.tau_s / tau0_s);
   if (ratio < 1.0) {
-    char text[160];
-    std::snprintf(text, sizeof text, "tau = %.6g s is shorter than the sample interval %.6g s", options.tau_s, tau0_s);
-    throw std::invalid_argument(text);
+    throw DataError(fmt::format("tau = {:.6g} s is shorter than the sample interval {:.6g} s", options.tau_s, tau0_s));
   }
   // Checked as a double first: a huge tau does not fit a size_t (the cast
   // was undefined and the division then died of SIGFPE).
   if (!(ratio <= static_cast<double>(y.size()) / 2.0)) {
-    char text[200];
-    std::snprintf(text, sizeof text,
-                  "bias stability at tau = %.6g s needs at least 2 windows; the record has %zu samples at tau0 = %.6g s",
-                  options.tau_s, y.size(), tau0_s);
-    throw std::invalid_argument(text);
+    throw DataError(fmt::format(
+        "bias stability at tau = {:.6g} s needs at least 2 windows; the record has {} samples at tau0 = {:.6g} s",
+        options.tau_s, y.size(), tau0_s));
   }
   BiasStability b;
   b.n_samples = y.size();
@@ -33,9 +32,9 @@ BiasStability bias_stability(std::span<const double> y, double tau0_s, const Bia
   b.tau_s = ratio * tau0_s;
   b.n_windows = y.size() / b.samples_per_window;
   if (b.n_windows < 2)
-    throw std::invalid_argument("bias stability at tau = " + std::to_string(b.tau_s) + " s needs at least 2 windows of " +
-                                std::to_string(b.samples_per_window) + " samples; the record has " +
-                                std::to_string(y.size()) + " samples (" + std::to_string(b.n_windows) + " window)");
+    throw DataError(fmt::format("bias stability at tau = {:f} s needs at least 2 windows of {} samples; the record has "
+                                "{} samples ({} window)",
+                                b.tau_s, b.samples_per_window, y.size(), b.n_windows));
   // Centre on the first sample so a large bias does not eat the digits of
   // the scatter; sums in long double.
   const long double origin = y[0];

@@ -9,6 +9,8 @@
 #include "parallel_for.hpp"
 #include "phase_sums.hpp"
 
+#include "resotherm/error.hpp"
+
 namespace resotherm::analysis {
 namespace {
 
@@ -117,8 +119,8 @@ double centre(const double* in, double* out, std::size_t n) {
 }
 
 void check(std::size_t n, double tau0_s) {
-  if (!(tau0_s > 0.0)) throw std::invalid_argument("sample interval tau0 must be > 0 s");
-  if (n == 0) throw std::invalid_argument("no samples");
+  if (!(tau0_s > 0.0)) throw DataError("sample interval tau0 must be > 0 s");
+  if (n == 0) throw DataError("no samples");
 }
 
 // Long records: ask for 2 MiB pages before the first touch (thousands fewer
@@ -176,7 +178,7 @@ double phase_sums(std::span<const double> x, double tau0_s, double* out) {
 }  // namespace detail
 
 CentredPhase centred_phase_of_phase(std::span<const double> x, double tau0_s, std::vector<double>&& storage) {
-  if (x.size() < 2) throw std::invalid_argument("phase data needs at least 2 points");
+  if (x.size() < 2) throw DataError("phase data needs at least 2 points");
   check(x.size() - 1, tau0_s);
   CentredPhase p;
   p.tau0_s = tau0_s;

@@ -1,5 +1,8 @@
 #include "resotherm/analysis/confidence.hpp"
 #include "resotherm/analysis/total_edf.hpp"
+#include "resotherm/error.hpp"
+
+#include <fmt/core.h>
 
 #include <boost/math/distributions/chi_squared.hpp>
 
@@ -34,7 +37,7 @@ double sw(double t, int alpha) {
     case -2: return -std::pow(a, 5);
     case -3: return tlog(6);
     case -4: return std::pow(a, 7);
-    default: throw std::invalid_argument("equivalent_dof: alpha " + std::to_string(alpha) + " outside [-4, 2]");
+    default: throw RequestError(fmt::format("equivalent_dof: alpha {} outside [-4, 2]", alpha));
   }
 }
 
@@ -134,16 +137,16 @@ VarianceKind variance_kind(Statistic stat) noexcept {
 
 double equivalent_dof(VarianceKind kind, int alpha, std::size_t m_in, std::size_t n_phase) {
   const int d = kind.d;
-  if (d < 1 || d > 3) throw std::invalid_argument("equivalent_dof: difference order must be 1, 2 or 3");
+  if (d < 1 || d > 3) throw RequestError("equivalent_dof: difference order must be 1, 2 or 3");
   if (alpha < -4 || alpha > 2 || alpha + 2 * d <= 1)
-    throw std::invalid_argument("equivalent_dof: alpha " + std::to_string(alpha) + " needs alpha + 2d > 1");
-  if (m_in < 1) throw std::invalid_argument("equivalent_dof: averaging factor m must be >= 1");
+    throw RequestError(fmt::format("equivalent_dof: alpha {} needs alpha + 2d > 1", alpha));
+  if (m_in < 1) throw RequestError("equivalent_dof: averaging factor m must be >= 1");
   const auto m = static_cast<double>(m_in);
   const auto n = static_cast<double>(n_phase);
   const double filter = kind.modified ? 1.0 : m;      // GR F
   const double stride = kind.overlapping ? m : 1.0;   // GR S
   const double length = m / filter + m * d;           // GR L, the estimator's span in phase samples
-  if (n < length) throw std::invalid_argument("equivalent_dof: too few phase points for this m");
+  if (n < length) throw DataError("equivalent_dof: too few phase points for this m");
   const double m_terms = 1 + std::floor(stride * (n - length) / m);  // GR M
   const double j = std::min(m_terms, (d + 1) * stride);               // GR J
   const double r = m_terms / stride;
@@ -193,7 +196,7 @@ double simple_edf(int alpha, std::size_t m_in, std::size_t n_phase, EdfRange ran
   const auto m = static_cast<double>(m_in);
   const auto n = static_cast<double>(n_phase);
   if (m_in < 1 || (range == EdfRange::sp1065 && 2 * m >= n))
-    throw std::invalid_argument("simple_edf: need 1 <= m < n_phase/2");
+    throw DataError("simple_edf: need 1 <= m < n_phase/2");
   if (range == EdfRange::allantools && (alpha < -2 || alpha > 2)) return n - 1;
   switch (alpha) {
     case 2: return (n + 1) * (n - 2 * m) / (2 * (n - m));
@@ -204,12 +207,12 @@ double simple_edf(int alpha, std::size_t m_in, std::size_t n_phase, EdfRange ran
       return 5 * n * n / (4 * m * (n + 3 * m));
     case -2:
       return (n - 2) / (m * (n - 3) * (n - 3)) * ((n - 1) * (n - 1) - 3 * m * (n - 1) + 4 * m * m);
-    default: throw std::invalid_argument("simple_edf: alpha " + std::to_string(alpha) + " not in {2, 1, 0, -1, -2}");
+    default: throw RequestError(fmt::format("simple_edf: alpha {} not in {{2, 1, 0, -1, -2}}", alpha));
   }
 }
 
 double chi2_quantile(double p, double dof) {
-  if (!(p > 0 && p < 1) || !(dof > 0)) throw std::invalid_argument("chi2_quantile: need 0 < p < 1 and dof > 0");
+  if (!(p > 0 && p < 1) || !(dof > 0)) throw RequestError("chi2_quantile: need 0 < p < 1 and dof > 0");
   // In double (Boost's default promotes to long double: x87 pow/exp/log,
   // 4× the time, for digits far below the interval's own uncertainty).
   using double_policy = boost::math::policies::policy<boost::math::policies::promote_double<false>>;
@@ -217,7 +220,7 @@ double chi2_quantile(double p, double dof) {
 }
 
 ConfidenceInterval chi2_interval(double sigma, double edf, double confidence) {
-  if (!(confidence > 0 && confidence < 1)) throw std::invalid_argument("chi2_interval: confidence must be in (0, 1)");
+  if (!(confidence > 0 && confidence < 1)) throw RequestError("chi2_interval: confidence must be in (0, 1)");
   const double tail = (1 - confidence) / 2;
   return {sigma * std::sqrt(edf / chi2_quantile(1 - tail, edf)),
           sigma * std::sqrt(edf / chi2_quantile(tail, edf))};
@@ -226,7 +229,7 @@ ConfidenceInterval chi2_interval(double sigma, double edf, double confidence) {
 ConfidenceCurve confidence_intervals(const DeviationResult& dev, std::span<const int> alpha,
                                      std::size_t n_samples, double confidence) {
   if (alpha.size() != dev.deviation.size() || dev.m.size() != dev.deviation.size())
-    throw std::invalid_argument("confidence_intervals: one alpha and one m per deviation needed");
+    throw RequestError("confidence_intervals: one alpha and one m per deviation needed");
   const VarianceKind kind = variance_kind(dev.statistic);
   ConfidenceCurve out;
   out.confidence = confidence;

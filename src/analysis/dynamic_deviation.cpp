@@ -4,6 +4,7 @@
 
 #include "resotherm/analysis/allan_deviation.hpp"
 #include "resotherm/analysis/tau_grid.hpp"
+#include "resotherm/error.hpp"
 
 namespace resotherm::analysis {
 
@@ -11,10 +12,10 @@ DynamicDeviation dynamic_deviation(Statistic stat, std::span<const double> y, do
                                    std::size_t step) {
   if (stat != Statistic::adev && stat != Statistic::oadev && stat != Statistic::mdev && stat != Statistic::hdev &&
       stat != Statistic::ohdev)
-    throw std::invalid_argument("dynamic_deviation: the statistic must be adev, oadev, mdev, hdev or ohdev");
-  if (window < 8) throw std::invalid_argument("dynamic_deviation: a window needs at least 8 samples");
-  if (window > y.size()) throw std::invalid_argument("dynamic_deviation: the window is longer than the record");
-  if (step == 0) throw std::invalid_argument("dynamic_deviation: the step must be at least one sample");
+    throw RequestError("dynamic_deviation: the statistic must be adev, oadev, mdev, hdev or ohdev");
+  if (window < 8) throw RequestError("dynamic_deviation: a window needs at least 8 samples");
+  if (window > y.size()) throw DataError("dynamic_deviation: the window is longer than the record");
+  if (step == 0) throw RequestError("dynamic_deviation: the step must be at least one sample");
   DynamicDeviation d;
   d.statistic = stat;
   d.tau0_s = tau0_s;

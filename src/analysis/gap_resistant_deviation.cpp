@@ -1,5 +1,7 @@
 #include "resotherm/analysis/gap_resistant_deviation.hpp"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -9,6 +11,8 @@
 #include <vector>
 
 #include "parallel_for.hpp"
+
+#include "resotherm/error.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -85,12 +89,11 @@ Stretch longest_present_stretch(std::span<const double> values) noexcept {
 
 DeviationResult gap_resistant_deviation(GapInput input, std::span<const double> values, double tau0_s,
                                         std::span<const std::size_t> m, unsigned threads) {
-  if (!(tau0_s > 0) || !std::isfinite(tau0_s)) throw std::invalid_argument("gradev: tau0 must be > 0 s");
+  if (!(tau0_s > 0) || !std::isfinite(tau0_s)) throw DataError("gradev: tau0 must be > 0 s");
   const std::size_t n = input == GapInput::phase ? (values.empty() ? 0 : values.size() - 1) : values.size();
   for (std::size_t v : m)
     if (v < 1 || 2 * v > n)
-      throw std::invalid_argument("averaging factor " + std::to_string(v) + " outside 1.." + std::to_string(n / 2) +
-                                  " for gradev of " + std::to_string(n) + " samples");
+      throw DataError(fmt::format("averaging factor {} outside 1..{} for gradev of {} samples", v, n / 2, n));
   DeviationResult r;
   r.statistic = Statistic::gradev;
   r.tau0_s = tau0_s;

@@ -11,6 +11,8 @@
 
 #include "parallel_for.hpp"
 
+#include "resotherm/error.hpp"
+
 namespace resotherm::analysis {
 namespace {
 
@@ -510,7 +512,7 @@ NoiseIdOptions noise_id_options(Statistic stat) noexcept {
 }
 
 NoiseEstimate identify_noise_lag1(std::span<const double> rate, std::size_t m, int d_max) {
-  if (m < 1 || rate.size() / m < 3) throw std::invalid_argument("identify_noise_lag1: fewer than 3 averaged points");
+  if (m < 1 || rate.size() / m < 3) throw DataError("identify_noise_lag1: fewer than 3 averaged points");
   std::vector<double> v = block_means(rate, m);
   remove_line(v);
   for (int d = 0;; ++d) {
@@ -523,7 +525,7 @@ NoiseEstimate identify_noise_lag1(std::span<const double> rate, std::size_t m, i
 }
 
 NoiseEstimate identify_noise_b1(std::span<const double> rate, std::size_t m, int alpha_min) {
-  if (m < 1 || rate.size() / m < 4) throw std::invalid_argument("identify_noise_b1: fewer than 4 averaged points");
+  if (m < 1 || rate.size() / m < 4) throw DataError("identify_noise_b1: fewer than 4 averaged points");
   return b1_estimate(block_means(rate, m), m, alpha_min, [&] { return std::pair{mod_to_allan_ratio(rate, m), m}; });
 }
 

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "resotherm/analysis/confidence.hpp"
+#include "resotherm/error.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -199,12 +200,12 @@ CurveMinimum curve_minimum(const DeviationResult& allan) {
 NoiseModelFit fit_noise_model(const DeviationResult& allan, std::size_t n_samples, const NoiseModelFitOptions& options) {
   const std::size_t n = allan.tau_s.size();
   if (n < 2 || allan.deviation.size() != n || allan.m.size() != n)
-    throw std::invalid_argument("fit_noise_model: needs at least 2 curve points");
+    throw DataError("fit_noise_model: needs at least 2 curve points");
   for (std::size_t i = 0; i < n; ++i)
     if (!(allan.deviation[i] > 0) || !(allan.tau_s[i] > 0) || !std::isfinite(allan.deviation[i]))
-      throw std::invalid_argument("fit_noise_model: every σ and τ must be positive and finite");
+      throw DataError("fit_noise_model: every σ and τ must be positive and finite");
   if (!(options.confidence > 0 && options.confidence < 1))
-    throw std::invalid_argument("fit_noise_model: confidence must be in (0, 1)");
+    throw RequestError("fit_noise_model: confidence must be in (0, 1)");
   const double tau0 = allan.tau0_s;
   const auto rows = static_cast<Eigen::Index>(n);
   Eigen::MatrixXd a(rows, static_cast<Eigen::Index>(K));
@@ -235,8 +236,8 @@ NoiseModelFit fit_noise_model(const DeviationResult& allan, std::size_t n_sample
   const auto edf_of = [&](int alpha, std::size_t m) {
     try {
       return equivalent_dof(kind, alpha, m, n_samples + 1);
-    } catch (const std::invalid_argument&) {
-      return 1.0;  // (a τ past the record's reach: one degree of freedom at most)
+    } catch (const Error&) {
+      return 1.0;  // (a τ past the record's reach, a noise without an edf here: one degree of freedom at most)
     }
   };
   for (int pass = 0; pass < std::max(1, options.iterations); ++pass) {

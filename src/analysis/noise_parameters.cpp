@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "resotherm/error.hpp"
+
 namespace resotherm::analysis {
 namespace {
 
@@ -90,14 +92,14 @@ std::array<double, 5> combined_fit(const std::vector<double>& tau, const std::ve
 
 NoiseParameters read_noise_parameters(const DeviationResult& allan, const NoiseParameterOptions& options) {
   const std::size_t n = allan.tau_s.size();
-  if (n < 3 || allan.deviation.size() != n) throw std::invalid_argument("read_noise_parameters: need >= 3 (tau, sigma) points");
+  if (n < 3 || allan.deviation.size() != n) throw DataError("read_noise_parameters: need >= 3 (tau, sigma) points");
   std::vector<double> lt(n), ls(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (!(allan.tau_s[i] > 0) || !(allan.deviation[i] > 0) || !std::isfinite(allan.tau_s[i]) ||
         !std::isfinite(allan.deviation[i]))
-      throw std::invalid_argument("read_noise_parameters: tau and sigma must be finite and > 0");
+      throw DataError("read_noise_parameters: tau and sigma must be finite and > 0");
     if (i > 0 && !(allan.tau_s[i] > allan.tau_s[i - 1]))
-      throw std::invalid_argument("read_noise_parameters: tau must increase");
+      throw DataError("read_noise_parameters: tau must increase");
     lt[i] = std::log(allan.tau_s[i]);
     ls[i] = std::log(allan.deviation[i]);
   }

@@ -1,10 +1,14 @@
 #include "resotherm/analysis/tau_grid.hpp"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "resotherm/error.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -16,7 +20,7 @@ double parse_double(std::string_view text) {
   double v = 0.0;
   auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (text.empty() || ec != std::errc() || ptr != text.data() + text.size() || !std::isfinite(v))
-    throw std::invalid_argument("taus: '" + std::string(text) + "' is not a number");
+    throw RequestError(fmt::format("taus: '{}' is not a number", text));
   return v;
 }
 
@@ -43,10 +47,10 @@ TauSpec parse_tau_spec(std::string_view text) {
   if (text.substr(0, 5) == "dense") {
     spec.grid = TauGrid::dense;
     if (text.size() == 5) return spec;
-    if (text[5] != ':') throw std::invalid_argument("taus: expected dense or dense:N, got '" + std::string(text) + "'");
+    if (text[5] != ':') throw RequestError(fmt::format("taus: expected dense or dense:N, got '{}'", text));
     const double n = parse_double(text.substr(6));
     if (n < 1 || n > 1000 || n != std::floor(n))
-      throw std::invalid_argument("taus: dense:N needs a whole N from 1 to 1000 per decade");
+      throw RequestError("taus: dense:N needs a whole N from 1 to 1000 per decade");
     spec.per_decade = static_cast<int>(n);
     return spec;
   }
@@ -55,7 +59,7 @@ TauSpec parse_tau_spec(std::string_view text) {
   for (;;) {
     const std::size_t comma = text.find(',', start);
     const double tau = parse_double(text.substr(start, comma == std::string_view::npos ? text.npos : comma - start));
-    if (!(tau > 0)) throw std::invalid_argument("taus: tau must be > 0 s");
+    if (!(tau > 0)) throw RequestError("taus: tau must be > 0 s");
     spec.tau_s.push_back(tau);
     if (comma == std::string_view::npos) break;
     start = comma + 1;
@@ -124,7 +128,7 @@ std::vector<std::size_t> averaging_factors(const TauSpec& spec, Statistic stat, 
   std::vector<std::size_t> m;
   const std::size_t limit = grid_limit(stat, n);
   if (max_averaging_factor(stat, n) == 0)
-    throw std::invalid_argument("too few samples (" + std::to_string(n) + ") for " + std::string(name(stat)));
+    throw DataError(fmt::format("too few samples ({}) for {}", n, name(stat)));
   switch (spec.grid) {
     case TauGrid::octave:
       for (std::size_t v = 1; v <= limit; v *= 2) m.push_back(v);
@@ -135,7 +139,7 @@ std::vector<std::size_t> averaging_factors(const TauSpec& spec, Statistic stat, 
           if (f * d <= limit) m.push_back(f * d);
       break;
     case TauGrid::dense: {
-      if (spec.per_decade < 1) throw std::invalid_argument("taus: dense needs at least 1 point per decade");
+      if (spec.per_decade < 1) throw RequestError("taus: dense needs at least 1 point per decade");
       for (int k = 0;; ++k) {
         const double v = std::round(std::pow(10.0, static_cast<double>(k) / spec.per_decade));
         if (v > static_cast<double>(limit)) break;
@@ -151,15 +155,13 @@ std::vector<std::size_t> averaging_factors(const TauSpec& spec, Statistic stat, 
       for (double tau : spec.tau_s) {
         const double r = round_half_even(tau / grid_step(stat, tau0_s));
         if (r < 1)
-          throw std::invalid_argument("tau " + std::to_string(tau) + " s is at most half of " +
-                                      (stat == Statistic::theo1 ? "0.75 * tau0 = " + std::to_string(0.75 * tau0_s)
-                                                                : "tau0 = " + std::to_string(tau0_s)) +
-                                      " s: no averaging factor");
+          throw DataError(fmt::format("tau {:f} s is at most half of {} = {:f} s: no averaging factor", tau,
+                                      stat == Statistic::theo1 ? "0.75 * tau0" : "tau0",
+                                      stat == Statistic::theo1 ? 0.75 * tau0_s : tau0_s));
         if (stat == Statistic::theo1 && (r < 10 || std::fmod(r, 2.0) != 0))
-          throw std::invalid_argument("tau " + std::to_string(tau) + " s is not 0.75 * m * tau0 with m even and >= 10 (theo1)");
+          throw DataError(fmt::format("tau {:f} s is not 0.75 * m * tau0 with m even and >= 10 (theo1)", tau));
         if (r > static_cast<double>(max_averaging_factor(stat, n)))
-          throw std::invalid_argument("tau " + std::to_string(tau) + " s needs more than the " +
-                                      std::to_string(n) + " samples there are for " + std::string(name(stat)));
+          throw DataError(fmt::format("tau {:f} s needs more than the {} samples there are for {}", tau, n, name(stat)));
         m.push_back(static_cast<std::size_t>(r));
       }
       std::sort(m.begin(), m.end());

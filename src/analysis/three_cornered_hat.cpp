@@ -1,9 +1,13 @@
 #include "resotherm/analysis/three_cornered_hat.hpp"
 
+#include <fmt/core.h>
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "resotherm/error.hpp"
 
 namespace resotherm::analysis {
 
@@ -15,11 +19,10 @@ ThreeCorneredHat three_cornered_hat(std::span<const double> ab, std::span<const 
                                     std::span<const double> ca, double tau0_s, const TauSpec& taus,
                                     Statistic stat) {
   if (ab.size() != bc.size() || ab.size() != ca.size())
-    throw std::invalid_argument("three-cornered hat: the three records differ in length (" +
-                                std::to_string(ab.size()) + ", " + std::to_string(bc.size()) + ", " +
-                                std::to_string(ca.size()) + ")");
+    throw DataError(fmt::format("three-cornered hat: the three records differ in length ({}, {}, {})", ab.size(),
+                                bc.size(), ca.size()));
   if (is_time_interval_error(stat))
-    throw std::invalid_argument("three-cornered hat: " + std::string(name(stat)) + " is not a variance");
+    throw RequestError(fmt::format("three-cornered hat: {} is not a variance", name(stat)));
   ThreeCorneredHat h;
   const std::vector<std::size_t> m = averaging_factors(taus, stat, ab.size(), tau0_s);
   const std::span<const double> rec[3] = {ab, bc, ca};

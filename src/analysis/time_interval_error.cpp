@@ -1,5 +1,7 @@
 #include "resotherm/analysis/time_interval_error.hpp"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -11,6 +13,7 @@
 #include "parallel_for.hpp"
 #include "resotherm/analysis/all_tau_sums.hpp"
 #include "resotherm/analysis/tau_grid.hpp"
+#include "resotherm/error.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -167,14 +170,13 @@ DeviationResult time_interval_error(Statistic stat, std::span<const double> x, d
                                     std::span<const std::size_t> m, const TimeIntervalOptions& options) {
   const unsigned threads = options.threads;
   if (!is_time_interval_error(stat))
-    throw std::invalid_argument("time_interval_error: statistic " + std::string(name(stat)) + " is not mtie or tierms");
-  if (x.size() < 2) throw std::invalid_argument("time_interval_error: fewer than 2 phase points");
+    throw RequestError(fmt::format("time_interval_error: statistic {} is not mtie or tierms", name(stat)));
+  if (x.size() < 2) throw DataError("time_interval_error: fewer than 2 phase points");
   const std::size_t n = x.size() - 1;  // rate samples
   for (std::size_t v : m)
     if (v < 1 || v > n)
-      throw std::invalid_argument("averaging factor " + std::to_string(v) + " outside 1.." + std::to_string(n) +
-                                  " for " + std::string(name(stat)) + " of " + std::to_string(x.size()) +
-                                  " phase points");
+      throw DataError(
+          fmt::format("averaging factor {} outside 1..{} for {} of {} phase points", v, n, name(stat), x.size()));
   DeviationResult r;
   r.statistic = stat;
   r.tau0_s = tau0_s;

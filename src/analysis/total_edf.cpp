@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "resotherm/analysis/confidence.hpp"
+#include "resotherm/error.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -58,7 +59,7 @@ double total_edf(Statistic stat, int alpha, std::size_t m, std::size_t n_samples
       return t_over_tau / (b0[-alpha] + b1[-alpha] / t_over_tau);
     }
     case Statistic::theo1: return theo1_edf(alpha, m, n_samples);
-    default: throw std::invalid_argument("total_edf: not a total or Theo1 statistic");
+    default: throw RequestError("total_edf: not a total or Theo1 statistic");
   }
 }
 

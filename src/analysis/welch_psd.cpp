@@ -9,6 +9,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "resotherm/error.hpp"
+
 namespace resotherm::analysis {
 namespace {
 
@@ -24,14 +26,14 @@ std::mutex& planner_mutex() {
 }  // namespace
 
 PowerSpectrum welch_psd(std::span<const double> y, double rate_hz, const WelchOptions& options) {
-  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw std::invalid_argument("welch_psd: the rate must be positive");
+  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw DataError("welch_psd: the rate must be positive");
   std::size_t l = options.segment;
   if (l == 0) {
     l = 16;
     while (2 * l <= y.size() / 8) l *= 2;
   }
-  if (l < 4) throw std::invalid_argument("welch_psd: a segment needs at least 4 samples");
-  if (l > y.size()) throw std::invalid_argument("welch_psd: the segment is longer than the record");
+  if (l < 4) throw RequestError("welch_psd: a segment needs at least 4 samples");
+  if (l > y.size()) throw DataError("welch_psd: the segment is longer than the record");
   const std::size_t step = l / 2;
   const std::size_t bins = l / 2 + 1;
   std::vector<double> w(l);

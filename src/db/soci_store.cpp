@@ -1,5 +1,6 @@
 // CalibrationStore on SOCI: one implementation for SQLite and PostgreSQL,
 // the dialects differing only in how a write is serialised.
+#include <fmt/core.h>
 #include <soci/soci.h>
 #include <soci/sqlite3/soci-sqlite3.h>
 #include <sqlite3.h>
@@ -242,9 +243,7 @@ class SociStore final : public CalibrationStore {
   void guarded(const char* what, F&& f) {
     try {
       f();
-    } catch (const StoreError&) {
-      throw;
-    } catch (const io::DataError&) {
+    } catch (const DataError&) {  // StoreError included: already says which database
       throw;
     } catch (const std::exception& e) {
       throw StoreError(redact_url(url_) + ": cannot " + what + " the calibration database: " +
@@ -291,8 +290,8 @@ class SociStore final : public CalibrationStore {
       at = std::max(at, std::stoi(v));
     }
     if (at > schema_version)
-      throw StoreError(redact_url(url_) + ": the database has schema version " + std::to_string(at) +
-                       ", newer than this resotherm's " + std::to_string(schema_version));
+      throw StoreError(fmt::format("{}: the database has schema version {}, newer than this resotherm's {}",
+                                   redact_url(url_), at, schema_version));
     if (!calibrations_table) throw StoreError(not_ours + "no calibrations table; left as it is)");
     return at;
   }
@@ -308,8 +307,8 @@ class SociStore final : public CalibrationStore {
     sql_ << "SELECT MAX(version) FROM schema_version", soci::into(at, ind);
     if (ind == soci::i_null) at = 0;
     if (at > schema_version)
-      throw StoreError(redact_url(url_) + ": the database has schema version " + std::to_string(at) +
-                       ", newer than this resotherm's " + std::to_string(schema_version));
+      throw StoreError(fmt::format("{}: the database has schema version {}, newer than this resotherm's {}",
+                                   redact_url(url_), at, schema_version));
     // A new database gets the current schema at once (one schema_version
     // row); an older one each later version in turn.
     const std::string now = utc_now();

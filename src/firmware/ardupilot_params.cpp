@@ -7,7 +7,7 @@
 namespace resotherm::firmware {
 
 std::string export_ardupilot_params(const std::vector<AutopilotAxis>& axes, const ArduPilotParamsOptions& o) {
-  if (o.instance < 1 || o.instance > 3) throw ExportError("ArduPilot has IMU calibrations INS_TCAL1 .. INS_TCAL3");
+  if (o.instance < 1 || o.instance > 3) throw RequestError("ArduPilot has IMU calibrations INS_TCAL1 .. INS_TCAL3");
   const SharedRange range = check_autopilot_axes(axes, "ArduPilot");
   const std::string t = fmt::format("INS_TCAL{}", o.instance);
   std::string slots;

@@ -21,23 +21,23 @@ void check_autopilot_representable(const ExportModel& m, const char* stack) {
   const std::string who = stack;
   validate(m);
   if (m.kind != ThermometerKind::sensor)
-    throw ExportError(who + " compensates against its IMU's temperature sensor; this model's thermometer is '" +
-                      kind_name(m.kind) + "' (export it with --format c instead)");
+    throw ExportError(fmt::format("{} compensates against its IMU's temperature sensor; this model's thermometer is "
+                                  "'{}' (export it with --format c instead)", who, kind_name(m.kind)));
   if (m.temperature_unit != "°C" && m.temperature_unit != "degC" && m.temperature_unit != "C")
-    throw ExportError(who + " takes temperatures in °C; the model's are in '" + m.temperature_unit + "'");
+    throw ExportError(fmt::format("{} takes temperatures in °C; the model's are in '{}'", who, m.temperature_unit));
   if (m.bias_coefficients.size() > 4)
-    throw ExportError(who + " holds a bias polynomial of order 3 at most; the model's has order " +
-                      std::to_string(m.bias_coefficients.size() - 1));
+    throw ExportError(fmt::format("{} holds a bias polynomial of order 3 at most; the model's has order {}", who,
+                                  m.bias_coefficients.size() - 1));
   if (!m.scale_factor_ppm.empty())
-    throw ExportError(who + " has no scale factor against temperature; the model has one");
-  if (m.rate_term) throw ExportError(who + " has no dT/dt term; the model has one");
+    throw ExportError(fmt::format("{} has no scale factor against temperature; the model has one", who));
+  if (m.rate_term) throw ExportError(fmt::format("{} has no dT/dt term; the model has one", who));
   if (!rad_per_s_per_unit(m.rate_unit))
-    throw ExportError(who + " takes rad/s; the model's rate unit '" + m.rate_unit +
-                      "' is not one of °/h, °/s, m°/s, rad/s");
+    throw ExportError(fmt::format("{} takes rad/s; the model's rate unit '{}' is not one of °/h, °/s, m°/s, rad/s", who,
+                                  m.rate_unit));
 }
 
 SharedRange check_autopilot_axes(const std::vector<AutopilotAxis>& axes, const char* stack) {
-  if (axes.empty()) throw ExportError(std::string(stack) + ": no axis to export");
+  if (axes.empty()) throw ExportError(fmt::format("{}: no axis to export", stack));
   SharedRange r{-INFINITY, INFINITY};
   bool used[3] = {false, false, false};
   for (const AutopilotAxis& a : axes) {
@@ -49,7 +49,7 @@ SharedRange check_autopilot_axes(const std::vector<AutopilotAxis>& axes, const c
     r.max_c = std::min(r.max_c, a.model.range_max);
   }
   if (!(r.min_c < r.max_c))
-    throw ExportError(std::string(stack) + " has one temperature range per sensor; the axes' calibrated ranges do not overlap");
+    throw ExportError(fmt::format("{} has one temperature range per sensor; the axes' calibrated ranges do not overlap", stack));
   return r;
 }
 

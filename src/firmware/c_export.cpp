@@ -66,7 +66,7 @@ std::string c_float_literal(float v) {
 
 CExport export_c(const ExportModel& m, const CExportOptions& o) {
   if (!is_c_identifier(o.prefix))
-    throw ExportError("prefix '" + o.prefix + "' is not a C identifier ([A-Za-z_][A-Za-z0-9_]*)");
+    throw RequestError(fmt::format("prefix '{}' is not a C identifier ([A-Za-z_][A-Za-z0-9_]*)", o.prefix));
   const FloatProgram p = make_float_program(m);
   CExport out;
   out.float_error = float_error_sweep(m, p, o.sweep_points);

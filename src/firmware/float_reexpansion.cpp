@@ -1,5 +1,7 @@
 #include "resotherm/firmware/float_reexpansion.hpp"
 
+#include <fmt/core.h>
+
 #include <cmath>
 #include <limits>
 
@@ -22,7 +24,7 @@ std::vector<float> to_float(const std::vector<long double>& a, const char* what)
   std::vector<float> out;
   for (long double v : a) {
     if (!(std::fabs(v) <= static_cast<long double>(std::numeric_limits<float>::max())))
-      throw ExportError(std::string("a re-expanded ") + what + " coefficient overflows float");
+      throw ExportError(fmt::format("a re-expanded {} coefficient overflows float", what));
     out.push_back(static_cast<float>(v));
   }
   return out;

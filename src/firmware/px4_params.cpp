@@ -12,7 +12,7 @@ constexpr int mav_real32 = 9; // MAV_PARAM_TYPE_REAL32
 }  // namespace
 
 std::string export_px4_params(const std::vector<AutopilotAxis>& axes, const Px4ParamsOptions& o) {
-  if (o.instance < 0 || o.instance > 3) throw ExportError("PX4 has gyro calibrations TC_G0 .. TC_G3");
+  if (o.instance < 0 || o.instance > 3) throw RequestError("PX4 has gyro calibrations TC_G0 .. TC_G3");
   const SharedRange range = check_autopilot_axes(axes, "PX4");
   const double tref_c = 0.5 * (range.min_c + range.max_c);
   const std::string g = fmt::format("TC_G{}", o.instance);

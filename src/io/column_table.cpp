@@ -1,5 +1,7 @@
 #include "resotherm/io/column_table.hpp"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 
 #include "resotherm/io/csv_reader.hpp"
@@ -54,13 +56,12 @@ ColumnTable read_columns(CsvReader& reader, const std::vector<std::string>& name
   }
   if (table.rows() == 0) throw DataError(reader.path() + ": header only, no data rows");
   if (table.repeated_times * 100 > table.rows() + table.repeated_times)
-    throw DataError(reader.path() + ":" + std::to_string(table.first_repeated_line) + ": column '" +
-                    options.increasing + "': " + std::to_string(table.repeated_times) + " of " +
-                    std::to_string(table.rows() + table.repeated_times) +
-                    " rows repeat the time of the row before (more than 1 %, the first here): not a clock's resolution");
+    throw DataError(fmt::format("{}:{}: column '{}': {} of {} rows repeat the time of the row before (more than 1 %, "
+                                "the first here): not a clock's resolution",
+                                reader.path(), table.first_repeated_line, options.increasing, table.repeated_times,
+                                table.rows() + table.repeated_times));
   if (table.rows() < options.min_rows)
-    throw DataError(reader.path() + ": " + std::to_string(table.rows()) + " data rows, at least " +
-                    std::to_string(options.min_rows) + " needed");
+    throw DataError(fmt::format("{}: {} data rows, at least {} needed", reader.path(), table.rows(), options.min_rows));
   return table;
 }
 

@@ -4,6 +4,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -57,8 +59,7 @@ struct CsvReader::Source {
       // One record filled the buffer: past the cap, stop instead of growing
       // without bound (/dev/zero, a binary file, a pipe that never ends a line).
       if (buf.size() >= max_record_bytes)
-        throw DataError(path + ":" + std::to_string(line) + ":1: a line longer than " +
-                        std::to_string(max_record_bytes >> 20) + " MiB: not a CSV log");
+        throw DataError(fmt::format("{}:{}:1: a line longer than {} MiB: not a CSV log", path, line, max_record_bytes >> 20));
       buf.resize(buf.size() * 2);
     }
     for (;;) {
@@ -69,8 +70,7 @@ struct CsvReader::Source {
         eof = true;
         // Cut short while read: what was read is not the file.
         if (total < regular_size)
-          throw DataError(path + ": shrank while being read (" + std::to_string(total) + " of " +
-                          std::to_string(regular_size) + " bytes)");
+          throw DataError(fmt::format("{}: shrank while being read ({} of {} bytes)", path, total, regular_size));
         return false;
       }
       end += static_cast<std::size_t>(n);
@@ -230,8 +230,7 @@ bool CsvReader::read_line() {
     line_ = std::string_view(base + s.begin, len);
     s.begin = next;
     if (std::memchr(line_.data(), '\0', line_.size()) != nullptr)
-      throw DataError(display_path_ + ":" + std::to_string(line_number_) +
-                      ": binary data (NUL byte): not a CSV text file");
+      throw DataError(fmt::format("{}:{}: binary data (NUL byte): not a CSV text file", display_path_, line_number_));
     if (line_.empty() || line_.front() == '#') continue;
     return true;
   }
@@ -357,7 +356,7 @@ CellPosition CsvReader::position(std::size_t index) const {
 
 std::string CsvReader::where(std::size_t pos) const {
   const CellPosition p = position_of(pos);
-  return display_path_ + ":" + std::to_string(p.line) + ":" + std::to_string(p.col);
+  return fmt::format("{}:{}:{}", display_path_, p.line, p.col);
 }
 
 DataError CsvReader::error(std::size_t index, std::string_view what) const {
@@ -366,15 +365,14 @@ DataError CsvReader::error(std::size_t index, std::string_view what) const {
 }
 
 std::string cell_count_problem(std::size_t cells, std::size_t header_cells) {
-  return "row has " + std::to_string(cells) + (cells == 1 ? " cell" : " cells") + ", the header has " +
-         std::to_string(header_cells);
+  return fmt::format("row has {} {}, the header has {}", cells, cells == 1 ? "cell" : "cells", header_cells);
 }
 
 char delimiter_option(std::string_view text) {
   if (text.empty()) return 0;
   if (text == "tab" || text == "\\t" || text == "\t") return '\t';
   if (text == "," || text == ";" || text == "|") return text[0];
-  throw DataError("--delimiter must be ',', ';', 'tab' or '|', not '" + printable(text) + "'");
+  throw RequestError(fmt::format("--delimiter must be ',', ';', 'tab' or '|', not '{}'", printable(text)));
 }
 
 const char* column_name_problem(std::string_view name) noexcept {

@@ -1,5 +1,6 @@
 #include "resotherm/io/model_json.hpp"
 
+#include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -271,8 +272,7 @@ BiasModel read_bias(const Reader& r, const json& b, const std::string& where) {
   if (b.contains("order") && b["order"].is_number_integer()) {
     m.order = b["order"].get<int>();
     if (m.order < 0 || static_cast<std::size_t>(m.order) + 1 != m.coefficients.size())
-      r.fail(where + "order " + std::to_string(m.order) + " does not match its " +
-             std::to_string(m.coefficients.size()) + " coefficients");
+      r.fail(fmt::format("{}order {} does not match its {} coefficients", where, m.order, m.coefficients.size()));
     m.order_forced = r.flag(b, "order_forced");
     m.order_criterion = r.text(b, "order_criterion");
     if (b.contains("order_scores") && b["order_scores"].is_array())
@@ -424,8 +424,7 @@ json parse(std::string_view text, const std::string& source) {
         ++col;
       }
     }
-    throw DataError(source + ":" + std::to_string(line) + ":" + std::to_string(col) +
-                    ": not valid JSON (truncated or corrupt model file)");
+    throw DataError(fmt::format("{}:{}:{}: not valid JSON (truncated or corrupt model file)", source, line, col));
   }
 }
 
@@ -479,8 +478,8 @@ GyroModel model_from_json(std::string_view text, const std::string& source) {
       v.is_number_unsigned() ? static_cast<std::int64_t>(std::min<std::uint64_t>(v.get<std::uint64_t>(), INT64_MAX))
                              : v.get<std::int64_t>();
   if (version > model_version)
-    r.fail("model version " + v.dump() + " is newer than this resotherm reads (" + std::to_string(model_version) +
-           "); upgrade resotherm");
+    r.fail(fmt::format("model version {} is newer than this resotherm reads ({}); upgrade resotherm", v.dump(),
+                       model_version));
   if (version < 1) r.fail("invalid model version " + v.dump());
   GyroModel m;
   if (version >= 2 && doc.contains("axes")) {
@@ -490,8 +489,7 @@ GyroModel model_from_json(std::string_view text, const std::string& source) {
       m.axes.push_back(read_axis(r, doc["axes"][i], ""));
       for (std::size_t j = 0; j < i; ++j)
         if (!m.axes[i].rate_col.empty() && m.axes[j].rate_col == m.axes[i].rate_col)
-          r.fail("axes " + std::to_string(j) + " and " + std::to_string(i) + " both compensate column '" +
-                 m.axes[i].rate_col + "'");
+          r.fail(fmt::format("axes {} and {} both compensate column '{}'", j, i, m.axes[i].rate_col));
     }
     // The top-level copies of axis 0 (for version 1 readers) are not read:
     // one edited alone would be ignored without a word.

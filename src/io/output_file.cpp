@@ -5,6 +5,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -166,8 +168,9 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
     return;
   }
   if (exists && st.st_nlink > 1)
-    throw DataError(path_ + ": has " + std::to_string(st.st_nlink) +
-                    " hard links; replacing it would split them (write to another name, or remove the other links)");
+    throw DataError(fmt::format("{}: has {} hard links; replacing it would split them (write to another name, or remove "
+                                "the other links)",
+                                path_, st.st_nlink));
   // Same directory as the target, so the rename cannot cross file systems.
   const auto slash = target_.rfind('/');
   const std::string dir = slash == std::string::npos ? "" : target_.substr(0, slash + 1);

@@ -8,6 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "resotherm/error.hpp"
+
 namespace resotherm::io {
 namespace {
 
@@ -20,7 +22,7 @@ void put_le(std::string& out, std::uint64_t v, std::size_t bytes) {
 template <typename I>
 I integer(double v) {
   if (!(v >= static_cast<double>(std::numeric_limits<I>::min()) && v < std::ldexp(1.0, std::numeric_limits<I>::digits)))
-    throw std::out_of_range(fmt::format("ULog data message: {} is outside the field's integer range", v));
+    throw DataError(fmt::format("ULog data message: {} is outside the field's integer range", v));
   return static_cast<I>(v);
 }
 
@@ -52,16 +54,16 @@ UlogWriter::UlogWriter(std::uint64_t start_timestamp_us) {
 }
 
 void UlogWriter::message(char type, std::string_view body) {
-  if (body.size() > 65535) throw std::length_error("ULog message longer than 65535 bytes");
+  if (body.size() > 65535) throw DataError("ULog message longer than 65535 bytes");
   put_le(out_, body.size(), 2);
   out_.push_back(type);
   out_.append(body);
 }
 
 void UlogWriter::info(std::string_view key, std::string_view value) {
-  if (data_started_) throw std::logic_error("UlogWriter::info after the first topic");
+  if (data_started_) throw RequestError("UlogWriter::info after the first topic");
   const std::string k = fmt::format("char[{}] {}", value.size(), key);
-  if (k.size() > 255) throw std::length_error("ULog info key longer than 255 bytes");
+  if (k.size() > 255) throw DataError("ULog info key longer than 255 bytes");
   std::string body(1, static_cast<char>(k.size()));
   body += k;
   body += value;
@@ -71,8 +73,8 @@ void UlogWriter::info(std::string_view key, std::string_view value) {
 std::uint16_t UlogWriter::add_topic(std::string_view name, const std::vector<UlogFieldSpec>& fields, std::uint8_t multi_id) {
   if (fields.empty() || fields.front().name != "timestamp" || fields.front().type != UlogType::uint64 ||
       fields.front().array_size != 0)
-    throw std::invalid_argument("a ULog topic's first field is uint64_t timestamp");
-  if (topics_.size() >= 65535) throw std::length_error("more than 65535 ULog subscriptions");
+    throw RequestError("a ULog topic's first field is uint64_t timestamp");
+  if (topics_.size() >= 65535) throw DataError("more than 65535 ULog subscriptions");
   if (std::find(formats_.begin(), formats_.end(), name) == formats_.end()) {
     std::string body = std::string(name) + ":";
     for (const UlogFieldSpec& f : fields)
@@ -96,7 +98,7 @@ std::uint16_t UlogWriter::add_topic(std::string_view name, const std::vector<Ulo
 void UlogWriter::data(std::uint16_t msg_id, std::span<const double> values) {
   const Topic& t = topics_.at(msg_id);
   if (values.size() != t.scalars.size())
-    throw std::invalid_argument(fmt::format("ULog data message: {} values for {} fields", values.size(), t.scalars.size()));
+    throw RequestError(fmt::format("ULog data message: {} values for {} fields", values.size(), t.scalars.size()));
   std::string body;
   put_le(body, msg_id, 2);
   for (std::size_t i = 0; i < values.size(); ++i) put_value(body, t.scalars[i], values[i]);

@@ -3,17 +3,19 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "resotherm/error.hpp"
+
 namespace resotherm::report {
 
 namespace {
 void require_same_length(std::span<const double> x, std::span<const double> y) {
-  if (x.size() != y.size()) throw std::invalid_argument("decimation: x and y differ in length");
+  if (x.size() != y.size()) throw DataError("decimation: x and y differ in length");
 }
 }  // namespace
 
 Envelope min_max_envelope(std::span<const double> x, std::span<const double> y, std::size_t buckets) {
   require_same_length(x, y);
-  if (buckets == 0) throw std::invalid_argument("min_max_envelope: buckets must be at least 1");
+  if (buckets == 0) throw RequestError("min_max_envelope: buckets must be at least 1");
   Envelope out;
   const std::size_t n = x.size();
   const std::size_t count = std::min(buckets, n);
@@ -41,7 +43,7 @@ Envelope min_max_envelope(std::span<const double> x, std::span<const double> y, 
 
 Series block_averages(std::span<const double> x, std::span<const double> y, std::size_t m) {
   require_same_length(x, y);
-  if (m == 0) throw std::invalid_argument("block_averages: m must be at least 1");
+  if (m == 0) throw RequestError("block_averages: m must be at least 1");
   Series out;
   const std::size_t windows = x.size() / m;
   out.x.reserve(windows);
@@ -60,7 +62,7 @@ Series block_averages(std::span<const double> x, std::span<const double> y, std:
 }
 
 BlockAverager::BlockAverager(std::size_t m) : m_(m) {
-  if (m == 0) throw std::invalid_argument("BlockAverager: m must be at least 1");
+  if (m == 0) throw RequestError("BlockAverager: m must be at least 1");
 }
 
 void BlockAverager::close_window() {
@@ -74,7 +76,7 @@ void BlockAverager::close_window() {
 
 Series stride_sample(std::span<const double> x, std::span<const double> y, std::size_t max_points) {
   require_same_length(x, y);
-  if (max_points == 0) throw std::invalid_argument("stride_sample: max_points must be at least 1");
+  if (max_points == 0) throw RequestError("stride_sample: max_points must be at least 1");
   const std::size_t stride = (x.size() + max_points - 1) / max_points;
   Series out;
   for (std::size_t i = 0; i < x.size(); i += std::max<std::size_t>(stride, 1)) {

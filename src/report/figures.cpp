@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "resotherm/error.hpp"
 #include "resotherm/io/number_text.hpp"
 
 namespace resotherm::report {
@@ -108,7 +109,7 @@ std::string polynomial_function(const std::vector<double>& c) {
 double polynomial(const std::vector<double>& c, double x) { return core::evaluate_polynomial(c.data(), c.size(), x); }
 
 void require_same(std::size_t a, std::size_t b, const char* what) {
-  if (a != b) throw std::invalid_argument(std::string(what) + ": vectors differ in length");
+  if (a != b) throw DataError(std::string(what) + ": vectors differ in length");
 }
 
 // The chamber log and the plateau means as data sets "log" and "plateaus"
@@ -155,7 +156,7 @@ Figure thermometer_figure(const ThermometerFigureInput& in, const FigureLayout& 
   Range x;
   x.add(in.log_temp_c);
   x.add(in.plateau_temp_c);
-  if (x.empty()) throw std::invalid_argument("thermometer_figure: no data");
+  if (x.empty()) throw DataError("thermometer_figure: no data");
 
   const std::string log_file = q(data_file_name(fig.name, "log"));
   const std::string plateau_file = q(data_file_name(fig.name, "plateaus"));
@@ -241,7 +242,7 @@ Figure bias_figure(const BiasFigureInput& in, const FigureLayout& layout) {
     x.add(in.range_min_c);
     x.add(in.range_max_c);
   }
-  if (x.empty()) throw std::invalid_argument("bias_figure: no data");
+  if (x.empty()) throw DataError("bias_figure: no data");
   if (band) {
     // σ_q(x)² = vᵀ C v with v = (1, x, x², …), plus the residual variance.
     std::vector<double> bx, lo, hi;
@@ -334,7 +335,7 @@ Figure time_series_figure(const TimeSeriesFigureInput& in, const FigureLayout& l
   t.add(in.compensated.x);
   t.add(in.raw_averages.x);
   for (const auto& temp : in.temperatures) t.add(temp.series.x);
-  if (t.empty()) throw std::invalid_argument("time_series_figure: no data");
+  if (t.empty()) throw DataError("time_series_figure: no data");
   const TimeAxis axis = choose_time_axis(t.hi - t.lo);
   const std::string tcol = "time_" + axis.unit;
   const Range shown{t.lo / axis.divisor, t.hi / axis.divisor};
@@ -484,7 +485,7 @@ Figure deviation_figure(const DeviationFigureInput& in, const FigureLayout& layo
                       "' fillstyle transparent solid 0.45 noborder title " + q(c.label + ", 68 % confidence"));
     lines.push_back(file + " using 1:2 with linespoints lw 2 pt 7 ps 0.6 lc rgb '" + colour + "' title " + q(c.label));
   }
-  if (lines.empty()) throw std::invalid_argument("deviation_figure: no curves");
+  if (lines.empty()) throw DataError("deviation_figure: no curves");
   for (std::size_t i = 0; i < in.slopes.size(); ++i) {
     const auto& sl = in.slopes[i];
     require_same(sl.tau_s.size(), sl.deviation.size(), "deviation_figure slope");
@@ -535,7 +536,7 @@ Figure deviation_figure(const DeviationFigureInput& in, const FigureLayout& layo
 
 Figure scale_factor_figure(const ScaleFactorFigureInput& in, const FigureLayout& layout) {
   if (in.coefficients_ppm.empty() || !(in.range_max > in.range_min))
-    throw std::invalid_argument("scale_factor_figure: no coefficients or no range");
+    throw DataError("scale_factor_figure: no coefficients or no range");
   Figure fig;
   fig.name = "scale_factor";
   apply(fig, layout);
@@ -607,7 +608,7 @@ Figure spectrum_figure(const SpectrumFigureInput& in, const FigureLayout& layout
                        std::string(i == 0 ? "#000000" : colour) + "' title " + q(c.level_label));
     }
   }
-  if (curves.empty()) throw std::invalid_argument("spectrum_figure: no curves");
+  if (curves.empty()) throw DataError("spectrum_figure: no curves");
   std::vector<std::string> all = curves;
   all.insert(all.end(), levels.begin(), levels.end());
   std::string s = preamble(layout);
@@ -634,7 +635,7 @@ Figure spectrum_figure(const SpectrumFigureInput& in, const FigureLayout& layout
 }
 
 Figure dynamic_deviation_figure(const DynamicDeviationFigureInput& in, const FigureLayout& layout) {
-  if (in.t_centre_s.empty() || in.tau_s.empty()) throw std::invalid_argument("dynamic_deviation_figure: no windows");
+  if (in.t_centre_s.empty() || in.tau_s.empty()) throw DataError("dynamic_deviation_figure: no windows");
   require_same(in.deviation.size(), in.t_centre_s.size(), "dynamic_deviation_figure windows");
   Figure fig;
   fig.name = "dynamic_adev";
@@ -695,7 +696,7 @@ Figure comparison_figure(const ComparisonFigureInput& in, const FigureLayout& la
                 " averages), and each one's difference from the ideal compensation.";
   Range t;
   for (const auto& c : in.curves) t.add(c.series.x);
-  if (t.empty()) throw std::invalid_argument("comparison_figure: no data");
+  if (t.empty()) throw DataError("comparison_figure: no data");
   const TimeAxis axis = choose_time_axis(t.hi - t.lo);
   const std::string tcol = "time_" + axis.unit;
   const Range shown{t.lo / axis.divisor, t.hi / axis.divisor};

@@ -1,8 +1,10 @@
 #include "resotherm/sim/sim_table.hpp"
 
-#include <cmath>
-#include <stdexcept>
+#include <fmt/core.h>
 
+#include <cmath>
+
+#include "resotherm/error.hpp"
 #include "resotherm/sim/gyro_simulator.hpp"
 
 namespace resotherm::sim {
@@ -16,7 +18,7 @@ double RateTable::rate_dph(double time_s) const noexcept {
 std::span<const double> SimTable::column(const std::string& name) const {
   for (std::size_t i = 0; i < names.size(); ++i)
     if (names[i] == name) return columns[i];
-  throw std::out_of_range("no simulated column '" + name + "'");
+  throw RequestError(fmt::format("no simulated column '{}'", name));
 }
 
 std::vector<std::string> axis_names(const Scenario& s) {

@@ -204,7 +204,7 @@ std::string deviation_unit(const AllanAnalysis& a, analysis::Statistic s) {
 
 // The angle column x[0..N] as the rate record (x_{i+1} − x_i)/τ0, in place.
 void angle_to_rate(std::vector<double>& x, double tau0_s) {
-  if (x.size() < 2) throw std::invalid_argument("an angle column needs at least 2 points");
+  if (x.size() < 2) throw io::DataError("an angle column needs at least 2 points");
   for (std::size_t i = 0; i + 1 < x.size(); ++i) x[i] = (x[i + 1] - x[i]) / tau0_s;
   x.pop_back();
 }
@@ -255,7 +255,7 @@ void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec) {
   std::vector<std::size_t> m;
   try {
     m = analysis::averaging_factors(spec, analysis::Statistic::gradev, a.n_samples, tau0);
-  } catch (const std::invalid_argument& e) {
+  } catch (const io::DataError& e) {
     throw io::DataError(a.request.source.input + ": " + e.what());
   }
   a.rounded_taus = analysis::off_grid_taus(spec, analysis::Statistic::gradev, tau0);
@@ -320,12 +320,7 @@ void assign_units(AllanAnalysis& a) {
 AllanAnalysis analyse_allan(const AllanRequest& request) {
   AllanAnalysis a;
   a.request = request;
-  analysis::TauSpec spec;
-  try {
-    spec = analysis::parse_tau_spec(request.taus);
-  } catch (const std::invalid_argument& e) {
-    throw RequestError(e.what());  // "taus: ..."
-  }
+  const analysis::TauSpec spec = analysis::parse_tau_spec(request.taus);  // RequestError "taus: ..."
   const auto t_read = std::chrono::steady_clock::now();
   a.record = read_rate_record(request.source);
   require_varying(a.record);
@@ -359,7 +354,7 @@ void analyse_record(AllanAnalysis& a, const analysis::TauSpec& spec) {
   std::vector<std::size_t> m;
   try {
     m = analysis::averaging_factors(spec, stat, a.n_samples, a.record.tau0_s);
-  } catch (const std::invalid_argument& e) {
+  } catch (const io::DataError& e) {
     throw io::DataError(request.source.input + ": " + e.what());
   }
   a.rounded_taus = analysis::off_grid_taus(spec, stat, a.record.tau0_s);
@@ -494,12 +489,7 @@ std::vector<AllanAnalysis> analyse_allan_columns(const AllanRequest& request, co
     one.source.column = columns.front();
     return {analyse_allan(one)};
   }
-  analysis::TauSpec spec;
-  try {
-    spec = analysis::parse_tau_spec(request.taus);
-  } catch (const std::invalid_argument& e) {
-    throw RequestError(e.what());
-  }
+  const analysis::TauSpec spec = analysis::parse_tau_spec(request.taus);  // RequestError "taus: ..."
   const auto t_read = std::chrono::steady_clock::now();
   std::vector<RateRecord> records = read_rate_records(request.source, columns);
   for (const RateRecord& r : records) require_varying(r);

@@ -287,7 +287,7 @@ void measure_stability_after(CalibrateRun& run, std::span<const double> time_s, 
     const analysis::BiasStability b = analysis::bias_stability(out, tau0_s);
     run.stability_after = b.stability;
     run.stability_tau_s = b.tau_s;
-  } catch (const std::invalid_argument&) {  // fewer than two windows: unknown
+  } catch (const io::DataError&) {  // fewer than two windows: unknown
   }
 }
 
@@ -450,8 +450,8 @@ static CalibrateRun calibrate_log(const CalibrateArgs& args) {
   if (rate_cols.size() == 1) run.args.rate_col = rate_cols.front();
   if (freq_cols.size() == 1) run.args.freq_col = freq_cols.front();
   if (freq_cols.size() != 1 && freq_cols.size() != rate_cols.size())
-    throw RequestError("--freq-col: give one frequency column for all axes or one per --rate-col (" +
-                        std::to_string(rate_cols.size()) + ")");
+    throw RequestError(fmt::format("--freq-col: give one frequency column for all axes or one per --rate-col ({})",
+                                   rate_cols.size()));
   const std::string rate_unit = model_rate_unit_of(args, rate_cols.front());
 
   // One pass over one reader (stdin works too); its header decides the mode:

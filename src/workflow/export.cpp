@@ -46,8 +46,7 @@ firmware::ThermometerKind kind_of(model::ThermometerKind k) {
 
 firmware::ExportModel to_export_model(const model::GyroModel& model, std::size_t axis_index, const std::string& path) {
   if (axis_index >= model.axes.size())
-    throw io::DataError(path + ": the model has " + std::to_string(model.axes.size()) + " axes, no axis " +
-                        std::to_string(axis_index));
+    throw io::DataError(fmt::format("{}: the model has {} axes, no axis {}", path, model.axes.size(), axis_index));
   const model::AxisModel& a = model.axes[axis_index];
   firmware::ExportModel m;
   m.kind = kind_of(a.thermometer.kind);
@@ -144,7 +143,7 @@ std::int64_t px4_device_id(const ExportRequest& a, const model::GyroModel& doc) 
   const std::int64_t id = a.device_id.value_or(doc.provenance.device_id.value_or(0));
   if (id > INT32_MAX && id <= static_cast<std::int64_t>(UINT32_MAX)) return id - (std::int64_t{1} << 32);
   if (id < INT32_MIN || id > INT32_MAX)
-    throw io::DataError(a.model_path + ": provenance.device_id " + std::to_string(id) + " is not a 32-bit device id");
+    throw io::DataError(fmt::format("{}: provenance.device_id {} is not a 32-bit device id", a.model_path, id));
   return id;
 }
 

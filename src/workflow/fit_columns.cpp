@@ -39,9 +39,8 @@ std::string failure_message(const FitRequest& a, const fit::FitResult& r, const 
   if (r.status == fit::FitStatus::rank_deficient && !r.dependent_columns.empty()) {
     std::string cols;
     for (std::size_t c : r.dependent_columns) cols += (cols.empty() ? "'" : ", '") + terms[c] + "'";
-    what = "rank deficient (rank " + std::to_string(r.rank) + " of " + std::to_string(r.parameters) +
-           " coefficients): " + cols + (r.dependent_columns.size() == 1 ? " depends" : " depend") +
-           " linearly on the other terms";
+    what = fmt::format("rank deficient (rank {} of {} coefficients): {} {} linearly on the other terms", r.rank,
+                       r.parameters, cols, r.dependent_columns.size() == 1 ? "depends" : "depend");
   }
   return io::shown_path(a.input) + ": cannot fit '" + a.y + "': " + what;
 }
@@ -136,7 +135,7 @@ void set_fit_order(FitRequest& a, const std::string& order_text) {
   if (a.order < (a.no_intercept ? 1 : 0))
     throw RequestError("fit: --order must be at least " + std::string(a.no_intercept ? "1 with --no-intercept" : "0"));
   if (a.order > max_fit_order)
-    throw RequestError("fit: --order must be at most " + std::to_string(max_fit_order) + ", not " + order_text);
+    throw RequestError(fmt::format("fit: --order must be at most {}, not {}", max_fit_order, order_text));
 }
 
 FitReport fit_columns(const FitRequest& request) {

@@ -15,7 +15,7 @@ StabilityAssessment assess_stability(const RateSource& source, double tau_s) {
   s.record = read_rate_record(source);
   try {
     s.result = analysis::bias_stability(s.record.y, s.record.tau0_s, {.tau_s = tau_s});
-  } catch (const std::invalid_argument& e) {
+  } catch (const io::DataError& e) {
     throw io::DataError(source.input + ": column '" + source.column + "': " + e.what());
   }
   s.record.y = {};

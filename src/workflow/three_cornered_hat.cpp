@@ -65,12 +65,7 @@ void require_closure(const std::vector<RateRecord>& rec, const std::string& inpu
 HatAnalysis analyse_hat(const HatRequest& request) {
   HatAnalysis h;
   h.request = request;
-  analysis::TauSpec spec;
-  try {
-    spec = analysis::parse_tau_spec(request.taus);
-  } catch (const std::invalid_argument& e) {
-    throw RequestError(e.what());  // "taus: ..."
-  }
+  const analysis::TauSpec spec = analysis::parse_tau_spec(request.taus);  // RequestError "taus: ..."
   if (analysis::is_time_interval_error(request.stat))
     throw RequestError(std::string(analysis::name(request.stat)) + " is not a variance: the hat needs one");
   std::vector<RateRecord> rec =
@@ -80,7 +75,7 @@ HatAnalysis analyse_hat(const HatRequest& request) {
   h.n_samples = rec[0].y.size();
   try {
     h.hat = analysis::three_cornered_hat(rec[0].y, rec[1].y, rec[2].y, rec[0].tau0_s, spec, request.stat);
-  } catch (const std::invalid_argument& e) {
+  } catch (const io::DataError& e) {
     throw io::DataError(request.source.input + ": " + e.what());
   }
   h.record = std::move(rec[0]);

@@ -9,6 +9,7 @@
 
 #include "resotherm/analysis/allan_deviation.hpp"
 #include "resotherm/analysis/total_deviation.hpp"
+#include "resotherm/error.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -205,9 +206,9 @@ TEST(AllanDeviation, PhaseDataGiveTheDeviationsOfTheirRates) {
       EXPECT_NEAR(got.deviation[i], want.deviation[i], 1e-9 * want.deviation[i]) << "m = " << m[i];
   }
   EXPECT_THROW(phase_deviation(Statistic::oadev, std::vector<double>{1.0}, 1.0, std::vector<std::size_t>{1}),
-               std::invalid_argument);
-  EXPECT_THROW(phase_deviation(Statistic::oadev, x, 0.0, std::vector<std::size_t>{1}), std::invalid_argument);
-  EXPECT_THROW(phase_deviation(Statistic::oadev, x, 0.1, std::vector<std::size_t>{751}), std::invalid_argument);
+               resotherm::DataError);
+  EXPECT_THROW(phase_deviation(Statistic::oadev, x, 0.0, std::vector<std::size_t>{1}), resotherm::DataError);
+  EXPECT_THROW(phase_deviation(Statistic::oadev, x, 0.1, std::vector<std::size_t>{751}), resotherm::DataError);
 }
 
 // A clock's phase runs off with its frequency offset: 10^6 times the noise
@@ -277,12 +278,12 @@ TEST(AllanDeviation, RefusesFactorsWithoutTerms) {
   const auto y = noisy_record(10, 1);
   const auto p = centred_phase(y, 1.0);
   EXPECT_NO_THROW(deviation(Statistic::oadev, p, std::vector<std::size_t>{5}));
-  EXPECT_THROW(deviation(Statistic::oadev, p, std::vector<std::size_t>{6}), std::invalid_argument);
-  EXPECT_THROW(deviation(Statistic::hdev, p, std::vector<std::size_t>{4}), std::invalid_argument);
-  EXPECT_THROW(deviation(Statistic::ohdev, p, std::vector<std::size_t>{4}), std::invalid_argument);
+  EXPECT_THROW(deviation(Statistic::oadev, p, std::vector<std::size_t>{6}), resotherm::DataError);
+  EXPECT_THROW(deviation(Statistic::hdev, p, std::vector<std::size_t>{4}), resotherm::DataError);
+  EXPECT_THROW(deviation(Statistic::ohdev, p, std::vector<std::size_t>{4}), resotherm::DataError);
   EXPECT_NO_THROW(deviation(Statistic::hdev, p, std::vector<std::size_t>{3}));  // ⌊10/3⌋ − 2 = 1 term
-  EXPECT_THROW(deviation(Statistic::oadev, p, std::vector<std::size_t>{0}), std::invalid_argument);
-  EXPECT_THROW(centred_phase(y, 0.0), std::invalid_argument);
+  EXPECT_THROW(deviation(Statistic::oadev, p, std::vector<std::size_t>{0}), resotherm::DataError);
+  EXPECT_THROW(centred_phase(y, 0.0), resotherm::DataError);
 }
 
 }  // namespace

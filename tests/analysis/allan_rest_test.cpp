@@ -14,6 +14,7 @@
 #include "resotherm/analysis/confidence.hpp"
 #include "resotherm/analysis/noise_identification.hpp"
 #include "resotherm/analysis/time_interval_error.hpp"
+#include "resotherm/error.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -191,9 +192,9 @@ TEST(AllanRest, MtieOfAStepIsTheStepAndTiermsSeesTheOffset) {
 
 TEST(AllanRest, TimeIntervalErrorRefusesBadInput) {
   const std::vector<double> x = {0, 1, 3};
-  EXPECT_THROW(time_interval_error(Statistic::mtie, x, 1.0, std::vector<std::size_t>{3}), std::invalid_argument);
-  EXPECT_THROW(time_interval_error(Statistic::mtie, x, 1.0, std::vector<std::size_t>{0}), std::invalid_argument);
-  EXPECT_THROW(time_interval_error(Statistic::oadev, x, 1.0, std::vector<std::size_t>{1}), std::invalid_argument);
+  EXPECT_THROW(time_interval_error(Statistic::mtie, x, 1.0, std::vector<std::size_t>{3}), resotherm::DataError);
+  EXPECT_THROW(time_interval_error(Statistic::mtie, x, 1.0, std::vector<std::size_t>{0}), resotherm::DataError);
+  EXPECT_THROW(time_interval_error(Statistic::oadev, x, 1.0, std::vector<std::size_t>{1}), resotherm::RequestError);
   EXPECT_NO_THROW(time_interval_error(Statistic::tierms, x, 1.0, std::vector<std::size_t>{2}));
 }
 

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "resotherm/analysis/bias_stability.hpp"
+#include "resotherm/error.hpp"
 #include "analysis/stable32_reference.hpp"
 
 namespace resotherm::analysis {
@@ -37,10 +38,36 @@ TEST(BiasStability, AlternatingWindowMeansGiveTheirSampleSd) {
 
 TEST(BiasStability, NeedsTwoWindows) {
   std::vector<double> y(15, 1.0);
-  EXPECT_THROW(bias_stability(y, 1.0), std::invalid_argument);  // one 10 s window
+  EXPECT_THROW(bias_stability(y, 1.0), resotherm::DataError);  // one 10 s window
   EXPECT_NO_THROW(bias_stability(y, 1.0, {.tau_s = 7.0}));
-  EXPECT_THROW(bias_stability(y, 1.0, {.tau_s = 0.2}), std::invalid_argument);
-  EXPECT_THROW(bias_stability(y, 0.0), std::invalid_argument);
+  EXPECT_THROW(bias_stability(y, 1.0, {.tau_s = 0.2}), resotherm::DataError);
+  EXPECT_THROW(bias_stability(y, 0.0), resotherm::DataError);
+}
+
+// τ ≤ 0 is a request that cannot be met; a record too short or too coarse
+// for τ is bad data. The messages are the command's, byte for byte.
+TEST(BiasStability, TellsARequestFromARecordThatCannotGiveIt) {
+  const std::vector<double> y(15, 1.0);
+  for (double tau_s : {0.0, -1.0, std::nan("")}) {
+    try {
+      (void)bias_stability(y, 1.0, {.tau_s = tau_s});
+      ADD_FAILURE() << "accepted tau " << tau_s;
+    } catch (const resotherm::RequestError& e) {
+      EXPECT_STREQ(e.what(), "tau must be > 0 s");
+    }
+  }
+  try {
+    (void)bias_stability(y, 1.0);
+    ADD_FAILURE() << "accepted one window";
+  } catch (const resotherm::DataError& e) {
+    EXPECT_STREQ(e.what(), "bias stability at tau = 10 s needs at least 2 windows; the record has 15 samples at tau0 = 1 s");
+  }
+  try {
+    (void)bias_stability(y, 1.5, {.tau_s = 0.5});
+    ADD_FAILURE() << "accepted tau below the sample interval";
+  } catch (const resotherm::DataError& e) {
+    EXPECT_STREQ(e.what(), "tau = 0.5 s is shorter than the sample interval 1.5 s");
+  }
 }
 
 }  // namespace

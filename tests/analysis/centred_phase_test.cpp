@@ -2,6 +2,7 @@
 // reference, on records short enough for one thread and long enough for the
 // threaded parts, with and without a large mean.
 #include "resotherm/analysis/centred_phase.hpp"
+#include "resotherm/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -98,6 +99,6 @@ TEST(CentredPhase, ThreadedRecordMatchesALongDoubleReference) {
 }
 
 TEST(CentredPhase, RefusesEmptyRecordsAndBadIntervals) {
-  EXPECT_THROW(ra::centred_phase(std::vector<double>{}, 1.0), std::invalid_argument);
-  EXPECT_THROW(ra::centred_phase(std::vector<double>{1.0}, -1.0), std::invalid_argument);
+  EXPECT_THROW(ra::centred_phase(std::vector<double>{}, 1.0), resotherm::DataError);
+  EXPECT_THROW(ra::centred_phase(std::vector<double>{1.0}, -1.0), resotherm::DataError);
 }

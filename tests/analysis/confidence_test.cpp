@@ -1,6 +1,7 @@
 // Equivalent degrees of freedom and χ² intervals (confidence.hpp), held to
 // published χ² tables and to Stable32's 68.3 % bounds.
 #include "resotherm/analysis/confidence.hpp"
+#include "resotherm/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -82,7 +83,7 @@ TEST(Chi2Interval, BracketsSigmaAndShrinksWithEdf) {
   const auto big = ra::chi2_interval(1.0, 1e6);
   EXPECT_NEAR(big.high - 1, 1.0 / std::sqrt(2e6), 2e-6);
   EXPECT_NEAR(1 - big.low, 1.0 / std::sqrt(2e6), 2e-6);
-  EXPECT_THROW(ra::chi2_interval(1.0, 10, 1.0), std::invalid_argument);
+  EXPECT_THROW(ra::chi2_interval(1.0, 10, 1.0), resotherm::RequestError);
 }
 
 // Our edf (GR) + exact χ² quantiles against every bound Stable32 printed,
@@ -144,8 +145,8 @@ TEST(EquivalentDof, CurveUsesTheStatisticsKindAndRateCount) {
   const std::vector<int> too_low(rows.size(), -3);
   const auto clamped = ra::confidence_intervals(dev, too_low, 1000);
   EXPECT_DOUBLE_EQ(clamped.edf[3], ra::equivalent_dof(ra::Statistic::oadev, -2, rows[3].m, 1001));
-  EXPECT_THROW(ra::equivalent_dof(ra::Statistic::oadev, -3, 4, 1001), std::invalid_argument);
-  EXPECT_THROW(ra::equivalent_dof(ra::Statistic::oadev, 0, 600, 1001), std::invalid_argument);
+  EXPECT_THROW(ra::equivalent_dof(ra::Statistic::oadev, -3, 4, 1001), resotherm::RequestError);
+  EXPECT_THROW(ra::equivalent_dof(ra::Statistic::oadev, 0, 600, 1001), resotherm::DataError);
 }
 
 TEST(EquivalentDof, EmpiricalFormulaIsCloseForWhiteFmAtLongTau) {
@@ -155,7 +156,7 @@ TEST(EquivalentDof, EmpiricalFormulaIsCloseForWhiteFmAtLongTau) {
     const double gr = ra::equivalent_dof(ra::Statistic::oadev, 0, m, 1001);
     EXPECT_NEAR(ra::simple_edf(0, m, 1001) / gr, 1, 0.10) << m;
   }
-  EXPECT_THROW(ra::simple_edf(-3, 4, 1001), std::invalid_argument);
+  EXPECT_THROW(ra::simple_edf(-3, 4, 1001), resotherm::RequestError);
 }
 
 // allantools' range (its ci.edf_simple, which gradev's intervals use): the
@@ -165,7 +166,7 @@ TEST(SimpleEdf, AllantoolsRangeIsTable5WithoutItsLimits) {
   constexpr auto wide = ra::EdfRange::allantools;
   for (int alpha : {2, 1, 0, -1, -2})
     for (std::size_t m : {1, 2, 7, 100, 499}) EXPECT_EQ(ra::simple_edf(alpha, m, 1000, wide), ra::simple_edf(alpha, m, 1000)) << alpha;
-  EXPECT_THROW(ra::simple_edf(2, 500, 1000), std::invalid_argument);
+  EXPECT_THROW(ra::simple_edf(2, 500, 1000), resotherm::DataError);
   // SP 1065 Table 5, N = 1000 phase points, past N/2.
   const double n = 1000;
   for (double m : {500.0, 600.0, 999.0}) {
@@ -181,5 +182,5 @@ TEST(SimpleEdf, AllantoolsRangeIsTable5WithoutItsLimits) {
   EXPECT_LE(ra::simple_edf(2, 600, 1000, wide), 0.0);
   EXPECT_EQ(ra::simple_edf(-3, 4, 1000, wide), 999.0);
   EXPECT_EQ(ra::simple_edf(7, 4, 1000, wide), 999.0);
-  EXPECT_THROW(ra::simple_edf(2, 0, 1000, wide), std::invalid_argument);
+  EXPECT_THROW(ra::simple_edf(2, 0, 1000, wide), resotherm::DataError);
 }

@@ -10,6 +10,7 @@
 
 #include "analysis/support/power_law_noise.hpp"
 #include "resotherm/analysis/allan_deviation.hpp"
+#include "resotherm/error.hpp"
 
 namespace ra = resotherm::analysis;
 namespace rt = resotherm::test;
@@ -36,8 +37,8 @@ TEST(DynamicDeviation, WindowsAreTheirSlicesAndShowAChangeOfNoise) {
 
 TEST(DynamicDeviation, Refusals) {
   const std::vector<double> y(100, 1.0);
-  EXPECT_THROW(ra::dynamic_deviation(ra::Statistic::mtie, y, 1, 50, 10), std::invalid_argument);
-  EXPECT_THROW(ra::dynamic_deviation(ra::Statistic::oadev, y, 1, 4, 1), std::invalid_argument);
-  EXPECT_THROW(ra::dynamic_deviation(ra::Statistic::oadev, y, 1, 200, 10), std::invalid_argument);
-  EXPECT_THROW(ra::dynamic_deviation(ra::Statistic::oadev, y, 1, 50, 0), std::invalid_argument);
+  EXPECT_THROW(ra::dynamic_deviation(ra::Statistic::mtie, y, 1, 50, 10), resotherm::RequestError);
+  EXPECT_THROW(ra::dynamic_deviation(ra::Statistic::oadev, y, 1, 4, 1), resotherm::RequestError);
+  EXPECT_THROW(ra::dynamic_deviation(ra::Statistic::oadev, y, 1, 200, 10), resotherm::DataError);
+  EXPECT_THROW(ra::dynamic_deviation(ra::Statistic::oadev, y, 1, 50, 0), resotherm::RequestError);
 }

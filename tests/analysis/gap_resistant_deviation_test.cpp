@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "resotherm/analysis/allan_deviation.hpp"
+#include "resotherm/error.hpp"
 #include "support/direct_gradev.hpp"
 
 namespace resotherm::analysis {
@@ -109,11 +110,11 @@ TEST(GapResistantDeviation, ThreadsAndTheOtherFactorsChangeNoBit) {
 TEST(GapResistantDeviation, RefusesFactorsWithoutTermsAndABadInterval) {
   const std::vector<double> y(10, 1.0);
   const std::size_t six[] = {6};
-  EXPECT_THROW(gap_resistant_deviation(GapInput::rate, y, 1.0, six), std::invalid_argument);
+  EXPECT_THROW(gap_resistant_deviation(GapInput::rate, y, 1.0, six), resotherm::DataError);
   const std::size_t zero[] = {0};
-  EXPECT_THROW(gap_resistant_deviation(GapInput::phase, y, 1.0, zero), std::invalid_argument);
+  EXPECT_THROW(gap_resistant_deviation(GapInput::phase, y, 1.0, zero), resotherm::DataError);
   const std::size_t one[] = {1};
-  EXPECT_THROW(gap_resistant_deviation(GapInput::phase, y, 0.0, one), std::invalid_argument);
+  EXPECT_THROW(gap_resistant_deviation(GapInput::phase, y, 0.0, one), resotherm::DataError);
 }
 
 TEST(GapResistantDeviation, CountsMissingValuesAndFindsTheLongestStretch) {

@@ -2,6 +2,7 @@
 // Alpha column on PHASE.DAT and the OCXO record, and simulated noise of
 // known type.
 #include "resotherm/analysis/noise_identification.hpp"
+#include "resotherm/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -145,8 +146,8 @@ TEST(NoiseIdentification, FallsBackToB1AndThenToTheNeighbour) {
   EXPECT_EQ(est[7].alpha, est[6].alpha);
   for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(est[i].alpha, 0) << "m=" << m[i];
   EXPECT_EQ(ra::alphas(est).size(), m.size());
-  EXPECT_THROW(ra::identify_noise_lag1(white, 300), std::invalid_argument);
-  EXPECT_THROW(ra::identify_noise_b1(white, 200), std::invalid_argument);
+  EXPECT_THROW(ra::identify_noise_lag1(white, 300), resotherm::DataError);
+  EXPECT_THROW(ra::identify_noise_b1(white, 200), resotherm::DataError);
 }
 
 TEST(NoiseIdentification, ARecordTooShortForAnyReferenceGivesWhiteNoiseNotARecursion) {

@@ -14,6 +14,7 @@
 
 #include "analysis/support/power_law_noise.hpp"
 #include "resotherm/analysis/allan_deviation.hpp"
+#include "resotherm/error.hpp"
 
 namespace ra = resotherm::analysis;
 namespace rt = resotherm::test;
@@ -93,10 +94,10 @@ TEST(NoiseModelFit, LeavesOutTermsThatAreNotThere) {
 }
 
 TEST(NoiseModelFit, RefusesCurvesItCannotFit) {
-  EXPECT_THROW(ra::fit_noise_model(model_curve(0.01, 1, {0, 1, 0, 0, 0}), 100), std::invalid_argument);
+  EXPECT_THROW(ra::fit_noise_model(model_curve(0.01, 1, {0, 1, 0, 0, 0}), 100), resotherm::DataError);
   auto curve = model_curve(0.01, 6, {0, 1, 0, 0, 0});
   curve.deviation[2] = 0;
-  EXPECT_THROW(ra::fit_noise_model(curve, 1000), std::invalid_argument);
+  EXPECT_THROW(ra::fit_noise_model(curve, 1000), resotherm::DataError);
 }
 
 TEST(NoiseModelFit, CurveMinimumIsTheSmallestPoint) {

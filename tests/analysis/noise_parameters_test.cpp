@@ -1,6 +1,7 @@
 // IEEE Std 952 Annex C noise parameters (noise_parameters.hpp): analytic
 // curves (exact), and simulated gyro noise scored against the truth.
 #include "resotherm/analysis/noise_parameters.hpp"
+#include "resotherm/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -146,15 +147,15 @@ TEST(NoiseParameters, RejectsCurvesItCannotRead) {
   ra::DeviationResult d;
   d.tau_s = {1, 2};
   d.deviation = {1, 1};
-  EXPECT_THROW(ra::read_noise_parameters(d), std::invalid_argument);
+  EXPECT_THROW(ra::read_noise_parameters(d), resotherm::DataError);
   d.tau_s = {1, 2, 2};
   d.deviation = {1, 1, 1};
-  EXPECT_THROW(ra::read_noise_parameters(d), std::invalid_argument);
+  EXPECT_THROW(ra::read_noise_parameters(d), resotherm::DataError);
   d.tau_s = {1, 2, 4};
   d.deviation = {1, 0, 1};
-  EXPECT_THROW(ra::read_noise_parameters(d), std::invalid_argument);
+  EXPECT_THROW(ra::read_noise_parameters(d), resotherm::DataError);
   // An overflowed deviation made the local slopes NaN, and the search for
   // each term's run of points looped for ever (`report` hung).
   d.deviation = {1, INFINITY, 1};
-  EXPECT_THROW(ra::read_noise_parameters(d), std::invalid_argument);
+  EXPECT_THROW(ra::read_noise_parameters(d), resotherm::DataError);
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "resotherm/analysis/three_cornered_hat.hpp"
+#include "resotherm/error.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -79,8 +80,8 @@ TEST(ThreeCorneredHat, ANegativeEstimateIsReportedAsSuch) {
 
 TEST(ThreeCorneredHat, RefusesRecordsOfDifferentLengths) {
   const std::vector<double> a(100, 1.0), b(99, 1.0);
-  EXPECT_THROW(three_cornered_hat(a, a, b, 1.0), std::invalid_argument);
-  EXPECT_THROW(three_cornered_hat(a, a, a, 1.0, {}, Statistic::mtie), std::invalid_argument);
+  EXPECT_THROW(three_cornered_hat(a, a, b, 1.0), resotherm::DataError);
+  EXPECT_THROW(three_cornered_hat(a, a, a, 1.0, {}, Statistic::mtie), resotherm::RequestError);
 }
 
 }  // namespace

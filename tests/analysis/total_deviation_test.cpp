@@ -18,6 +18,7 @@
 #include "resotherm/analysis/theo1.hpp"
 #include "resotherm/analysis/total_deviation.hpp"
 #include "resotherm/analysis/total_edf.hpp"
+#include "resotherm/error.hpp"
 #include "../../src/analysis/subsequence_lag_sums.hpp"  // which path a grid takes
 
 namespace resotherm::analysis {
@@ -303,12 +304,12 @@ TEST(Theo1Grid, EvenFactorsFromTenAndTauIsThreeQuartersOfM) {
   EXPECT_EQ(averaging_factors(parse_tau_spec("decade"), Statistic::theo1, n, 1.0),
             (std::vector<std::size_t>{10, 20, 40, 100, 200, 400, 1000}));
   EXPECT_EQ(averaging_factors(parse_tau_spec("7.5,75"), Statistic::theo1, n, 1.0), (std::vector<std::size_t>{10, 100}));
-  EXPECT_THROW(averaging_factors(parse_tau_spec("8"), Statistic::theo1, n, 1.0), std::invalid_argument);  // m = 10.67 -> 11, odd
-  EXPECT_THROW(averaging_factors(parse_tau_spec("6"), Statistic::theo1, n, 1.0), std::invalid_argument);  // m = 8
+  EXPECT_THROW(averaging_factors(parse_tau_spec("8"), Statistic::theo1, n, 1.0), resotherm::DataError);  // m = 10.67 -> 11, odd
+  EXPECT_THROW(averaging_factors(parse_tau_spec("6"), Statistic::theo1, n, 1.0), resotherm::DataError);  // m = 8
   const auto all = averaging_factors(parse_tau_spec("all"), Statistic::theo1, n, 1.0);
   EXPECT_EQ(all.size(), 496u);  // 10, 12, …, 1000
   const std::size_t odd[] = {11};
-  EXPECT_THROW(deviation(Statistic::theo1, centred_phase(test::phase_dat_frequency(), 1.0), odd), std::invalid_argument);
+  EXPECT_THROW(deviation(Statistic::theo1, centred_phase(test::phase_dat_frequency(), 1.0), odd), resotherm::DataError);
 }
 
 // ------------------------------------------- the SP 1065 formulas, written out
@@ -477,7 +478,7 @@ TEST(TotalFamilyDirect, ExtendedReachTakesTotdevToNAndTheo1DownToTwo) {
     const auto r = deviation(Statistic::totdev, phase, one, wide);
     EXPECT_EQ(r.n_terms[0], 300u);
     EXPECT_LT(std::abs(r.deviation[0] / static_cast<double>(direct_totdev(y, k)) - 1), 1e-9);
-    EXPECT_THROW(deviation(Statistic::totdev, phase, one), std::invalid_argument);
+    EXPECT_THROW(deviation(Statistic::totdev, phase, one), resotherm::DataError);
   }
   for (std::size_t k : {2, 4, 6, 8}) {
     SCOPED_TRACE("theo1 m = " + std::to_string(k));
@@ -486,11 +487,11 @@ TEST(TotalFamilyDirect, ExtendedReachTakesTotdevToNAndTheo1DownToTwo) {
     EXPECT_EQ(r.n_terms[0], (301 + 1 - k) * (k / 2));
     EXPECT_EQ(r.tau_s[0], 0.75 * static_cast<double>(k));
     EXPECT_LT(std::abs(r.deviation[0] / static_cast<double>(direct_theo1(y, k)) - 1), 1e-9);
-    EXPECT_THROW(deviation(Statistic::theo1, phase, one), std::invalid_argument);
+    EXPECT_THROW(deviation(Statistic::theo1, phase, one), resotherm::DataError);
     EXPECT_EQ(n_terms(Statistic::theo1, 301, k), 0u);
   }
   const std::size_t odd[] = {7};
-  EXPECT_THROW(deviation(Statistic::theo1, phase, odd, wide), std::invalid_argument);
+  EXPECT_THROW(deviation(Statistic::theo1, phase, odd, wide), resotherm::DataError);
   // Inside the standard range both reaches give the same bits.
   const std::vector<std::size_t> inside = {10, 64, 150};
   EXPECT_EQ(deviation(Statistic::totdev, phase, inside).deviation, deviation(Statistic::totdev, phase, inside, wide).deviation);
@@ -634,7 +635,7 @@ TEST(TotalEdf, FormulasAtChosenPoints) {
   EXPECT_DOUBLE_EQ(total_edf(Statistic::theo1, 0, 100, 1000),
                    ((4.1 * n + 0.8) / r - (3.1 * n + 6.5) / n) * (std::pow(r, 1.5) / (std::pow(r, 1.5) + 5.2)));
   EXPECT_DOUBLE_EQ(total_edf(Statistic::theo1, -3, 100, 1000), total_edf(Statistic::theo1, -2, 100, 1000));
-  EXPECT_THROW(total_edf(Statistic::oadev, 0, 10, 1000), std::invalid_argument);
+  EXPECT_THROW(total_edf(Statistic::oadev, 0, 10, 1000), resotherm::RequestError);
 }
 
 // The Thêo1 edf is what a χ² with that many degrees of freedom would have:

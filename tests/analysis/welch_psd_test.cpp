@@ -1,6 +1,7 @@
 // Welch PSD (welch_psd.hpp): the scale (Parseval), a white-noise density,
 // a tone at its bin, and the refusals.
 #include "resotherm/analysis/welch_psd.hpp"
+#include "resotherm/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -52,7 +53,7 @@ TEST(WelchPsd, ToneLandsInItsBinWithItsPower) {
 TEST(WelchPsd, DefaultSegmentAndRefusals) {
   const std::vector<double> y(10000, 1.0);
   EXPECT_EQ(ra::welch_psd(y, 10).segment, 1024u);  // largest power of two ≤ N/8
-  EXPECT_THROW(ra::welch_psd(y, 0), std::invalid_argument);
-  EXPECT_THROW(ra::welch_psd(y, 10, {.segment = 3}), std::invalid_argument);
-  EXPECT_THROW(ra::welch_psd(y, 10, {.segment = 20000}), std::invalid_argument);
+  EXPECT_THROW(ra::welch_psd(y, 0), resotherm::DataError);
+  EXPECT_THROW(ra::welch_psd(y, 10, {.segment = 3}), resotherm::RequestError);
+  EXPECT_THROW(ra::welch_psd(y, 10, {.segment = 20000}), resotherm::DataError);
 }

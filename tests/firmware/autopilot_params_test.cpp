@@ -259,6 +259,22 @@ TEST(AutopilotParams, RefuseASlotTwiceAndRangesThatDoNotOverlap) {
   }
 }
 
+// A model it cannot represent is bad data (ExportError, a DataError: the
+// command names the model); an instance outside the stack's is a request
+// that cannot be met.
+TEST(AutopilotParams, TellAModelItCannotRepresentFromAnOptionOutOfRange) {
+  const ExportModel m = sensor_model();
+  ExportModel with_scale_factor = m;
+  with_scale_factor.scale_factor_ppm = {1.0};
+  EXPECT_THROW(export_px4_params({{0, with_scale_factor}}), resotherm::DataError);
+  Px4ParamsOptions px4;
+  px4.instance = 4;
+  EXPECT_THROW(export_px4_params({{0, m}}, px4), resotherm::RequestError);
+  ArduPilotParamsOptions ardupilot;
+  ardupilot.instance = 0;
+  EXPECT_THROW(export_ardupilot_params({{0, m}}, ardupilot), resotherm::RequestError);
+}
+
 // A provenance line (a file name) with a line break cannot add a parameter.
 TEST(AutopilotParams, AProvenanceLineBreakStaysInItsComment) {
   ExportModel m = sensor_model();

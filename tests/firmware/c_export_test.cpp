@@ -85,9 +85,9 @@ TEST(CLiterals, RoundTrip) {
 TEST(CExport, RefusesAPrefixThatIsNotACIdentifier) {
   CExportOptions o;
   o.prefix = "9lives";
-  EXPECT_THROW(export_c(paper_gyro(), o), ExportError);
+  EXPECT_THROW(export_c(paper_gyro(), o), resotherm::RequestError);  // an option, not the model
   o.prefix = "a-b";
-  EXPECT_THROW(export_c(paper_gyro(), o), ExportError);
+  EXPECT_THROW(export_c(paper_gyro(), o), resotherm::RequestError);
 }
 
 TEST(CExport, HeaderDocumentsModelRangeAndProvenance) {

@@ -89,6 +89,19 @@ TEST(CsvReader, MissingFileIsAnError) {
   EXPECT_THROW(CsvReader("/nonexistent/dir/x.csv"), DataError);
 }
 
+// A bad cell is bad data; a delimiter option that is none of the four is a
+// request that cannot be met (the command's exit 2, not 1).
+TEST(CsvReader, TellsBadDataFromABadOption) {
+  EXPECT_EQ(error_of("a,b\n1,2\n3,x\n"), ":3:3: column 'b': 'x' is not a number");
+  EXPECT_THROW((void)resotherm::io::delimiter_option("x"), resotherm::RequestError);
+  try {
+    (void)resotherm::io::delimiter_option(":");
+    ADD_FAILURE() << "accepted ':'";
+  } catch (const resotherm::RequestError& e) {
+    EXPECT_STREQ(e.what(), "--delimiter must be ',', ';', 'tab' or '|', not ':'");
+  }
+}
+
 }  // namespace
 
 // A record that never ends (/dev/zero, a binary file, a pipe without line

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "resotherm/error.hpp"
 #include "resotherm/io/ulog_reader.hpp"
 
 namespace {
@@ -57,13 +58,13 @@ TEST(UlogWriter, RoundTripOfScalarsArraysAndInstances) {
 
 TEST(UlogWriter, RefusesWhatItCannotWrite) {
   UlogWriter w;
-  EXPECT_THROW((void)w.add_topic("t", {{UlogType::float32, "x"}}), std::invalid_argument);  // no timestamp first
+  EXPECT_THROW((void)w.add_topic("t", {{UlogType::float32, "x"}}), resotherm::RequestError);  // no timestamp first
   const auto id = w.add_topic("t", {{UlogType::uint64, "timestamp"}, {UlogType::uint8, "n"}});
   const double too_big[] = {1, 256}, negative[] = {-1, 1}, few[] = {1};
-  EXPECT_THROW(w.data(id, too_big), std::out_of_range);
-  EXPECT_THROW(w.data(id, negative), std::out_of_range);
-  EXPECT_THROW(w.data(id, few), std::invalid_argument);
-  EXPECT_THROW(w.info("late", "x"), std::logic_error);  // info belongs before the subscriptions
+  EXPECT_THROW(w.data(id, too_big), resotherm::DataError);
+  EXPECT_THROW(w.data(id, negative), resotherm::DataError);
+  EXPECT_THROW(w.data(id, few), resotherm::RequestError);
+  EXPECT_THROW(w.info("late", "x"), resotherm::RequestError);  // info belongs before the subscriptions
 }
 
 }  // namespace

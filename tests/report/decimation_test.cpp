@@ -1,6 +1,7 @@
 // Decimation keeps what the eye needs: every extreme (min/max envelope) and
 // the τ-averages of the bias-stability definition.
 #include "resotherm/report/decimation.hpp"
+#include "resotherm/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -50,9 +51,9 @@ TEST(MinMaxEnvelope, FewerSamplesThanBucketsGivesOneBucketPerSample) {
   const Envelope e = min_max_envelope(x, y, 100);
   ASSERT_EQ(e.size(), 2u);
   EXPECT_EQ(e.y_min[1], 6.0);
-  EXPECT_THROW(min_max_envelope(x, y, 0), std::invalid_argument);
+  EXPECT_THROW(min_max_envelope(x, y, 0), resotherm::RequestError);
   std::vector<double> shorter = {1};
-  EXPECT_THROW(min_max_envelope(x, shorter, 10), std::invalid_argument);
+  EXPECT_THROW(min_max_envelope(x, shorter, 10), resotherm::DataError);
 }
 
 TEST(BlockAverages, AreTheMeansOfWholeWindowsAndDropThePartialOne) {
@@ -77,7 +78,7 @@ TEST(BlockAverager, StreamedGivesTheSameAveragesAsBlockAverages) {
     EXPECT_DOUBLE_EQ(a.averages().x[i], whole.x[i]);
     EXPECT_DOUBLE_EQ(a.averages().y[i], whole.y[i]);
   }
-  EXPECT_THROW(BlockAverager(0), std::invalid_argument);
+  EXPECT_THROW(BlockAverager(0), resotherm::RequestError);
 }
 
 TEST(StrideSample, KeepsAtMostTheRequestedPointsStartingWithTheFirst) {

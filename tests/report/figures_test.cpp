@@ -1,6 +1,7 @@
 // Each figure kind renders through gnuplot with labelled axes (units in
 // them), a key entry per curve, and only the curves that have data.
 #include "resotherm/report/figures.hpp"
+#include "resotherm/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -60,7 +61,7 @@ TEST(ThermometerFigure, WithoutALogDrawsOnlyThePlateaus) {
   ASSERT_EQ(f.data.size(), 1u);
   EXPECT_EQ(f.data[0].name, "plateaus");
   EXPECT_FALSE(has(f.body, "thermometer_log.dat"));
-  EXPECT_THROW(thermometer_figure(ThermometerFigureInput{}), std::invalid_argument);
+  EXPECT_THROW(thermometer_figure(ThermometerFigureInput{}), resotherm::DataError);
 }
 
 TEST(BiasFigure, ShowsTheFitTheResidualsAndTheCalibratedRange) {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "resotherm/error.hpp"
 #include "resotherm/sim/gyro_simulator.hpp"
 #include "resotherm/sim/scenario.hpp"
 #include "resotherm/sim/sim_table.hpp"
@@ -67,7 +68,7 @@ TEST(Issue10Scenarios, MemsDieSensorInDegreesPerSecond) {
   Scenario s = *find_scenario("mems-die-sensor");
   s.duration_s = 3000.0;
   const SimTable t = simulate_table(s, 4);
-  EXPECT_THROW(t.column("freq_hz"), std::out_of_range);
+  EXPECT_THROW(t.column("freq_hz"), resotherm::RequestError);
   const auto die = t.column("die_temp_c"), tdie = t.column("true_die_temp_c"), T = t.column("resonator_temp_c");
   const auto rate = t.column("rate_dps"), bias = t.column("true_bias_dps");
   double sum = 0.0;
@@ -94,7 +95,7 @@ TEST(Issue10Scenarios, ThreeAxesEachTheirOwnGyro) {
   s.shared_frequency = true;
   const SimTable shared = simulate_table(s, 5);
   EXPECT_NO_THROW(shared.column("freq_hz"));
-  EXPECT_THROW(shared.column("freq_y_hz"), std::out_of_range);
+  EXPECT_THROW(shared.column("freq_y_hz"), resotherm::RequestError);
 }
 
 TEST(Issue10Scenarios, RoundOneScenariosAreNotExtended) {

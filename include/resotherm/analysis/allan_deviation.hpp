@@ -32,7 +32,7 @@ struct DeviationOptions {
 };
 
 // σ(τ) at the given averaging factors (each 1 ≤ m ≤ max_averaging_factor at
-// options.reach, with terms; std::invalid_argument otherwise). gradev of a
+// options.reach, with terms; DataError otherwise). gradev of a
 // CentredPhase (which has no gaps) is oadev, labelled gradev.
 DeviationResult deviation(Statistic stat, const CentredPhase& phase,
                           std::span<const std::size_t> m, const DeviationOptions& options = {});

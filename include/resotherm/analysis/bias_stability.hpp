@@ -20,7 +20,8 @@ struct BiasStability {
   std::size_t n_samples = 0;     // N
 };
 
-// std::invalid_argument if tau0_s ≤ 0, τ < τ0/2, or fewer than 2 windows fit.
+// RequestError if τ ≤ 0; DataError if tau0_s ≤ 0, τ < τ0/2, or fewer than 2
+// windows fit.
 BiasStability bias_stability(std::span<const double> y, double tau0_s,
                              const BiasStabilityOptions& options = {});
 

@@ -29,7 +29,7 @@ struct CentredPhase {
   std::size_t n_samples() const noexcept { return sums.empty() ? 0 : sums.size() - 1; }
 };
 
-// Copies y. Precondition: tau0_s > 0 (std::invalid_argument otherwise).
+// Copies y. Precondition: tau0_s > 0 (DataError otherwise).
 CentredPhase centred_phase(std::span<const double> y, double tau0_s);
 // Reuses y's storage (no second copy of a long record): y is consumed.
 CentredPhase centred_phase(std::vector<double>&& y, double tau0_s);
@@ -39,7 +39,7 @@ CentredPhase centred_phase(std::vector<double>&& y, double tau0_s);
 // eq. (5) read backwards), in one pass without forming the rates (no
 // rounding beyond the phase's own). `storage` is reused for S (no memset
 // when it already has N + 1 entries). Preconditions: tau0_s > 0 and N ≥ 1
-// (std::invalid_argument otherwise).
+// (DataError otherwise).
 CentredPhase centred_phase_of_phase(std::span<const double> x, double tau0_s, std::vector<double>&& storage = {});
 
 }  // namespace resotherm::analysis

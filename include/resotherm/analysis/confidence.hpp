@@ -43,7 +43,7 @@ VarianceKind variance_kind(Statistic stat) noexcept;
 // J_max = 100 and Tables 1-3) for integer power-law noise α ∈ [−4, 2]
 // (S_y(f) ∝ f^α), averaging factor m ≥ 1 and n_phase phase points
 // (= rate samples + 1). Requires α + 2d > 1 and n_phase > m·(d + 1/F):
-// throws std::invalid_argument otherwise. GR case 4 with K ≤ d (white PM,
+// RequestError for α or d outside them, DataError for too few points. GR case 4 with K ≤ d (white PM,
 // fewer than d+1 stride lengths) has a special formula in the paper that
 // is not implemented: it falls back to the basic sum (eq. (10)) — exact
 // by construction, GR's formulas only shorten it.
@@ -52,8 +52,8 @@ double equivalent_dof(Statistic stat, int alpha, std::size_t m, std::size_t n_ph
 
 // NIST SP 1065 Table 5 (the empirical formulas, Howe et al. 1981, for the
 // overlapping Allan variance): α ∈ {2, 1, 0, −1, −2}; n_phase phase points.
-// EdfRange::sp1065 (the default) throws std::invalid_argument for another α
-// or m ≥ n_phase/2, where the formulas no longer describe a variance.
+// EdfRange::sp1065 (the default) throws RequestError for another α and
+// DataError for m ≥ n_phase/2, where the formulas no longer describe a variance.
 // EdfRange::allantools is allantools' ci.edf_simple: the formulas at any
 // m ≥ 1 as they come out (0, negative or NaN past N/2: a caller's χ²
 // interval is then NaN), and N − 1 for an α outside the table.

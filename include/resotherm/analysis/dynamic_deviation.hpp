@@ -23,9 +23,9 @@ struct DynamicDeviation {
   std::vector<std::vector<double>> deviation;  // [window][τ], the rate's unit
 };
 
-// stat: adev, oadev, mdev, hdev or ohdev (std::invalid_argument for
-// another, for a window of fewer than 8 samples or longer than the record,
-// or a step of 0).
+// stat: adev, oadev, mdev, hdev or ohdev (RequestError for another, for a
+// window of fewer than 8 samples or a step of 0; DataError for a window
+// longer than the record).
 DynamicDeviation dynamic_deviation(Statistic stat, std::span<const double> y, double tau0_s, std::size_t window,
                                    std::size_t step);
 

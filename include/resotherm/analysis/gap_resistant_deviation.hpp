@@ -25,7 +25,7 @@ enum class GapInput { phase, rate };
 
 // σ(τ) of `values` (phase: N + 1 points, the column's unit, σ in that unit
 // per s; rate: N samples, σ in their unit) at factors m ≥ 1 with 2m ≤ N
-// (std::invalid_argument otherwise, or for tau0_s ≤ 0); statistic gradev,
+// (DataError otherwise, or for tau0_s ≤ 0); statistic gradev,
 // n_terms the valid terms. threads 0 = hardware concurrency.
 DeviationResult gap_resistant_deviation(GapInput input, std::span<const double> values, double tau0_s,
                                         std::span<const std::size_t> m, unsigned threads = 0);

@@ -70,12 +70,12 @@ struct NoiseIdOptions {
 // Options matching a statistic (d_max from its family).
 NoiseIdOptions noise_id_options(Statistic stat) noexcept;
 
-// Lag-1 ACF estimate at one averaging factor, the ACF alone (no R(n)). Throws std::invalid_argument
+// Lag-1 ACF estimate at one averaging factor, the ACF alone (no R(n)). Throws DataError
 // when fewer than 3 averaged points remain (no ACF exists).
 NoiseEstimate identify_noise_lag1(std::span<const double> rate, std::size_t m, int d_max = 1);
 
 // B1 / R(n) estimate at one averaging factor (needs ≥ 4 averaged points,
-// i.e. rate.size() ≥ 4m; throws std::invalid_argument otherwise).
+// i.e. rate.size() ≥ 4m; throws DataError otherwise).
 NoiseEstimate identify_noise_b1(std::span<const double> rate, std::size_t m, int alpha_min = -2);
 
 // α per averaging factor with the fallbacks above.

@@ -91,7 +91,7 @@ double model_allan_variance(const std::array<double, noise_term_count>& c, doubl
 
 // The model fitted to an overlapping (or standard) Allan deviation curve of
 // n_samples rate samples; every σ > 0, τ = m·τ0 ascending, at least 2 points
-// (std::invalid_argument otherwise). Terms whose coefficient would be
+// (DataError otherwise; RequestError for a confidence outside (0, 1)). Terms whose coefficient would be
 // negative are left out (fitted = false). With fewer points than terms the
 // fit still runs; the subset search keeps at most as many terms as points.
 NoiseModelFit fit_noise_model(const DeviationResult& allan, std::size_t n_samples,

@@ -64,7 +64,7 @@ struct NoiseParameters {
 
 // Reads the parameters from an Allan deviation curve (oadev recommended;
 // any statistic is accepted, the formulas are those of the Allan variance).
-// Throws std::invalid_argument for fewer than 3 points or σ ≤ 0, τ ≤ 0.
+// Throws DataError for fewer than 3 points or σ ≤ 0, τ ≤ 0.
 NoiseParameters read_noise_parameters(const DeviationResult& allan, const NoiseParameterOptions& options = {});
 
 // The same parameters for a rate in °/h, in the customary gyro units:

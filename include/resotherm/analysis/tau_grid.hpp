@@ -23,7 +23,7 @@ struct TauSpec {
 };
 
 // Parses "octave", "decade", "dense", "dense:N" (N per decade), "all", or a
-// comma-separated list of τ in seconds ("1,10,100"). std::invalid_argument
+// comma-separated list of τ in seconds ("1,10,100"). RequestError
 // with a readable message otherwise.
 TauSpec parse_tau_spec(std::string_view text);
 
@@ -62,7 +62,7 @@ std::size_t grid_limit(Statistic stat, std::size_t n_samples) noexcept;
 // numpy.round; off_grid_taus names
 // the ones that moved); a τ that rounds to m = 0, needs more samples than
 // there are, or (theo1) is not 0.75·m·τ0 with an allowed m after rounding is
-// std::invalid_argument naming it.
+// a DataError naming it (the record cannot give that τ).
 std::vector<std::size_t> averaging_factors(const TauSpec& spec, Statistic stat,
                                            std::size_t n_samples, double tau0_s);
 

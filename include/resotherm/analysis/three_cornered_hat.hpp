@@ -32,7 +32,7 @@ struct ThreeCorneredHat {
   std::array<std::vector<double>, 3> deviation; // σ of a, b, c; NaN where the variance is negative
 };
 
-// std::invalid_argument if the lengths differ or the statistic is not of
+// DataError if the lengths differ, RequestError if the statistic is not of
 // the Allan/Hadamard family (adev, oadev, mdev, tdev, hdev, ohdev, pdev).
 ThreeCorneredHat three_cornered_hat(std::span<const double> ab, std::span<const double> bc,
                                     std::span<const double> ca, double tau0_s, const TauSpec& taus = {},

@@ -32,7 +32,7 @@ struct TimeIntervalOptions {
   std::size_t fft_from_m = 256;
 };
 
-// stat = mtie or tierms (std::invalid_argument otherwise, or for m outside
+// stat = mtie or tierms (RequestError otherwise; DataError for m outside
 // 1..N, or fewer than 2 points).
 DeviationResult time_interval_error(Statistic stat, std::span<const double> x, double tau0_s,
                                     std::span<const std::size_t> m, const TimeIntervalOptions& options = {});

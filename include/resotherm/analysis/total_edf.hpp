@@ -27,7 +27,7 @@
 
 namespace resotherm::analysis {
 
-// std::invalid_argument for a statistic outside the total family and Thêo1.
+// RequestError for a statistic outside the total family and Thêo1.
 double total_edf(Statistic stat, int alpha, std::size_t m, std::size_t n_samples);
 
 }  // namespace resotherm::analysis

@@ -28,8 +28,8 @@ struct PowerSpectrum {
   double resolution_hz = 0;          // f_s/L
 };
 
-// Throws std::invalid_argument for a rate ≤ 0, a segment < 4 or longer
-// than the record. Not to be run while another thread plans an FFTW
+// Throws DataError for a rate ≤ 0 or a segment longer than the record,
+// RequestError for a segment < 4. Not to be run while another thread plans an FFTW
 // transform (FFTW's planner is not thread-safe).
 PowerSpectrum welch_psd(std::span<const double> y, double rate_hz, const WelchOptions& options = {});
 

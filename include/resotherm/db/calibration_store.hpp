@@ -15,12 +15,12 @@
 // version) is refused either way, left as it is.
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "resotherm/db/calibration_record.hpp"
 #include "resotherm/db/database_url.hpp"
+#include "resotherm/error.hpp"
 
 namespace resotherm::db {
 
@@ -29,9 +29,10 @@ namespace resotherm::db {
 inline constexpr int schema_version = 2;
 
 // A database that cannot be opened, read or written: the URL (password
-// hidden) and the engine's message.
-struct StoreError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// hidden) and the engine's message: bad data, told apart from the records'
+// own DataErrors so that the engine's message is wrapped once.
+struct StoreError : DataError {
+  using DataError::DataError;
 };
 
 class CalibrationStore {

@@ -10,15 +10,17 @@
 // r is the causal estimator of model_v2: on the first sample xf = x, r = 0;
 // then alpha = dt/(tau + dt), xf += alpha·(x − xf), r = 60·(x − xf)/tau.
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "resotherm/error.hpp"
+
 namespace resotherm::firmware {
 
-// A model the exporter cannot represent, or a bad option; the message says why.
-struct ExportError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// A model the exporter cannot represent (bad data: the message says why, and
+// workflow adds which model file). A bad option is a RequestError.
+struct ExportError : DataError {
+  using DataError::DataError;
 };
 
 enum class ThermometerKind { frequency, sensor, none };

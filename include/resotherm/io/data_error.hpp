@@ -1,19 +1,17 @@
 #pragma once
-// The one error type of the data layer: bad input or a failed write. Its
-// message is a single line that names the file and, where a row is at fault,
+// The data layer's name for resotherm::DataError (bad input or a failed
+// write), and how its messages show paths and cells. A message is a single
+// line that names the file and, where a row is at fault,
 // "file:line:column: ...". The app prints it and exits with status 1.
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
+#include "resotherm/error.hpp"
 #include "resotherm/text/escape.hpp"
 
 namespace resotherm::io {
 
-class DataError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using DataError = resotherm::DataError;
 
 // A path as messages name it: "-" is "<stdin>".
 inline std::string shown_path(const std::string& path) { return path == "-" ? "<stdin>" : path; }

@@ -1,4 +1,6 @@
 #pragma once
+#include <fmt/core.h>
+
 #include <cmath>
 #include <limits>
 // Template part of model_json.hpp.
@@ -10,8 +12,7 @@ template <typename Scalar, std::size_t Capacity>
 core::CompensationModel<Scalar, Capacity> to_core(const model::AxisModel& axis) {
   const auto& c = axis.bias.coefficients;
   if (c.size() > Capacity)
-    throw DataError("model has " + std::to_string(c.size()) + " bias coefficients; the compensator holds at most " +
-                    std::to_string(Capacity));
+    throw DataError(fmt::format("model has {} bias coefficients; the compensator holds at most {}", c.size(), Capacity));
   core::CompensationModel<Scalar, Capacity> out;
   using K = model::ThermometerKind;
   const auto& th = axis.thermometer;
@@ -42,9 +43,8 @@ core::CompensationModel<Scalar, Capacity> to_core(const model::AxisModel& axis) 
   if (axis.scale_factor) {
     const auto& s = axis.scale_factor->coefficients_ppm;
     if (s.size() > out.scale_factor.capacity)
-      throw DataError("model axis '" + axis.name + "' has " + std::to_string(s.size()) +
-                      " scale-factor coefficients; the compensator holds at most " +
-                      std::to_string(out.scale_factor.capacity));
+      throw DataError(fmt::format("model axis '{}' has {} scale-factor coefficients; the compensator holds at most {}",
+                                  axis.name, s.size(), out.scale_factor.capacity));
     out.scale_factor.count = s.size();
     for (std::size_t i = 0; i < s.size(); ++i) out.scale_factor.coefficients_ppm[i] = static_cast<Scalar>(s[i]);
   }

@@ -35,7 +35,8 @@ class UlogWriter {
   std::uint16_t add_topic(std::string_view name, const std::vector<UlogFieldSpec>& fields, std::uint8_t multi_id = 0);
   // A data message: one value per scalar (array elements in order), each
   // converted to the field's type (integers rounded toward zero; one outside
-  // the integer type's range is std::out_of_range).
+  // the integer type's range is a DataError; a count of values that is not
+  // the topic's fields a RequestError).
   void data(std::uint16_t msg_id, std::span<const double> values);
   // A logged string ('L'): level '0'..'7'.
   void log_message(char level, std::uint64_t timestamp_us, std::string_view text);

@@ -23,7 +23,7 @@ namespace resotherm::sim {
 struct SimTable {
   std::vector<std::string> names;
   std::vector<std::vector<double>> columns;  // one per name, all the same length
-  // The column called `name`; throws std::out_of_range if there is none.
+  // The column called `name`; RequestError if there is none.
   std::span<const double> column(const std::string& name) const;
   std::size_t rows() const noexcept { return columns.empty() ? 0 : columns.front().size(); }
 };
