@@ -5,6 +5,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -16,8 +18,10 @@
 #include <filesystem>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <string_view>
 #include <thread>
+#include <utility>
 
 #include "resotherm/io/column_list.hpp"
 #include "resotherm/io/column_table.hpp"
@@ -179,82 +183,93 @@ std::vector<std::string> read_header(const std::string& path) {
   return reader.header();
 }
 
-ScannedColumns scan_columns(const std::string& path, const std::vector<std::string>& names,
-                            const ColumnScanOptions& options) {
-  if (names.empty()) throw DataError(path + ": no columns asked for");
+namespace {
+
+// Which asked-for columns are summarised (a StepSummary, values not kept)
+// and which may miss samples (an empty or NaN cell read as NaN).
+struct ColumnRoles {
+  std::vector<char> summarised, may_miss;  // per asked-for column
+};
+
+ColumnRoles column_roles(const std::vector<std::string>& names, const ColumnScanOptions& options) {
+  ColumnRoles r{std::vector<char>(names.size(), 0), std::vector<char>(names.size(), 0)};
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    r.summarised[i] = std::find(options.summarise.begin(), options.summarise.end(), names[i]) != options.summarise.end();
+    r.may_miss[i] = std::find(options.missing.begin(), options.missing.end(), names[i]) != options.missing.end();
+  }
+  return r;
+}
+
+// stdin, a pipe, an empty file, CSV beyond plain: the streaming reader.
+ScannedColumns scan_streaming(const std::string& path, const std::vector<std::string>& names,
+                              const ColumnScanOptions& options, const ColumnRoles& roles) {
   ScannedColumns out;
   out.names = names;
-  std::vector<char> summarised(names.size(), 0), may_miss(names.size(), 0);
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    summarised[i] = std::find(options.summarise.begin(), options.summarise.end(), names[i]) != options.summarise.end();
-    may_miss[i] = std::find(options.missing.begin(), options.missing.end(), names[i]) != options.missing.end();
-  }
   out.steps.resize(names.size());
-  auto stream = [&] {  // stdin, a pipe, an empty file, CSV beyond plain: the streaming reader
-    ColumnTableOptions table_options;
-    table_options.delimiter = options.delimiter;
-    table_options.missing = options.missing;
-    ColumnTable t = read_columns(path, names, table_options);
-    out.header = names;
-    out.values = std::move(t.values);
-    out.row_count = t.rows();
-    out.line_numbers = std::move(t.line_numbers);
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      std::vector<double>& v = out.values[i];
-      if (summarised[i]) {
-        for (double x : v) out.steps[i].add(x);
-        std::vector<double>().swap(v);
-      } else {
-        v.reserve(v.size() + options.reserve_extra);
-      }
-    }
-    return out;
-  };
-  // A pipe or device is opened once, by the streaming reader: opening it
-  // here as well took the data from the writer (adev read a FIFO twice).
-  struct stat st {};
-  if (path == "-" || ::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) || st.st_size == 0) return stream();
-  const InputFile file(path);
-  const int fd = file.fd();
-  const std::size_t size = file.size();
-  // The header by the streaming reader, so that it follows the same rules
-  // (comments, blanks trimmed, empty or duplicate names, binary data); the
-  // data start on the physical line after it.
-  std::size_t header_lines = 0;
-  {
-    CsvReader reader(path, {.delimiter = options.delimiter});
-    // Another delimiter, a quoted line break or a CR-only line end in the
-    // header: the streaming reader's rules, by the streaming reader.
-    if (!reader.plain()) return stream();
-    out.header = reader.header();
-    header_lines = reader.line_number();
-  }
-  const std::size_t next = offset_after_lines(fd, header_lines, size);
-  const std::size_t ncols = out.header.size();
-  std::vector<int> slot(ncols, -1);
+  ColumnTableOptions table_options;
+  table_options.delimiter = options.delimiter;
+  table_options.missing = options.missing;
+  ColumnTable t = read_columns(path, names, table_options);
+  out.header = names;
+  out.values = std::move(t.values);
+  out.row_count = t.rows();
+  out.line_numbers = std::move(t.line_numbers);
   for (std::size_t i = 0; i < names.size(); ++i) {
-    auto it = std::find(out.header.begin(), out.header.end(), names[i]);
-    if (it == out.header.end()) {
-      throw DataError(path + ": no column '" + printable(names[i], 64) + "' (columns: " + column_list(out.header) + ")");
+    std::vector<double>& v = out.values[i];
+    if (roles.summarised[i]) {
+      for (double x : v) out.steps[i].add(x);
+      std::vector<double>().swap(v);
+    } else {
+      v.reserve(v.size() + options.reserve_extra);
     }
-    slot[static_cast<std::size_t>(it - out.header.begin())] = static_cast<int>(i);
   }
-  const std::size_t data_begin = next;
+  return out;
+}
 
-  // The data in chunks of whole lines (64 KiB by default), taken in file
-  // order from a shared counter by the threads. A chunk is parsed into a batch of values
-  // per column, and finished batches are appended to the final columns in
-  // file order by whichever thread completes the next one, then their
-  // buffers go back to a pool: the columns (reserved for the file's rows as
-  // estimated from its first lines) are the only large memory touched, once
-  // and while the parsing goes on. (Fresh memory is slow here: touching it
-  // the first time costs 0.5–2 ms per MB on this VM, page clearing included.)
+// The header of a plain file, read by the streaming reader so that it
+// follows the same rules (comments, blanks trimmed, empty or duplicate
+// names, binary data): its names and the physical lines it takes; nothing
+// when the header is not plain (another delimiter, a quoted line break or
+// a CR-only line end: the streaming reader's rules, by the streaming reader).
+std::optional<std::pair<std::vector<std::string>, std::size_t>> plain_header(const std::string& path,
+                                                                              const ColumnScanOptions& options) {
+  CsvReader reader(path, {.delimiter = options.delimiter});
+  if (!reader.plain()) return std::nullopt;
+  return std::pair{reader.header(), reader.line_number()};
+}
+
+// For each header column, the index of the asked-for column it fills (-1: none).
+std::vector<int> column_slots(const std::string& path, const std::vector<std::string>& header,
+                              const std::vector<std::string>& names) {
+  std::vector<int> slot(header.size(), -1);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    auto it = std::find(header.begin(), header.end(), names[i]);
+    if (it == header.end())
+      throw DataError(fmt::format("{}: no column '{}' (columns: {})", path, printable(names[i], 64), column_list(header)));
+    slot[static_cast<std::size_t>(it - header.begin())] = static_cast<int>(i);
+  }
+  return slot;
+}
+
+// The data in chunks of whole lines (64 KiB by default), and how many rows
+// to reserve: per chunk batch and per column (estimated from the first
+// lines, with 1/16 to spare).
+struct ChunkPlan {
+  std::vector<std::size_t> cut;  // chunk i is [cut[i], cut[i + 1])
+  unsigned threads = 1;
+  std::size_t chunk_rows = 0;
+  std::size_t column_rows = 0;
+  std::size_t chunks() const { return cut.size() - 1; }
+};
+
+ChunkPlan plan_chunks(int fd, std::size_t data_begin, std::size_t size, const ColumnScanOptions& options) {
+  ChunkPlan plan;
   const std::size_t chunk_bytes = std::max<std::size_t>(1, options.chunk_bytes);
-  std::vector<std::size_t> cut{data_begin};
-  while (cut.back() < size) cut.push_back(line_start_at_or_after(fd, std::min(size, cut.back() + chunk_bytes), size));
-  const std::size_t chunks = cut.size() - 1;
+  plan.cut = {data_begin};
+  while (plan.cut.back() < size)
+    plan.cut.push_back(line_start_at_or_after(fd, std::min(size, plan.cut.back() + chunk_bytes), size));
   unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::clamp<std::size_t>(chunks, 1, threads));
+  plan.threads = static_cast<unsigned>(std::clamp<std::size_t>(plan.chunks(), 1, threads));
   const std::vector<char> head = read_at(fd, data_begin, std::min<std::size_t>(size - data_begin, 1 << 16));
   const std::size_t sample = head.size();
   const auto sample_lines = static_cast<std::size_t>(std::count(head.begin(), head.end(), '\n'));
@@ -263,24 +278,40 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
     const std::size_t rows = bytes / line_bytes;
     return rows + rows / 16;
   };
-  const std::size_t chunk_rows = rows_in(chunk_bytes) + 64;
-  const std::size_t column_rows = rows_in(size - data_begin) + options.reserve_extra + 1024;
-  out.values.resize(names.size());
-  for (std::size_t k = 0; k < names.size(); ++k)
-    if (!summarised[k]) {
-      std::vector<double>& v = out.values[k];
-      v.reserve(column_rows);
-      huge_page_hint(v.data(), v.capacity() * sizeof(double));
-    }
+  plan.chunk_rows = rows_in(chunk_bytes) + 64;
+  plan.column_rows = rows_in(size - data_begin) + options.reserve_extra + 1024;
+  return plan;
+}
 
-  struct Batch {
-    std::vector<std::vector<double>> values;  // per column (empty if summarised)
-    std::vector<StepSummary> steps;           // per column (if summarised)
-    std::size_t rows = 0;
-    Fault fault;
-    bool done = false;
-  };
-  std::vector<Batch> batches(chunks);
+// One chunk's values, parsed by one thread.
+struct Batch {
+  std::vector<std::vector<double>> values;  // per column (empty if summarised)
+  std::vector<StepSummary> steps;           // per column (if summarised)
+  std::size_t rows = 0;
+  Fault fault;
+  bool done = false;
+};
+
+// What the threads share. Chunks are taken in file order from a shared
+// counter; a chunk is parsed into a batch of values per column, and
+// finished batches are appended to the final columns in file order by
+// whichever thread completes the next one, then their buffers go back to a
+// pool: the columns (reserved for the file's rows) are the only large
+// memory touched, once and while the parsing goes on. (Fresh memory is
+// slow: touching it the first time costs 0.5–2 ms per MB, page clearing
+// included.)
+struct ScanState {
+  ScanState(int file, const ChunkPlan& chunk_plan, const ColumnRoles& asked_roles, const std::vector<int>& slots,
+            ScannedColumns& columns_out)
+      : fd(file), plan(chunk_plan), roles(asked_roles), slot(slots), columns(columns_out.names.size()),
+        out(columns_out), batches(chunk_plan.chunks()) {}
+  int fd;
+  const ChunkPlan& plan;
+  const ColumnRoles& roles;
+  const std::vector<int>& slot;  // per header column
+  std::size_t columns;           // asked for
+  ScannedColumns& out;
+  std::vector<Batch> batches;
   std::vector<std::vector<double>> pool;  // spare batch buffers
   std::mutex lock;                        // guards pool, batches[].done, appended, out.*
   std::size_t appended = 0;               // batches [0, appended) are in out
@@ -293,13 +324,13 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
 
   // Called with `lock` held after a batch is done: moves every finished
   // batch that is next in file order into the columns.
-  auto append_ready = [&] {
-    for (; appended < chunks && batches[appended].done; ++appended) {
+  void append_ready() {
+    for (; appended < plan.chunks() && batches[appended].done; ++appended) {
       Batch& b = batches[appended];
       if (b.fault.line_pos != static_cast<std::size_t>(-1)) return;  // reported after the join
       out.row_count += b.rows;
-      for (std::size_t k = 0; k < names.size(); ++k) {
-        if (summarised[k]) {
+      for (std::size_t k = 0; k < columns; ++k) {
+        if (roles.summarised[k]) {
           out.steps[k].append(b.steps[k]);
           continue;
         }
@@ -310,200 +341,265 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
       }
       b.values.clear();
     }
-  };
+  }
+};
 
-  // One pass per line: a wanted cell is read by from_chars straight from the
-  // buffer, which also finds its end; anything unusual (blanks, '+', a bad
-  // cell) goes through parse_number for the exact rules and message.
-  // Each thread reads its chunks with pread into a buffer of its own (no
-  // page faults on the file, no file pages in this process's memory).
-  auto work = [&] {
-    // Cells are staged per column and moved on in bulk: the parsing loop
-    // then keeps its counters and pointers in registers (across the opaque
-    // from_chars call, state reachable from memory is stored and reloaded
-    // per cell: that was about half of the reading time).
-    constexpr std::size_t stage_rows = 1024;
-    std::vector<double> stage(names.size() * stage_rows);
-    std::vector<char> buf;
-    Batch* batch = nullptr;
-    auto flush = [&](std::size_t count) {
-      batch->rows += count;
-      for (std::size_t k = 0; k < names.size(); ++k) {
-        const double* v = stage.data() + k * stage_rows;
-        if (summarised[k]) {
-          StepSummary s = batch->steps[k];
-          for (std::size_t i = 0; i < count; ++i) s.add(v[i]);
-          batch->steps[k] = s;
-        } else {
-          batch->values[k].insert(batch->values[k].end(), v, v + count);
+// One thread's parsing: one pass per line, a wanted cell read by from_chars
+// straight from the buffer, which also finds its end; anything unusual
+// (blanks, '+', a bad cell) goes through parse_number for the exact rules
+// and message. Chunks are read with pread into a buffer of its own (no
+// page faults on the file, no file pages in this process's memory).
+class ChunkParser {
+ public:
+  explicit ChunkParser(ScanState& s) : s_(s), stage_(s.columns * stage_rows) {}
+
+  // Takes chunks until none is left or a fault stops every thread. An index
+  // once taken is always parsed, so every chunk before a faulty one is
+  // parsed too and the first fault in file order is found.
+  void run() {
+    while (!s_.stop.load(std::memory_order_relaxed)) {
+      const std::size_t i = s_.next_chunk.fetch_add(1);
+      if (i >= s_.plan.chunks()) break;
+      take_batch(i);
+      const bool ok = parse_chunk(s_.plan.cut[i], s_.plan.cut[i + 1]);
+      if (!ok) s_.stop = true;
+      const std::lock_guard<std::mutex> guard(s_.lock);
+      batch_->done = true;
+      s_.append_ready();
+    }
+  }
+
+ private:
+  // Cells are staged per column and moved on in bulk: the parsing loop
+  // then keeps its counters and pointers in registers (across the opaque
+  // from_chars call, state reachable from memory is stored and reloaded
+  // per cell: that was about half of the reading time).
+  static constexpr std::size_t stage_rows = 1024;
+
+  // Batch i, its buffers from the pool where there are spare ones.
+  void take_batch(std::size_t i) {
+    batch_ = &s_.batches[i];
+    batch_->steps.resize(s_.columns);
+    batch_->values.resize(s_.columns);
+    {
+      const std::lock_guard<std::mutex> guard(s_.lock);
+      for (std::size_t k = 0; k < s_.columns; ++k)
+        if (!s_.roles.summarised[k] && !s_.pool.empty()) {
+          batch_->values[k] = std::move(s_.pool.back());
+          s_.pool.pop_back();
         }
+    }
+    for (std::size_t k = 0; k < s_.columns; ++k)
+      if (!s_.roles.summarised[k]) batch_->values[k].reserve(s_.plan.chunk_rows);
+  }
+
+  // Reads and parses bytes [from, to); false on a fault (in the batch) or
+  // irregular text (for the streaming reader).
+  bool parse_chunk(std::size_t from, std::size_t to) {
+    if (!read_chunk(from, to)) return false;
+    if (!plain_text(buf_.data(), buf_.size())) {
+      s_.irregular = true;
+      return false;
+    }
+    // A NUL byte anywhere, comment lines included, is binary data, as for
+    // the streaming reader; the lines before it are parsed first, since an
+    // earlier fault is the one to report.
+    const char* const b = buf_.data();
+    const auto* nul = static_cast<const char*>(std::memchr(b, '\0', buf_.size()));
+    const char* stop_at = b + buf_.size();
+    if (nul) {
+      const auto* nl = static_cast<const char*>(::memrchr(b, '\n', static_cast<std::size_t>(nul - b)));
+      stop_at = nl ? nl + 1 : b;
+    }
+    if (!parse(b, stop_at, from)) return false;
+    if (nul) {
+      const std::size_t pos = from + static_cast<std::size_t>(stop_at - b);
+      batch_->fault = {pos, pos, "binary data (NUL byte): not a CSV text file", true};
+      return false;
+    }
+    return true;
+  }
+
+  bool read_chunk(std::size_t from, std::size_t to) {
+    buf_.resize(to - from);
+    for (std::size_t got = 0; got < to - from;) {
+      const ssize_t r = ::pread(s_.fd, buf_.data() + got, to - from - got, static_cast<off_t>(from + got));
+      if (r < 0 && errno == EINTR) continue;
+      if (r <= 0) {
+        batch_->fault = {from, from, std::string("cannot read: ") + (r < 0 ? std::strerror(errno) : "file shrank"), true};
+        return false;
       }
-    };
-    // Parses the whole lines of [p, end); `off` is the file offset of p.
-    auto parse = [&](const char* p, const char* const end, std::size_t off) -> bool {
-      const char* const origin = p;
-      auto at = [&](const char* q) { return off + static_cast<std::size_t>(q - origin); };
-      double* const staged_values = stage.data();
-      const int* const slots = slot.data();
-      const std::size_t fields = ncols;
-      std::size_t staged = 0;  // rows in the stage
-      while (p < end) {
-        // Blank (a lone CR too: a chunk ends after a LF or at the end of the
-        // file) or a comment.
-        if (*p == '\n' || (*p == '\r' && (p + 1 == end || p[1] == '\n')) || *p == '#') {
-          const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
-          p = nl ? static_cast<const char*>(nl) + 1 : end;
+      got += static_cast<std::size_t>(r);
+    }
+    return true;
+  }
+
+  // Moves `count` staged rows into the batch.
+  void flush(std::size_t count) {
+    batch_->rows += count;
+    for (std::size_t k = 0; k < s_.columns; ++k) {
+      const double* v = stage_.data() + k * stage_rows;
+      if (s_.roles.summarised[k]) {
+        StepSummary s = batch_->steps[k];
+        for (std::size_t i = 0; i < count; ++i) s.add(v[i]);
+        batch_->steps[k] = s;
+      } else {
+        batch_->values[k].insert(batch_->values[k].end(), v, v + count);
+      }
+    }
+  }
+
+  // The fault of a cell that parse_number refuses, as the streaming reader
+  // words it.
+  Fault bad_cell(std::size_t line_pos, std::size_t cell_pos, std::size_t field, std::string_view text,
+                 NumberProblem problem) const {
+    const std::string shown = printable(text);
+    return {line_pos, cell_pos,
+            "column '" + s_.out.header[field] + "': " +
+                (problem == NumberProblem::empty ? std::string("cell ") : "'" + shown + "' ") +
+                std::string(describe(problem))};
+  }
+
+  // Parses the whole lines of [p, end); `off` is the file offset of p.
+  bool parse(const char* p, const char* const end, std::size_t off) {
+    const char* const origin = p;
+    auto at = [&](const char* q) { return off + static_cast<std::size_t>(q - origin); };
+    double* const staged_values = stage_.data();
+    const int* const slots = s_.slot.data();
+    const std::size_t fields = s_.slot.size();
+    const char* const may_miss = s_.roles.may_miss.data();
+    std::size_t staged = 0;  // rows in the stage
+    while (p < end) {
+      // Blank (a lone CR too: a chunk ends after a LF or at the end of the
+      // file) or a comment.
+      if (*p == '\n' || (*p == '\r' && (p + 1 == end || p[1] == '\n')) || *p == '#') {
+        const void* nl = std::memchr(p, '\n', static_cast<std::size_t>(end - p));
+        p = nl ? static_cast<const char*>(nl) + 1 : end;
+        continue;
+      }
+      const char* const line = p;
+      std::size_t field = 0;
+      // A bad cell is reported as the streaming reader would: after the
+      // row's cell count is checked, and the first in the order the
+      // columns were asked for.
+      int bad_target = -1;
+      const char* extra_cell = nullptr;  // the first cell beyond the header's
+      for (;;) {
+        const char* const cell = p;
+        if (field == fields) extra_cell = cell;
+        const int target = field < fields ? slots[field] : -1;
+        bool parsed = false;
+        double v = 0.0;
+        if (target >= 0) {
+          const auto [ptr, ec] = std::from_chars(p, end, v);
+          const bool at_end =
+              ptr == end || *ptr == ',' || *ptr == '\n' || (*ptr == '\r' && (ptr + 1 == end || ptr[1] == '\n'));
+          if (ec == std::errc() && ptr != p && at_end && std::isfinite(v) && *p != '+') {
+            p = ptr;
+            parsed = true;
+          }
+        }
+        if (!parsed) p = delimiter_at_or_after(p, end);
+        if (target >= 0 && !parsed) {
+          const char* cell_end = p;
+          if (cell_end > cell && cell_end[-1] == '\r' && (p == end || *p == '\n')) --cell_end;
+          const std::string_view text(cell, static_cast<std::size_t>(cell_end - cell));
+          ParsedNumber n = parse_number(text);
+          if (may_miss[static_cast<std::size_t>(target)] &&
+              (n.problem == NumberProblem::empty || n.problem == NumberProblem::nan))
+            n = {std::numeric_limits<double>::quiet_NaN(), NumberProblem::none};  // a missing sample
+          if (n.problem != NumberProblem::none && (bad_target < 0 || target < bad_target)) {
+            batch_->fault = bad_cell(at(line), at(cell), field, text, n.problem);
+            bad_target = target;
+          }
+          v = n.value;
+        }
+        if (target >= 0) staged_values[static_cast<std::size_t>(target) * stage_rows + staged] = v;
+        if (p < end && *p == '\r' && (p + 1 == end || p[1] == '\n')) ++p;
+        ++field;
+        if (p < end && *p == ',') {
+          ++p;
           continue;
         }
-        const char* const line = p;
-        std::size_t field = 0;
-        // A bad cell is reported as the streaming reader would: after the
-        // row's cell count is checked, and the first in the order the
-        // columns were asked for.
-        int bad_target = -1;
-        const char* extra_cell = nullptr;  // the first cell beyond the header's
-        for (;;) {
-          const char* const cell = p;
-          if (field == fields) extra_cell = cell;
-          const int target = field < fields ? slots[field] : -1;
-          bool parsed = false;
-          double v = 0.0;
-          if (target >= 0) {
-            const auto [ptr, ec] = std::from_chars(p, end, v);
-            const bool at_end =
-                ptr == end || *ptr == ',' || *ptr == '\n' || (*ptr == '\r' && (ptr + 1 == end || ptr[1] == '\n'));
-            if (ec == std::errc() && ptr != p && at_end && std::isfinite(v) && *p != '+') {
-              p = ptr;
-              parsed = true;
-            }
-          }
-          if (!parsed) p = delimiter_at_or_after(p, end);
-          if (target >= 0 && !parsed) {
-            const char* cell_end = p;
-            if (cell_end > cell && cell_end[-1] == '\r' && (p == end || *p == '\n')) --cell_end;
-            const std::string_view text(cell, static_cast<std::size_t>(cell_end - cell));
-            ParsedNumber n = parse_number(text);
-            if (may_miss[static_cast<std::size_t>(target)] &&
-                (n.problem == NumberProblem::empty || n.problem == NumberProblem::nan))
-              n = {std::numeric_limits<double>::quiet_NaN(), NumberProblem::none};  // a missing sample
-            if (n.problem != NumberProblem::none && (bad_target < 0 || target < bad_target)) {
-              const std::string shown = printable(text);
-              batch->fault = {at(line), at(cell),
-                              "column '" + out.header[field] + "': " +
-                                  (n.problem == NumberProblem::empty ? std::string("cell ") : "'" + shown + "' ") +
-                                  std::string(describe(n.problem))};
-              bad_target = target;
-            }
-            v = n.value;
-          }
-          if (target >= 0) staged_values[static_cast<std::size_t>(target) * stage_rows + staged] = v;
-          if (p < end && *p == '\r' && (p + 1 == end || p[1] == '\n')) ++p;
-          ++field;
-          if (p < end && *p == ',') {
-            ++p;
-            continue;
-          }
-          break;
-        }
-        if (field != fields) {  // at the first cell too many, or where the missing ones would start
-          const char* row_end = p;
-          if (row_end > line && row_end[-1] == '\r') --row_end;
-          batch->fault = {at(line), at(field > fields ? extra_cell : row_end), cell_count_problem(field, fields)};
-          return false;
-        }
-        if (p < end) ++p;  // the '\n'
-        if (bad_target >= 0) return false;
-        if (++staged == stage_rows) {
-          flush(staged);
-          staged = 0;
-        }
+        break;
       }
-      flush(staged);
-      return true;
-    };
-    auto read_chunk = [&](std::size_t from, std::size_t to) -> bool {
-      buf.resize(to - from);
-      for (std::size_t got = 0; got < to - from;) {
-        const ssize_t r = ::pread(fd, buf.data() + got, to - from - got, static_cast<off_t>(from + got));
-        if (r < 0 && errno == EINTR) continue;
-        if (r <= 0) {
-          batch->fault = {from, from, std::string("cannot read: ") + (r < 0 ? std::strerror(errno) : "file shrank"),
-                          true};
-          return false;
-        }
-        got += static_cast<std::size_t>(r);
+      if (field != fields) {  // at the first cell too many, or where the missing ones would start
+        const char* row_end = p;
+        if (row_end > line && row_end[-1] == '\r') --row_end;
+        batch_->fault = {at(line), at(field > fields ? extra_cell : row_end), cell_count_problem(field, fields)};
+        return false;
       }
-      return true;
-    };
-    // An index once taken is always parsed, so every chunk before a faulty
-    // one is parsed too and the first fault in file order is found.
-    while (!stop.load(std::memory_order_relaxed)) {
-      const std::size_t i = next_chunk.fetch_add(1);
-      if (i >= chunks) break;
-      batch = &batches[i];
-      batch->steps.resize(names.size());
-      batch->values.resize(names.size());
-      {
-        const std::lock_guard<std::mutex> guard(lock);
-        for (std::size_t k = 0; k < names.size(); ++k)
-          if (!summarised[k] && !pool.empty()) {
-            batch->values[k] = std::move(pool.back());
-            pool.pop_back();
-          }
+      if (p < end) ++p;  // the '\n'
+      if (bad_target >= 0) return false;
+      if (++staged == stage_rows) {
+        flush(staged);
+        staged = 0;
       }
-      for (std::size_t k = 0; k < names.size(); ++k)
-        if (!summarised[k]) batch->values[k].reserve(chunk_rows);
-      bool ok = read_chunk(cut[i], cut[i + 1]);
-      if (ok && !plain_text(buf.data(), buf.size())) {
-        irregular = true;
-        ok = false;
-      }
-      if (ok) {
-        // A NUL byte anywhere, comment lines included, is binary data, as
-        // for the streaming reader; the lines before it are parsed first,
-        // since an earlier fault is the one to report.
-        const char* const b = buf.data();
-        const auto* nul = static_cast<const char*>(std::memchr(b, '\0', buf.size()));
-        const char* stop_at = b + buf.size();
-        if (nul) {
-          const auto* nl = static_cast<const char*>(::memrchr(b, '\n', static_cast<std::size_t>(nul - b)));
-          stop_at = nl ? nl + 1 : b;
-        }
-        ok = parse(b, stop_at, cut[i]);
-        if (ok && nul) {
-          const std::size_t pos = cut[i] + static_cast<std::size_t>(stop_at - b);
-          batch->fault = {pos, pos, "binary data (NUL byte): not a CSV text file", true};
-          ok = false;
-        }
-      }
-      if (!ok) stop = true;
-      const std::lock_guard<std::mutex> guard(lock);
-      batch->done = true;
-      append_ready();
     }
-  };
+    flush(staged);
+    return true;
+  }
+
+  ScanState& s_;
+  std::vector<double> stage_;
+  std::vector<char> buf_;
+  Batch* batch_ = nullptr;
+};
+
+// The first fault in file order (batches are in file order), as
+// "file:line[:column]: what".
+void throw_first_fault(const std::string& path, int fd, const std::vector<Batch>& batches) {
+  for (const Batch& b : batches) {
+    const Fault& f = b.fault;
+    if (f.line_pos == static_cast<std::size_t>(-1)) continue;
+    const std::size_t line = line_number_of(fd, f.line_pos);
+    if (f.whole_line) throw DataError(fmt::format("{}:{}: {}", path, line, f.what));
+    throw DataError(fmt::format("{}:{}:{}: {}", path, line, f.cell_pos - f.line_pos + 1, f.what));
+  }
+}
+
+}  // namespace
+
+ScannedColumns scan_columns(const std::string& path, const std::vector<std::string>& names,
+                            const ColumnScanOptions& options) {
+  if (names.empty()) throw DataError(path + ": no columns asked for");
+  const ColumnRoles roles = column_roles(names, options);
+  // A pipe or device is opened once, by the streaming reader: opening it
+  // here as well took the data from the writer (adev read a FIFO twice).
+  struct stat st {};
+  if (path == "-" || ::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) || st.st_size == 0)
+    return scan_streaming(path, names, options, roles);
+  const InputFile file(path);
+  const int fd = file.fd();
+  const std::size_t size = file.size();
+  auto header = plain_header(path, options);
+  if (!header) return scan_streaming(path, names, options, roles);
+  ScannedColumns out;
+  out.names = names;
+  out.steps.resize(names.size());
+  out.header = std::move(header->first);
+  const std::size_t data_begin = offset_after_lines(fd, header->second, size);  // the line after the header
+  const std::vector<int> slot = column_slots(path, out.header, names);
+  const ChunkPlan plan = plan_chunks(fd, data_begin, size, options);
+  out.values.resize(names.size());
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (!roles.summarised[k]) {
+      std::vector<double>& v = out.values[k];
+      v.reserve(plan.column_rows);
+      huge_page_hint(v.data(), v.capacity() * sizeof(double));
+    }
+  ScanState state(fd, plan, roles, slot, out);
   {
+    const auto work = [&state] { ChunkParser(state).run(); };
     std::vector<std::thread> pool_threads;
-    for (unsigned t = 1; t < threads; ++t) pool_threads.emplace_back(work);
+    for (unsigned t = 1; t < plan.threads; ++t) pool_threads.emplace_back(work);
     work();
     for (auto& th : pool_threads) th.join();
   }
-  if (irregular) {
-    out = ScannedColumns{};
-    out.names = names;
-    out.steps.resize(names.size());
-    return stream();
-  }
-  for (const Batch& b : batches) {  // in file order: the first fault is the earliest
-    const Fault& f = b.fault;
-    if (f.line_pos != static_cast<std::size_t>(-1)) {
-      const std::size_t line = line_number_of(fd, f.line_pos);
-      throw DataError(path + ":" + std::to_string(line) +
-                      (f.whole_line ? "" : ":" + std::to_string(f.cell_pos - f.line_pos + 1)) + ": " + f.what);
-    }
-  }
+  if (state.irregular) return scan_streaming(path, names, options, roles);
+  throw_first_fault(path, fd, state.batches);
   for (std::size_t k = 0; k < names.size(); ++k)
-    if (!summarised[k]) out.values[k].reserve(out.row_count + options.reserve_extra);
+    if (!roles.summarised[k]) out.values[k].reserve(out.row_count + options.reserve_extra);
   if (out.row_count == 0) throw DataError(path + ": header only, no data rows");
   return out;
 }
@@ -556,10 +652,9 @@ CellPosition cell_position(const std::string& path, char delimiter, std::size_t 
 DataError cell_error(const std::string& path, char delimiter, std::size_t row,
                      const std::vector<std::size_t>& line_numbers, const std::string& column, std::string_view what) {
   const CellPosition at = cell_position(path, delimiter, row, column);
-  const std::string where =
-      at.line ? std::to_string(at.line) + ":" + std::to_string(at.col)
-              : std::to_string(row < line_numbers.size() ? line_numbers[row] : 0);
-  return DataError(shown_path(path) + ":" + where + ": column '" + column + "': " + std::string(what));
+  if (at.line) return DataError(fmt::format("{}:{}:{}: column '{}': {}", shown_path(path), at.line, at.col, column, what));
+  return DataError(fmt::format("{}:{}: column '{}': {}", shown_path(path),
+                               row < line_numbers.size() ? line_numbers[row] : 0, column, what));
 }
 
 }  // namespace resotherm::io

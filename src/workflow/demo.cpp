@@ -141,51 +141,61 @@ ThreeWay three_way(const Run& run, const Compensated& c, double tau_s) {
 
 std::string pct(double x) { return fmt::format("{:+.2f} %", 100.0 * x); }
 
+// The runs of the static test and the open claim: scenario, file stem.
+const std::vector<std::pair<std::string, std::string>>& demo_runs() {
+  static const std::vector<std::pair<std::string, std::string>> runs{
+      {"paper-static", "static"}, {"ambient-swing", "ambient_swing"}, {"power-on", "power_on"}};
+  return runs;
+}
 
-}  // namespace
+// What the demo found: the calibration, the two other thermometers' bias
+// models and each run compensated three ways (the static test first).
+struct DemoOutcome {
+  CalibrateRun calibrated;
+  calib::Calibration auto_cal;  // the order the data would choose by itself (design §2)
+  std::vector<double> case_coeffs, ideal_coeffs;
+  std::vector<ThreeWay> comparisons;
+  const ThreeWay& static_result() const { return comparisons.front(); }
+  double reduction() const { return 1.0 - static_result().sensorless / static_result().uncompensated; }
+};
 
-DemoResult run_demo(const DemoArgs& args) {
-  namespace fs = std::filesystem;
-  const fs::path dir(args.out_dir);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw io::DataError(args.out_dir + ": cannot create the output folder: " + ec.message());
-  const PaperNumbers paper;
-
-  // 1. The paper's chamber test, §3.1–3.2, calibrated as `resotherm calibrate` does.
+// 1. The paper's chamber test, §3.1–3.2, calibrated as `resotherm calibrate`
+// does, and model.json; 2. the 6 h static test, §3.3, and the runs that test
+// the open claim, with their CSVs.
+DemoOutcome simulate_and_calibrate(const DemoArgs& args, const std::filesystem::path& dir) {
+  DemoOutcome o;
   const Run chamber = simulate("paper-chamber", args.seed, dir / "chamber.csv");
   CalibrateArgs calibrate_args;
   calibrate_args.input = (dir / "chamber.csv").string();
   calibrate_args.bias_order = args.bias_order;
-  CalibrateRun calibrated = run_calibration(calibrate_args);
-  const calib::PlateauDetection& plateaus = calibrated.plateaus;
-  const calib::Calibration& cal = calibrated.calibration;
-  // What the data would choose by itself (design §2), reported beside the paper's order.
-  const calib::Calibration auto_cal = calib::calibrate(calibrated.points, {.bias_order = 0});
-  model::GyroModel& model = calibrated.model;
+  o.calibrated = run_calibration(calibrate_args);
+  const calib::PlateauDetection& plateaus = o.calibrated.plateaus;
+  o.auto_cal = calib::calibrate(o.calibrated.points, {.bias_order = 0});
+  model::GyroModel& model = o.calibrated.model;
   model.provenance.made_by = "resotherm demo";
   io::write_model((dir / "model.json").string(), model);
 
   // The two other thermometers, fitted over the same plateau tails.
-  const auto case_coeffs = fit_bias_against(chamber, plateaus, chamber.case_c, args.bias_order, "case sensor");
-  const auto ideal_coeffs =
-      fit_bias_against(chamber, plateaus, chamber.resonator_c, args.bias_order, "resonator temperature");
+  o.case_coeffs = fit_bias_against(chamber, plateaus, chamber.case_c, args.bias_order, "case sensor");
+  o.ideal_coeffs = fit_bias_against(chamber, plateaus, chamber.resonator_c, args.bias_order, "resonator temperature");
 
-  // 2. The 6 h static test, §3.3, and the runs that test the open claim.
-  std::vector<ThreeWay> comparisons;
-  const std::vector<std::pair<std::string, std::string>> runs{
-      {"paper-static", "static"}, {"ambient-swing", "ambient_swing"}, {"power-on", "power_on"}};
-  ThreeWay static_result;
+  const auto& runs = demo_runs();
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const Run run = simulate(runs[i].first, args.seed + 1 + i, dir / (runs[i].second + ".csv"));
-    const Compensated c = compensate(run, model, case_coeffs, ideal_coeffs);
+    const Compensated c = compensate(run, model, o.case_coeffs, o.ideal_coeffs);
     write_compensated(dir / (runs[i].second + "_comp.csv"), run, c);
-    comparisons.push_back(three_way(run, c, args.tau_s));
+    o.comparisons.push_back(three_way(run, c, args.tau_s));
   }
-  static_result = comparisons.front();
-  const double reduction = 1.0 - static_result.sensorless / static_result.uncompensated;
+  return o;
+}
 
-  // 3. summary.json.
+// 3. summary.json.
+nlohmann::json summary_json(const DemoArgs& args, const DemoOutcome& o) {
+  const PaperNumbers paper;
+  const calib::Calibration& cal = o.calibrated.calibration;
+  const calib::Calibration& auto_cal = o.auto_cal;
+  const ThreeWay& static_result = o.static_result();
+  const auto& runs = demo_runs();
   nlohmann::json s;
   s["format"] = "resotherm-demo-summary";
   s["version"] = 1;
@@ -207,10 +217,10 @@ DemoResult run_demo(const DemoArgs& args) {
                {"order_criterion", auto_cal.ok() ? auto_cal.bias.criterion : auto_cal.message}};
   s["stability_before"] = static_result.uncompensated;
   s["stability_after"] = static_result.sensorless;
-  s["reduction"] = reduction;
+  s["reduction"] = o.reduction();
   s["stability_definition"] = "1 sigma (n-1) of non-overlapping tau_s averages of the 6 h static test (GJB)";
   nlohmann::json used = nlohmann::json::array();
-  for (const auto& p : plateaus.holds)
+  for (const auto& p : o.calibrated.plateaus.holds)
     used.push_back({{"used", p.used},
                     {"chamber_temp_c", p.chamber_temp_c},
                     {"tail_start_s", p.start_s},
@@ -220,7 +230,7 @@ DemoResult run_demo(const DemoArgs& args) {
                     {"note", p.note}});
   s["plateaus"] = used;
   nlohmann::json cmp = nlohmann::json::object();
-  for (const auto& w : comparisons)
+  for (const auto& w : o.comparisons)
     cmp[w.scenario] = {{"uncompensated", w.uncompensated},
                        {"sensorless", w.sensorless},
                        {"case_sensor", w.case_sensor},
@@ -229,8 +239,8 @@ DemoResult run_demo(const DemoArgs& args) {
                        {"sensorless_over_ideal", w.sensorless / w.ideal}};
   s["thermometer_comparison"] = cmp;
   s["thermometer_comparison_models"] = {{"sensorless", cal.bias.coefficients},
-                                        {"case_sensor", case_coeffs},
-                                        {"ideal", ideal_coeffs},
+                                        {"case_sensor", o.case_coeffs},
+                                        {"ideal", o.ideal_coeffs},
                                         {"note", "bias polynomials, ascending powers of the temperature each uses, "
                                                  "fitted over the same plateau tails"}};
   s["paper"] = {{"k_hz_per_c", paper.k_hz_per_c},
@@ -250,25 +260,33 @@ DemoResult run_demo(const DemoArgs& args) {
   for (std::size_t i = 0; i <= runs.size(); ++i)
     scen.push_back({{"name", i == 0 ? "paper-chamber" : runs[i - 1].first}, {"seed", args.seed + i}});
   s["scenarios"] = scen;
-  const std::string summary = io::json_text(s) + "\n";
-  io::write_text_file((dir / "summary.json").string(), summary);
+  return s;
+}
 
-  // 3b. DIR/index.html, the report of the paper's static test; the
-  // model given with the plateau points it was fitted to.
+// 3b. DIR/index.html, the report of the paper's static test; the model
+// given with the plateau points it was fitted to.
+void write_demo_report(const DemoArgs& args, const std::filesystem::path& dir, const DemoOutcome& o) {
   ReportRequest report;
-  report.model = model;
+  report.model = o.calibrated.model;
   report.model_path = (dir / "model.json").string();
   report.chamber_path = (dir / "chamber.csv").string();
   report.run_path = (dir / "static.csv").string();
-  report.case_bias_coefficients = case_coeffs;
-  report.ideal_bias_coefficients = ideal_coeffs;
+  report.case_bias_coefficients = o.case_coeffs;
+  report.ideal_bias_coefficients = o.ideal_coeffs;
   report.tau_s = args.tau_s;
   report.title = "resotherm demo: the seed paper's experiment on the simulator";
   report.commands = {fmt::format("resotherm demo --out {} --seed {} --tau {} --bias-order {}", args.out_dir, args.seed,
                                  io::format_number(args.tau_s), args.bias_order)};
   write_report(report, dir);
+}
 
-  // 4. The table.
+// 4. The table: the paper's numbers beside resotherm's, then the open claim.
+std::string demo_table(const DemoArgs& args, const DemoOutcome& o) {
+  const PaperNumbers paper;
+  const calib::Calibration& cal = o.calibrated.calibration;
+  const calib::Calibration& auto_cal = o.auto_cal;
+  const calib::PlateauDetection& plateaus = o.calibrated.plateaus;
+  const ThreeWay& static_result = o.static_result();
   const auto& c = cal.bias.coefficients;
   std::string t;
   auto row = [&t](const std::string& what, const std::string& unit, double p, double r, int prec) {
@@ -287,7 +305,7 @@ DemoResult run_demo(const DemoArgs& args) {
   row("drift before (6 h static)", "°/h", paper.stability_before_dph, static_result.uncompensated, 3);
   row("drift after", "°/h", paper.stability_after_dph, static_result.sensorless, 3);
   t += fmt::format("  {:<27} {:<9} {:>12} {:>12}\n", "reduction", "", "about 65 %",
-                   fmt::format("{:.1f} %", 100.0 * reduction));
+                   fmt::format("{:.1f} %", 100.0 * o.reduction()));
   t += fmt::format("\n  plateaus used: {} of {}\n", plateaus.used_count(), plateaus.holds.size());
   t += fmt::format("  thermometer max residual: {:.4f} Hz (paper: 0.01 Hz)\n", cal.thermometer.max_residual_hz);
   t += fmt::format("  bias fit max residual: {:.3f} °/h (paper: < 1 °/h)\n", cal.bias.max_residual);
@@ -298,7 +316,7 @@ DemoResult run_demo(const DemoArgs& args) {
        " s averages, °/h) of one run compensated three ways\n\n";
   t += fmt::format("  {:<15} {:>14} {:>12} {:>12} {:>12} {:>10} {:>10}\n", "scenario", "uncompensated",
                    "sensorless", "case sensor", "ideal", "case/sens", "sens/ideal");
-  for (const auto& w : comparisons)
+  for (const auto& w : o.comparisons)
     t += fmt::format("  {:<15} {:>14.3f} {:>12.3f} {:>12.3f} {:>12.3f} {:>10.1f} {:>10.3f}\n", w.scenario,
                      w.uncompensated, w.sensorless, w.case_sensor, w.ideal, w.case_sensor / w.sensorless,
                      w.sensorless / w.ideal);
@@ -307,7 +325,22 @@ DemoResult run_demo(const DemoArgs& args) {
   t += fmt::format("\nWrote {}/summary.json, model.json, the CSVs (chamber, static, ambient_swing, power_on, *_comp) "
                    "and the report index.html.\n",
                    args.out_dir);
-  return {summary, t};
+  return t;
+}
+
+}  // namespace
+
+DemoResult run_demo(const DemoArgs& args) {
+  namespace fs = std::filesystem;
+  const fs::path dir(args.out_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw io::DataError(args.out_dir + ": cannot create the output folder: " + ec.message());
+  const DemoOutcome outcome = simulate_and_calibrate(args, dir);
+  const std::string summary = io::json_text(summary_json(args, outcome)) + "\n";
+  io::write_text_file((dir / "summary.json").string(), summary);
+  write_demo_report(args, dir, outcome);
+  return {summary, demo_table(args, outcome)};
 }
 
 }  // namespace resotherm::workflow
