@@ -1,5 +1,6 @@
 // The calibration's figures: thermometer, bias, scale factor.
 #include "resotherm/report/figures.hpp"
+#include "resotherm/error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,7 +30,7 @@ Figure thermometer_figure(const ThermometerFigureInput& in, const FigureLayout& 
   Range x;
   x.add(in.log_temp_c);
   x.add(in.plateau_temp_c);
-  if (x.empty()) throw std::invalid_argument("thermometer_figure: no data");
+  if (x.empty()) throw DataError("thermometer_figure: no data");
 
   const std::string log_file = q(data_file_name(fig.name, "log"));
   const std::string plateau_file = q(data_file_name(fig.name, "plateaus"));
@@ -115,7 +116,7 @@ Figure bias_figure(const BiasFigureInput& in, const FigureLayout& layout) {
     x.add(in.range_min_c);
     x.add(in.range_max_c);
   }
-  if (x.empty()) throw std::invalid_argument("bias_figure: no data");
+  if (x.empty()) throw DataError("bias_figure: no data");
   if (band) {
     // σ_q(x)² = vᵀ C v with v = (1, x, x², …), plus the residual variance.
     std::vector<double> bx, lo, hi;
@@ -186,7 +187,7 @@ Figure bias_figure(const BiasFigureInput& in, const FigureLayout& layout) {
 
 Figure scale_factor_figure(const ScaleFactorFigureInput& in, const FigureLayout& layout) {
   if (in.coefficients_ppm.empty() || !(in.range_max > in.range_min))
-    throw std::invalid_argument("scale_factor_figure: no coefficients or no range");
+    throw DataError("scale_factor_figure: no coefficients or no range");
   Figure fig;
   fig.name = "scale_factor";
   apply(fig, layout);

@@ -1,6 +1,7 @@
 // Figures on log τ or log f: the deviation curves with their noise slopes,
 // the noise spectrum, and the dynamic deviation's heat map.
 #include "resotherm/report/figures.hpp"
+#include "resotherm/error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -41,7 +42,7 @@ Figure deviation_figure(const DeviationFigureInput& in, const FigureLayout& layo
                       "' fillstyle transparent solid 0.45 noborder title " + q(c.label + ", 68 % confidence"));
     lines.push_back(file + " using 1:2 with linespoints lw 2 pt 7 ps 0.6 lc rgb '" + colour + "' title " + q(c.label));
   }
-  if (lines.empty()) throw std::invalid_argument("deviation_figure: no curves");
+  if (lines.empty()) throw DataError("deviation_figure: no curves");
   for (std::size_t i = 0; i < in.slopes.size(); ++i) {
     const auto& sl = in.slopes[i];
     require_same(sl.tau_s.size(), sl.deviation.size(), "deviation_figure slope");
@@ -113,7 +114,7 @@ Figure spectrum_figure(const SpectrumFigureInput& in, const FigureLayout& layout
                        std::string(i == 0 ? "#000000" : colour) + "' title " + q(c.level_label));
     }
   }
-  if (curves.empty()) throw std::invalid_argument("spectrum_figure: no curves");
+  if (curves.empty()) throw DataError("spectrum_figure: no curves");
   std::vector<std::string> all = curves;
   all.insert(all.end(), levels.begin(), levels.end());
   std::string s = preamble(layout);
@@ -130,7 +131,7 @@ Figure spectrum_figure(const SpectrumFigureInput& in, const FigureLayout& layout
 }
 
 Figure dynamic_deviation_figure(const DynamicDeviationFigureInput& in, const FigureLayout& layout) {
-  if (in.t_centre_s.empty() || in.tau_s.empty()) throw std::invalid_argument("dynamic_deviation_figure: no windows");
+  if (in.t_centre_s.empty() || in.tau_s.empty()) throw DataError("dynamic_deviation_figure: no windows");
   require_same(in.deviation.size(), in.t_centre_s.size(), "dynamic_deviation_figure windows");
   Figure fig;
   fig.name = "dynamic_adev";

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "resotherm/error.hpp"
 #include "resotherm/core/polynomial.hpp"
 #include "resotherm/io/number_text.hpp"
 
@@ -104,7 +105,7 @@ std::string polynomial_function(const std::vector<double>& c) {
 double polynomial(const std::vector<double>& c, double x) { return core::evaluate_polynomial(c.data(), c.size(), x); }
 
 void require_same(std::size_t a, std::size_t b, const char* what) {
-  if (a != b) throw std::invalid_argument(std::string(what) + ": vectors differ in length");
+  if (a != b) throw DataError(std::string(what) + ": vectors differ in length");
 }
 
 std::vector<double> scaled(const std::vector<double>& v, double divisor) {

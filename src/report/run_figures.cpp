@@ -1,6 +1,7 @@
 // A run's figures over time: before and after compensation, and the
 // compensations by temperature source side by side.
 #include "resotherm/report/figures.hpp"
+#include "resotherm/error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -24,7 +25,7 @@ Figure time_series_figure(const TimeSeriesFigureInput& in, const FigureLayout& l
   t.add(in.compensated.x);
   t.add(in.raw_averages.x);
   for (const auto& temp : in.temperatures) t.add(temp.series.x);
-  if (t.empty()) throw std::invalid_argument("time_series_figure: no data");
+  if (t.empty()) throw DataError("time_series_figure: no data");
   const TimeAxis axis = choose_time_axis(t.hi - t.lo);
   const std::string tcol = "time_" + axis.unit;
   const Range shown{t.lo / axis.divisor, t.hi / axis.divisor};
@@ -140,7 +141,7 @@ Figure comparison_figure(const ComparisonFigureInput& in, const FigureLayout& la
                 " averages), and each one's difference from the ideal compensation.";
   Range t;
   for (const auto& c : in.curves) t.add(c.series.x);
-  if (t.empty()) throw std::invalid_argument("comparison_figure: no data");
+  if (t.empty()) throw DataError("comparison_figure: no data");
   const TimeAxis axis = choose_time_axis(t.hi - t.lo);
   const std::string tcol = "time_" + axis.unit;
   const Range shown{t.lo / axis.divisor, t.hi / axis.divisor};

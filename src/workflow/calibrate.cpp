@@ -281,7 +281,7 @@ void measure_stability_after(CalibrateRun& run, std::span<const double> time_s, 
     const analysis::BiasStability b = analysis::bias_stability(out, tau0_s);
     run.stability_after = b.stability;
     run.stability_tau_s = b.tau_s;
-  } catch (const std::invalid_argument&) {  // fewer than two windows: unknown
+  } catch (const io::DataError&) {  // fewer than two windows: unknown
   }
 }
 

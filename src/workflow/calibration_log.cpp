@@ -156,8 +156,8 @@ CalibrationColumns calibration_columns(const CalibrateArgs& args) {
   CalibrationColumns c{column_names(args.rate_col, "--rate-col"), column_names(args.freq_col, "--freq-col")};
   refuse_repeated_names(c.rate, "--rate-col");  // each axis is one column
   if (c.freq.size() != 1 && c.freq.size() != c.rate.size())
-    throw RequestError("--freq-col: give one frequency column for all axes or one per --rate-col (" +
-                       std::to_string(c.rate.size()) + ")");
+    throw RequestError(fmt::format("--freq-col: give one frequency column for all axes or one per --rate-col ({})",
+                                   c.rate.size()));
   return c;
 }
 
