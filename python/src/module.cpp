@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 
 #include "bindings.hpp"
+#include "column_data.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/version.hpp"
 #include "resotherm/workflow/request_error.hpp"
@@ -23,4 +24,5 @@ PYBIND11_MODULE(_resotherm, m) {
   });
   resotherm::python::add_analysis(m);
   resotherm::python::add_model(m);
+  resotherm::python::add_column_data(m);
 }
