@@ -158,9 +158,11 @@ analysis::CentredPhase centre(const Samples& s, double tau0_s) {
   return analysis::centred_phase(std::move(storage), tau0_s);
 }
 
-// Statistics whose every τ uses every phase point (allan_deviation.hpp): a
-// NaN or infinity shows in their σ, so phase data need no check beforehand.
-bool uses_every_point(Statistic stat) {
+// Statistics whose every τ uses every phase point (allan_deviation.hpp), and
+// adev and hdev when m = 1 is asked for (their terms then overlap): a NaN or
+// infinity shows in a σ, so phase data need no check beforehand.
+bool uses_every_point(Statistic stat, const std::vector<std::size_t>& m) {
+  if (stat == Statistic::adev || stat == Statistic::hdev) return std::find(m.begin(), m.end(), 1) != m.end();
   return stat == Statistic::oadev || stat == Statistic::ohdev || stat == Statistic::mdev || stat == Statistic::tdev ||
          stat == Statistic::gradev;
 }
@@ -190,8 +192,8 @@ py::tuple allan_at(const std::string& stat_name, const InArray& data, double rat
                    const std::string& reach) {
   const Statistic stat = parse_statistic(stat_name);
   const bool phase_data = is_phase(data_type);
-  Samples s = samples(data, rate_hz, phase_data, "data", !uses_every_point(stat));
   const std::vector<std::size_t> m = averaging_factors(m_in);
+  Samples s = samples(data, rate_hz, phase_data, "data", !uses_every_point(stat, m));
   const analysis::DeviationOptions options{.threads = threads, .reach = parse_reach(reach)};
   analysis::DeviationResult r;
   {

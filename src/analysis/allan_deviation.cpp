@@ -243,20 +243,60 @@ void overlapping_range(Statistic stat, const double* s, const PrefixSums* p, std
 }
 
 // Σ (S[i+2m] − 2S[i+m] + S[i])², i = 0, m, 2m, … (eq. (6)), or for hdev the
-// third differences (eq. (17)): N/m terms, cheap.
+// third differences (eq. (17)), over the terms k0 .. k0 + len − 1 (one block).
+// Stride = m when m is not known at compile time (0); m = 1, 2, 4, 8 are built
+// with theirs, so the loads vectorise (contiguous, or permuted from
+// contiguous vectors instead of one load per point): the same terms in the
+// same lanes, the same bits.
+template <std::size_t Stride>
+RESOTHERM_SIMD_CLONES long double strided_block(Statistic stat, const double* s, std::size_t m_run, std::size_t k0,
+                                                std::size_t len) {
+  const std::size_t m = Stride ? Stride : m_run;
+  const double* b0 = s + k0 * m;
+  if (stat == Statistic::hdev) return lane_sum(len, [=](std::size_t k) { return third_diff(b0, k * m, m); });
+  return lane_sum(len, [=](std::size_t k) { return second_diff(b0, k * m, m); });
+}
+
+long double non_overlapping_block(Statistic stat, const double* s, std::size_t m, std::size_t k0, std::size_t len) {
+  switch (m) {
+    case 1: return strided_block<1>(stat, s, m, k0, len);
+    case 2: return strided_block<2>(stat, s, m, k0, len);
+    case 4: return strided_block<4>(stat, s, m, k0, len);
+    case 8: return strided_block<8>(stat, s, m, k0, len);
+    default: return strided_block<0>(stat, s, m, k0, len);
+  }
+}
+
+// The whole sum at m: N/m terms, cheap.
 long double non_overlapping_sum(Statistic stat, const double* s, std::size_t m, std::size_t n) {
   long double total = 0.0L;
-  for (std::size_t k0 = 0; k0 < n; k0 += block) {
-    const std::size_t len = std::min(block, n - k0);
-    if (stat == Statistic::hdev)
-      total += lane_sum(len, [=](std::size_t k) {
-        const double* b = s + (k0 + k) * m;
-        return (b[3 * m] - b[0]) - 3.0 * (b[2 * m] - b[m]);
-      });
-    else
-      total += lane_sum(len, [=](std::size_t k) { return second_diff(s, (k0 + k) * m, m); });
-  }
+  for (std::size_t k0 = 0; k0 < n; k0 += block) total += non_overlapping_block(stat, s, m, k0, std::min(block, n - k0));
   return total;
+}
+
+// The sums of several small factors in one pass over S: their blocks taken
+// in the order of the point each starts at, so a stretch of S read from
+// memory for one factor's block is in cache for the others' (at m ≤ 8 each
+// factor reads every cache line; alone, each was a pass over S). A block
+// spans block·m points, 8 doubles at m = 32: 512 KiB, within L2. Each
+// factor's blocks are still added in order: the same bits as alone.
+constexpr std::size_t interleaved_max_m = 32;
+
+void interleaved_non_overlapping_sums(Statistic stat, const double* s, std::span<const std::size_t> m,
+                                      std::span<const std::size_t> n_terms, long double* totals) {
+  std::vector<std::size_t> next(m.size(), 0);  // each factor's next block's first term
+  for (;;) {
+    std::size_t pick = m.size(), start = 0;
+    for (std::size_t j = 0; j < m.size(); ++j)
+      if (next[j] < n_terms[j] && (pick == m.size() || next[j] * m[j] < start)) {
+        pick = j;
+        start = next[j] * m[j];
+      }
+    if (pick == m.size()) return;
+    const std::size_t len = std::min(block, n_terms[pick] - next[pick]);
+    totals[pick] += non_overlapping_block(stat, s, m[pick], next[pick], len);
+    next[pick] += len;
+  }
 }
 
 // σ from the sum of squares at m (formulas in allan_deviation.hpp).
@@ -303,8 +343,20 @@ void direct_deviations(Statistic stat, const double* sp, const PrefixSums* prefi
   sized.threads = detail::threads_for_terms(options.threads, terms);
   const unsigned threads = thread_count(sized, n / block + 1);
   if (stat == Statistic::adev || stat == Statistic::hdev) {
-    parallel_for(direct.size(), threads, [&](std::size_t k) {
-      const std::size_t i = direct[k];
+    std::vector<std::size_t> small, small_m, small_n, large;
+    for (std::size_t i : direct) {
+      (m[i] <= interleaved_max_m ? small : large).push_back(i);
+      if (m[i] <= interleaved_max_m) {
+        small_m.push_back(m[i]);
+        small_n.push_back(r.n_terms[i]);
+      }
+    }
+    std::vector<long double> totals(small.size(), 0.0L);
+    interleaved_non_overlapping_sums(stat, sp, small_m, small_n, totals.data());
+    for (std::size_t k = 0; k < small.size(); ++k)
+      r.deviation[small[k]] = deviation_at(stat, n, r.tau0_s, small_m[k], scale * totals[k]);
+    parallel_for(large.size(), threads, [&](std::size_t k) {
+      const std::size_t i = large[k];
       r.deviation[i] = deviation_at(stat, n, r.tau0_s, m[i], scale * non_overlapping_sum(stat, sp, m[i], r.n_terms[i]));
     });
     return;
