@@ -317,19 +317,36 @@ void assign_units(AllanAnalysis& a) {
 
 }  // namespace
 
-AllanAnalysis analyse_allan(const AllanRequest& request) {
-  AllanAnalysis a;
-  a.request = request;
-  analysis::TauSpec spec;
+namespace {
+
+analysis::TauSpec tau_spec(const AllanRequest& request) {
   try {
-    spec = analysis::parse_tau_spec(request.taus);
+    return analysis::parse_tau_spec(request.taus);
   } catch (const std::invalid_argument& e) {
     throw RequestError(e.what());  // "taus: ..."
   }
+}
+
+}  // namespace
+
+AllanAnalysis analyse_allan(const AllanRequest& request) {
+  const analysis::TauSpec spec = tau_spec(request);
   const auto t_read = std::chrono::steady_clock::now();
-  a.record = read_rate_record(request.source);
+  RateRecord record = read_rate_record(request.source);
+  const double read_s = seconds_since(t_read);
+  AllanAnalysis a = analyse_allan(request, std::move(record));
+  a.timings.read_s += read_s;
+  return a;
+}
+
+AllanAnalysis analyse_allan(const AllanRequest& request, RateRecord record) {
+  const analysis::TauSpec spec = tau_spec(request);
+  AllanAnalysis a;
+  a.request = request;
+  a.record = std::move(record);
+  const auto t_check = std::chrono::steady_clock::now();
   require_varying(a.record);
-  a.timings.read_s = seconds_since(t_read);
+  a.timings.read_s = seconds_since(t_check);
   analyse_record(a, spec);
   return a;
 }

@@ -289,12 +289,25 @@ NoiseAxis analyse_noise_axis(RateRecord record, double confidence) {
   return axis;
 }
 
-NoiseAnalysis analyse_noise(const NoiseRequest& request) {
+namespace {
+
+void check_request(const NoiseRequest& request) {
   if (request.columns.empty()) throw RequestError("give the gyro columns: --col a,b,c");
   if (!(request.confidence > 0 && request.confidence < 1)) throw RequestError("the confidence must be in (0, 1)");
+}
+
+}  // namespace
+
+NoiseAnalysis analyse_noise(const NoiseRequest& request) {
+  check_request(request);
+  return analyse_noise(request, read_rate_records(request.source, request.columns));
+}
+
+NoiseAnalysis analyse_noise(const NoiseRequest& request, std::vector<RateRecord> records) {
+  check_request(request);
+  if (records.size() != request.columns.size()) throw RequestError("one record per column is needed");
   NoiseAnalysis a;
   a.request = request;
-  auto records = read_rate_records(request.source, request.columns);
   for (RateRecord& r : records) a.axes.push_back(analyse_noise_axis(std::move(r), request.confidence));
   return a;
 }

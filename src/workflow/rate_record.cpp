@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <iterator>
 #include <limits>
 
 #include "resotherm/workflow/request_error.hpp"
@@ -31,6 +33,24 @@ double median_step(const std::vector<double>& t) {
   return d[d.size() / 2];
 }
 
+// Where a record's rows are, for messages: a file's cells (io::cell_error:
+// `lines` when the input was streamed), or arrays in memory named
+// "label['column'][row]" (memory set; rows 0-based).
+struct Place {
+  std::string path;
+  char delimiter = ',';
+  const std::vector<std::size_t>* lines = nullptr;
+  bool memory = false;
+
+  io::DataError error(std::size_t row, const std::string& column, std::string_view what) const {
+    if (memory) return io::DataError(fmt::format("{}['{}'][{}]: {}", path, column, row, what));
+    return io::cell_error(path, delimiter, row, *lines, column, what);
+  }
+  std::string column_name(const std::string& column) const {
+    return memory ? fmt::format("{}['{}']", path, column) : fmt::format("{}: column '{}'", io::shown_path(path), column);
+  }
+};
+
 // Where a time column skips whole steps: before data row `row`, `missing`
 // samples.
 struct TimeGap {
@@ -53,9 +73,8 @@ struct StepCheck {
   std::size_t first_repeat = 0;       // data row of the first of either
 };
 
-StepCheck check_regular_steps(const std::vector<double>& t, const std::vector<std::size_t>& lines,
-                              const std::string& path, char delimiter, const std::string& tcol, bool fill_gaps,
-                              double jitter) {
+StepCheck check_regular_steps(const std::vector<double>& t, const Place& place, const std::string& tcol,
+                              bool fill_gaps, double jitter) {
   const double tau0 = median_step(t);
   StepCheck out;
   std::size_t filled = 0;
@@ -76,8 +95,7 @@ StepCheck check_regular_steps(const std::vector<double>& t, const std::vector<st
       continue;
     }
     if (!(step > 0))  // backwards: no median step to compare with
-      throw io::cell_error(path, delimiter, i + 1, lines, tcol,
-                           fmt::format("time does not increase (step {} s after the previous row)", step));
+      throw place.error(i + 1, tcol, fmt::format("time does not increase (step {} s after the previous row)", step));
     const double k = tau0 > 0 ? std::round(step / tau0) : 0.0;
     // (More missing than 9 times the samples read: not a record worth filling.)
     if (fill_gaps && k >= 2 && std::abs(step - k * tau0) <= jitter * tau0 &&
@@ -86,8 +104,8 @@ StepCheck check_regular_steps(const std::vector<double>& t, const std::vector<st
       filled += out.gaps.back().missing;
       continue;
     }
-    throw io::cell_error(
-        path, delimiter, i + 1, lines, tcol,
+    throw place.error(
+        i + 1, tcol,
         fill_gaps
             ? fmt::format("time step {} s after the previous row is not a whole number of median steps {} s (within "
                           "{:g} % of one step), or fills more than 9 samples per sample read: irregular sampling",
@@ -101,10 +119,10 @@ StepCheck check_regular_steps(const std::vector<double>& t, const std::vector<st
   // A clock's resolution repeats a few rows in a thousand; many more is not that.
   const std::size_t repeats = out.repeated.size() + out.coarse;
   if (repeats * 100 > t.size())
-    throw io::cell_error(path, delimiter, out.first_repeat, lines, tcol,
-                         fmt::format("{} of {} rows repeat the time of the row before (more than 1 %, the first here): "
-                                     "not a clock's resolution",
-                                     repeats, t.size()));
+    throw place.error(out.first_repeat, tcol,
+                      fmt::format("{} of {} rows repeat the time of the row before (more than 1 %, the first here): "
+                                  "not a clock's resolution",
+                                  repeats, t.size()));
   return out;
 }
 
@@ -131,8 +149,7 @@ void shift_gaps(std::vector<TimeGap>& gaps, const std::vector<std::size_t>& repe
 
 // The missing samples of r.y (NaN cells) counted, the time gaps (of
 // column `tcol`) filled with NaN, and where the first of either is.
-void record_missing(RateRecord& r, const std::vector<TimeGap>& gaps, const std::vector<std::size_t>& lines,
-                    char delimiter, const std::string& tcol) {
+void record_missing(RateRecord& r, const std::vector<TimeGap>& gaps, const Place& place, const std::string& tcol) {
   const auto nan_cell = std::find_if(r.y.begin(), r.y.end(), [](double v) { return std::isnan(v); });
   r.missing_cells = static_cast<std::size_t>(std::count_if(nan_cell, r.y.end(), [](double v) { return std::isnan(v); }));
   const std::size_t cell_row = static_cast<std::size_t>(nan_cell - r.y.begin());
@@ -140,9 +157,13 @@ void record_missing(RateRecord& r, const std::vector<TimeGap>& gaps, const std::
   const std::size_t first_row = gap_first ? gaps.front().row : cell_row;
   if (first_row < r.y.size()) {
     r.first_missing_column = gap_first ? tcol : r.column;
-    const io::CellPosition at = io::cell_position(r.path, delimiter, first_row, r.first_missing_column);
-    r.first_missing_line = lines.size() == r.y.size() ? lines[first_row] : at.line;
-    r.first_missing_col = at.col;
+    if (place.memory) {  // (the index stands where a file's line is named)
+      r.first_missing_line = first_row;
+    } else {
+      const io::CellPosition at = io::cell_position(r.path, place.delimiter, first_row, r.first_missing_column);
+      r.first_missing_line = place.lines->size() == r.y.size() ? (*place.lines)[first_row] : at.line;
+      r.first_missing_col = at.col;
+    }
   }
   if (gaps.empty()) return;
   for (const TimeGap& g : gaps) r.filled_samples += g.missing;
@@ -158,21 +179,131 @@ void record_missing(RateRecord& r, const std::vector<TimeGap>& gaps, const std::
   r.y = std::move(y);
 }
 
+void refuse_out_of_scale(const std::vector<double>& y, const Place& place, const std::string& column,
+                         const char* use) {
+  double largest = 0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    if (std::abs(y[i]) > 1e150)
+      throw place.error(i, column,
+                        fmt::format("{} is too large for {} (|value| > 1e150: its squares overflow)", y[i], use));
+    if (std::abs(y[i]) > largest) largest = std::abs(y[i]);
+  }
+  if (largest > 0 && largest < 1e-150)
+    throw io::DataError(fmt::format("{}: every value is below 1e-150 in size (the largest {}): their squares "
+                                    "underflow in {}; scale the column (another unit)",
+                                    place.column_name(column), largest, use));
+}
+
+// Arrays hold what a file's parser refuses: infinities, and NaN (a missing
+// sample where missing samples are allowed).
+void refuse_non_finite(const std::vector<double>& v, const Place& place, const std::string& column, bool nan_missing) {
+  bool bad = false;
+  for (double x : v) bad |= !std::isfinite(x);
+  if (!bad) return;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]) && !(nan_missing && std::isnan(v[i])))
+      throw place.error(i, column, fmt::format("{} is not a finite number{}", v[i],
+                                               std::isnan(v[i]) ? " (a missing sample: --missing skip)" : ""));
+}
+
+// The sample interval's options checked, the records named (their unit: the
+// option's, else the column name's suffix).
+std::vector<RateRecord> named_records(const RateSource& source, const std::vector<std::string>& columns) {
+  if (!(source.time_jitter > 0 && source.time_jitter < 0.5))
+    throw RequestError(fmt::format("the time jitter must be a fraction of the step above 0 and below 0.5, not {}",
+                                   source.time_jitter));
+  std::vector<RateRecord> out(columns.size());
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    out[k].path = source.input;
+    out[k].column = columns[k];
+    out[k].unit = source.unit ? *source.unit : unit_of(columns[k]);
+  }
+  if (source.time_col && source.rate_hz) throw RequestError("give either a time column or a sample rate, not both");
+  // (Beyond this range the τ of the statistics overflow or vanish.)
+  if (source.rate_hz && !(*source.rate_hz >= 1e-9 && *source.rate_hz <= 1e12))
+    throw RequestError("the sample rate must be between 1e-9 and 1e12 Hz");
+  return out;
+}
+
+void require_distinct(const std::vector<std::string>& columns, const std::optional<std::string>& tcol) {
+  for (const std::string& c : columns) {
+    if (tcol && c == *tcol) throw RequestError("column '" + c + "' is the time column, not a rate");
+    if (std::count(columns.begin(), columns.end(), c) > 1) throw RequestError("column '" + c + "' is asked for twice");
+  }
+}
+
+// Records at a given sample rate: the values checked, τ0 = 1/rate.
+void finish_at_rate(std::vector<RateRecord>& out, std::vector<std::vector<double>>& values, const Place& place,
+                    const RateSource& source, const std::string& rate_text) {
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    RateRecord& r = out[k];
+    r.y = std::move(values[k]);
+    refuse_out_of_scale(r.y, place, r.column, "the statistics");
+    if (source.skip_missing) record_missing(r, {}, place, "");
+    r.tau0_s = 1.0 / *source.rate_hz;
+    r.tau0_source = rate_text;
+  }
+}
+
+// "n of N rows repeat the time of the row before (the first at line L): ...".
+std::string repeated_rows_note(const StepCheck& check, std::size_t rows, const Place& place, const std::string& tcol) {
+  if (check.repeated.empty() && !check.coarse) return "";
+  std::string first;
+  if (place.memory) {
+    first = fmt::format("{}['{}'][{}]", place.path, tcol, check.first_repeat);
+  } else {
+    const io::CellPosition at = io::cell_position(place.path, place.delimiter, check.first_repeat, tcol);
+    first = fmt::format("line {}", place.lines->empty() ? at.line : (*place.lines)[check.first_repeat]);
+  }
+  std::string note = fmt::format("{} of {} rows repeat the time of the row before (the first at {}): ",
+                                 check.repeated.size() + check.coarse, rows, first);
+  if (check.coarse)
+    note += fmt::format("{} a tick of a coarse clock, the step after it two samples long (kept)", check.coarse);
+  if (!check.repeated.empty())
+    note += fmt::format("{}{} written twice, one step before the next (dropped)", check.coarse ? "; " : "",
+                        check.repeated.size());
+  return note;
+}
+
+// Records with a time column `tcol` whose steps are summarised in `steps`:
+// the values checked, the steps checked row by row (time_values() gives
+// the column) unless the summary settles it: every step within
+// 1 + 0.9·jitter of every other is within jitter of the median. Repeated
+// rows dropped, gaps filled (skip_missing), τ0 the mean step over the
+// whole record (gaps filled): more digits than the median.
+void finish_timed(std::vector<RateRecord>& out, std::vector<std::vector<double>>& values, const io::StepSummary& steps,
+                  const std::function<std::vector<double>()>& time_values, const Place& place, const std::string& tcol,
+                  const RateSource& source) {
+  if (steps.count < 2)
+    throw io::DataError((place.memory ? place.path : io::shown_path(place.path)) +
+                        ": one row: a time column needs at least 2 to give the sample interval");
+  for (std::size_t k = 0; k < out.size(); ++k) refuse_out_of_scale(values[k], place, out[k].column, "the statistics");
+  StepCheck check;
+  if (!(steps.min_step > 0 && steps.max_step <= (1.0 + 0.9 * source.time_jitter) * steps.min_step))
+    check = check_regular_steps(time_values(), place, tcol, source.skip_missing, source.time_jitter);
+  const std::string repeated_note = repeated_rows_note(check, steps.count, place, tcol);
+  std::vector<std::size_t> lines = *place.lines;
+  drop_rows(lines, check.repeated);
+  Place kept = place;
+  kept.lines = &lines;
+  shift_gaps(check.gaps, check.repeated);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    RateRecord& r = out[k];
+    r.y = std::move(values[k]);
+    drop_rows(r.y, check.repeated);
+    if (!repeated_note.empty()) r.notes.push_back(repeated_note);
+    if (source.skip_missing) record_missing(r, check.gaps, kept, tcol);
+    r.tau0_s = (steps.last - steps.first) /
+               static_cast<double>(steps.count - check.repeated.size() + r.filled_samples - 1);
+    r.tau0_source = fmt::format("time column '{}'", tcol);
+  }
+}
+
 }  // namespace
 
 void detail::refuse_out_of_scale(const std::vector<double>& y, const std::vector<std::size_t>& lines,
                                  const std::string& path, char delimiter, const std::string& column, const char* use) {
-  double largest = 0;
-  for (std::size_t i = 0; i < y.size(); ++i) {
-    if (std::abs(y[i]) > 1e150)
-      throw io::cell_error(path, delimiter, i, lines, column,
-                           fmt::format("{} is too large for {} (|value| > 1e150: its squares overflow)", y[i], use));
-    if (std::abs(y[i]) > largest) largest = std::abs(y[i]);
-  }
-  if (largest > 0 && largest < 1e-150)
-    throw io::DataError(fmt::format("{}: column '{}': every value is below 1e-150 in size (the largest {}): their "
-                                    "squares underflow in {}; scale the column (another unit)",
-                                    io::shown_path(path), column, largest, use));
+  workflow::refuse_out_of_scale(y, {.path = path, .delimiter = delimiter, .lines = &lines}, column, use);
 }
 
 void require_varying(const RateRecord& r) {
@@ -191,57 +322,30 @@ void require_varying(const RateRecord& r) {
 
 std::vector<RateRecord> read_rate_records(const RateSource& source, const std::vector<std::string>& columns) {
   const std::string& path = source.input;
-  const std::optional<std::string>& time_col = source.time_col;
-  const std::optional<double>& rate_hz = source.rate_hz;
   const char delimiter = io::delimiter_option(source.delimiter);
-  const bool skip_missing = source.skip_missing;
-  if (!(source.time_jitter > 0 && source.time_jitter < 0.5))
-    throw RequestError(fmt::format("the time jitter must be a fraction of the step above 0 and below 0.5, not {}",
-                                   source.time_jitter));
-  std::vector<RateRecord> out(columns.size());
-  for (std::size_t k = 0; k < columns.size(); ++k) {
-    out[k].path = path;
-    out[k].column = columns[k];
-    out[k].unit = source.unit ? *source.unit : unit_of(columns[k]);
-  }
-  if (time_col && rate_hz) throw RequestError("give either a time column or a sample rate, not both");
-  // (Beyond this range the τ of the statistics overflow or vanish.)
-  if (rate_hz && !(*rate_hz >= 1e-9 && *rate_hz <= 1e12))
-    throw RequestError("the sample rate must be between 1e-9 and 1e12 Hz");
-  std::optional<std::string> tcol = time_col;
+  std::vector<RateRecord> out = named_records(source, columns);
+  std::optional<std::string> tcol = source.time_col;
   // stdin or a pipe given by path cannot be read twice: assume the default name
-  if (!tcol && !rate_hz && (path == "-" || !std::filesystem::is_regular_file(path))) tcol = "time_s";
-  if (!tcol && !rate_hz) {
+  if (!tcol && !source.rate_hz && (path == "-" || !std::filesystem::is_regular_file(path))) tcol = "time_s";
+  if (!tcol && !source.rate_hz) {
     const auto header = io::CsvReader(path, {.delimiter = delimiter}).header();
     if (std::find(header.begin(), header.end(), "time_s") == header.end())
       throw UnknownSampleInterval(io::shown_path(path) + " has no column 'time_s': the sample interval is unknown");
     tcol = "time_s";
   }
-  for (std::size_t k = 0; k < columns.size(); ++k) {
-    if (tcol && columns[k] == *tcol) throw RequestError("column '" + columns[k] + "' is the time column, not a rate");
-    if (std::count(columns.begin(), columns.end(), columns[k]) > 1)
-      throw RequestError("column '" + columns[k] + "' is asked for twice");
-  }
+  require_distinct(columns, tcol);
   io::ColumnScanOptions options;
   options.delimiter = delimiter;
-  if (skip_missing) options.missing = columns;
-  if (rate_hz) {
+  if (source.skip_missing) options.missing = columns;
+  if (source.rate_hz) {
     auto cols = io::scan_columns(path, columns, options);
-    for (std::size_t k = 0; k < columns.size(); ++k) {
-      RateRecord& r = out[k];
-      r.y = std::move(cols.values[k]);
-      detail::refuse_out_of_scale(r.y, cols.line_numbers, path, delimiter, r.column, "the statistics");
-      if (skip_missing) record_missing(r, {}, cols.line_numbers, delimiter, "");
-      r.tau0_s = 1.0 / *rate_hz;
-      r.tau0_source = fmt::format("--rate-hz {}", *rate_hz);
-    }
+    finish_at_rate(out, cols.values, {.path = path, .delimiter = delimiter, .lines = &cols.line_numbers}, source,
+                   fmt::format("--rate-hz {}", *source.rate_hz));
     return out;
   }
   // A file that can be read twice has its time column first only
-  // summarised (the steps' range, not the values): when every step is
-  // within 0.9 % of every other, each is within 1 % of the median and the
-  // row-by-row check would pass, without storing 10^7 times. Otherwise
-  // the column is read again and checked row by row.
+  // summarised (the steps' range, not the values), without storing 10^7
+  // times; the column is read again when the summary does not settle it.
   const bool twice = std::filesystem::is_regular_file(path);
   io::ColumnScanOptions plain = options;  // without the summary
   plain.missing = {};
@@ -251,47 +355,50 @@ std::vector<RateRecord> read_rate_records(const RateSource& source, const std::v
   auto cols = io::scan_columns(path, names, options);
   io::StepSummary steps = cols.steps[0];
   for (double t : cols.values[0]) steps.add(t);  // when not summarised
-  if (steps.count < 2)
-    throw io::DataError(io::shown_path(path) + ": one row: a time column needs at least 2 to give the sample interval");
-  for (std::size_t k = 0; k < columns.size(); ++k)
-    detail::refuse_out_of_scale(cols.values[k + 1], cols.line_numbers, path, delimiter, columns[k], "the statistics");
-  // Every step within 1 + 0.9·jitter of every other is within jitter of the median.
-  StepCheck check;
-  if (!(steps.min_step > 0 && steps.max_step <= (1.0 + 0.9 * source.time_jitter) * steps.min_step))
-    check = check_regular_steps(twice ? io::scan_columns(path, {*tcol}, plain).values[0] : cols.values[0],
-                                cols.line_numbers, path, delimiter, *tcol, skip_missing, source.time_jitter);
-  std::string repeated_note;
-  if (!check.repeated.empty() || check.coarse) {
-    const io::CellPosition at = io::cell_position(path, delimiter, check.first_repeat, *tcol);
-    const std::size_t line = cols.line_numbers.empty() ? at.line : cols.line_numbers[check.first_repeat];
-    repeated_note = fmt::format("{} of {} rows repeat the time of the row before (the first at line {}): ",
-                                check.repeated.size() + check.coarse, steps.count, line);
-    if (check.coarse)
-      repeated_note += fmt::format("{} a tick of a coarse clock, the step after it two samples long (kept)",
-                                   check.coarse);
-    if (!check.repeated.empty())
-      repeated_note += fmt::format("{}{} written twice, one step before the next (dropped)", check.coarse ? "; " : "",
-                                   check.repeated.size());
-  }
-  std::vector<std::size_t> lines = cols.line_numbers;
-  drop_rows(lines, check.repeated);
-  shift_gaps(check.gaps, check.repeated);
-  for (std::size_t k = 0; k < columns.size(); ++k) {
-    RateRecord& r = out[k];
-    r.y = std::move(cols.values[k + 1]);
-    drop_rows(r.y, check.repeated);
-    if (!repeated_note.empty()) r.notes.push_back(repeated_note);
-    if (skip_missing) record_missing(r, check.gaps, lines, delimiter, *tcol);
-    // The mean step over the whole record (gaps filled): more digits than the median.
-    r.tau0_s = (steps.last - steps.first) /
-               static_cast<double>(steps.count - check.repeated.size() + r.filled_samples - 1);
-    r.tau0_source = fmt::format("time column '{}'", *tcol);
-  }
+  std::vector<std::vector<double>> values(std::make_move_iterator(cols.values.begin() + 1),
+                                          std::make_move_iterator(cols.values.end()));
+  const auto time_values = [&] { return twice ? io::scan_columns(path, {*tcol}, plain).values[0] : cols.values[0]; };
+  finish_timed(out, values, steps, time_values, {.path = path, .delimiter = delimiter, .lines = &cols.line_numbers},
+               *tcol, source);
   return out;
 }
 
 RateRecord read_rate_record(const RateSource& source) {
   return std::move(read_rate_records(source, {source.column})[0]);
+}
+
+std::vector<RateRecord> rate_records(RateArrays arrays) {
+  RateSource source;
+  source.input = arrays.label;
+  if (!arrays.time_s.empty() || !arrays.time_column.empty())
+    source.time_col = arrays.time_column.empty() ? "time_s" : arrays.time_column;
+  source.rate_hz = arrays.rate_hz;
+  source.unit = arrays.unit;
+  source.skip_missing = arrays.skip_missing;
+  source.time_jitter = arrays.time_jitter;
+  std::vector<RateRecord> out = named_records(source, arrays.columns);
+  if (!source.time_col && !source.rate_hz)
+    throw UnknownSampleInterval(arrays.label + ": no time column and no sample rate: the sample interval is unknown");
+  require_distinct(arrays.columns, source.time_col);
+  const Place place{.path = arrays.label, .memory = true};
+  const std::vector<std::size_t> no_lines;
+  for (std::size_t k = 0; k < arrays.columns.size(); ++k) {
+    if (arrays.values[k].size() != arrays.values.front().size() ||
+        (source.time_col && arrays.values[k].size() != arrays.time_s.size()))
+      throw RequestError(fmt::format("{}: the columns differ in length", place.column_name(arrays.columns[k])));
+    refuse_non_finite(arrays.values[k], place, arrays.columns[k], arrays.skip_missing);
+  }
+  if (source.rate_hz) {
+    finish_at_rate(out, arrays.values, place, source, fmt::format("rate_hz {}", *source.rate_hz));
+    return out;
+  }
+  refuse_non_finite(arrays.time_s, place, *source.time_col, false);
+  io::StepSummary steps;
+  for (double t : arrays.time_s) steps.add(t);
+  Place timed = place;
+  timed.lines = &no_lines;
+  finish_timed(out, arrays.values, steps, [&] { return arrays.time_s; }, timed, *source.time_col, source);
+  return out;
 }
 
 }  // namespace resotherm::workflow

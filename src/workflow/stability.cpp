@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <stdexcept>
+#include <utility>
 
 #include "record_json.hpp"
 #include "resotherm/io/data_error.hpp"
@@ -11,12 +12,16 @@
 namespace resotherm::workflow {
 
 StabilityAssessment assess_stability(const RateSource& source, double tau_s) {
+  return assess_stability(read_rate_record(source), tau_s);
+}
+
+StabilityAssessment assess_stability(RateRecord record, double tau_s) {
   StabilityAssessment s;
-  s.record = read_rate_record(source);
+  s.record = std::move(record);
   try {
     s.result = analysis::bias_stability(s.record.y, s.record.tau0_s, {.tau_s = tau_s});
   } catch (const std::invalid_argument& e) {
-    throw io::DataError(source.input + ": column '" + source.column + "': " + e.what());
+    throw io::DataError(s.record.path + ": column '" + s.record.column + "': " + e.what());
   }
   s.record.y = {};
   return s;

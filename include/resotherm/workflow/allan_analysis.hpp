@@ -91,6 +91,10 @@ struct AllanAnalysis {
 
 // Throws RequestError for a bad τ list or confidence, io::DataError for bad data.
 AllanAnalysis analyse_allan(const AllanRequest& request);
+// The same on a record already read (read_rate_record, rate_records; its
+// samples consumed): the run half of analyse_allan (request.source names
+// where the record came from in messages; it is not read).
+AllanAnalysis analyse_allan(const AllanRequest& request, RateRecord record);
 // What analyse_allan does once the record is read, on a.record as given
 // (a.request set; a.record's samples in y, NaN where missing, with
 // missing_cells, filled_samples and first_missing_line, its names, unit

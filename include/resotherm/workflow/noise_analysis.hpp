@@ -73,6 +73,9 @@ struct NoiseAnalysis {
 // Throws RequestError for bad usage (no column, a confidence outside (0, 1)),
 // io::DataError for bad data (a record too short for three τ points).
 NoiseAnalysis analyse_noise(const NoiseRequest& request);
+// The same on records already read (read_rate_records, rate_records; one
+// per request.columns, consumed): the run half of analyse_noise.
+NoiseAnalysis analyse_noise(const NoiseRequest& request, std::vector<RateRecord> records);
 // The analysis of records already read (the columns' samples in y; consumed).
 NoiseAxis analyse_noise_axis(RateRecord record, double confidence);
 

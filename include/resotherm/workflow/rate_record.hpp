@@ -62,6 +62,28 @@ RateRecord read_rate_record(const RateSource& source);
 // or is the time column.
 std::vector<RateRecord> read_rate_records(const RateSource& source, const std::vector<std::string>& columns);
 
+// Rate columns already in memory (the Python package's arrays): what
+// read_rate_records does once a file is read, on these. Messages name
+// "label['column'][row]" where a file's name line and column.
+struct RateArrays {
+  std::string label = "data";               // stands where a file is named
+  std::vector<std::string> columns;         // one record each
+  std::vector<std::vector<double>> values;  // values[k]: columns[k]'s samples (consumed)
+  std::string time_column;                  // time_s's name ("time_s" when empty)
+  std::vector<double> time_s;               // empty: rate_hz gives the interval
+  std::optional<double> rate_hz;
+  std::optional<std::string> unit;  // overrides the unit read off the column name
+  bool skip_missing = false;        // NaN samples are missing (RateSource::skip_missing, gaps in time_s too)
+  double time_jitter = 0.01;        // RateSource::time_jitter
+};
+
+// The records of arrays.columns: the same checks and τ0 as read_rate_records
+// (regular, repeated and gapped time steps; |value| > 1e150), and NaN or
+// infinite samples refused (NaN a missing sample with skip_missing).
+// Throws io::DataError, RequestError (UnknownSampleInterval without a time
+// column or a rate).
+std::vector<RateRecord> rate_records(RateArrays arrays);
+
 // A DataError if every sample is the same (adev: nothing to identify, no
 // interval; refused before the work rather than failing after it). Missing
 // samples are not compared.

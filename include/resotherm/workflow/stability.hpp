@@ -16,6 +16,9 @@ struct StabilityAssessment {
 
 // Throws io::DataError (bad data, too few windows) or RequestError.
 StabilityAssessment assess_stability(const RateSource& source, double tau_s);
+// The same on a record already read (read_rate_record, rate_records): the
+// run half of assess_stability. Throws io::DataError.
+StabilityAssessment assess_stability(RateRecord record, double tau_s);
 
 // The JSON document (keys mean, stability, tau_s, n_windows, units, ...), newline-terminated.
 std::string stability_json(const StabilityAssessment& s);
