@@ -16,6 +16,8 @@ prints. ``resotherm.allantools`` is a drop-in for the allantools package.
 """
 from __future__ import annotations
 
+import copy
+import json
 import math
 import numbers
 
@@ -24,8 +26,9 @@ import numpy as np
 from . import _resotherm as _c
 from ._resotherm import Model, __version__
 
-__all__ = ["Model", "Deviation", "simulate", "scenarios", "calibrate", "stability", "deviation",
-           "noise_parameters", "report", "statistics", "STABLE32_CONFIDENCE", "__version__"]
+__all__ = ["Model", "Deviation", "Stability", "Noise", "Fields", "simulate", "scenarios", "calibrate", "stability",
+           "deviation", "noise", "noise_parameters", "read_log", "report", "statistics", "STABLE32_CONFIDENCE",
+           "__version__"]
 
 # Stable32's confidence factor: ±1σ of a normal law, erf(1/√2) (analysis/confidence.hpp).
 STABLE32_CONFIDENCE = 0.6826894921370859
@@ -158,6 +161,10 @@ class Deviation:
         """The JSON document of ``resotherm adev --json`` for this analysis."""
         return self._json
 
+    def to_dict(self) -> dict:
+        """The JSON document of ``resotherm adev --json`` as a dict."""
+        return json.loads(self._json)
+
     def __str__(self) -> str:
         return self._text
 
@@ -166,34 +173,183 @@ class Deviation:
                 f"{self.tau_s[-1]:g} s, {self.n_samples} samples>") if len(self.tau_s) else "<resotherm.Deviation>"
 
 
-def deviation(data, rate_hz: float = 1.0, stat: str = "oadev", taus="octave", data_type: str = "rate",
-              confidence: float = STABLE32_CONFIDENCE, unit: str = "", missing: str = "error") -> Deviation:
-    """The Allan analysis of a record (``resotherm adev``): stat one of
-    :func:`statistics` (adev, oadev, mdev, tdev, hdev the non-overlapping and
-    ohdev the overlapping Hadamard deviation, the total family, theo1, ...);
-    taus "octave", "decade", "dense[:N]", "all" or τ values in s;
-    data_type "rate" (frequency-type samples, e.g. °/h) or "phase" (x in s,
-    τ0 = 1/rate_hz apart). The numbers are the command's, bit for bit.
+def _is_mapping(data) -> bool:
+    return hasattr(data, "keys") and hasattr(data, "__getitem__")
+
+
+def _source(data, col, time_col, rate_hz, array_name: str, default_rate_hz=None):
+    """(mapping, label, column(s), time_col, rate_hz) for the library: a
+    mapping of columns as given (col: the command's --col, "rate_dph" by
+    default; the time column time_s when present and neither time_col nor
+    rate_hz is given, as the command), or one array as a column named
+    `array_name`."""
+    if rate_hz is not None:
+        rate_hz = _number(rate_hz, "rate_hz", positive=True)
+    if time_col is not None and not isinstance(time_col, str):
+        raise TypeError(f"time_col must be a column name (str), not {type(time_col).__name__}")
+    if _is_mapping(data):
+        cols = "rate_dph" if col is None else col
+        if time_col is None and rate_hz is None:
+            if "time_s" not in list(data.keys()):
+                raise ValueError("give rate_hz (Hz) or time_col (a column in s): data has no column 'time_s'")
+            time_col = "time_s"
+        return data, "data", cols, time_col, rate_hz
+    if col is not None or time_col is not None:
+        raise TypeError(f"col and time_col name columns of a mapping (a dict or a DataFrame); {array_name} is an "
+                        f"array")
+    rate_hz = default_rate_hz if rate_hz is None else rate_hz
+    if rate_hz is None:
+        raise ValueError(f"give rate_hz (Hz) for the array {array_name}")
+    return {array_name: _array(data, array_name)}, array_name, array_name, None, rate_hz
+
+
+def _unit(unit):
+    return None if unit is None or unit == "" else str(unit)
+
+
+def _fields(value):
+    if isinstance(value, dict):
+        return Fields(value)
+    if isinstance(value, list):
+        return [_fields(v) for v in value]
+    return value
+
+
+class Fields:
+    """A command's JSON document: its keys as attributes (nested documents
+    too), ``d["key"]`` as in a dict, and :meth:`to_dict` the document."""
+
+    def __init__(self, doc: dict):
+        self._doc = doc
+        for key, value in doc.items():
+            setattr(self, key, _fields(value))
+
+    def to_dict(self) -> dict:
+        """The document as the command's ``--json`` gives it (a copy)."""
+        return copy.deepcopy(self._doc)
+
+    def keys(self):
+        return self._doc.keys()
+
+    def __getitem__(self, key):
+        return self._doc[key]
+
+    def __contains__(self, key):
+        return key in self._doc
+
+    def __repr__(self) -> str:
+        return f"<resotherm.{type(self).__name__} {', '.join(self._doc)}>"
+
+
+class Stability(Fields):
+    """Bias and bias stability (``resotherm stability --json``): mean,
+    stability, tau_s, n_windows, samples_per_window, n_samples, units,
+    definition and where the record came from; str() is the command's text."""
+
+    def __init__(self, d: dict):
+        super().__init__(json.loads(d["json"]))
+        self._json, self._text = d["json"], d["text"]
+
+    def to_json(self) -> str:
+        return self._json
+
+    def __getitem__(self, key):
+        return self._json if key == "json" else super().__getitem__(key)
+
+    def __str__(self) -> str:
+        return self._text
+
+
+class Noise(Fields):
+    """The noise parameters of one or more axes (``resotherm noise
+    --format json``): ``axes[i]`` with the fitted model's terms, their
+    intervals and τ ranges, the curve's minimum, the slope-line readings
+    and the warnings, as the command's document; str() is its table."""
+
+    def __init__(self, d: dict):
+        super().__init__(json.loads(d["json"]))
+        self._json, self._text = d["json"], d["text"]
+
+    def to_json(self) -> str:
+        return self._json
+
+    def __str__(self) -> str:
+        return self._text
+
+
+def deviation(data, rate_hz: float | None = None, stat: str = "oadev", taus="octave", data_type: str = "rate",
+              confidence: float = STABLE32_CONFIDENCE, unit: str | None = None, missing: str = "error", *,
+              col: str | None = None, time_col: str | None = None, time_jitter: float = 0.01) -> Deviation:
+    """The Allan analysis of a record (``resotherm adev``): data one array
+    (at rate_hz, 1 Hz by default) or a mapping of columns (a dict, a pandas
+    DataFrame) with col= the column ("rate_dph" by default) and time_col=
+    its time column in s, or rate_hz=; with neither, time_s if present.
+    stat one of :func:`statistics` (adev, oadev, mdev, tdev, hdev the
+    non-overlapping and ohdev the overlapping Hadamard deviation, the total
+    family, theo1, ...); taus "octave", "decade", "dense[:N]", "all" or τ
+    values in s; data_type "rate" (frequency-type samples, e.g. °/h) or
+    "phase" (x in s, the command's --kind angle). The numbers are the
+    command's, bit for bit (the workflow's own run on the arrays).
 
     missing, as ``adev --missing``: "error" (a NaN sample is a ValueError)
-    or "skip" (NaN samples are missing; only stat="gradev" takes a record
-    with any, averaging the terms whose samples are present, with no edf or
-    interval; the other statistics raise ValueError saying so, the
-    command's message with "data:<index of the first missing sample>" where
-    it names file and line). Phase data with gaps are the command's angle
-    column (``--kind angle``)."""
-    return Deviation(_c.deviation_analysis(_array(data, "data"), _number(rate_hz, "rate_hz", positive=True), stat,
-                                           _tau_text(taus), data_type, _number(confidence, "confidence"), unit,
-                                           "data", missing))
+    or "skip" (NaN samples and gaps of whole steps in the time column are
+    missing; only stat="gradev" takes a record with any, with no edf or
+    interval; the other statistics raise ValueError saying so, with the
+    index of the first missing sample where the command names its line).
+    time_jitter: the command's --time-jitter."""
+    data, label, col, time_col, rate_hz = _source(data, col, time_col, rate_hz, "data", default_rate_hz=1.0)
+    if isinstance(taus, str):
+        taus_text = taus
+    else:
+        taus_text = _tau_text(taus)
+    return Deviation(_c.deviation_analysis(data, label, str(col), time_col, rate_hz, stat, taus_text, data_type,
+                                           _number(confidence, "confidence"), _unit(unit), missing,
+                                           _number(time_jitter, "time_jitter", positive=True)))
 
 
-def stability(rate, rate_hz: float, tau_s: float = 10.0, unit: str = "") -> dict:
+def stability(data, rate_hz: float | None = None, tau_s: float = 10.0, unit: str | None = None, *,
+              col: str | None = None, time_col: str | None = None, time_jitter: float = 0.01) -> Stability:
     """Bias and bias stability (``resotherm stability``): the mean, and the
     1σ (n−1) of the means of consecutive non-overlapping τ windows (GJB
-    2426A). Keys mean, stability, tau_s, samples_per_window, n_windows,
-    n_samples, json (the command's JSON)."""
-    return _c.stability(_array(rate, "rate"), _number(rate_hz, "rate_hz", positive=True),
-                        _number(tau_s, "tau_s", positive=True), unit, "rate")
+    2426A). data one array of rates at rate_hz, or a mapping of columns
+    with col= ("rate_dph" by default) and time_col= (s) or rate_hz= (with
+    neither, time_s if present). The numbers are the command's, bit for
+    bit; the result has its JSON document's fields (mean, stability, tau_s,
+    n_windows, samples_per_window, ...) and ``to_dict()``."""
+    data, label, col, time_col, rate_hz = _source(data, col, time_col, rate_hz, "rate")
+    return Stability(_c.stability(data, label, str(col), time_col, rate_hz, _number(tau_s, "tau_s", positive=True),
+                                  _unit(unit), _number(time_jitter, "time_jitter", positive=True)))
+
+
+def noise(data, *, col="rate_dph", time_col: str | None = None, rate_hz: float | None = None,
+          unit: str | None = None, confidence: float = 0.95, time_jitter: float = 0.01) -> Noise:
+    """Gyro noise parameters for navigation filters (``resotherm noise``):
+    per axis the noise model fitted to the whole overlapping Allan variance
+    curve (N, B, K, Q, R where they show, each with its interval and τ
+    range), the curve's minimum, the IEEE 952 slope-line readings beside it
+    and the warnings. data: a mapping of columns (a dict, a DataFrame);
+    col: the axes, a list or "gx_dps,gy_dps,gz_dps"; time_col (s) or
+    rate_hz as for :func:`stability`; unit as the command's --unit."""
+    if not _is_mapping(data):
+        data = {"rate": _array(data, "data")}
+        col = "rate" if col == "rate_dph" else col
+    cols = [c for c in col.split(",")] if isinstance(col, str) else [str(c) for c in col]
+    data, label, cols, time_col, rate_hz = _source(data, cols, time_col, rate_hz, "data")
+    if not (0 < _number(confidence, "confidence") < 1):
+        raise ValueError(f"confidence must be in (0, 1), not {confidence!r}")
+    return Noise(_c.noise(data, label, cols, time_col, rate_hz, _unit(unit), float(confidence),
+                          _number(time_jitter, "time_jitter", positive=True)))
+
+
+def read_log(path, topic: str | None = None, *, as_dataframe: bool = False):
+    """A log's columns as float64 numpy arrays: a CSV file's every column
+    (by its header), or a PX4 ULog's topic ("sensor_gyro" or
+    "sensor_gyro:1"; its fields as pyulog names them, x, gyro_rad[0], with
+    time_s, the timestamp in s, first). A dict, or a pandas DataFrame with
+    as_dataframe=True. A ULog without topic= raises ValueError listing its
+    topics."""
+    import os
+    return _c.read_log(os.fspath(path), topic, bool(as_dataframe))
 
 
 def noise_parameters(data=None, rate_hz: float = 1.0, *, tau_s=None, deviation=None, unit: str = "",

@@ -1,7 +1,7 @@
 // The analysis layer for Python: the Allan family at given averaging factors
 // (what resotherm.allantools is built on), the whole `adev` analysis of an
 // array (deviation, noise type, edf, intervals, IEEE 952 parameters), bias
-// stability. Arrays are read in place (arrays.hpp); the GIL is released
+// the IEEE 952 readings of a curve. Arrays are read in place (arrays.hpp); the GIL is released
 // while the library computes.
 #include <pybind11/stl.h>
 
@@ -20,7 +20,6 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "resotherm/analysis/allan_deviation.hpp"
-#include "resotherm/analysis/bias_stability.hpp"
 #include "resotherm/analysis/confidence.hpp"
 #include "resotherm/analysis/gap_resistant_deviation.hpp"
 #include "resotherm/analysis/noise_identification.hpp"
@@ -30,7 +29,6 @@
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/workflow/allan_analysis.hpp"
 #include "resotherm/workflow/request_error.hpp"
-#include "resotherm/workflow/stability.hpp"
 
 namespace resotherm::python {
 
@@ -47,7 +45,7 @@ constexpr Statistic library_statistics[] = {Statistic::adev,  Statistic::oadev, 
                                             Statistic::totdev, Statistic::mtotdev, Statistic::ttotdev,
                                             Statistic::htotdev, Statistic::theo1, Statistic::gradev};
 
-Statistic parse_statistic(const std::string& text) {
+Statistic statistic_named(const std::string& text) {
   std::string known;
   for (Statistic s : library_statistics) {
     if (analysis::name(s) == text) return s;
@@ -108,37 +106,6 @@ Samples samples(const InArray& data, double rate_hz, bool phase, const std::stri
   return s;
 }
 
-// A workflow message names the command's options; Python's caller gave
-// arguments: the same message with their names.
-std::string argument_names(std::string message) {
-  static constexpr std::pair<const char*, const char*> names[] = {
-      {"--stat gradev", "stat='gradev'"}, {"--stat ohdev", "stat='ohdev'"}, {"--missing skip", "missing='skip'"},
-      {"--kind angle", "data_type='phase'"}, {"--rate-hz", "rate_hz"}, {"--taus", "taus"}, {"--tau", "tau_s"},
-      {"--confidence", "confidence"}, {"--stat", "stat"}};
-  for (const auto& [flag, argument] : names) {
-    const std::string f(flag), a(argument);
-    for (std::size_t at = message.find(f); at != std::string::npos; at = message.find(f, at + a.size()))
-      message.replace(at, f.size(), a);
-  }
-  return message;
-}
-
-// Values whose squares overflow or underflow (as the command refuses them
-// when it reads a column): a ValueError naming the first.
-void refuse_out_of_scale(std::span<const double> v, const std::string& label) {
-  double largest = 0;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (std::abs(v[i]) > 1e150)
-      throw io::DataError(fmt::format("{}: sample {} is {}: too large for the statistics (|value| > 1e150: its "
-                                      "squares overflow)", label, i, io::format_number(v[i])));
-    if (std::abs(v[i]) > largest) largest = std::abs(v[i]);
-  }
-  if (largest > 0 && largest < 1e-150)
-    throw io::DataError(fmt::format("{}: every value is below 1e-150 in size (the largest {}): their squares "
-                                    "underflow in the statistics; scale the data (another unit)",
-                                    label, io::format_number(largest)));
-}
-
 // The running sums' storage, kept from one call to the next (per thread): a
 // fresh vector of N + 1 doubles costs a memset and page faults, at 10^6
 // samples as much as a statistic's pass over the sums. Give it back with
@@ -190,7 +157,7 @@ py::tuple result_tuple(const analysis::DeviationResult& r) {
 py::tuple allan_at(const std::string& stat_name, const InArray& data, double rate_hz,
                    const std::vector<std::int64_t>& m_in, const std::string& data_type, unsigned threads,
                    const std::string& reach) {
-  const Statistic stat = parse_statistic(stat_name);
+  const Statistic stat = statistic_named(stat_name);
   const bool phase_data = is_phase(data_type);
   const std::vector<std::size_t> m = averaging_factors(m_in);
   Samples s = samples(data, rate_hz, phase_data, "data", !uses_every_point(stat, m));
@@ -250,7 +217,7 @@ py::dict reading_dict(const analysis::ParameterReading& r) {
 }
 
 // IEEE 952 readings under their unit-carrying names (u = the rate's unit).
-py::dict parameters_dict(const analysis::NoiseParameters& p, const std::string& unit) {
+py::dict parameters_of(const analysis::NoiseParameters& p, const std::string& unit) {
   py::dict d;
   d["quantization_u_s"] = reading_dict(p.quantization_u_s);
   d["angle_random_walk_u_rts"] = reading_dict(p.angle_random_walk_u_rts);
@@ -265,129 +232,6 @@ py::dict parameters_dict(const analysis::NoiseParameters& p, const std::string& 
     d["rate_random_walk_deg_per_h_per_rth"] = reading_dict(g.rate_random_walk_deg_per_h_per_rth);
     d["rate_ramp_deg_per_h2"] = reading_dict(g.rate_ramp_deg_per_h2);
   }
-  return d;
-}
-
-// What `resotherm adev` computes, on an array: workflow::analyse_record,
-// as the command calls it after reading its file, so the numbers are the
-// command's bit for bit. `label` stands where the command names its file.
-py::dict analysis_dict(const workflow::AllanAnalysis& a, const std::string& unit);
-
-py::dict deviation_analysis(const InArray& data, double rate_hz, const std::string& stat_name,
-                            const std::string& taus, const std::string& data_type, double confidence,
-                            const std::string& unit, const std::string& label, const std::string& missing) {
-  const Statistic stat = parse_statistic(stat_name);
-  if (missing != "error" && missing != "skip")
-    throw workflow::RequestError("missing must be error or skip, not '" + missing + "'");
-  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw py::value_error("rate_hz must be a finite number > 0");
-  analysis::TauSpec spec;
-  try {
-    spec = analysis::parse_tau_spec(taus);
-  } catch (const std::invalid_argument& e) {
-    throw workflow::RequestError(e.what());  // "taus: ..."
-  }
-  workflow::AllanAnalysis a;
-  a.request.stat = stat;
-  a.request.taus = taus;
-  a.request.confidence = confidence;
-  a.request.kind = is_phase(data_type) ? workflow::InputKind::angle : workflow::InputKind::rate;
-  a.request.source.input = label;
-  a.request.source.column = "data";
-  a.request.source.rate_hz = rate_hz;
-  a.request.source.skip_missing = missing == "skip";
-  a.record.path = label;
-  a.record.column = "data";
-  a.record.unit = unit;
-  a.record.tau0_s = 1.0 / rate_hz;
-  a.record.tau0_source = "rate_hz " + io::format_number(rate_hz);
-  // NaN = missing with missing="skip" (the first one's index stands where
-  // the command names its line), else refused as an infinity is.
-  const std::span<const double> v = view(data, "data");
-  if (a.request.source.skip_missing && analysis::count_missing(v) > 0)
-    refuse_infinities(v, label);
-  else
-    require_finite(v, label);
-  a.record.y.reserve(v.size() + 1);  // centring appends S's last point
-  a.record.y.assign(v.begin(), v.end());
-  a.record.missing_cells = analysis::count_missing(v);
-  if (a.record.missing_cells > 0)
-    a.record.first_missing_line =
-        static_cast<std::size_t>(std::find_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }) - v.begin());
-  refuse_out_of_scale(v, label);
-  try {
-    workflow::require_varying(a.record);
-    py::gil_scoped_release release;
-    workflow::analyse_record(a, spec);
-  } catch (const io::DataError& e) {
-    throw io::DataError(argument_names(e.what()));
-  } catch (const workflow::RequestError& e) {
-    throw workflow::RequestError(argument_names(e.what()));
-  }
-  return analysis_dict(a, unit);
-}
-
-py::dict analysis_dict(const workflow::AllanAnalysis& a, const std::string& unit) {
-  const Statistic stat = a.request.stat;
-  const analysis::DeviationResult& r = a.deviation;
-  const auto& u = a.uncertainty;
-  py::dict d;
-  d["stat"] = std::string(analysis::name(stat));
-  d["statistic"] = std::string(workflow::long_name(stat));
-  d["tau0_s"] = a.record.tau0_s;
-  d["n_samples"] = a.n_samples;
-  d["mean"] = a.mean;
-  d["tau_s"] = to_numpy(r.tau_s);
-  d["m"] = to_numpy_i64(r.m);
-  d["n_terms"] = to_numpy_i64(r.n_terms);
-  d["deviation"] = to_numpy(r.deviation);
-  std::vector<std::int64_t> alpha, dd;
-  std::vector<double> alpha_float, delta;
-  std::vector<std::string> method;
-  for (const auto& e : u.noise) {
-    alpha.push_back(e.alpha);
-    alpha_float.push_back(e.alpha_float);
-    dd.push_back(e.d);
-    delta.push_back(e.delta);
-    method.push_back(analysis::noise_method_name(e.method));
-  }
-  d["alpha"] = to_numpy(alpha);
-  d["alpha_float"] = to_numpy(alpha_float);
-  d["alpha_method"] = method;
-  d["edf"] = to_numpy(u.ci.edf);
-  d["ci_low"] = to_numpy(u.ci.ci_low);
-  d["ci_high"] = to_numpy(u.ci.ci_high);
-  d["confidence"] = u.ci.confidence;
-  d["noise_parameters"] = u.params ? py::object(parameters_dict(*u.params, unit)) : py::object(py::none());
-  d["json"] = workflow::allan_json(a);
-  d["text"] = workflow::allan_text(a);
-  return d;
-}
-
-py::dict stability(const InArray& rate, double rate_hz, double tau_s, const std::string& unit,
-                   const std::string& label) {
-  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw py::value_error("rate_hz must be a finite number > 0");
-  if (!(tau_s > 0) || !std::isfinite(tau_s)) throw py::value_error("tau_s must be a finite number > 0 (s)");
-  const std::span<const double> y = view(rate, "rate");
-  require_finite(y, label);
-  workflow::StabilityAssessment s;
-  s.record.path = label;
-  s.record.column = "rate";
-  s.record.unit = unit;
-  s.record.tau0_s = 1.0 / rate_hz;
-  s.record.tau0_source = "rate_hz " + io::format_number(rate_hz);
-  try {
-    s.result = analysis::bias_stability(y, s.record.tau0_s, {.tau_s = tau_s});
-  } catch (const std::invalid_argument& e) {
-    throw io::DataError(label + ": column 'rate': " + e.what());
-  }
-  py::dict d;
-  d["mean"] = s.result.mean;
-  d["stability"] = s.result.stability;
-  d["tau_s"] = s.result.tau_s;
-  d["samples_per_window"] = s.result.samples_per_window;
-  d["n_windows"] = s.result.n_windows;
-  d["n_samples"] = s.result.n_samples;
-  d["json"] = workflow::stability_json(s);
   return d;
 }
 
@@ -407,10 +251,16 @@ py::dict noise_parameters(const InArray& tau_s, const InArray& sigma, const std:
   } catch (const std::invalid_argument& e) {
     throw py::value_error(e.what());
   }
-  return parameters_dict(p, unit);
+  return parameters_of(p, unit);
 }
 
 }  // namespace
+
+Statistic parse_statistic(const std::string& text) { return statistic_named(text); }
+
+py::dict noise_parameters_dict(const analysis::NoiseParameters& p, const std::string& unit) {
+  return parameters_of(p, unit);
+}
 
 void add_analysis(py::module_& m) {
   m.def(
@@ -432,7 +282,7 @@ void add_analysis(py::module_& m) {
       "The library's statistics: name (analysis::name), long name and GR variance kind (d, overlapping, modified).");
   m.def("n_terms",
         [](const std::string& stat, std::size_t n_samples, std::size_t m) {
-          return analysis::n_terms(parse_statistic(stat), n_samples, m);
+          return analysis::n_terms(statistic_named(stat), n_samples, m);
         },
         py::arg("stat"), py::arg("n_samples"), py::arg("m"));
   m.def("allan_at", &allan_at, py::arg("stat"), py::arg("data"), py::arg("rate_hz"), py::arg("m"),
@@ -460,11 +310,6 @@ void add_analysis(py::module_& m) {
       },
       py::arg("alpha"), py::arg("m"), py::arg("n_phase"), py::arg("range") = "sp1065",
       "NIST SP 1065 Table 5 edf (analysis::simple_edf); range 'allantools': any m, N − 1 outside the table.");
-  m.def("deviation_analysis", &deviation_analysis, py::arg("data"), py::arg("rate_hz"), py::arg("stat"),
-        py::arg("taus"), py::arg("data_type"), py::arg("confidence"), py::arg("unit"), py::arg("label"),
-        py::arg("missing") = "error");
-  m.def("stability", &stability, py::arg("rate"), py::arg("rate_hz"), py::arg("tau_s"), py::arg("unit"),
-        py::arg("label"));
   m.def("noise_parameters", &noise_parameters, py::arg("tau_s"), py::arg("deviation"), py::arg("unit"),
         py::arg("slope_tolerance"), py::arg("min_points"));
   m.def("_last_input_address", [] { return last_input_address(); },

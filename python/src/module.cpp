@@ -25,4 +25,5 @@ PYBIND11_MODULE(_resotherm, m) {
   resotherm::python::add_analysis(m);
   resotherm::python::add_model(m);
   resotherm::python::add_column_data(m);
+  resotherm::python::add_workflow(m);
 }

@@ -35,7 +35,8 @@ double median_step(const std::vector<double>& t) {
 
 // Where a record's rows are, for messages: a file's cells (io::cell_error:
 // `lines` when the input was streamed), or arrays in memory named
-// "label['column'][row]" (memory set; rows 0-based).
+// "label['column'][row]" (memory set; rows 0-based; "label[row]" for a
+// column named as the label: one array).
 struct Place {
   std::string path;
   char delimiter = ',';
@@ -43,11 +44,12 @@ struct Place {
   bool memory = false;
 
   io::DataError error(std::size_t row, const std::string& column, std::string_view what) const {
-    if (memory) return io::DataError(fmt::format("{}['{}'][{}]: {}", path, column, row, what));
+    if (memory) return io::DataError(fmt::format("{}[{}]: {}", column_name(column), row, what));
     return io::cell_error(path, delimiter, row, *lines, column, what);
   }
   std::string column_name(const std::string& column) const {
-    return memory ? fmt::format("{}['{}']", path, column) : fmt::format("{}: column '{}'", io::shown_path(path), column);
+    if (memory) return column == path ? path : fmt::format("{}['{}']", path, column);
+    return fmt::format("{}: column '{}'", io::shown_path(path), column);
   }
 };
 
@@ -250,7 +252,7 @@ std::string repeated_rows_note(const StepCheck& check, std::size_t rows, const P
   if (check.repeated.empty() && !check.coarse) return "";
   std::string first;
   if (place.memory) {
-    first = fmt::format("{}['{}'][{}]", place.path, tcol, check.first_repeat);
+    first = fmt::format("{}[{}]", place.column_name(tcol), check.first_repeat);
   } else {
     const io::CellPosition at = io::cell_position(place.path, place.delimiter, check.first_repeat, tcol);
     first = fmt::format("line {}", place.lines->empty() ? at.line : (*place.lines)[check.first_repeat]);

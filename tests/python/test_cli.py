@@ -108,7 +108,7 @@ def test_bad_input_raises_value_error_with_the_commands_message(rate_record, tmp
         resotherm.deviation(y, rate_hz=10.0, taus="sometimes")
     # The command names its flag (--taus: ...); the message is otherwise the library's.
     assert "--" + str(e.value) + " (see --help)" == p.stderr.strip().removeprefix("resotherm: ")
-    with pytest.raises(ValueError, match="sample 3 is nan"):
+    with pytest.raises(ValueError, match=r"^data\[3\]: nan is not a finite number \(a missing sample: missing='skip'\)$"):
         resotherm.deviation(np.array([1.0, 2.0, 3.0, np.nan, 5.0]), rate_hz=1.0)
     with pytest.raises(ValueError, match="stat must be one of"):
         resotherm.deviation(y, stat="qdev")
@@ -148,12 +148,12 @@ def test_missing_samples_are_the_adev_commands_missing_skip(tmp_path, resotherm_
         resotherm.deviation(y, rate_hz=10.0, stat="oadev", data_type=data_type, missing="skip")
     assert str(e.value) == want
     # The default, as the command's: a NaN is an error.
-    with pytest.raises(ValueError, match=f"sample {gaps[0]} is nan"):
+    with pytest.raises(ValueError, match=rf"^data\[{gaps[0]}\]: nan is not a finite number"):
         resotherm.deviation(y, rate_hz=10.0, stat="gradev", data_type=data_type)
     with pytest.raises(ValueError, match="missing must be error or skip, not 'sometimes'"):
         resotherm.deviation(y, rate_hz=10.0, missing="sometimes")
     y[3] = np.inf
-    with pytest.raises(ValueError, match="sample 3 is inf"):
+    with pytest.raises(ValueError, match=r"^data\[3\]: inf is not a finite number$"):
         resotherm.deviation(y, rate_hz=10.0, stat="gradev", data_type=data_type, missing="skip")
 
 
