@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <limits>
 #include <utility>
 
 namespace resotherm::python {
@@ -66,9 +67,20 @@ std::vector<double> read_column(py::handle value, const std::string& key, const 
   if (a.ndim() != 1)
     throw py::value_error(label(o, key) + " must be one-dimensional, not " + std::to_string(a.ndim()) +
                           "-dimensional");
+  // pandas' nullable columns (Int64, Float64, boolean) give objects with
+  // pd.NA, which float() refuses: their own conversion, NA as NaN.
+  if (kind_of(a) == Kind::object && py::hasattr(value, "to_numpy")) {
+    try {
+      a = value.attr("to_numpy")(py::arg("dtype") = "float64",
+                                 py::arg("na_value") = std::numeric_limits<double>::quiet_NaN());
+    } catch (const py::error_already_set&) {
+      PyErr_Clear();  // (not numbers: judged below as any object column)
+    }
+  }
   const Kind k = kind_of(a);
-  if (k == Kind::other || (k == Kind::object && o.skip_non_numeric && o.columns.empty())) {
-    if (o.skip_non_numeric && o.columns.empty()) {
+  const bool may_skip = o.skip_non_numeric && o.columns.empty();
+  if (k == Kind::other) {
+    if (may_skip) {
       skipped = true;
       return {};
     }
@@ -82,6 +94,10 @@ std::vector<double> read_column(py::handle value, const std::string& key, const 
     if (!d) throw py::error_already_set();
   } catch (const py::error_already_set&) {
     PyErr_Clear();
+    if (may_skip) {  // (objects that are not numbers: text, say)
+      skipped = true;
+      return {};
+    }
     throw py::type_error(label(o, key) + " holds a value that is not a number (dtype " + dtype_text(a) + ")");
   }
   return {d.data(), d.data() + d.size()};

@@ -8,8 +8,9 @@
 //   - integer and float dtypes are converted to double;
 //   - bool arrays are refused (TypeError) unless ColumnOptions::accept_bool
 //     (then 0.0 / 1.0): a mask passed by mistake is not data;
-//   - object arrays (pandas with None/pd.NA, mixed lists) are cast to
-//     float; a value that is not a number is a TypeError naming the key;
+//   - object arrays (None, mixed lists) are cast to float; pandas'
+//     nullable columns (Int64, Float64) through their to_numpy, pd.NA as
+//     NaN; a value that is not a number is a TypeError naming the key;
 //   - strings, datetimes, complex numbers: TypeError naming the key
 //     (skipped instead, when every column is read and skip_non_numeric);
 //   - more than one dimension: ValueError; lengths that differ: ValueError
