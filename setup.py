@@ -52,6 +52,7 @@ setup(
     license="MIT",
     packages=["resotherm"],
     package_dir={"": "python"},
+    package_data={"resotherm": ["*.pyi", "py.typed"]},
     ext_modules=[CMakeExtension("resotherm._resotherm")],
     cmdclass={"build_ext": CMakeBuild},
     python_requires=">=3.9",

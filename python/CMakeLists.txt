@@ -29,7 +29,8 @@ target_link_libraries(_resotherm PRIVATE resotherm::resotherm fmt::fmt)
 target_compile_options(_resotherm PRIVATE -Wall -Wextra)
 set_target_properties(_resotherm PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${_pkg}")
 
-file(GLOB _py CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/resotherm/*.py")
+file(GLOB _py CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/resotherm/*.py" "${CMAKE_CURRENT_SOURCE_DIR}/resotherm/*.pyi"
+  "${CMAKE_CURRENT_SOURCE_DIR}/resotherm/py.typed")
 set(_copied "")
 foreach(_f ${_py})
   get_filename_component(_name ${_f} NAME)
