@@ -297,6 +297,8 @@ def deviation(data, rate_hz: float | None = None, stat: str = "oadev", taus="oct
     interval; the other statistics raise ValueError saying so, with the
     index of the first missing sample where the command names its line).
     time_jitter: the command's --time-jitter."""
+    if col is not None and not isinstance(col, str):
+        raise TypeError(f"col must be a column name (str), not {type(col).__name__}")
     data, label, col, time_col, rate_hz = _source(data, col, time_col, rate_hz, "data", default_rate_hz=1.0)
     if isinstance(taus, str):
         taus_text = taus
@@ -316,6 +318,8 @@ def stability(data, rate_hz: float | None = None, tau_s: float = 10.0, unit: str
     neither, time_s if present). The numbers are the command's, bit for
     bit; the result has its JSON document's fields (mean, stability, tau_s,
     n_windows, samples_per_window, ...) and ``to_dict()``."""
+    if col is not None and not isinstance(col, str):
+        raise TypeError(f"col must be a column name (str), not {type(col).__name__}")
     data, label, col, time_col, rate_hz = _source(data, col, time_col, rate_hz, "rate")
     return Stability(_c.stability(data, label, str(col), time_col, rate_hz, _number(tau_s, "tau_s", positive=True),
                                   _unit(unit), _number(time_jitter, "time_jitter", positive=True)))
@@ -333,7 +337,12 @@ def noise(data, *, col="rate_dph", time_col: str | None = None, rate_hz: float |
     if not _is_mapping(data):
         data = {"rate": _array(data, "data")}
         col = "rate" if col == "rate_dph" else col
-    cols = [c for c in col.split(",")] if isinstance(col, str) else [str(c) for c in col]
+    if isinstance(col, str):
+        cols = col.split(",")
+    elif isinstance(col, (list, tuple)) and all(isinstance(c, str) for c in col):
+        cols = list(col)
+    else:
+        raise TypeError(f"col must be a column name, \"a,b,c\" or a list of names, not {col!r}")
     data, label, cols, time_col, rate_hz = _source(data, cols, time_col, rate_hz, "data")
     if not (0 < _number(confidence, "confidence") < 1):
         raise ValueError(f"confidence must be in (0, 1), not {confidence!r}")

@@ -122,6 +122,12 @@ def test_bad_rates_and_empty_data_are_value_errors_naming_them(log, rate):
         resotherm.stability([], rate_hz=10)
     with pytest.raises(KeyError, match=r"data has no column 'gz_dps'"):
         resotherm.stability(cols, col="gz_dps")
+    with pytest.raises(TypeError, match=r"^col must be a column name"):
+        resotherm.noise(cols, col=5)
+    with pytest.raises(TypeError, match=r"^col must be a column name \(str\), not list"):
+        resotherm.stability(cols, col=["gx_dps"])
+    with pytest.raises(TypeError, match=r"^time_col must be a column name \(str\), not int"):
+        resotherm.deviation(cols, col="gx_dps", time_col=0)
     with pytest.raises(ValueError, match=r"give rate_hz \(Hz\) or time_col"):
         resotherm.stability({"gx_dps": cols["gx_dps"]}, col="gx_dps")
 
