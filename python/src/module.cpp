@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 
 #include "bindings.hpp"
+#include "column_data.hpp"
 #include "resotherm/error.hpp"
 #include "resotherm/version.hpp"
 
@@ -24,4 +25,6 @@ PYBIND11_MODULE(_resotherm, m) {
   });
   resotherm::python::add_analysis(m);
   resotherm::python::add_model(m);
+  resotherm::python::add_column_data(m);
+  resotherm::python::add_workflow(m);
 }

@@ -318,13 +318,23 @@ void assign_units(AllanAnalysis& a) {
 }  // namespace
 
 AllanAnalysis analyse_allan(const AllanRequest& request) {
+  const analysis::TauSpec spec = analysis::parse_tau_spec(request.taus);  // RequestError "taus: ...", before reading
+  const auto t_read = std::chrono::steady_clock::now();
+  RateRecord record = read_rate_record(request.source);
+  const double read_s = seconds_since(t_read);
+  AllanAnalysis a = analyse_allan(request, std::move(record));
+  a.timings.read_s += read_s;
+  return a;
+}
+
+AllanAnalysis analyse_allan(const AllanRequest& request, RateRecord record) {
+  const analysis::TauSpec spec = analysis::parse_tau_spec(request.taus);
   AllanAnalysis a;
   a.request = request;
-  const analysis::TauSpec spec = analysis::parse_tau_spec(request.taus);  // RequestError "taus: ..."
-  const auto t_read = std::chrono::steady_clock::now();
-  a.record = read_rate_record(request.source);
+  a.record = std::move(record);
+  const auto t_check = std::chrono::steady_clock::now();
   require_varying(a.record);
-  a.timings.read_s = seconds_since(t_read);
+  a.timings.read_s = seconds_since(t_check);
   analyse_record(a, spec);
   return a;
 }
