@@ -127,42 +127,16 @@ FleetStatistics fleet_statistics(const std::vector<CalibrationRecord>& latest, c
         s.outliers.push_back({id, q, x, z,
                               fmt::format("{} {:.6g} {}: robust z {:+.1f} (beyond ±{:g}; lot median {:.6g})", q, x,
                                           d.unit, z, options.z_threshold, d.median)});
-      } else if (limit && ((std::isfinite(limit->min) && x < limit->min) ||
-                           (std::isfinite(limit->max) && x > limit->max))) {
+      } else if (limit && ((limit->min && x < *limit->min) || (limit->max && x > *limit->max))) {
         s.outliers.push_back({id, q, x, z,
                               fmt::format("{} {:.6g} {}: outside the limits [{:.6g}, {:.6g}]", q, x, d.unit,
-                                          limit->min, limit->max)});
+                                          limit->min.value_or(NAN), limit->max.value_or(NAN))});
       }
     }
   }
   std::stable_sort(s.outliers.begin(), s.outliers.end(),
                    [](const Outlier& a, const Outlier& b) { return a.unit_id < b.unit_id; });
   return s;
-}
-
-std::vector<Limit> read_limits(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::DataError(path + ": cannot open the limits file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
-  if (doc.is_discarded() || !doc.is_object())
-    throw io::DataError(path + ": a limits file is a JSON object {\"quantity\": {\"min\": x, \"max\": y}, ...}");
-  std::vector<Limit> out;
-  for (const auto& [q, range] : doc.items()) {
-    Limit l;
-    l.quantity = q;
-    if (!range.is_object()) throw io::DataError(path + ": \"" + q + "\": expected {\"min\": x, \"max\": y}");
-    for (const auto& [key, v] : range.items()) {
-      if (!v.is_number()) throw io::DataError(path + ": \"" + q + "\"." + key + ": expected a number");
-      if (key == "min") l.min = v.get<double>();
-      else if (key == "max") l.max = v.get<double>();
-      else throw io::DataError(path + ": \"" + q + "\": unknown key \"" + key + "\" (min, max)");
-    }
-    out.push_back(l);
-  }
-  return out;
 }
 
 }  // namespace resotherm::db

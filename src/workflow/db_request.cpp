@@ -5,6 +5,7 @@
 #include "resotherm/db/calibration_store.hpp"
 #include "resotherm/db/fleet_json.hpp"
 #include "resotherm/db/fleet_statistics.hpp"
+#include "resotherm/io/limits_file.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/output_file.hpp"
 #include "resotherm/workflow/db_models.hpp"
@@ -39,7 +40,7 @@ std::string db_history(const DbRequest& r) {
 std::string db_stats(const DbRequest& r) {
   db::FleetOptions fo;
   fo.z_threshold = r.z_threshold;
-  if (!r.limits.empty()) fo.limits = db::read_limits(r.limits);
+  if (!r.limits.empty()) fo.limits = io::read_limits(r.limits);
   const db::FleetStatistics s = db::fleet_statistics(existing(r.url)->latest(), fo);
   return r.json ? dump(db::stats_json(s, fo)) : stats_text(s, fo, r.limits);
 }

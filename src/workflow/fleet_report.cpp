@@ -9,6 +9,7 @@
 #include "resotherm/db/calibration_store.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/io/data_error.hpp"
+#include "resotherm/io/limits_file.hpp"
 #include "resotherm/io/staging_directory.hpp"
 #include "resotherm/text/escape.hpp"
 #include "resotherm/version.hpp"
@@ -19,7 +20,7 @@ namespace resotherm::workflow {
 report::FleetReportSummary write_fleet_report(FleetReportArgs args) {
   namespace fs = std::filesystem;
   io::check_output_folder(args.out_dir);
-  if (!args.limits_path.empty()) args.statistics.limits = db::read_limits(args.limits_path);
+  if (!args.limits_path.empty()) args.statistics.limits = io::read_limits(args.limits_path);
   if (args.commands.empty())
     args.commands = {"resotherm report --db " + text::shell_word(db::redact_url(args.db_url)) + " --out " +
                      text::shell_word(args.out_dir)};

@@ -5,6 +5,7 @@
 #include "resotherm/db/fleet_json.hpp"
 #include "resotherm/db/fleet_statistics.hpp"
 #include "resotherm/io/data_error.hpp"
+#include "resotherm/io/limits_file.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "support/cli.hpp"
 
@@ -77,7 +78,7 @@ TEST(FleetStatistics, LimitsFlagWhatIsInFamilyButOutOfSpec) {
   const auto dir = test::scratch_dir();
   test::write_file(dir / "limits.json", R"({"bias_c0": {"max": 1405.5}, "k_hz_per_c": {"min": 0.0500}})");
   FleetOptions o;
-  o.limits = read_limits((dir / "limits.json").string());
+  o.limits = io::read_limits((dir / "limits.json").string());
   ASSERT_EQ(o.limits.size(), 2u);
   std::vector<CalibrationRecord> lot;
   for (int i = 0; i < 10; ++i)
@@ -88,9 +89,14 @@ TEST(FleetStatistics, LimitsFlagWhatIsInFamilyButOutOfSpec) {
   for (const auto& x : s.outliers) EXPECT_NE(x.reason.find("outside the limits"), std::string::npos);
 
   test::write_file(dir / "bad.json", R"({"k_hz_per_c": {"lower": 1}})");
-  EXPECT_THROW(read_limits((dir / "bad.json").string()), io::DataError);
+  EXPECT_THROW(io::read_limits((dir / "bad.json").string()), io::DataError);
   test::write_file(dir / "bad2.json", "[1, 2]");
-  EXPECT_THROW(read_limits((dir / "bad2.json").string()), io::DataError);
+  EXPECT_THROW(io::read_limits((dir / "bad2.json").string()), io::DataError);
+  // The report's checks hold for the fleet too: min above max, a bound that is not finite.
+  test::write_file(dir / "bad3.json", R"({"k_hz_per_c": {"min": 0.06, "max": 0.05}})");
+  EXPECT_THROW(io::read_limits((dir / "bad3.json").string()), io::DataError);
+  test::write_file(dir / "bad4.json", R"({"k_hz_per_c": {}})");
+  EXPECT_THROW(io::read_limits((dir / "bad4.json").string()), io::DataError);
 }
 
 }  // namespace

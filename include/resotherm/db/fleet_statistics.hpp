@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "resotherm/db/calibration_record.hpp"
+#include "resotherm/io/limits_file.hpp"
 #include "resotherm/model/gyro_model.hpp"
 
 namespace resotherm::db {
@@ -45,10 +46,8 @@ struct Distribution {
 };
 
 // A range a quantity must stay in (a --limits file): NaN ends are open.
-struct Limit {
-  std::string quantity;
-  double min = NAN, max = NAN;
-};
+// A --limits file's entry (io/limits_file.hpp reads and validates the file).
+using io::Limit;
 
 struct Outlier {
   std::string unit_id;
@@ -86,9 +85,5 @@ FleetStatistics fleet_statistics(const std::vector<CalibrationRecord>& latest, c
 double median_of(std::vector<double> values);
 // 1.4826·MAD of `values` (NaN for none).
 double robust_sd_of(const std::vector<double>& values);
-
-// A --limits file: JSON {"k_hz_per_c": {"min": 0.05, "max": 0.058}, "bias_c0": {"max": 1600}, ...}.
-// DataError naming the file for anything else.
-std::vector<Limit> read_limits(const std::string& path);
 
 }  // namespace resotherm::db
