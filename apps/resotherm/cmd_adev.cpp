@@ -53,10 +53,9 @@ void add_adev_command(CLI::App& app, Runner& run) {
                   "or a list of tau in s: 1,10,100 (a tau off the sample grid is rounded to the nearest m, with a note; all: O(N log^2 N) for oadev/ohdev/tierms, O(N log N) for adev/hdev, O(N^2) for mdev/tdev/pdev/mtie/totdev/theo1/mtotdev/ttotdev/htotdev: about 2 min for mtotdev at 10^5 samples)");
   sub->add_flag("--timings", args->timings, "print the read and compute times (wall) on stderr");
   using analysis::Statistic;
-  add_statistic_option(*sub, args->request.stat,
-                       {Statistic::oadev, Statistic::adev, Statistic::mdev, Statistic::tdev, Statistic::hdev,
-                        Statistic::ohdev, Statistic::pdev, Statistic::mtie, Statistic::tierms, Statistic::totdev,
-                        Statistic::mtotdev, Statistic::ttotdev, Statistic::htotdev, Statistic::theo1, Statistic::gradev},
+  std::vector<Statistic> every;
+  for (const auto& s : analysis::all_statistics) every.push_back(s.statistic);
+  add_statistic_option(*sub, args->request.stat, every,
                        "hdev non-overlapping, ohdev overlapping; theo1: tau = 0.75 m tau0; gradev: gap-resistant "
                        "oadev, the one statistic for a record with missing samples, see --missing");
   add_choice_option(*sub, "--missing", args->request.source.skip_missing, Choices<bool>{{"error", false}, {"skip", true}},

@@ -25,7 +25,7 @@ void add_rate_source_options(CLI::App& sub, workflow::RateSource& source) {
 }
 
 CLI::Option* add_statistic_option(CLI::App& sub, analysis::Statistic& stat,
-                                  std::initializer_list<analysis::Statistic> stats, const std::string& notes) {
+                                  const std::vector<analysis::Statistic>& stats, const std::string& notes) {
   Choices<analysis::Statistic> choices;
   std::string names;
   for (auto s : stats) {

@@ -3,7 +3,7 @@
 // from, which statistic, which τ.
 #include <CLI/CLI.hpp>
 
-#include <initializer_list>
+#include <vector>
 #include <string>
 
 #include "choice_option.hpp"
@@ -20,7 +20,7 @@ void add_rate_source_options(CLI::App& sub, workflow::RateSource& source);
 // --stat: one of these statistics by its analysis name; the help lists
 // them, then the notes.
 CLI::Option* add_statistic_option(CLI::App& sub, analysis::Statistic& stat,
-                                  std::initializer_list<analysis::Statistic> stats, const std::string& notes);
+                                  const std::vector<analysis::Statistic>& stats, const std::string& notes);
 
 // --taus, checked against analysis::parse_tau_spec's grammar when parsed.
 CLI::Option* add_taus_option(CLI::App& sub, std::string& taus, const std::string& help);

@@ -19,6 +19,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "resotherm/core/rate_unit.hpp"
 #include "resotherm/analysis/allan_deviation.hpp"
 #include "resotherm/analysis/bias_stability.hpp"
 #include "resotherm/analysis/confidence.hpp"
@@ -38,22 +39,9 @@ using analysis::Statistic;
 
 namespace {
 
-// The library's statistics, one entry each: a statistic added to
-// analysis::Statistic becomes visible to Python (and to the allantools
-// table keyed by analysis::name()) by adding it here.
-constexpr Statistic library_statistics[] = {Statistic::adev,  Statistic::oadev, Statistic::mdev,
-                                            Statistic::hdev,  Statistic::ohdev, Statistic::tdev,
-                                            Statistic::pdev,  Statistic::mtie,  Statistic::tierms,
-                                            Statistic::totdev, Statistic::mtotdev, Statistic::ttotdev,
-                                            Statistic::htotdev, Statistic::theo1, Statistic::gradev};
-
 Statistic parse_statistic(const std::string& text) {
-  std::string known;
-  for (Statistic s : library_statistics) {
-    if (analysis::name(s) == text) return s;
-    known += (known.empty() ? "" : ", ") + std::string(analysis::name(s));
-  }
-  throw py::value_error("stat must be one of " + known + ", not '" + text + "'");
+  if (const analysis::StatisticInfo* s = analysis::statistic_named(text)) return s->statistic;
+  throw py::value_error("stat must be one of " + analysis::statistic_names(", ") + ", not '" + text + "'");
 }
 
 // The input: rate data y are summed by the library (analysis::centred_phase,
@@ -240,7 +228,7 @@ py::dict reading_dict(const analysis::ParameterReading& r) {
   py::dict d;
   d["found"] = r.found;
   d["value"] = r.value;
-  d["line_value"] = r.line_value;
+  d["slope_line_value"] = r.line_value;  // the key `resotherm adev --json` writes
   d["tau_min_s"] = r.tau_min_s;
   d["tau_max_s"] = r.tau_max_s;
   d["points"] = r.points;
@@ -255,7 +243,7 @@ py::dict parameters_dict(const analysis::NoiseParameters& p, const std::string& 
   d["bias_instability_u"] = reading_dict(p.bias_instability_u);
   d["rate_random_walk_u_per_rts"] = reading_dict(p.rate_random_walk_u_per_rts);
   d["rate_ramp_u_per_s"] = reading_dict(p.rate_ramp_u_per_s);
-  if (unit == "dph") {
+  if (core::rate_unit_from_name(unit) == core::RateUnit::deg_per_h) {
     const auto g = analysis::in_deg_per_hour(p);
     d["quantization_deg"] = reading_dict(g.quantization_deg);
     d["angle_random_walk_deg_per_rth"] = reading_dict(g.angle_random_walk_deg_per_rth);
@@ -415,11 +403,13 @@ void add_analysis(py::module_& m) {
       "statistics",
       [] {
         py::list out;
-        for (Statistic s : library_statistics) {
+        for (const analysis::StatisticInfo& row : analysis::all_statistics) {
+          const Statistic s = row.statistic;
           const auto k = analysis::variance_kind(s);
           py::dict d;
-          d["name"] = std::string(analysis::name(s));
-          d["long_name"] = std::string(workflow::long_name(s));
+          d["name"] = std::string(row.name);
+          d["long_name"] = std::string(row.long_name);
+          d["citation"] = std::string(row.citation);
           d["d"] = k.d;
           d["overlapping"] = k.overlapping;
           d["modified"] = k.modified;
@@ -427,7 +417,7 @@ void add_analysis(py::module_& m) {
         }
         return out;
       },
-      "The library's statistics: name (analysis::name), long name and GR variance kind (d, overlapping, modified).");
+      "The library's statistics (analysis::all_statistics): name, long name, citation and GR variance kind (d, overlapping, modified).");
   m.def("n_terms",
         [](const std::string& stat, std::size_t n_samples, std::size_t m) {
           return analysis::n_terms(parse_statistic(stat), n_samples, m);

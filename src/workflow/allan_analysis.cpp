@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "record_json.hpp"
+#include "resotherm/core/rate_unit.hpp"
 #include "resotherm/workflow/column_names.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/json_text.hpp"
@@ -138,7 +139,7 @@ void add_uncertainty_json(nlohmann::json& j, const AdevUncertainty& u, const std
       e["tau_min_s"] = r[k]->tau_min_s;
       e["tau_max_s"] = r[k]->tau_max_s;
       e["points"] = r[k]->points;
-      if (unit == "dph") {
+      if (core::rate_unit_from_name(unit) == core::RateUnit::deg_per_h) {
         e["value_customary"] = d[k].value;
         e["unit_customary"] = t.deg_unit;
       }
@@ -162,32 +163,13 @@ std::string noise_parameter_text(const AdevUncertainty& u, const std::string& un
       continue;
     }
     out += fmt::format("  {} {:<18} {:.4g} {}{}", t.symbol, t.key, r[k]->value, rate_unit(unit), t.unit_suffix);
-    if (unit == "dph") out += fmt::format(" = {:.4g} {}", d[k].value, t.deg_unit);
+    if (core::rate_unit_from_name(unit) == core::RateUnit::deg_per_h) out += fmt::format(" = {:.4g} {}", d[k].value, t.deg_unit);
     out += fmt::format("   (tau {:.3g} .. {:.3g} s, {} points)\n", r[k]->tau_min_s, r[k]->tau_max_s, r[k]->points);
   }
   return out;
 }
 
-const char* long_name(analysis::Statistic s) {
-  switch (s) {
-    case analysis::Statistic::adev: return "Allan deviation (non-overlapping)";
-    case analysis::Statistic::oadev: return "overlapping Allan deviation";
-    case analysis::Statistic::mdev: return "modified Allan deviation";
-    case analysis::Statistic::hdev: return "Hadamard deviation (non-overlapping)";
-    case analysis::Statistic::tdev: return "time deviation";
-    case analysis::Statistic::ohdev: return "overlapping Hadamard deviation";
-    case analysis::Statistic::pdev: return "parabolic deviation";
-    case analysis::Statistic::mtie: return "maximum time interval error";
-    case analysis::Statistic::tierms: return "time interval error, rms";
-    case analysis::Statistic::totdev: return "total deviation";
-    case analysis::Statistic::mtotdev: return "modified total deviation";
-    case analysis::Statistic::ttotdev: return "time total deviation";
-    case analysis::Statistic::htotdev: return "Hadamard total deviation";
-    case analysis::Statistic::theo1: return "Theo1 deviation";
-    case analysis::Statistic::gradev: return "gap-resistant overlapping Allan deviation";
-  }
-  return "";
-}
+const char* long_name(analysis::Statistic s) { return analysis::statistic_info(s).long_name.data(); }
 
 const char* name(InputKind k) noexcept { return k == InputKind::angle ? "angle" : "rate"; }
 
@@ -198,7 +180,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 std::string deviation_unit(const AllanAnalysis& a, analysis::Statistic s) {
-  if (s == analysis::Statistic::tdev || s == analysis::Statistic::ttotdev || analysis::is_time_interval_error(s)) return a.phase_unit;
+  if (analysis::statistic_info(s).unit_times_s) return a.phase_unit;
   return a.rate_unit;
 }
 

@@ -10,6 +10,7 @@
 #include <map>
 #include <optional>
 
+#include "resotherm/core/rate_unit.hpp"
 #include "resotherm/analysis/allan_deviation.hpp"
 #include "resotherm/calib/thermal_lag_fit.hpp"
 #include "resotherm/analysis/bias_stability.hpp"
@@ -622,7 +623,7 @@ report::Table noise_table(const Allan& allan_before, const Allan& allan_after, c
   report::Table t;
   t.caption = "Noise parameters from the Allan deviation (IEEE Std 952 Annex C)";
   t.header = {"parameter", "before", "after", "unit", "τ range after (s)"};
-  const bool dph = unit == "°/h" || unit == "deg/h";
+  const bool dph = core::rate_unit_from_name(unit) == core::RateUnit::deg_per_h;
   auto cell = [](const analysis::ParameterReading& r, double scale) {
     return r.found ? sig(r.value * scale) : std::string("not seen");
   };
@@ -757,27 +758,16 @@ std::vector<std::pair<std::string, std::string>> provenance_facts(const model::G
   return facts;
 }
 
-// The statistics of analysis::Statistic by their analysis::name, in
-// request order (empty: oadev). Taken from the enumeration itself, so a
-// statistic added there is accepted here.
+// The statistics of analysis::all_statistics by name, in request order
+// (empty: oadev).
 std::vector<analysis::Statistic> requested_statistics(const std::vector<std::string>& names) {
-  std::vector<std::pair<std::string, analysis::Statistic>> known;
-  for (int i = 0; i < 64; ++i) {
-    const auto stat = static_cast<analysis::Statistic>(i);
-    const std::string n(analysis::name(stat));
-    if (n.empty() || n == "?") break;
-    known.emplace_back(n, stat);
-  }
   if (names.empty()) return {analysis::Statistic::oadev};
   std::vector<analysis::Statistic> out;
   for (const auto& want : names) {
-    const auto it = std::find_if(known.begin(), known.end(), [&](const auto& k) { return k.first == want; });
-    if (it == known.end()) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k.first;
-      throw RequestError("report: unknown statistic '" + want + "' (known: " + list + ")");
-    }
-    if (std::find(out.begin(), out.end(), it->second) == out.end()) out.push_back(it->second);
+    const analysis::StatisticInfo* s = analysis::statistic_named(want);
+    if (!s)
+      throw RequestError("report: unknown statistic '" + want + "' (known: " + analysis::statistic_names(", ") + ")");
+    if (std::find(out.begin(), out.end(), s->statistic) == out.end()) out.push_back(s->statistic);
   }
   return out;
 }
@@ -1001,7 +991,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
     add_figure(figures, a, [&](const report::FigureLayout& l) { return report::deviation_figure(dv, l); });
     a.tables.push_back(noise_table(allan_raw, allan_comp, unit));
     {
-      const bool dph = unit == "°/h" || unit == "deg/h";
+      const bool dph = core::rate_unit_from_name(unit) == core::RateUnit::deg_per_h;
       const auto& n = allan_comp.noise.angle_random_walk_u_rts;
       if (n.found) measured["arw_after"] = {n.value * (dph ? 1.0 / 60.0 : 1.0), dph ? "°/√h" : unit + "·√s"};
       const auto& b = allan_comp.noise.bias_instability_u;

@@ -78,7 +78,7 @@ TEST(ReportStatistics, SeveralStatisticsOnOnePlotAndAnUnknownOneIsAUsageError) {
   EXPECT_TRUE(has(svg, "Stability: oadev, mdev"));
   r = run_resotherm(report_args(f, dir / "rep2") + " --stat oadev,nodev");
   EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(has(r.err, "unknown statistic 'nodev' (known: adev, oadev, mdev")) << r.err;
+  EXPECT_TRUE(has(r.err, "unknown statistic 'nodev' (known: oadev, adev, mdev")) << r.err;
   EXPECT_FALSE(fs::exists(dir / "rep2"));
 }
 

@@ -103,6 +103,9 @@ def test_noise_parameters_of_a_pure_white_noise_record():
     assert arw["found"]
     assert arw["value"] == pytest.approx(sigma / np.sqrt(rate_hz), rel=0.03)
     assert p["angle_random_walk_deg_per_rth"]["value"] == pytest.approx(arw["value"] / 60, rel=1e-12)
+    # The slope-line reading under the key `resotherm adev --json` gives it.
+    assert "line_value" not in arw
+    assert arw["slope_line_value"] == pytest.approx(sigma / np.sqrt(rate_hz), rel=0.03)
     d = resotherm.deviation(y, rate_hz=rate_hz, stat="oadev", taus="dense")
     assert resotherm.noise_parameters(deviation=d)["angle_random_walk_u_rts"]["value"] == arw["value"]
 
