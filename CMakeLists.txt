@@ -81,12 +81,12 @@ resotherm_module(core)
 # Escaping of outside text for HTML, URLs, C source, terminals and shells (no dependencies).
 resotherm_module(text)
 # The calibrated model as plain values (header-only; MODEL.json is its serialisation).
-resotherm_module(model)
+resotherm_module(model DEPS resotherm::core)
 resotherm_module(io DEPS resotherm::core resotherm::model resotherm::text nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
   PkgConfig::NETTLE)
 resotherm_module(fit DEPS resotherm::core Eigen3::Eigen)
 resotherm_module(calib DEPS resotherm::fit resotherm::core)
-resotherm_module(analysis DEPS Eigen3::Eigen Boost::headers PkgConfig::FFTW3 Threads::Threads)
+resotherm_module(analysis DEPS resotherm::core Eigen3::Eigen Boost::headers PkgConfig::FFTW3 Threads::Threads)
 # No contraction: the AVX-512F clones of the deviations' loops (lane_sum.hpp)
 # would otherwise fuse into FMA and round unlike the AVX2 and baseline ones.
 target_compile_options(resotherm_analysis PRIVATE -ffp-contract=off)

@@ -230,20 +230,11 @@ py::dict quality(const model::AxisModel& a) {
   return d;
 }
 
-const char* kind_name(model::ThermometerKind k) {
-  switch (k) {
-    case model::ThermometerKind::frequency: return "frequency";
-    case model::ThermometerKind::sensor: return "sensor";
-    case model::ThermometerKind::none: return "none";
-  }
-  return "";
-}
-
 std::string model_repr(const model::GyroModel& m) {
   const auto& a = m.axis();
   std::string coef;
   for (double c : a.bias.coefficients) coef += (coef.empty() ? "" : ", ") + io::format_number(c);
-  std::string s = "<resotherm.Model " + std::string(kind_name(a.thermometer.kind)) + " thermometer";
+  std::string s = "<resotherm.Model " + std::string(core::thermometer_kind_name(a.thermometer.kind)) + " thermometer";
   if (a.thermometer.kind == model::ThermometerKind::frequency)
     s += ": k = " + io::format_number(a.thermometer.k_hz_per_c) + " Hz/°C, f0 = " +
          io::format_number(a.thermometer.f0_hz) + " Hz (thermometer R² " + io::format_number(a.thermometer.r_squared) +
@@ -269,7 +260,7 @@ void add_model(py::module_& m) {
       .def_property_readonly("method", [](const model::GyroModel& g) { return g.method; })
       .def_property_readonly("rate_unit", [](const model::GyroModel& g) { return g.units.rate; })
       .def_property_readonly("thermometer_kind",
-                             [](const model::GyroModel& g) { return std::string(kind_name(g.axis().thermometer.kind)); })
+                             [](const model::GyroModel& g) { return std::string(core::thermometer_kind_name(g.axis().thermometer.kind)); })
       .def_property_readonly("k_hz_per_c", [](const model::GyroModel& g) { return g.axis().thermometer.k_hz_per_c; })
       .def_property_readonly("f0_hz", [](const model::GyroModel& g) { return g.axis().thermometer.f0_hz; })
       .def_property_readonly("coefficients",

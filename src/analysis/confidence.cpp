@@ -1,5 +1,6 @@
 #include "resotherm/analysis/confidence.hpp"
 #include "resotherm/analysis/total_edf.hpp"
+#include "resotherm/core/binomial.hpp"
 
 #include <boost/math/distributions/chi_squared.hpp>
 
@@ -102,12 +103,6 @@ Coeffs table3(int d) {
   return t[d - 1];
 }
 
-double binomial(int n, int k) {
-  double r = 1;
-  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
-  return r;
-}
-
 }  // namespace
 
 VarianceKind variance_kind(Statistic stat) noexcept {
@@ -180,7 +175,7 @@ double equivalent_dof(VarianceKind kind, int alpha, std::size_t m_in, std::size_
   }
   // GR case 4: unmodified, white PM.
   if (std::ceil(r) <= d) return sq(sz(0, m, 2, d)) * m_terms / basic_sum(j, m_terms, stride, m, 2, d);
-  const double a0 = binomial(4 * d, 2 * d) / sq(binomial(2 * d, d));
+  const double a0 = core::binomial(4 * d, 2 * d) / sq(core::binomial(2 * d, d));
   const double a1 = d / 2.0;
   return m_terms / (a0 - a1 / r);
 }

@@ -22,7 +22,7 @@ void check_autopilot_representable(const ExportModel& m, const char* stack) {
   validate(m);
   if (m.kind != ThermometerKind::sensor)
     throw ExportError(who + " compensates against its IMU's temperature sensor; this model's thermometer is '" +
-                      kind_name(m.kind) + "' (export it with --format c instead)");
+                      core::thermometer_kind_name(m.kind) + "' (export it with --format c instead)");
   if (m.temperature_unit != "°C" && m.temperature_unit != "degC" && m.temperature_unit != "C")
     throw ExportError(who + " takes temperatures in °C; the model's are in '" + m.temperature_unit + "'");
   if (m.bias_coefficients.size() > 4)

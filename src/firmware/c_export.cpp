@@ -124,7 +124,7 @@ CExport export_c(const ExportModel& m, const CExportOptions& o) {
        " * without floating-point contraction (-ffp-contract=off, the default of -std=c99)\n"
        " * for it to agree to the last bit.\n */\n";
   h += fmt::format("#ifndef {0}_H\n#define {0}_H\n\n#ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n", P);
-  h += fmt::format("#define {}_THERMOMETER_{} 1\n", P, upper(kind_name(m.kind)));
+  h += fmt::format("#define {}_THERMOMETER_{} 1\n", P, upper(core::thermometer_kind_name(m.kind)));
   if (sf) h += fmt::format("#define {}_HAS_SCALE_FACTOR 1\n", P);
   if (m.rate_term) h += fmt::format("#define {}_HAS_RATE_TERM 1\n", P);
   if (sensor) {

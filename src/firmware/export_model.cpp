@@ -4,15 +4,6 @@
 
 namespace resotherm::firmware {
 
-const char* kind_name(ThermometerKind kind) noexcept {
-  switch (kind) {
-    case ThermometerKind::frequency: return "frequency";
-    case ThermometerKind::sensor: return "sensor";
-    case ThermometerKind::none: return "none";
-  }
-  return "?";
-}
-
 void validate(const ExportModel& m) {
   auto finite = [](double v) { return std::isfinite(v); };
   if (m.kind == ThermometerKind::frequency && (!finite(m.k_hz_per_c) || m.k_hz_per_c == 0.0 || !finite(m.f0_hz)))

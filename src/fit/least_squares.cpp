@@ -1,5 +1,6 @@
 #include "resotherm/fit/least_squares.hpp"
 
+#include "resotherm/core/binomial.hpp"
 #include "resotherm/core/polynomial.hpp"
 
 #include <Eigen/Dense>
@@ -81,12 +82,6 @@ std::size_t distinct_count(std::span<const double> x, std::size_t limit) {
     }
   }
   return seen.size();
-}
-
-Real binomial(int n, int k) {
-  Real c = 1;
-  for (int i = 1; i <= k; ++i) c = c * static_cast<Real>(n - k + i) / static_cast<Real>(i);
-  return c;
 }
 
 // Solves the scaled problem, maps it back and adds the statistics.
@@ -180,6 +175,11 @@ FitResult solve(const ScaledProblem& sp, std::span<const double> y, const FitOpt
     r.coefficients[static_cast<std::size_t>(j)] = static_cast<double>(b(j));
     r.std_errors[static_cast<std::size_t>(j)] = static_cast<double>(sd * m.row(j).norm());
   }
+  const MatrixR cov = (sd * sd) * (m * m.transpose());
+  r.covariance.assign(static_cast<std::size_t>(p), std::vector<double>(static_cast<std::size_t>(p)));
+  for (Eigen::Index j = 0; j < p; ++j)
+    for (Eigen::Index k = 0; k < p; ++k)
+      r.covariance[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)] = static_cast<double>(cov(j, k));
   r.residuals.resize(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) r.residuals[static_cast<std::size_t>(i)] = static_cast<double>(res(i));
 
@@ -253,7 +253,7 @@ FitResult fit_polynomial(std::span<const double> x, std::span<const double> y, i
   for (int k = first; k <= order; ++k) {
     const Real s_k = std::pow(s, static_cast<Real>(-k));
     for (int j = first; j <= k; ++j)
-      sp.to_plain(j - first, k - first) = binomial(k, j) * std::pow(-c, static_cast<Real>(k - j)) * s_k;
+      sp.to_plain(j - first, k - first) = core::binomial<Real>(k, j) * std::pow(-c, static_cast<Real>(k - j)) * s_k;
   }
   auto u_ptr = std::make_shared<std::vector<Real>>(n);
   for (std::size_t i = 0; i < n; ++i) (*u_ptr)[i] = (static_cast<Real>(x[i]) - c) / s;
@@ -347,6 +347,50 @@ FitResult fit_linear(const std::vector<std::span<const double>>& xs, std::span<c
   return solve(sp, y, options, [first](std::size_t col) {
     return col < first ? std::string("the intercept") : "regressor " + std::to_string(col - first + 1);
   });
+}
+
+FitResult fit_design(const std::vector<std::vector<double>>& columns, std::span<const double> y,
+                     std::span<const double> to_plain, const FitOptions& options) {
+  const std::size_t n = y.size();
+  const std::size_t p = columns.size();
+  if (p == 0) return failure(FitStatus::bad_input, "no column in the design", n, p);
+  if (!to_plain.empty() && to_plain.size() != p * p)
+    return failure(FitStatus::bad_input,
+                   "to_plain has " + std::to_string(to_plain.size()) + " entries, not " + std::to_string(p * p), n, p);
+  for (std::size_t j = 0; j < p; ++j) {
+    if (columns[j].size() != n)
+      return failure(FitStatus::bad_input,
+                     "column " + std::to_string(j + 1) + " has " + std::to_string(columns[j].size()) + " values, y " +
+                         std::to_string(n),
+                     n, p);
+    if (!all_finite(columns[j])) return failure(FitStatus::bad_input, "non-finite value in a column", n, p);
+  }
+  if (!all_finite(y)) return failure(FitStatus::bad_input, "non-finite value in y", n, p);
+  if (n < p)
+    return failure(FitStatus::too_few_points,
+                   std::to_string(n) + " points cannot determine " + std::to_string(p) + " coefficients", n, p);
+
+  ScaledProblem sp;
+  sp.y_scale = range_of(y, false).scale;
+  const auto rows = static_cast<Eigen::Index>(n), cols = static_cast<Eigen::Index>(p);
+  sp.z.resize(rows, cols);
+  MatrixR plain = MatrixR::Identity(cols, cols);
+  if (!to_plain.empty())
+    for (Eigen::Index j = 0; j < cols; ++j)
+      for (Eigen::Index k = 0; k < cols; ++k) plain(j, k) = to_plain[static_cast<std::size_t>(j * cols + k)];
+  VectorR inv_scale(cols);
+  for (std::size_t j = 0; j < p; ++j) {
+    const double scale = range_of(columns[j], false).scale;  // a power of two: z is exact
+    inv_scale(static_cast<Eigen::Index>(j)) = 1 / static_cast<Real>(scale);
+    for (std::size_t i = 0; i < n; ++i)
+      sp.z(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = columns[j][i] / scale;
+  }
+  sp.to_plain = plain * inv_scale.asDiagonal();
+  // z holds the scaled design exactly, so the refinement reads it.
+  const Eigen::MatrixXd& z = sp.z;
+  sp.predict = [&z](const VectorR& a, VectorR& y_hat) { y_hat = z.cast<Real>() * a; };
+  sp.transpose_times = [&z](const VectorR& r, VectorR& out) { out = z.cast<Real>().transpose() * r; };
+  return solve(sp, y, options, [](std::size_t col) { return "column " + std::to_string(col + 1); });
 }
 
 double evaluate_polynomial(std::span<const double> coefficients, double x) noexcept {

@@ -28,17 +28,8 @@ void put(json& j, const char* key, double v) {
   if (std::isfinite(v)) j[key] = v;
 }
 
-const char* kind_name(ThermometerKind k) {
-  switch (k) {
-    case ThermometerKind::frequency: return "frequency";
-    case ThermometerKind::sensor: return "sensor";
-    case ThermometerKind::none: return "none";
-  }
-  return "";
-}
-
 json thermometer_json(const ThermometerModel& t) {
-  json j = {{"kind", kind_name(t.kind)}};
+  json j = {{"kind", core::thermometer_kind_name(t.kind)}};
   switch (t.kind) {
     case ThermometerKind::frequency:
       j["model"] = "f = k_hz_per_c * T + f0_hz (seed paper eq. 13)";
@@ -230,8 +221,10 @@ struct Reader {
 ThermometerModel read_thermometer(const Reader& r, const json& t, const std::string& where) {
   ThermometerModel m;
   const std::string kind = t.contains("kind") ? r.text(t, "kind") : "frequency";
-  if (kind == "frequency") {
-    m.kind = ThermometerKind::frequency;
+  const std::optional<ThermometerKind> parsed = core::parse_thermometer_kind(kind);
+  if (!parsed) r.fail(where + "kind must be frequency, sensor or none");
+  m.kind = *parsed;
+  if (m.kind == ThermometerKind::frequency) {
     m.k_hz_per_c = r.number(t, "k_hz_per_c", where);
     m.f0_hz = r.number(t, "f0_hz", where);
     if (m.k_hz_per_c == 0.0) r.fail(where + "k_hz_per_c is zero");
@@ -242,13 +235,8 @@ ThermometerModel read_thermometer(const Reader& r, const json& t, const std::str
     m.residual_sd_hz = r.optional(t, "residual_sd_hz", where);
     m.r_squared = r.optional(t, "r_squared", where);
     m.lag_time_constants_s = r.numbers(t, "lag_time_constants_s", where, false);
-  } else if (kind == "sensor") {
-    m.kind = ThermometerKind::sensor;
-  } else if (kind == "none") {
-    m.kind = ThermometerKind::none;
+  } else if (m.kind == ThermometerKind::none) {
     m.freq_ref_hz = r.number(t, "freq_ref_hz", where);
-  } else {
-    r.fail(where + "kind must be frequency, sensor or none");
   }
   return m;
 }

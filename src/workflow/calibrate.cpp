@@ -172,12 +172,6 @@ model::GyroModel make_model(const CalibrateRun& run) {
 }
 
 
-model::ThermometerKind model_kind(core::ThermometerKind k) {
-  return k == core::ThermometerKind::sensor ? model::ThermometerKind::sensor
-         : k == core::ThermometerKind::none ? model::ThermometerKind::none
-                                            : model::ThermometerKind::frequency;
-}
-
 // The whole-log calibrations as the typed model v2 (one axis per rate column).
 model::GyroModel make_series_model(const CalibrateRun& run, const std::vector<std::string>& rate_cols,
                                    const std::vector<std::string>& freq_cols, const std::string& rate_unit) {
@@ -188,7 +182,7 @@ model::GyroModel make_series_model(const CalibrateRun& run, const std::vector<st
     a.name = a.rate_col = rate_cols[i];
     if (c.kind != core::ThermometerKind::sensor) a.freq_col = freq_cols[freq_cols.size() == 1 ? 0 : i];
     a.sensor_col = run.args.sensor_col;
-    a.thermometer.kind = model_kind(c.kind);
+    a.thermometer.kind = c.kind;
     if (c.kind == core::ThermometerKind::frequency) {
       const calib::ThermometerFit& t = c.thermometer;
       set_thermometer(a.thermometer, t);

@@ -33,15 +33,6 @@ std::string read_bytes(const std::string& path) {
   return ss.str();
 }
 
-firmware::ThermometerKind kind_of(model::ThermometerKind k) {
-  switch (k) {
-    case model::ThermometerKind::frequency: return firmware::ThermometerKind::frequency;
-    case model::ThermometerKind::sensor: return firmware::ThermometerKind::sensor;
-    case model::ThermometerKind::none: return firmware::ThermometerKind::none;
-  }
-  return firmware::ThermometerKind::frequency;
-}
-
 }  // namespace
 
 firmware::ExportModel to_export_model(const model::GyroModel& model, std::size_t axis_index, const std::string& path) {
@@ -50,7 +41,7 @@ firmware::ExportModel to_export_model(const model::GyroModel& model, std::size_t
                         std::to_string(axis_index));
   const model::AxisModel& a = model.axes[axis_index];
   firmware::ExportModel m;
-  m.kind = kind_of(a.thermometer.kind);
+  m.kind = a.thermometer.kind;
   m.k_hz_per_c = a.thermometer.k_hz_per_c;
   m.f0_hz = a.thermometer.f0_hz;
   m.freq_ref_hz = a.thermometer.freq_ref_hz;

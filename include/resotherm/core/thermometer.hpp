@@ -3,6 +3,8 @@
 // (seed paper eqs. (13)–(16)). Model v2 adds two other thermometers: a
 // temperature sensor read directly, and none at all (the bias as a function
 // of f − freq_ref_hz). Header-only, no allocation, no exceptions.
+#include <optional>
+#include <string_view>
 
 namespace resotherm::core {
 
@@ -12,6 +14,24 @@ enum class ThermometerKind {
   sensor,     // x = T_sensor, °C (a temperature column, a die sensor)
   none        // x = f − freq_ref_hz, Hz (no temperature reference)
 };
+
+// The kind's name in MODEL.json, the exporters and Python: "frequency",
+// "sensor", "none".
+constexpr const char* thermometer_kind_name(ThermometerKind kind) noexcept {
+  switch (kind) {
+    case ThermometerKind::frequency: return "frequency";
+    case ThermometerKind::sensor: return "sensor";
+    case ThermometerKind::none: return "none";
+  }
+  return "?";
+}
+
+// The kind a name names (thermometer_kind_name's inverse); nullopt for any other text.
+constexpr std::optional<ThermometerKind> parse_thermometer_kind(std::string_view name) noexcept {
+  for (ThermometerKind k : {ThermometerKind::frequency, ThermometerKind::sensor, ThermometerKind::none})
+    if (name == thermometer_kind_name(k)) return k;
+  return std::nullopt;
+}
 
 template <typename Scalar>
 struct Thermometer {

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "resotherm/core/thermometer.hpp"
+
 namespace resotherm::firmware {
 
 // A model the exporter cannot represent, or a bad option; the message says why.
@@ -21,7 +23,7 @@ struct ExportError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class ThermometerKind { frequency, sensor, none };
+using core::ThermometerKind;
 
 // The dT/dt term: d·r with r in x-unit per minute.
 struct RateTerm {
@@ -50,8 +52,5 @@ struct ExportModel {
 // Throws ExportError naming the first problem (k = 0, empty range, tau <= 0,
 // non-finite numbers).
 void validate(const ExportModel& model);
-
-// "frequency", "sensor", "none".
-const char* kind_name(ThermometerKind kind) noexcept;
 
 }  // namespace resotherm::firmware

@@ -56,6 +56,8 @@ struct FitResult {
   std::string message;                // why, when status != ok; empty otherwise
   std::vector<double> coefficients;   // intercept first (if any), then ascending powers / each x
   std::vector<double> std_errors;     // same order; NaN when the dof is 0
+  // s²·T·(ZᵀZ)⁻¹·Tᵀ, the coefficients' covariance (p × p; NaN when the dof is 0).
+  std::vector<std::vector<double>> covariance;
   std::vector<double> residuals;      // y − ŷ, one per point
   std::vector<double> leverages;      // hat-matrix diagonal h_ii, one per point (0 ≤ h ≤ 1)
   double residual_sd = 0.0;           // sqrt(RSS / (n − p)); NaN when n == p
@@ -77,6 +79,17 @@ FitResult fit_polynomial(std::span<const double> x, std::span<const double> y, i
 // y ≈ c0 + Σ cⱼ·xⱼ (several regressors, each one column).
 FitResult fit_linear(const std::vector<std::span<const double>>& xs, std::span<const double> y,
                      const FitOptions& options = {});
+
+// y ≈ Σⱼ aⱼ·columns[j] for a design the caller built (columns[j][i]: column
+// j at point i; e.g. powers of a centred variable beside other regressors).
+// Each column is divided by a power of two ≥ its largest |value| (exact),
+// then solved as above (steps 2–5, intercept-free: the design holds its own
+// constant column if it has one). to_plain (p × p, row-major; empty: the
+// identity) maps the solution to the reported coefficients b = to_plain·a,
+// e.g. powers of u = (x − c)/h to powers of x; std_errors and covariance are
+// those of b. R² is about the mean of y.
+FitResult fit_design(const std::vector<std::vector<double>>& columns, std::span<const double> y,
+                     std::span<const double> to_plain = {}, const FitOptions& options = {});
 
 // Σ cᵢ·xⁱ by Horner's rule, ascending coefficients.
 double evaluate_polynomial(std::span<const double> coefficients, double x) noexcept;

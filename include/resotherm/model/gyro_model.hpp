@@ -20,11 +20,14 @@
 #include <utility>
 #include <vector>
 
+#include "resotherm/core/thermometer.hpp"
+
 namespace resotherm::model {
 
 inline constexpr double not_given = NAN;
 
-enum class ThermometerKind { frequency, sensor, none };
+// The thermometer variable x (core/thermometer.hpp declares it).
+using core::ThermometerKind;
 
 struct ThermometerModel {
   ThermometerKind kind = ThermometerKind::frequency;
