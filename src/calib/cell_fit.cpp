@@ -22,72 +22,60 @@ Eigen::MatrixXd power_map(int m, double c, double h) {
 
 }  // namespace
 
-// Ordinary least squares on the cells: y = Σ aⱼ uʲ [+ d r] [+ 1e-6 Ω Σ bⱼ uʲ],
-// u = (x − c)/h; columns scaled to unit max, pivoted Householder QR.
-// weighted: each cell's row scaled by √samples (a log at a few temperatures:
-// the line through the clusters' means, as a fit to the samples gives).
+// Least squares on the cells: y = Σ aⱼ uʲ [+ d r] [+ 1e-6 Ω Σ bⱼ uʲ],
+// u = (x − c)/h, by fit::fit_design (its column scaling, pivoted QR and
+// refinement); the u-powers map to plain powers of x.
 CellFit fit_cells(const std::vector<BinCell>& cells, int order, bool use_r, int sf_order, double c, double h,
                   bool weighted) {
   CellFit f;
-  const auto n = static_cast<Eigen::Index>(cells.size());
+  const std::size_t n = cells.size();
   const int p = order + 1 + (use_r ? 1 : 0) + (sf_order >= 0 ? sf_order + 1 : 0);
   f.params = p;
-  if (n <= p) {
+  if (n <= static_cast<std::size_t>(p)) {
     f.why = format_text("%d coefficients need more than %d cells", p, static_cast<int>(n));
     return f;
   }
-  Eigen::MatrixXd a(n, p);
-  Eigen::VectorXd y(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const BinCell& cl = cells[static_cast<std::size_t>(i)];
+  std::vector<std::vector<double>> design(static_cast<std::size_t>(p), std::vector<double>(n));
+  std::vector<double> y(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const BinCell& cl = cells[i];
     const double u = (cl.x - c) / h;
-    int col = 0;
+    const double wt = weighted ? std::sqrt(static_cast<double>(cl.samples)) : 1.0;
+    std::size_t col = 0;
     double up = 1;
-    for (int j = 0; j <= order; ++j, up *= u) a(i, col++) = up;
-    if (use_r) a(i, col++) = cl.temp_rate;
+    for (int j = 0; j <= order; ++j, up *= u) design[col++][i] = wt * up;
+    if (use_r) design[col++][i] = wt * cl.temp_rate;
     up = 1;
     if (sf_order >= 0)
-      for (int j = 0; j <= sf_order; ++j, up *= u) a(i, col++) = 1e-6 * cl.ref_rate * up;
-    y(i) = cl.rate - cl.ref_rate;
-    if (weighted) {
-      const double wt = std::sqrt(static_cast<double>(cl.samples));
-      a.row(i) *= wt, y(i) *= wt;
-    }
+      for (int j = 0; j <= sf_order; ++j, up *= u) design[col++][i] = wt * 1e-6 * cl.ref_rate * up;
+    y[i] = wt * (cl.rate - cl.ref_rate);
   }
-  Eigen::VectorXd scale(p);
-  for (int j = 0; j < p; ++j) {
-    scale(j) = a.col(j).cwiseAbs().maxCoeff();
-    if (!(scale(j) > 0)) {
+  for (const auto& column : design)
+    if (std::all_of(column.begin(), column.end(), [](double v) { return v == 0.0; })) {
       f.why = "a regressor is zero in every cell";
       return f;
     }
-    a.col(j) /= scale(j);
-  }
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
-  qr.setThreshold(1e-12);
-  if (qr.rank() < p) {
-    f.why = "the cells do not determine every coefficient (rank deficient)";
-    return f;
-  }
-  const Eigen::VectorXd b = qr.solve(y);
-  const Eigen::VectorXd residuals = y - a * b;
-  f.rss = residuals.squaredNorm();
-  const double s2 = f.rss / static_cast<double>(n - p);
-  // (AᵀA)⁻¹ = P R⁻¹ R⁻ᵀ Pᵀ.
-  const Eigen::MatrixXd r = qr.matrixR().topLeftCorner(p, p).triangularView<Eigen::Upper>();
-  const Eigen::MatrixXd rinv = r.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(p, p));
-  const Eigen::MatrixXd perm = qr.colsPermutation();
-  Eigen::MatrixXd cov = perm * (rinv * rinv.transpose()) * perm.transpose() * s2;
-  // Undo the column scaling, then map the u-powers to plain powers.
+  // The u-powers to plain powers: b = M·a.
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(p, p);
   m.topLeftCorner(order + 1, order + 1) = power_map(order, c, h);
   int col = order + 1;
   if (use_r) m(col, col) = 1, ++col;
   if (sf_order >= 0) m.block(col, col, sf_order + 1, sf_order + 1) = power_map(sf_order, c, h);
-  const Eigen::VectorXd unscaled = b.cwiseQuotient(scale);
-  const Eigen::MatrixXd inv_s = scale.cwiseInverse().asDiagonal();
-  f.coef = m * unscaled;
-  f.cov = m * inv_s * cov * inv_s * m.transpose();
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> to_plain = m;
+  const fit::FitResult r = fit::fit_design(design, y, {to_plain.data(), static_cast<std::size_t>(p * p)});
+  if (r.status == fit::FitStatus::rank_deficient) {
+    f.why = "the cells do not determine every coefficient (rank deficient)";
+    return f;
+  }
+  if (!r.ok()) {
+    f.why = r.message;
+    return f;
+  }
+  f.coef = Eigen::Map<const Eigen::VectorXd>(r.coefficients.data(), p);
+  f.cov.resize(p, p);
+  for (int i = 0; i < p; ++i)
+    for (int j = 0; j < p; ++j) f.cov(i, j) = r.covariance[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+  for (double e : r.residuals) f.rss += e * e;
   f.ok = true;
   return f;
 }

@@ -257,3 +257,49 @@ TEST(EvaluatePolynomial, HornerInAscendingOrder) {
 }
 
 }  // namespace
+
+namespace {
+
+using resotherm::fit::fit_design;
+
+// A design the caller built (powers of u = (x − c)/h) mapped back to plain
+// powers gives what fit_polynomial gives; the covariance's diagonal is the
+// squared standard errors.
+TEST(FitDesign, CentredPowersMappedToPlainPowersAgreeWithFitPolynomial) {
+  std::vector<double> x, y;
+  for (int i = 0; i < 40; ++i) {
+    x.push_back(-10.0 + 1.5 * i);
+    y.push_back(1469.5 - 36.92 * x.back() - 0.25 * x.back() * x.back() + 0.5 * std::sin(7.0 * i));
+  }
+  const double c = 19.25, h = 29.25;
+  std::vector<std::vector<double>> design(3, std::vector<double>(x.size()));
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double u = (x[i] - c) / h;
+    design[0][i] = 1, design[1][i] = u, design[2][i] = u * u;
+  }
+  // b = T·a: x-power i of ((x − c)/h)^j, row-major.
+  const std::vector<double> t = {1, -c / h, c * c / (h * h), 0, 1 / h, -2 * c / (h * h), 0, 0, 1 / (h * h)};
+  const auto d = fit_design(design, y, t);
+  const auto p = fit_polynomial(x, y, 2);
+  ASSERT_TRUE(d.ok()) << d.message;
+  ASSERT_TRUE(p.ok()) << p.message;
+  for (std::size_t j = 0; j < 3; ++j) {
+    expect_close(d.coefficients[j], p.coefficients[j], 1e-11);
+    expect_close(d.std_errors[j], p.std_errors[j], 1e-9);
+    expect_close(d.covariance[j][j], d.std_errors[j] * d.std_errors[j], 1e-12);
+  }
+  expect_close(d.covariance[0][1], d.covariance[1][0], 1e-12);
+  EXPECT_LT(d.covariance[1][2], 0.0);  // slope and curvature of a parabola centred at 19 °C anticorrelate
+  expect_close(d.residual_sd, p.residual_sd, 1e-10);
+}
+
+TEST(FitDesign, RefusesAZeroColumnAndMismatchedSizes) {
+  const std::vector<double> y = {1, 2, 3, 4};
+  EXPECT_EQ(fit_design({{1, 1, 1, 1}, {0, 0, 0, 0}}, y).status, FitStatus::rank_deficient);
+  EXPECT_EQ(fit_design({{1, 1, 1}}, y).status, FitStatus::bad_input);
+  EXPECT_EQ(fit_design({{1, 1, 1, 1}}, y, std::vector<double>{1, 0}).status, FitStatus::bad_input);
+  EXPECT_EQ(fit_design({{1, 2, 3, 4}, {1, 1, 1, 1}, {0, 1, 0, 1}, {5, 1, 2, 0}, {1, 0, 0, 0}}, y).status,
+            FitStatus::too_few_points);
+}
+
+}  // namespace
