@@ -68,6 +68,85 @@ Pair fit_pair(const std::vector<double>& y1, const std::vector<double>& y2, cons
   return p;
 }
 
+// Means of time, chamber temperature and frequency over consecutive blocks of block_s.
+void block_means(std::span<const double> time_s, std::span<const double> chamber_c, std::span<const double> freq_hz,
+                 double block, std::vector<double>& bt, std::vector<double>& bc, std::vector<double>& bf) {
+  const std::size_t n = time_s.size();
+  double st = 0, sc = 0, sf = 0;
+  std::size_t m = 0;
+  double start = time_s[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    if (m > 0 && time_s[i] >= start + block) {
+      bt.push_back(st / static_cast<double>(m)), bc.push_back(sc / static_cast<double>(m)), bf.push_back(sf / static_cast<double>(m));
+      st = sc = sf = 0, m = 0, start = time_s[i];
+    }
+    st += time_s[i], sc += chamber_c[i], sf += freq_hz[i], ++m;
+  }
+  if (m > 0) bt.push_back(st / static_cast<double>(m)), bc.push_back(sc / static_cast<double>(m)), bf.push_back(sf / static_cast<double>(m));
+}
+
+// The search over (τ1 ≤ τ2) of an rss(τ1, τ2): grid, then Nelder–Mead; the
+// best pair into b1, b2 and its rss returned.
+template <typename Rss>
+double search_lags(Rss&& rss_fn, const ThermalLagOptions& o, double& b1, double& b2) {
+  // Grid: τ ∈ {0} ∪ log-spaced [tau_min, tau_max], τ1 ≤ τ2.
+  std::vector<double> taus{0.0};
+  const int g = std::max(2, o.grid_points);
+  for (int i = 0; i < g; ++i)
+    taus.push_back(o.tau_min_s * std::pow(o.tau_max_s / o.tau_min_s, static_cast<double>(i) / (g - 1)));
+  double best = HUGE_VAL;
+  for (std::size_t i = 0; i < taus.size(); ++i)
+    for (std::size_t j = i; j < taus.size(); ++j) {
+      const double v = rss_fn(taus[i], taus[j]);
+      if (v < best) best = v, b1 = taus[i], b2 = taus[j];
+    }
+  // Nelder–Mead on (ln τ1, ln τ2); a τ of 0 enters as tau_min/4 (then maps back to 0 if it wins).
+  const double floor_ln = std::log(o.tau_min_s / 4.0);
+  auto to_tau = [&](double l) { return l <= floor_ln ? 0.0 : std::exp(l); };
+  auto cost = [&](const std::array<double, 2>& p) {
+    const double t1 = to_tau(std::min(p[0], p[1])), t2 = to_tau(std::max(p[0], p[1]));
+    if (t2 > 4.0 * o.tau_max_s) return HUGE_VAL;
+    return rss_fn(t1, t2);
+  };
+  auto ln_of = [&](double t) { return t > 0 ? std::log(t) : floor_ln; };
+  std::array<std::array<double, 2>, 3> s{{{ln_of(b1), ln_of(b2)}, {ln_of(b1) + 0.15, ln_of(b2)}, {ln_of(b1), ln_of(b2) + 0.15}}};
+  std::array<double, 3> v{cost(s[0]), cost(s[1]), cost(s[2])};
+  for (int it = 0; it < o.refine_iterations; ++it) {
+    std::array<int, 3> idx{0, 1, 2};
+    std::sort(idx.begin(), idx.end(), [&](int a, int b) { return v[a] < v[b]; });
+    const int lo = idx[0], mid = idx[1], hi = idx[2];
+    if (std::abs(s[hi][0] - s[lo][0]) + std::abs(s[hi][1] - s[lo][1]) < 1e-5) break;
+    const std::array<double, 2> c{0.5 * (s[lo][0] + s[mid][0]), 0.5 * (s[lo][1] + s[mid][1])};
+    auto at = [&](double a) { return std::array<double, 2>{c[0] + a * (s[hi][0] - c[0]), c[1] + a * (s[hi][1] - c[1])}; };
+    const auto xr = at(-1.0);
+    const double vr = cost(xr);
+    if (vr < v[lo]) {
+      const auto xe = at(-2.0);
+      const double ve = cost(xe);
+      if (ve < vr) s[hi] = xe, v[hi] = ve; else s[hi] = xr, v[hi] = vr;
+    } else if (vr < v[mid]) {
+      s[hi] = xr, v[hi] = vr;
+    } else {
+      const auto xc = at(0.5);
+      const double vc = cost(xc);
+      if (vc < v[hi]) {
+        s[hi] = xc, v[hi] = vc;
+      } else {  // shrink towards the best
+        for (int k : {mid, hi}) {
+          s[k] = {0.5 * (s[k][0] + s[lo][0]), 0.5 * (s[k][1] + s[lo][1])};
+          v[k] = cost(s[k]);
+        }
+      }
+    }
+  }
+  const int best_i = static_cast<int>(std::min_element(v.begin(), v.end()) - v.begin());
+  if (v[best_i] < best) {
+    b1 = to_tau(std::min(s[best_i][0], s[best_i][1]));
+    b2 = to_tau(std::max(s[best_i][0], s[best_i][1]));
+  }
+  return std::min(best, v[best_i]);
+}
+
 }  // namespace
 
 void two_pole_lag(std::span<const double> t, std::span<const double> u, double tau1_s, double tau2_s,
@@ -108,19 +187,7 @@ ThermalLagFit fit_thermal_lag(std::span<const double> time_s, std::span<const do
   const double span_s = time_s[n - 1] - time_s[0];
   const double block = std::max(o.block_s, span_s / static_cast<double>(std::max<std::size_t>(o.max_blocks, 3)));
   std::vector<double> bt, bc, bf;
-  {
-    double st = 0, sc = 0, sf = 0;
-    std::size_t m = 0;
-    double start = time_s[0];
-    for (std::size_t i = 0; i < n; ++i) {
-      if (m > 0 && time_s[i] >= start + block) {
-        bt.push_back(st / static_cast<double>(m)), bc.push_back(sc / static_cast<double>(m)), bf.push_back(sf / static_cast<double>(m));
-        st = sc = sf = 0, m = 0, start = time_s[i];
-      }
-      st += time_s[i], sc += chamber_c[i], sf += freq_hz[i], ++m;
-    }
-    if (m > 0) bt.push_back(st / static_cast<double>(m)), bc.push_back(sc / static_cast<double>(m)), bf.push_back(sf / static_cast<double>(m));
-  }
+  block_means(time_s, chamber_c, freq_hz, block, bt, bc, bf);
   r.blocks = bt.size();
   if (bt.size() < 3) {
     r.message = "the log is too short for a lag fit (fewer than 3 blocks)";
@@ -145,67 +212,8 @@ ThermalLagFit fit_thermal_lag(std::span<const double> time_s, std::span<const do
     return fit_line(y, bf, first).rss;
   };
   r.no_lag_residual_sd_hz = std::sqrt(rss_at(0, 0) / static_cast<double>(bt.size() - first - 2));
-  // The search over (τ1 ≤ τ2) of an rss(τ1, τ2): grid, then Nelder–Mead.
-  auto search = [&](auto&& rss_fn, double& b1, double& b2) {
-    // Grid: τ ∈ {0} ∪ log-spaced [tau_min, tau_max], τ1 ≤ τ2.
-    std::vector<double> taus{0.0};
-    const int g = std::max(2, o.grid_points);
-    for (int i = 0; i < g; ++i)
-      taus.push_back(o.tau_min_s * std::pow(o.tau_max_s / o.tau_min_s, static_cast<double>(i) / (g - 1)));
-    double best = HUGE_VAL;
-    for (std::size_t i = 0; i < taus.size(); ++i)
-      for (std::size_t j = i; j < taus.size(); ++j) {
-        const double v = rss_fn(taus[i], taus[j]);
-        if (v < best) best = v, b1 = taus[i], b2 = taus[j];
-      }
-    // Nelder–Mead on (ln τ1, ln τ2); a τ of 0 enters as tau_min/4 (then maps back to 0 if it wins).
-    const double floor_ln = std::log(o.tau_min_s / 4.0);
-    auto to_tau = [&](double l) { return l <= floor_ln ? 0.0 : std::exp(l); };
-    auto cost = [&](const std::array<double, 2>& p) {
-      const double t1 = to_tau(std::min(p[0], p[1])), t2 = to_tau(std::max(p[0], p[1]));
-      if (t2 > 4.0 * o.tau_max_s) return HUGE_VAL;
-      return rss_fn(t1, t2);
-    };
-    auto ln_of = [&](double t) { return t > 0 ? std::log(t) : floor_ln; };
-    std::array<std::array<double, 2>, 3> s{{{ln_of(b1), ln_of(b2)}, {ln_of(b1) + 0.15, ln_of(b2)}, {ln_of(b1), ln_of(b2) + 0.15}}};
-    std::array<double, 3> v{cost(s[0]), cost(s[1]), cost(s[2])};
-    for (int it = 0; it < o.refine_iterations; ++it) {
-      std::array<int, 3> idx{0, 1, 2};
-      std::sort(idx.begin(), idx.end(), [&](int a, int b) { return v[a] < v[b]; });
-      const int lo = idx[0], mid = idx[1], hi = idx[2];
-      if (std::abs(s[hi][0] - s[lo][0]) + std::abs(s[hi][1] - s[lo][1]) < 1e-5) break;
-      const std::array<double, 2> c{0.5 * (s[lo][0] + s[mid][0]), 0.5 * (s[lo][1] + s[mid][1])};
-      auto at = [&](double a) { return std::array<double, 2>{c[0] + a * (s[hi][0] - c[0]), c[1] + a * (s[hi][1] - c[1])}; };
-      const auto xr = at(-1.0);
-      const double vr = cost(xr);
-      if (vr < v[lo]) {
-        const auto xe = at(-2.0);
-        const double ve = cost(xe);
-        if (ve < vr) s[hi] = xe, v[hi] = ve; else s[hi] = xr, v[hi] = vr;
-      } else if (vr < v[mid]) {
-        s[hi] = xr, v[hi] = vr;
-      } else {
-        const auto xc = at(0.5);
-        const double vc = cost(xc);
-        if (vc < v[hi]) {
-          s[hi] = xc, v[hi] = vc;
-        } else {  // shrink towards the best
-          for (int k : {mid, hi}) {
-            s[k] = {0.5 * (s[k][0] + s[lo][0]), 0.5 * (s[k][1] + s[lo][1])};
-            v[k] = cost(s[k]);
-          }
-        }
-      }
-    }
-    const int best_i = static_cast<int>(std::min_element(v.begin(), v.end()) - v.begin());
-    if (v[best_i] < best) {
-      b1 = to_tau(std::min(s[best_i][0], s[best_i][1]));
-      b2 = to_tau(std::max(s[best_i][0], s[best_i][1]));
-    }
-    return std::min(best, v[best_i]);
-  };
   double b1 = 0, b2 = 0;
-  const double series_rss = search(rss_at, b1, b2);
+  const double series_rss = search_lags(rss_at, o, b1, b2);
   // Parallel paths: T_res = w·L(τ1) + (1 − w)·L(τ2), w free. It holds the
   // cascade (w = τ1/(τ1 − τ2)) and a gain with a zero (a case that conducts
   // to the resonator by two routes); kept when it fits the blocks better
@@ -218,7 +226,7 @@ ThermalLagFit fit_thermal_lag(std::span<const double> time_s, std::span<const do
     return fit_pair(y1, y2, bf, first);
   };
   double p1 = 0, p2 = 0;
-  const double parallel_rss = search([&](double t1, double t2) { return pair_at(t1, t2).rss; }, p1, p2);
+  const double parallel_rss = search_lags([&](double t1, double t2) { return pair_at(t1, t2).rss; }, o, p1, p2);
   const std::size_t m_fit = bt.size() - first;
   const double f_stat = (series_rss - parallel_rss) / (parallel_rss / static_cast<double>(m_fit - 5));
   const bool parallel = m_fit > 6 && parallel_rss > 0 && series_rss > parallel_rss &&
