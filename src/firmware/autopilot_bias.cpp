@@ -22,7 +22,7 @@ void check_autopilot_representable(const ExportModel& m, const char* stack) {
   validate(m);
   if (m.kind != ThermometerKind::sensor)
     throw ExportError(fmt::format("{} compensates against its IMU's temperature sensor; this model's thermometer is "
-                                  "'{}' (export it with --format c instead)", who, kind_name(m.kind)));
+                                  "'{}' (export it with --format c instead)", who, core::thermometer_kind_name(m.kind)));
   if (m.temperature_unit != "°C" && m.temperature_unit != "degC" && m.temperature_unit != "C")
     throw ExportError(fmt::format("{} takes temperatures in °C; the model's are in '{}'", who, m.temperature_unit));
   if (m.bias_coefficients.size() > 4)

@@ -145,7 +145,7 @@ std::string header_declarations(const ExportModel& m, const FloatProgram& p, con
   const std::string& P = k.P;
   const std::string& mid = k.mid;
   std::string h = fmt::format("#ifndef {0}_H\n#define {0}_H\n\n#ifdef __cplusplus\nextern \"C\" {{\n#endif\n\n", P);
-  h += fmt::format("#define {}_THERMOMETER_{} 1\n", P, upper(kind_name(m.kind)));
+  h += fmt::format("#define {}_THERMOMETER_{} 1\n", P, upper(core::thermometer_kind_name(m.kind)));
   if (k.sf) h += fmt::format("#define {}_HAS_SCALE_FACTOR 1\n", P);
   if (m.rate_term) h += fmt::format("#define {}_HAS_RATE_TERM 1\n", P);
   if (k.sensor) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 
+#include "resotherm/core/rate_unit.hpp"
 #include "resotherm/analysis/allan_deviation.hpp"
 #include "resotherm/calib/thermal_lag_fit.hpp"
 #include "resotherm/analysis/bias_stability.hpp"
@@ -348,27 +349,16 @@ std::string href_beside(const fs::path& out_dir, const std::string& file) {
   return text::url_path(rel.generic_string());
 }
 
-// The statistics of analysis::Statistic by their analysis::name, in
-// request order (empty: oadev). Taken from the enumeration itself, so a
-// statistic added there is accepted here.
+// The statistics of analysis::all_statistics by name, in request order
+// (empty: oadev).
 std::vector<analysis::Statistic> requested_statistics(const std::vector<std::string>& names) {
-  std::vector<std::pair<std::string, analysis::Statistic>> known;
-  for (int i = 0; i < 64; ++i) {
-    const auto stat = static_cast<analysis::Statistic>(i);
-    const std::string n(analysis::name(stat));
-    if (n.empty() || n == "?") break;
-    known.emplace_back(n, stat);
-  }
   if (names.empty()) return {analysis::Statistic::oadev};
   std::vector<analysis::Statistic> out;
   for (const auto& want : names) {
-    const auto it = std::find_if(known.begin(), known.end(), [&](const auto& k) { return k.first == want; });
-    if (it == known.end()) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k.first;
-      throw RequestError("report: unknown statistic '" + want + "' (known: " + list + ")");
-    }
-    if (std::find(out.begin(), out.end(), it->second) == out.end()) out.push_back(it->second);
+    const analysis::StatisticInfo* s = analysis::statistic_named(want);
+    if (!s)
+      throw RequestError("report: unknown statistic '" + want + "' (known: " + analysis::statistic_names(", ") + ")");
+    if (std::find(out.begin(), out.end(), s->statistic) == out.end()) out.push_back(s->statistic);
   }
   return out;
 }
@@ -392,7 +382,7 @@ std::vector<report::Limit> checked_limits(const std::string& path) {
 }
 
 // Is the rate in °/h (the noise terms then in °, °/√h, ...)?
-bool deg_per_hour(const std::string& unit) { return unit == "°/h" || unit == "deg/h"; }
+bool deg_per_hour(const std::string& unit) { return core::rate_unit_from_name(unit) == core::RateUnit::deg_per_h; }
 
 // The run compensated and assessed: what its page shows.
 report::RunPage run_page(const model::AxisModel& axis, const ReportRequest& req, const std::string& unit) {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "resotherm/core/thermometer.hpp"
 #include "resotherm/error.hpp"
 
 namespace resotherm::firmware {
@@ -23,7 +24,7 @@ struct ExportError : DataError {
   using DataError::DataError;
 };
 
-enum class ThermometerKind { frequency, sensor, none };
+using core::ThermometerKind;
 
 // The dT/dt term: d·r with r in x-unit per minute.
 struct RateTerm {
@@ -52,8 +53,5 @@ struct ExportModel {
 // Throws ExportError naming the first problem (k = 0, empty range, tau <= 0,
 // non-finite numbers).
 void validate(const ExportModel& model);
-
-// "frequency", "sensor", "none".
-const char* kind_name(ThermometerKind kind) noexcept;
 
 }  // namespace resotherm::firmware
