@@ -43,19 +43,19 @@ def main():
 
     # A BMI270 at two die temperatures (13 °C and 48 °C), 50 Hz, °/s.
     log = resotherm.read_log(data / "bmi270" / "bmi270_cold_hot.csv", as_dataframe=as_dataframe)
-    temp_c = np.asarray(log["temp_c"])
     axes = ["gx_dps", "gy_dps", "gz_dps"]
-    compensated = {"time_s": np.asarray(log["time_s"])}
+    # The die temperature is the thermometer: one three-axis model, the bias of each axis a
+    # polynomial in it (as `resotherm calibrate --sensor-col temp_c --rate-col gx_dps,gy_dps,gz_dps`).
+    model = resotherm.calibrate(log, sensor_col="temp_c", rate_col=axes)
+    out_cols = [a + "_comp" for a in axes]
+    compensated = resotherm.compensate(model, log, sensor_col="temp_c", rate_col=axes, out_col=out_cols)
+    # Each session alone (the log has a 10 s gap between them): the hot one, 130 s.
+    hot = np.asarray(log["segment_id"]) == 1
     print("axis    slope °/s/°C   intercept °/s   stability before → after (10 s, °/s)")
-    for axis in axes:
-        # The die temperature is the thermometer: f = T (k = 1, f0 = 0), so q(T) is the bias against it.
-        model = resotherm.calibrate(log["time_s"], temp_c, log[axis], temp_c, rate_unit="dps", method="ramp")
-        compensated[axis] = model.compensate(temp_c, log[axis])
-        # Each session alone (the log has a 10 s gap between them): the hot one, 130 s.
-        hot = np.asarray(log["segment_id"]) == 1
+    for axis, out_col, ax in zip(axes, out_cols, model.to_dict()["axes"]):
         before = resotherm.stability(np.asarray(log[axis])[hot], rate_hz=50.0, tau_s=10.0)
-        after = resotherm.stability(compensated[axis][hot], rate_hz=50.0, tau_s=10.0)
-        c0, c1 = model.coefficients[:2]
+        after = resotherm.stability(np.asarray(compensated[out_col])[hot], rate_hz=50.0, tau_s=10.0)
+        c0, c1 = ax["bias"]["coefficients"][:2]
         print(f"{axis}  {c1:12.6f}   {c0:13.4f}   {before.stability:.4f} → {after.stability:.4f}")
 
     # The noise table of a static MPU-6050 (host clock at 99.3 Hz mean rate, jittery: the rate given).
@@ -81,9 +81,10 @@ def main():
         v = np.asarray(v)[: len(v) // 50 * 50]
         return v.reshape(-1, 50).mean(axis=1)
 
-    for axis in axes:
+    temp_c = np.asarray(log["temp_c"])
+    for axis, out_col in zip(axes, out_cols):
         raw = left.plot(one_s_means(temp_c), one_s_means(log[axis]), ".", ms=3, label=f"{axis} raw")[0]
-        left.plot(one_s_means(temp_c), one_s_means(compensated[axis]), "x", ms=3, color=raw.get_color(),
+        left.plot(one_s_means(temp_c), one_s_means(compensated[out_col]), "x", ms=3, color=raw.get_color(),
                   label=f"{axis} compensated")
         d = resotherm.deviation(static, col=axis, rate_hz=99.3, stat="oadev", taus="octave")
         right.loglog(d.tau_s, d.deviation, "o-", ms=3, label=axis)

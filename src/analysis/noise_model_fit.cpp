@@ -197,6 +197,68 @@ CurveMinimum curve_minimum(const DeviationResult& allan) {
   return m;
 }
 
+namespace {
+
+// The Cholesky factor of the points' covariance. A correlation matrix from
+// quadrature can lose definiteness by rounding when neighbours are nearly
+// fully correlated: shrunk towards its diagonal until it factors.
+Eigen::LLT<Eigen::MatrixXd> definite_cholesky(const Eigen::MatrixXd& cov) {
+  Eigen::LLT<Eigen::MatrixXd> llt(cov);
+  for (double shrink = 1e-9; llt.info() != Eigen::Success && shrink < 1; shrink *= 10) {
+    Eigen::MatrixXd c2 = cov;
+    c2.diagonal() *= 1 + shrink;
+    llt.compute(c2);
+  }
+  if (llt.info() != Eigen::Success) {
+    Eigen::MatrixXd c2 = Eigen::MatrixXd(cov.diagonal().asDiagonal());
+    llt.compute(c2);
+  }
+  return llt;
+}
+
+// The fitted terms as the result reports them: value with its interval at
+// options.confidence, the τ range each dominates, and the N–K correlation.
+void describe_terms(NoiseModelFit& fit, const Solution& sol, const std::vector<double>& tau_s,
+                    const NoiseModelFitOptions& options) {
+  const std::size_t n = tau_s.size();
+  const boost::math::normal normal;
+  const double zq = boost::math::quantile(normal, 0.5 + options.confidence / 2);
+  fit.chi2 = sol.chi2;
+  std::size_t kept = 0, kept_index = 0;
+  std::array<Eigen::Index, K> pos{};
+  for (std::size_t k = 0; k < K; ++k)
+    if (sol.kept[k]) pos[k] = static_cast<Eigen::Index>(kept_index++), ++kept;
+  fit.dof = n > kept ? n - kept : 0;
+  fit.model_deviation.resize(n);
+  for (std::size_t i = 0; i < n; ++i) fit.model_deviation[i] = std::sqrt(model_allan_variance(sol.c, tau_s[i]));
+  for (std::size_t k = 0; k < K; ++k) {
+    FittedNoiseTerm& t = fit.terms[k];
+    if (!sol.kept[k]) continue;
+    t.fitted = true;
+    t.coefficient = sol.c[k];
+    t.coefficient_sd = std::sqrt(std::max(0.0, sol.covariance(pos[k], pos[k])));
+    t.value = std::sqrt(t.coefficient);
+    t.low = std::sqrt(std::max(0.0, t.coefficient - zq * t.coefficient_sd));
+    t.high = std::sqrt(t.coefficient + zq * t.coefficient_sd);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double share = sol.c[k] * unit_allan_variance(noise_terms[k], tau_s[i]) /
+                           model_allan_variance(sol.c, tau_s[i]);
+      if (share < options.support_share) continue;
+      if (t.points == 0) t.tau_min_s = tau_s[i];
+      t.tau_max_s = tau_s[i];
+      ++t.points;
+    }
+  }
+  const std::size_t in = 1, ik = 3;
+  if (sol.kept[in] && sol.kept[ik]) {
+    const double cnk = sol.covariance(pos[in], pos[ik]);
+    const double d = std::sqrt(sol.covariance(pos[in], pos[in]) * sol.covariance(pos[ik], pos[ik]));
+    fit.correlation_n_k = d > 0 ? cnk / d : 0;
+  }
+}
+
+}  // namespace
+
 NoiseModelFit fit_noise_model(const DeviationResult& allan, std::size_t n_samples, const NoiseModelFitOptions& options) {
   const std::size_t n = allan.tau_s.size();
   if (n < 2 || allan.deviation.size() != n || allan.m.size() != n)
@@ -266,19 +328,7 @@ NoiseModelFit fit_noise_model(const DeviationResult& allan, std::size_t n_sample
         const auto ii = static_cast<Eigen::Index>(i), jj = static_cast<Eigen::Index>(j);
         cov(ii, jj) = cov(jj, ii) = rho * sd[i] * sd[j];
       }
-    Eigen::LLT<Eigen::MatrixXd> llt(cov);
-    // A correlation matrix from quadrature can lose definiteness by rounding
-    // when neighbours are nearly fully correlated: shrink towards diagonal.
-    for (double shrink = 1e-9; llt.info() != Eigen::Success && shrink < 1; shrink *= 10) {
-      Eigen::MatrixXd c2 = cov;
-      c2.diagonal() *= 1 + shrink;
-      llt.compute(c2);
-    }
-    if (llt.info() != Eigen::Success) {
-      Eigen::MatrixXd c2 = Eigen::MatrixXd(cov.diagonal().asDiagonal());
-      llt.compute(c2);
-    }
-    const Solution next = nnls_gls(a, v, llt);
+    const Solution next = nnls_gls(a, v, definite_cholesky(cov));
     if (!std::isfinite(next.chi2)) break;  // (no feasible subset: σ² all but zero)
     const bool same = pass > 0 && next.kept == sol.kept &&
                       [&] {
@@ -293,40 +343,7 @@ NoiseModelFit fit_noise_model(const DeviationResult& allan, std::size_t n_sample
     if (same) break;
   }
 
-  const boost::math::normal normal;
-  const double zq = boost::math::quantile(normal, 0.5 + options.confidence / 2);
-  fit.chi2 = sol.chi2;
-  std::size_t kept = 0, kept_index = 0;
-  std::array<Eigen::Index, K> pos{};
-  for (std::size_t k = 0; k < K; ++k)
-    if (sol.kept[k]) pos[k] = static_cast<Eigen::Index>(kept_index++), ++kept;
-  fit.dof = n > kept ? n - kept : 0;
-  fit.model_deviation.resize(n);
-  for (std::size_t i = 0; i < n; ++i) fit.model_deviation[i] = std::sqrt(model_allan_variance(sol.c, allan.tau_s[i]));
-  for (std::size_t k = 0; k < K; ++k) {
-    FittedNoiseTerm& t = fit.terms[k];
-    if (!sol.kept[k]) continue;
-    t.fitted = true;
-    t.coefficient = sol.c[k];
-    t.coefficient_sd = std::sqrt(std::max(0.0, sol.covariance(pos[k], pos[k])));
-    t.value = std::sqrt(t.coefficient);
-    t.low = std::sqrt(std::max(0.0, t.coefficient - zq * t.coefficient_sd));
-    t.high = std::sqrt(t.coefficient + zq * t.coefficient_sd);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double share = sol.c[k] * unit_allan_variance(noise_terms[k], allan.tau_s[i]) /
-                           model_allan_variance(sol.c, allan.tau_s[i]);
-      if (share < options.support_share) continue;
-      if (t.points == 0) t.tau_min_s = allan.tau_s[i];
-      t.tau_max_s = allan.tau_s[i];
-      ++t.points;
-    }
-  }
-  const std::size_t in = 1, ik = 3;
-  if (sol.kept[in] && sol.kept[ik]) {
-    const double cnk = sol.covariance(pos[in], pos[ik]);
-    const double d = std::sqrt(sol.covariance(pos[in], pos[in]) * sol.covariance(pos[ik], pos[ik]));
-    fit.correlation_n_k = d > 0 ? cnk / d : 0;
-  }
+  describe_terms(fit, sol, allan.tau_s, options);
   return fit;
 }
 
