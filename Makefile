@@ -18,10 +18,10 @@ DEB_PACKAGES = g++ cmake make libeigen3-dev libcli11-dev nlohmann-json3-dev \
 # without them).
 # The Python package and its pytest suite need pybind11, Python's headers,
 # numpy and pytest (for Debian's /usr/bin/python3); allantools' own suite,
-# run against resotherm.allantools, needs scipy.
+# run against resotherm.allantools, needs scipy; the DataFrame tests, pandas.
 TEST_PACKAGES = libgtest-dev libgmock-dev libbenchmark-dev chromium zlib1g-dev poppler-utils \
   gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm postgresql sqlite3 \
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy python3-pandas
 PYTHON_PACKAGES = pybind11-dev python3-dev python3-numpy
 
 # ... and what the libFuzzer targets need (make fuzz, make fuzz-ci).

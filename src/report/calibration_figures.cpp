@@ -12,6 +12,26 @@ namespace resotherm::report {
 
 using namespace figure_style;
 
+namespace {
+
+// The lower panel's plot of the thermometer and bias figures: the residuals
+// (column 3) of the log and of the plateaus ("" where a figure has none)
+// about zero, then the end of the multiplot.
+std::string residual_plot(const std::string& log_file, const std::string& plateau_file) {
+  std::string s = "unset key\nset offsets 0, 0, 0, 0\n";
+  std::vector<std::string> bottom;
+  if (!log_file.empty())
+    bottom.push_back(log_file + " using 1:3 with points pt 7 ps 0.25 lc rgb '" + colour_log + "' notitle");
+  if (!plateau_file.empty())
+    bottom.push_back(plateau_file + " using 1:3 with points pt 7 ps 1.2 lc rgb '" + colour_points + "' notitle");
+  bottom.push_back("0 with lines lw 1 lc rgb 'black' notitle");
+  s += join_plot(bottom);
+  s += "unset multiplot\n";
+  return s;
+}
+
+}  // namespace
+
 Figure thermometer_figure(const ThermometerFigureInput& in, const FigureLayout& layout) {
   require_same(in.plateau_temp_c.size(), in.plateau_freq_hz.size(), "thermometer_figure plateaus");
   require_same(in.log_temp_c.size(), in.log_freq_hz.size(), "thermometer_figure log");
@@ -66,15 +86,7 @@ Figure thermometer_figure(const ThermometerFigureInput& in, const FigureLayout& 
     const double half = std::max(1.0, 1.6 * worst);
     s += "set yrange [" + num(-half) + ":" + num(half) + "]\n";
   }
-  s += "unset key\nset offsets 0, 0, 0, 0\n";
-  std::vector<std::string> bottom;
-  if (have_log)
-    bottom.push_back(log_file + " using 1:3 with points pt 7 ps 0.25 lc rgb '" + colour_log + "' notitle");
-  if (have_plateaus)
-    bottom.push_back(plateau_file + " using 1:3 with points pt 7 ps 1.2 lc rgb '" + colour_points + "' notitle");
-  bottom.push_back("0 with lines lw 1 lc rgb 'black' notitle");
-  s += join_plot(bottom);
-  s += "unset multiplot\n";
+  s += residual_plot(have_log ? log_file : "", have_plateaus ? plateau_file : "");
   fig.body = s;
   return fig;
 }
@@ -172,15 +184,7 @@ Figure bias_figure(const BiasFigureInput& in, const FigureLayout& layout) {
   s += "unset title\n";
   s += lower_panel;
   s += "set format x '%g'\nset xlabel " + q(x_label) + "\nset ylabel " + q("Residual (" + unit + ")") + "\n";
-  s += "unset key\nset offsets 0, 0, 0, 0\n";
-  std::vector<std::string> bottom;
-  if (have_log)
-    bottom.push_back(log_file + " using 1:3 with points pt 7 ps 0.25 lc rgb '" + colour_log + "' notitle");
-  if (have_plateaus)
-    bottom.push_back(plateau_file + " using 1:3 with points pt 7 ps 1.2 lc rgb '" + colour_points + "' notitle");
-  bottom.push_back("0 with lines lw 1 lc rgb 'black' notitle");
-  s += join_plot(bottom);
-  s += "unset multiplot\n";
+  s += residual_plot(have_log ? log_file : "", have_plateaus ? plateau_file : "");
   fig.body = s;
   return fig;
 }
