@@ -47,7 +47,7 @@ void add_batch_command(CLI::App& app, Runner& run) {
       if (sub->count("--time-col") == 0) args->calibrate.time_col = "timestamp";
       if (sub->count("--time-unit") == 0) args->calibrate.time_unit = "us";
       if (sub->count("--rate-unit") == 0)
-        if (const std::string u = px4_rate_unit_of(args->topic, args->calibrate.rate_col); !u.empty())
+        if (const std::string u = workflow::px4_rate_unit_of(args->topic, args->calibrate.rate_col, "--rate-col"); !u.empty())
           args->calibrate.rate_unit = u;
     }
     std::optional<ProgressBar> bar;

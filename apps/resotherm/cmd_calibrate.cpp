@@ -52,7 +52,7 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
       if (sub->count("--time-unit") == 0) args->time_unit = "us";
       // PX4's gyro fields are rad/s: the model's unit unless --rate-unit says otherwise.
       if (sub->count("--rate-unit") == 0)
-        if (const std::string u = px4_rate_unit_of(*topic, args->rate_col); !u.empty()) args->rate_unit = u;
+        if (const std::string u = workflow::px4_rate_unit_of(*topic, args->rate_col, "--rate-col"); !u.empty()) args->rate_unit = u;
     }
     workflow::check_calibration_files(args->input, *files);
     workflow::CalibrationLog log = ulog ? workflow::calibration_log(*ulog, *args) : workflow::read_calibration_log(*args);

@@ -39,19 +39,6 @@ std::unique_ptr<workflow::UlogScratch> open_rate_source(workflow::RateSource& so
   return scratch;
 }
 
-std::string px4_rate_unit_of(const std::string& topic_spec, const std::string& rate_cols) {
-  std::string name;
-  unsigned instance = 0;
-  if (!io::parse_topic_spec(topic_spec, name, instance)) return "";
-  std::string unit;
-  for (const std::string& c : workflow::column_names(rate_cols, "--rate-col")) {
-    const std::string u = workflow::px4_rate_unit(name, c);
-    if (u.empty() || (!unit.empty() && u != unit)) return "";
-    unit = u;
-  }
-  return unit;
-}
-
 std::string shown(std::initializer_list<const workflow::UlogScratch*> scratches, std::string text) {
   for (const workflow::UlogScratch* s : scratches)
     if (s) text = s->shown(text);

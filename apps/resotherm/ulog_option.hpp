@@ -25,8 +25,8 @@ CLI::Option* add_topic_option(CLI::App& sub, std::string& topic);
 // without a ULog.
 bool ulog_input(const std::string& input, const std::string& topic);
 
-// The topic of `input` as a scratch CSV (the commands not yet reading
-// records), or null when `input` is not a
+// The topic of `input` as a scratch CSV (stability, adev, hat, fit and
+// report read files), or null when `input` is not a
 // ULog. A DataError for a ULog without --topic, UsageError for --topic
 // without a ULog.
 // `seconds_field`: that field (a PX4 time in µs) is handed over in s.
@@ -38,10 +38,6 @@ std::unique_ptr<workflow::UlogScratch> open_ulog_input(const std::string& input,
 // --time-col or --rate-hz is given, handed over in s; the unit rad/s for
 // a PX4 gyro field (workflow::px4_rate_unit) unless --unit is given.
 std::unique_ptr<workflow::UlogScratch> open_rate_source(workflow::RateSource& source, const std::string& topic);
-
-// "radps" when every column of `rate_cols` (comma-separated) is a PX4
-// gyro field of the topic of `topic_spec` (workflow::px4_rate_unit), else "".
-std::string px4_rate_unit_of(const std::string& topic_spec, const std::string& rate_cols);
 
 // `text` with every scratch file named as its log and topic.
 std::string shown(std::initializer_list<const workflow::UlogScratch*> scratches, std::string text);

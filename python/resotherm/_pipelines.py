@@ -79,7 +79,7 @@ def _finite(value, name: str, positive: bool) -> float:
 def _order(value, name: str, low: int, high: int) -> int:
     if isinstance(value, str) and value == "auto" or (isinstance(value, numbers.Integral) and value == 0
                                                      and not isinstance(value, bool)):
-        return 0  # 0: the first API's "auto"
+        return 0  # 0: "auto"
     if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not low <= int(value) <= high:
         raise ValueError(f"{name} must be 'auto' or an integer from {low} to {high}, not {value!r}")
     return int(value)
@@ -111,8 +111,8 @@ def calibrate_options(options: dict) -> dict:
     return out
 
 
-def _legacy_data(time_s, freq_hz, rate, chamber_temp_c, rate_unit: str) -> tuple[dict, dict]:
-    """The keyword arrays of the first API (time_s=, freq_hz=, rate=,
+def _keyword_arrays(time_s, freq_hz, rate, chamber_temp_c, rate_unit: str) -> tuple[dict, dict]:
+    """The arrays given by keyword (time_s=, freq_hz=, rate=,
     chamber_temp_c=, rate_unit=) as data and options."""
     data = {n: v for n, v in (("time_s", time_s), ("freq_hz", freq_hz), ("rate_" + rate_unit, rate),
                                ("chamber_temp_c", chamber_temp_c)) if v is not None}
@@ -137,13 +137,13 @@ def calibrate(data=None, *, input: str | None = None, topic: str | None = None, 
     unit_id). The Model has the command's summary, warnings and notes, rows,
     stability_after / stability_tau_s, and to_dict() (MODEL.json).
 
-    The first API's arrays (time_s=, freq_hz=, rate=, chamber_temp_c=, with
-    rate_unit= "dph") are still taken."""
+    Arrays may also be given by keyword (time_s=, freq_hz=, rate=,
+    chamber_temp_c=, with rate_unit= "dph")."""
     if data is None and input is None:
         if freq_hz is None or rate is None:
             raise ValueError("calibrate: give data (a mapping of column name to array) or input= (a CSV file)")
-        data, legacy = _legacy_data(time_s, freq_hz, rate, chamber_temp_c, options.pop("rate_unit", "dph"))
-        options = {**legacy, **options}
+        data, keyword_options = _keyword_arrays(time_s, freq_hz, rate, chamber_temp_c, options.pop("rate_unit", "dph"))
+        options = {**keyword_options, **options}
     elif data is not None and input is not None:
         raise ValueError("calibrate: give data or input=, not both")
     args = calibrate_options(options)

@@ -12,16 +12,6 @@ namespace resotherm::python {
 
 namespace py = pybind11;
 
-bool ColumnData::contains(std::string_view name) const {
-  return std::find(names.begin(), names.end(), name) != names.end();
-}
-
-const std::vector<double>& ColumnData::at(std::string_view name) const {
-  const auto it = std::find(names.begin(), names.end(), name);
-  if (it == names.end()) throw py::key_error("no column '" + std::string(name) + "'");
-  return columns[static_cast<std::size_t>(it - names.begin())];
-}
-
 void ColumnData::add(std::string name, std::vector<double> values) {
   names.push_back(std::move(name));
   columns.push_back(std::move(values));

@@ -24,13 +24,11 @@
 //
 //   ColumnData d = columns_from_python(obj, {.argument = "data",
 //                                            .columns = {"time_s", "freq_hz"}});
-//   const std::vector<double>& t = d.at("time_s");
 //   return columns_to_python(result, d.from_dataframe);
 #include <pybind11/pybind11.h>
 
 #include <cstddef>
 #include <string>
-#include <string_view>
 #include <vector>
 
 namespace resotherm::python {
@@ -41,9 +39,6 @@ struct ColumnData {
   bool from_dataframe = false;               // the input was a pandas.DataFrame
 
   std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
-  bool contains(std::string_view name) const;
-  // names[i]'s column; std::out_of_range (KeyError in Python) naming it otherwise.
-  const std::vector<double>& at(std::string_view name) const;
   void add(std::string name, std::vector<double> values);  // appends (no check)
 };
 

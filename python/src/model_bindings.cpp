@@ -152,15 +152,8 @@ Calibrated calibrate_ulog(workflow::CalibrateArgs args, const py::dict& options,
   std::string name;
   unsigned instance = 0;
   workflow::parse_topic_option(topic, name, instance);
-  if (!options.contains("rate_unit")) {
-    std::string unit;
-    for (const std::string& c : workflow::column_names(args.rate_col, "rate_col")) {
-      const std::string u = workflow::px4_rate_unit(name, c);
-      unit = u.empty() || (!unit.empty() && u != unit) ? "-" : u;
-      if (unit == "-") break;
-    }
-    if (unit != "-") args.rate_unit = unit;
-  }
+  if (!options.contains("rate_unit"))
+    if (std::string u = workflow::px4_rate_unit_of(topic, args.rate_col, "rate_col"); !u.empty()) args.rate_unit = u;
   py::gil_scoped_release release;
   const workflow::LogRecord record = workflow::read_ulog_topic(args.input, topic);
   return calibrated(workflow::calibrate_log(workflow::calibration_log(record, args), args));
@@ -230,10 +223,7 @@ py::array_t<double> compensate(const model::GyroModel& model, const InArray& fre
                                py::object time_s, py::object sensor_temp_c, std::size_t axis,
                                const std::string& out_of_range) {
   const model::AxisModel& ax = axis_of(model, axis);
-  core::OutOfRangePolicy policy = core::OutOfRangePolicy::extrapolate;
-  if (out_of_range == "clamp") policy = core::OutOfRangePolicy::clamp;
-  else if (out_of_range != "extrapolate" && out_of_range != "fail")
-    throw workflow::RequestError("--out-of-range: expected extrapolate, clamp or fail, got '" + out_of_range + "'");
+  const core::OutOfRangePolicy policy = workflow::range_policy(out_of_range);
   const bool sensor = ax.thermometer.kind == model::ThermometerKind::sensor;
   const auto r = view(rate, "rate");
   std::span<const double> f, t, ts;

@@ -498,13 +498,6 @@ std::string drift_cause(const SeriesOptions& o, const detail::Candidates& cand, 
 
 }  // namespace
 
-std::vector<double> causal_temperature_rate(std::span<const double> t, std::span<const double> x, double tau_s) {
-  std::vector<double> r(x.size());
-  core::TemperatureRateEstimator<double> est;
-  for (std::size_t i = 0; i < x.size(); ++i) r[i] = est.update(x[i], i == 0 ? 0.0 : t[i] - t[i - 1], tau_s);
-  return r;
-}
-
 // 1. the input and its glitches; 2. the method (plateaus end here); 3. the
 // thermometer variable x and the samples used; 4. the cells binned in x;
 // 5. the structure by cross-validation; 6. the final fit and its figures.

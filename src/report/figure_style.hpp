@@ -70,7 +70,7 @@ inline constexpr const char* lower_panel = "set tmargin at screen 0.38\nset bmar
 std::string polynomial_function(const std::vector<double>& c);
 double polynomial(const std::vector<double>& c, double x);  // core::evaluate_polynomial
 
-// invalid_argument naming `what` when a != b.
+// A DataError naming `what` when a != b.
 void require_same(std::size_t a, std::size_t b, const char* what);
 
 std::vector<double> scaled(const std::vector<double>& v, double divisor);

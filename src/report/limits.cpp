@@ -24,7 +24,7 @@ const char* status_word(Verdict::Status status) noexcept {
   return "NOT MEASURED";
 }
 
-Verdict judge(const Limit& limit, std::optional<double> value, const std::string& unit) {
+Verdict judge(const io::Limit& limit, std::optional<double> value, const std::string& unit) {
   Verdict v;
   v.quantity = limit.quantity;
   const std::string u = unit.empty() ? "" : " " + unit;

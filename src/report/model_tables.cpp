@@ -7,11 +7,11 @@
 
 #include "resotherm/io/number_text.hpp"
 
+#include "significant_digits.hpp"
+
 namespace resotherm::report {
 
 namespace {
-
-std::string sig(double v, int digits = 4) { return fmt::format("{:.{}g}", v, digits); }
 
 std::optional<double> given(double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; }
 std::string or_blank(std::optional<double> v, int digits = 3) { return v ? sig(*v, digits) : std::string(); }

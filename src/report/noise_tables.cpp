@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "significant_digits.hpp"
+
 namespace resotherm::report {
 
 namespace {
-
-std::string sig(double v, int digits = 4) { return fmt::format("{:.{}g}", v, digits); }
 
 // σ(τ) of a deviation curve at any τ in its range, interpolated on log-log
 // axes (NaN outside it).

@@ -9,11 +9,11 @@
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/report/model_tables.hpp"
 
+#include "significant_digits.hpp"
+
 namespace resotherm::report {
 
 namespace {
-
-std::string sig(double v, int digits = 4) { return fmt::format("{:.{}g}", v, digits); }
 
 FigureEntry entry_for(const Figure& fig) {
   FigureEntry e;

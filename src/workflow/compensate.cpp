@@ -55,13 +55,16 @@ std::pair<std::string, calib::LinearUnit> log_unit(const std::string& given, con
   return {unit, *u};
 }
 
-// The policy of --out-of-range; RequestError for a word it does not know.
+}  // namespace
+
 core::OutOfRangePolicy range_policy(const std::string& text) {
   if (text == "clamp") return core::OutOfRangePolicy::clamp;
   if (text != "extrapolate" && text != "fail")
     throw RequestError("--out-of-range: expected extrapolate, clamp or fail, got '" + text + "'");
   return core::OutOfRangePolicy::extrapolate;
 }
+
+namespace {
 
 // One axis of the model bound to its columns (indices in the source).
 struct Axis {

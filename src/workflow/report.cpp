@@ -247,7 +247,7 @@ RunData read_run(const model::AxisModel& axis, const ReportRequest& req) {
     ++run.samples;
   }
   if (progress) req.progress(progress_label, total_bytes, total_bytes);
-  if (run.samples < 4) throw io::DataError(reader.path() + ": a run needs at least 4 rows, found " + std::to_string(run.samples));
+  if (run.samples < 4) throw io::DataError(fmt::format("{}: a run needs at least 4 rows, found {}", reader.path(), run.samples));
   run.tau0_s = (run.time_s.back() - run.time_s.front()) / static_cast<double>(run.samples - 1);
   run.out_of_range = compensate.out_of_range();
   return run;
@@ -366,9 +366,9 @@ std::vector<analysis::Statistic> requested_statistics(const std::vector<std::str
 // What each limit quantity measured in this report: value and unit.
 using Measured = std::map<std::string, std::pair<double, std::string>>;
 
-std::vector<report::Limit> checked_limits(const std::string& path) {
+std::vector<io::Limit> checked_limits(const std::string& path) {
   if (path.empty()) return {};
-  auto limits = report::read_limits(path);
+  auto limits = io::read_limits(path);
   for (const auto& l : limits) {
     const auto& known = limit_quantities();
     if (std::none_of(known.begin(), known.end(), [&](const LimitQuantity& q) { return l.quantity == q.name; })) {
@@ -459,7 +459,7 @@ Measured measured_values(const model::AxisModel& axis, const std::string& unit, 
 }
 
 // One verdict per limit, in file order, and the lines the summary prints.
-std::vector<report::Verdict> verdicts(const std::vector<report::Limit>& limits, const Measured& measured,
+std::vector<report::Verdict> verdicts(const std::vector<io::Limit>& limits, const Measured& measured,
                                       ReportSummary& summary) {
   std::vector<report::Verdict> out;
   for (const auto& l : limits) {
@@ -503,7 +503,7 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
   const model::AxisModel& axis = in.model.axis();
   in.rate_unit = rate_unit_for(req, in.model);
   // Read before any work: a bad limits file leaves nothing behind.
-  const std::vector<report::Limit> limits = checked_limits(req.limits_path);
+  const std::vector<io::Limit> limits = checked_limits(req.limits_path);
   (void)requested_statistics(req.statistics);  // an unknown name fails before the work
 
   in.title = req.title;

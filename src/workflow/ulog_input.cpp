@@ -13,6 +13,7 @@
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/io/output_file.hpp"
+#include "resotherm/workflow/column_names.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
 namespace resotherm::workflow {
@@ -54,6 +55,26 @@ void append_field(std::string& out, const io::UlogTopic& t, std::size_t field, s
   fmt::format_to(std::back_inserter(out), "{}", v);
 }
 
+// The topic as CSV text appended to `out`: its fields as pyulog names them
+// (the header), one row per data message; integer fields as integers
+// (exact, 64-bit included), float and double fields in the shortest text
+// that reads back to the same float or double (as ulog2csv writes them).
+// `seconds_field`, if not the default, is written in s instead of µs.
+void append_topic_csv_header(std::string& out, const io::UlogTopic& t) {
+  for (std::size_t f = 0; f < t.fields.size(); ++f) out += (f ? "," : "") + t.fields[f].name;
+  out.push_back('\n');
+}
+
+void append_topic_csv_row(std::string& out, const io::UlogTopic& t, std::size_t row,
+                          std::size_t seconds_field = static_cast<std::size_t>(-1)) {
+  for (std::size_t f = 0; f < t.fields.size(); ++f) {
+    if (f) out.push_back(',');
+    if (f == seconds_field) io::append_number(out, t.value(f, row) / 1e6);  // µs → s, correctly rounded
+    else append_field(out, t, f, row);
+  }
+  out.push_back('\n');
+}
+
 }  // namespace
 
 bool is_ulog_input(const std::string& path) {
@@ -63,20 +84,6 @@ bool is_ulog_input(const std::string& path) {
   if (fs::is_regular_file(path, ec) && io::is_ulog_file(path)) return true;
   const std::string ext = fs::path(path).extension().string();
   return ext == ".ulg" || ext == ".ULG";
-}
-
-void append_topic_csv_header(std::string& out, const io::UlogTopic& t) {
-  for (std::size_t f = 0; f < t.fields.size(); ++f) out += (f ? "," : "") + t.fields[f].name;
-  out.push_back('\n');
-}
-
-void append_topic_csv_row(std::string& out, const io::UlogTopic& t, std::size_t row, std::size_t seconds_field) {
-  for (std::size_t f = 0; f < t.fields.size(); ++f) {
-    if (f) out.push_back(',');
-    if (f == seconds_field) io::append_number(out, t.value(f, row) / 1e6);  // µs → s, correctly rounded
-    else append_field(out, t, f, row);
-  }
-  out.push_back('\n');
 }
 
 std::string px4_rate_unit(std::string_view topic, std::string_view field) {
@@ -93,6 +100,19 @@ std::string px4_rate_unit(std::string_view topic, std::string_view field) {
   for (const auto& [t, f] : rates)
     if (t == topic && f == field) return "radps";
   return "";
+}
+
+std::string px4_rate_unit_of(const std::string& topic_spec, const std::string& rate_cols, const char* option) {
+  std::string name;
+  unsigned instance = 0;
+  if (!io::parse_topic_spec(topic_spec, name, instance)) return "";
+  std::string unit;
+  for (const std::string& c : column_names(rate_cols, option)) {
+    const std::string u = px4_rate_unit(name, c);
+    if (u.empty() || (!unit.empty() && u != unit)) return "";
+    unit = u;
+  }
+  return unit;
 }
 
 void parse_topic_option(const std::string& text, std::string& name, unsigned& instance) {
@@ -182,14 +202,11 @@ LogRecord read_ulog_topic(const std::string& ulog_path, const std::string& topic
   return record;
 }
 
-UlogScratch::UlogScratch(const std::string& ulog_path, const std::string& topic_spec, const std::string& seconds_field)
-    : ulog_path_(ulog_path) {
+UlogScratch::UlogScratch(const std::string& ulog_path, const std::string& topic_spec, const std::string& seconds_field) {
   const TopicRead r = read_topic(ulog_path, topic_spec, seconds_field);
   topic_name_ = r.name;
-  instance_ = r.instance;
   label_ = r.label;
   const io::UlogTopic& t = *r.topic;
-  constants_ = io::constant_fields(t);
   std::string tmpl = (fs::temp_directory_path() / "resotherm-ulog-XXXXXX").string();
   if (!mkdtemp(tmpl.data())) throw io::DataError(fmt::format("{}: cannot create a temporary folder for it", label_));
   dir_ = tmpl;
@@ -206,12 +223,6 @@ UlogScratch::UlogScratch(const std::string& ulog_path, const std::string& topic_
 UlogScratch::~UlogScratch() {
   std::error_code ec;
   if (!dir_.empty()) fs::remove_all(dir_, ec);
-}
-
-std::string UlogScratch::topic() const { return fmt::format("{}:{}", topic_name_, instance_); }
-
-std::vector<std::pair<std::string, std::string>> UlogScratch::provenance_notes() const {
-  return topic_notes(topic(), constants_);
 }
 
 std::string UlogScratch::shown(std::string_view message) const {

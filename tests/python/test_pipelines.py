@@ -69,7 +69,7 @@ def test_plateau_calibration_is_the_commands_to_the_bit(tmp_path, resotherm_exe)
     cli = json.loads((tmp_path / "m.json").read_text())
     py = resotherm.calibrate(data).to_dict()
     assert without_where(py) == without_where(cli)
-    # The first API's keywords still give the same model.
+    # The arrays given by keyword give the same model.
     old = resotherm.calibrate(time_s=data["time_s"], freq_hz=data["freq_hz"], rate=data["rate_dph"],
                               chamber_temp_c=data["chamber_temp_c"])
     assert old.to_dict()["axes"] == py["axes"]

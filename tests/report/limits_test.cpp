@@ -6,11 +6,12 @@
 #include <cmath>
 
 using namespace resotherm::report;
+namespace io = resotherm::io;
 
 TEST(Limits, TheVerdictIsPassFailOrNotMeasuredWithValueBoundsAndUnit) {
-  const Limit both{"k_hz_per_c", 0.05, 0.06};
-  const Limit max_only{"bias_stability_after", std::nullopt, 2.0};
-  const Limit min_only{"stability_improvement", 10.0, std::nullopt};
+  const io::Limit both{"k_hz_per_c", 0.05, 0.06};
+  const io::Limit max_only{"bias_stability_after", std::nullopt, 2.0};
+  const io::Limit min_only{"stability_improvement", 10.0, std::nullopt};
   EXPECT_EQ(judge(both, 0.0536, "Hz/°C").status, Verdict::Status::pass);
   EXPECT_EQ(judge(both, 0.0536, "Hz/°C").line, "k_hz_per_c = 0.0536 Hz/°C, within 0.05 … 0.06 Hz/°C");
   EXPECT_EQ(judge(both, 0.07, "Hz/°C").status, Verdict::Status::fail);

@@ -41,10 +41,6 @@ TEST(UlogInput, ScratchCsvHoldsExactIntegersAndIsRemoved) {
               "timestamp,i16,i64,device_id,x\n"
               "1,-32768,-9223372036854775808,4294967295,0.1\n"
               "1.2,32767,9007199254740992,4294967295,-2.5\n");
-    EXPECT_EQ(s.topic(), "probe:0");
-    const auto notes = s.provenance_notes();
-    ASSERT_EQ(notes.size(), 2u);
-    EXPECT_EQ(notes[1], (std::pair<std::string, std::string>{"ulog_device_id", "4294967295"}));
   }
   EXPECT_FALSE(fs::exists(scratch_path));
   EXPECT_FALSE(fs::exists(fs::path(scratch_path).parent_path()));

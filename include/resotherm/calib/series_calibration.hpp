@@ -196,7 +196,4 @@ std::size_t compensate_series(const core::CompensationModel<double>& model, std:
 // v = (1, x, x², ...).
 double bias_sigma(const AxisCalibration& calibration, double x) noexcept;
 
-// The causal temperature-rate r of x (core's estimator), x-unit/min.
-std::vector<double> causal_temperature_rate(std::span<const double> time_s, std::span<const double> x, double tau_s);
-
 }  // namespace resotherm::calib

@@ -10,10 +10,6 @@
 
 namespace resotherm::report {
 
-using io::Limit;
-using io::parse_limits;
-using io::read_limits;
-
 struct Verdict {
   enum class Status { pass, fail, not_measured };
   std::string quantity;
@@ -25,6 +21,6 @@ struct Verdict {
 const char* status_word(Verdict::Status status) noexcept;
 
 // value absent: not measured. The line names the value, the bound(s) and the unit.
-Verdict judge(const Limit& limit, std::optional<double> value, const std::string& unit);
+Verdict judge(const io::Limit& limit, std::optional<double> value, const std::string& unit);
 
 }  // namespace resotherm::report

@@ -55,8 +55,8 @@ struct CalibrateRun {
   // the whole-log path keeps its counts per axis).
   calib::OutlierCounts outliers;
   // Bias stability (GJB 2426A) of the log's rate (the first axis) after the
-  // model's own compensation, the model's rate unit, at tau_s (10 s, design
-  // §5); NAN for a points table or a log too short for two windows.
+  // model's own compensation, the model's rate unit, at tau_s (10 s,
+  // docs/cli-contract.md); NAN for a points table or a log too short for two windows.
   double stability_after = NAN;
   double stability_tau_s = NAN;
   bool series() const noexcept { return !axes.empty(); }

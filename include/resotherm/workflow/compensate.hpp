@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "resotherm/core/compensator.hpp"
 #include "resotherm/model/gyro_model.hpp"
 #include "resotherm/workflow/log_record.hpp"
 
@@ -49,6 +50,10 @@ struct CompensateSummary {
 // Throws io::DataError for bad data or a bad model, RequestError for a bad
 // --out-col or an output that is one of the inputs.
 CompensateSummary compensate_file(const CompensateRequest& request);
+
+// The policy `--out-of-range` names (extrapolate, clamp or fail: fail is
+// extrapolate here, the caller refuses); RequestError for another word.
+core::OutOfRangePolicy range_policy(const std::string& text);
 
 // The run half on a record in memory: the compensated columns (one per
 // axis, named as compensate_file appends them) and the summary. The

@@ -48,7 +48,7 @@ struct ReportRequest {
   double tau_s = 10.0;                  // τ of the averages and of bias stability, s
   std::string rate_unit;                // unit of the rate column; empty: the model's, or °/h for *_dph
   std::string title = "resotherm report";
-  // Acceptance limits (report/limits.hpp JSON; empty: none): a verdict per
+  // Acceptance limits (io/limits_file.hpp JSON; empty: none): a verdict per
   // quantity at the top of the report. Names: limit_quantities().
   std::string limits_path;
   // Statistics drawn on the stability figure, by analysis::name ("oadev",

@@ -1,10 +1,10 @@
 #pragma once
 // A PX4 ULog as the input of the commands that read a CSV log: one topic
 // instance (`--topic NAME[:INSTANCE]`) becomes a record in memory
-// (log_record.hpp) whose messages name the log, topic and row. The commands
-// not yet reading records take it as a private temporary CSV (UlogScratch)
-// whose messages are rewritten to name the log and topic. Also `resotherm
-// convert` (one topic as CSV).
+// (log_record.hpp) whose messages name the log, topic and row (calibrate,
+// compensate, batch). stability, adev, hat, fit and report take it as a
+// private temporary CSV (UlogScratch) whose messages are rewritten to name
+// the log and topic. Also `resotherm convert` (one topic as CSV).
 #include <string>
 #include <string_view>
 #include <utility>
@@ -19,16 +19,6 @@ namespace resotherm::workflow {
 // name ending in .ulg (a file that cannot be read: the reader says why). A
 // FIFO or stdin is never read here (its bytes would be lost to the command).
 bool is_ulog_input(const std::string& path);
-
-// The topic as CSV text appended to `out`: its fields as pyulog names them
-// (the header), one row per data message; integer fields as integers
-// (exact, 64-bit included), float and double fields in the shortest text
-// that reads back to the same float or double (as ulog2csv writes them).
-// `seconds_field`, if not empty, is written in s instead of µs (a PX4
-// time field such as timestamp, for the commands that take time in s).
-void append_topic_csv_header(std::string& out, const io::UlogTopic& topic);
-void append_topic_csv_row(std::string& out, const io::UlogTopic& topic, std::size_t row,
-                          std::size_t seconds_field = static_cast<std::size_t>(-1));
 
 // One topic instance of a ULog as a record: its fields as pyulog names them
 // (the columns, "field" in messages), one row per data message, each value
@@ -53,26 +43,15 @@ class UlogScratch {
   UlogScratch& operator=(const UlogScratch&) = delete;
 
   const std::string& csv_path() const noexcept { return csv_path_; }
-  // "log.ulg: topic sensor_gyro:0"
-  const std::string& label() const noexcept { return label_; }
-  const std::string& ulog_path() const noexcept { return ulog_path_; }
-  // "sensor_gyro:0", and "sensor_gyro"
-  std::string topic() const;
+  // "sensor_gyro"
   const std::string& topic_name() const noexcept { return topic_name_; }
-  // The topic's fields that never change, with their value (device_id).
-  const std::vector<std::pair<std::string, double>>& constants() const noexcept { return constants_; }
-  // What a calibration's provenance records of the topic: ("ulog_topic",
-  // "sensor_gyro:0") and ("ulog_device_id", "2424842") when it has one.
-  std::vector<std::pair<std::string, std::string>> provenance_notes() const;
   // `message` with the scratch file named as the log and topic:
   // "SCRATCH:L:C: what" → "log.ulg: topic T:I, row L-1: what", a missing
   // column a missing field.
   std::string shown(std::string_view message) const;
 
  private:
-  std::string ulog_path_, dir_, csv_path_, label_, topic_name_;
-  unsigned instance_ = 0;
-  std::vector<std::pair<std::string, double>> constants_;
+  std::string dir_, csv_path_, label_, topic_name_;
 };
 
 // "radps" when `field` of the PX4 topic `topic` is an angular rate PX4
@@ -80,6 +59,11 @@ class UlogScratch {
 // vehicle_angular_velocity xyz[i]), else "": the unit a ULog input's rate
 // column has unless the user says otherwise.
 std::string px4_rate_unit(std::string_view topic, std::string_view field);
+
+// "radps" when every column of `rate_cols` (comma-separated; `option`
+// names the list in messages) is a PX4 gyro field of the topic of
+// `topic_spec` (px4_rate_unit), else "" (also for a spec that is no topic).
+std::string px4_rate_unit_of(const std::string& topic_spec, const std::string& rate_cols, const char* option);
 
 // A topic spec checked: NAME or NAME:INSTANCE (0..255); RequestError if not.
 void parse_topic_option(const std::string& text, std::string& name, unsigned& instance);
