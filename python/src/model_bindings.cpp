@@ -1,7 +1,7 @@
 // The calibration side for Python: simulate a log, calibrate a model (the
 // `calibrate` workflow's run half on arrays, or a file), compensate arrays
 // (the `compensate` workflow's in-memory run half), the model object (MODEL.json
-// v2 round trip) and its vectorised compensation (seed paper eq. (17)), the
+// round trip, docs/model-format.md) and its vectorised compensation (seed paper eq. (17)), the
 // HTML report.
 #include <pybind11/stl.h>
 

@@ -1,7 +1,7 @@
 #pragma once
-// One calibration of one unit as the calibration database keeps it (issue
-// 15): the unit, the version the store gave it, whether it succeeded, the
-// model document (MODEL.json, io/model_json.hpp) and where it came from.
+// One calibration of one unit as the calibration database keeps it: the
+// unit, the version the store gave it, whether it succeeded, the model
+// document (MODEL.json, io/model_json.hpp) and where it came from.
 // Recalibrating a unit adds a version; nothing is overwritten.
 #include <cmath>
 #include <string>
