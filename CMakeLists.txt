@@ -84,8 +84,8 @@ resotherm_module(text)
 resotherm_module(model DEPS resotherm::core)
 resotherm_module(io DEPS resotherm::core resotherm::model resotherm::text nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
   PkgConfig::NETTLE)
-resotherm_module(fit DEPS resotherm::core Eigen3::Eigen)
-resotherm_module(calib DEPS resotherm::fit resotherm::core)
+resotherm_module(fit DEPS resotherm::core Eigen3::Eigen fmt::fmt)
+resotherm_module(calib DEPS resotherm::fit resotherm::core fmt::fmt)
 resotherm_module(analysis DEPS resotherm::core Eigen3::Eigen Boost::headers PkgConfig::FFTW3 Threads::Threads fmt::fmt)
 # No contraction: the AVX-512F clones of the deviations' loops (lane_sum.hpp)
 # would otherwise fuse into FMA and round unlike the AVX2 and baseline ones.
@@ -95,7 +95,7 @@ resotherm_module(sim DEPS resotherm::core)
 resotherm_module(report DEPS resotherm::io resotherm::analysis)
 # The model as firmware (C99, PX4/ArduPilot parameters); no JSON, no io.
 # No contraction: the host twins of the exported C round like the C does.
-resotherm_module(firmware DEPS resotherm::core resotherm::text fmt::fmt)
+resotherm_module(firmware DEPS resotherm::core resotherm::model resotherm::text fmt::fmt)
 target_compile_options(resotherm_firmware PRIVATE -ffp-contract=off)
 # The calibration database and the lot's statistics: SOCI
 # (libsoci-dev) with its sqlite3 backend linked privately (no public header

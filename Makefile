@@ -111,7 +111,10 @@ FUZZ_FLAGS_cli_options_fuzz = -max_len=512 -timeout=60
 FUZZ_IO_OBJ = $(filter $(FUZZ_BIN)/obj/src/io/% $(FUZZ_BIN)/obj/src/text/%,$(FUZZ_APP_OBJ))
 FUZZ_ANALYSIS_OBJ = $(filter $(FUZZ_BIN)/obj/src/analysis/%,$(FUZZ_APP_OBJ)) $(FUZZ_IO_OBJ) \
   $(FUZZ_BIN)/obj/src/workflow/allan_analysis.o $(FUZZ_BIN)/obj/src/workflow/rate_record.o \
-  $(FUZZ_BIN)/obj/src/workflow/column_names.o
+  $(FUZZ_BIN)/obj/src/workflow/column_names.o $(FUZZ_BIN)/obj/src/workflow/log_record.o \
+  $(FUZZ_BIN)/obj/src/workflow/ulog_topic.o $(FUZZ_BIN)/obj/src/workflow/topic_option.o \
+  $(FUZZ_BIN)/obj/src/workflow/px4_rate_units.o $(FUZZ_BIN)/obj/src/workflow/topic_csv.o \
+  $(FUZZ_BIN)/obj/src/workflow/rate_input.o
 FUZZ_LINK = $(FUZZ_OBJ_CXX) -fsanitize=fuzzer
 
 fuzz-build: $(addprefix $(FUZZ_BIN)/,$(FUZZ_TARGETS))

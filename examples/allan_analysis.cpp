@@ -10,7 +10,7 @@ int main() try {
   workflow::AllanRequest request;
   request.source.input = "run_comp.csv";
   request.source.column = "rate_comp";
-  request.source.unit = "dph";
+  request.source.unit = model::RateUnitLabel{core::RateUnit::deg_per_h, {}};
   request.taus = "octave";
   const workflow::AllanAnalysis a = workflow::analyse_allan(request);
   std::fputs(workflow::allan_text(a).c_str(), stdout);

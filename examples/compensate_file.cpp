@@ -25,7 +25,7 @@ int main() try {
   before.column = "rate_dph";
   workflow::RateSource after = before;
   after.column = "rate_comp";
-  after.unit = "dph";  // rate_comp's name does not say
+  after.unit = model::RateUnitLabel{core::RateUnit::deg_per_h, {}};  // rate_comp's name does not say
   const double b = workflow::assess_stability(before, 10.0).result.stability;
   const double a = workflow::assess_stability(after, 10.0).result.stability;
   std::printf("bias stability (1σ of 10 s averages): %.4g -> %.4g °/h\n", b, a);

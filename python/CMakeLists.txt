@@ -24,7 +24,8 @@ set_target_properties(${RESOTHERM_MODULES} PROPERTIES POSITION_INDEPENDENT_CODE 
 
 set(_pkg "${PROJECT_BINARY_DIR}/python/resotherm")
 pybind11_add_module(_resotherm MODULE
-  src/module.cpp src/analysis_bindings.cpp src/model_bindings.cpp src/column_data.cpp src/workflow_bindings.cpp)
+  src/module.cpp src/analysis_bindings.cpp src/model_bindings.cpp src/column_data.cpp src/python_words.cpp
+  src/workflow_bindings.cpp)
 target_link_libraries(_resotherm PRIVATE resotherm::resotherm fmt::fmt)
 target_compile_options(_resotherm PRIVATE -Wall -Wextra)
 set_target_properties(_resotherm PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${_pkg}")

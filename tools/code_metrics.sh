@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # The numbers docs/architecture.md ("Measuring the code") keeps: the longest
 # functions, the largest source files, history in names and comments,
-# scratch-file sites, and how many times each concept is declared.
+# scratch-file sites, how many times each concept is declared, error
+# messages not built with fmt, and rate units compared as text.
 #
 # Needs bash, GNU grep/awk/sort and universal-ctags (Debian package
 # universal-ctags: `apt-get install universal-ctags`), for the functions'
 # first and last lines (its `end:` field). Run from anywhere:
 #   tools/code_metrics.sh            # everything
-#   tools/code_metrics.sh functions  # one part: functions, files, history, scratch, concepts
+#   tools/code_metrics.sh functions  # one part: functions, files, history, scratch, concepts,
+#                                    # messages, units
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -95,11 +97,32 @@ concepts() {
   printf '%-28s %s\n' "statistic tables" "$tables $sites"
 }
 
+# Error messages built otherwise than with fmt: a throw whose line joins
+# text with + (outside an fmt:: call), or calls std::to_string or snprintf.
+messages() {
+  echo "== thrown messages not built with fmt (throw lines with + and no fmt::, or to_string/snprintf) in ${CODE[*]}"
+  local plus other
+  plus=$(grep -rnE 'throw ' "${CODE[@]}" | grep '+' | grep -v 'fmt::' || true)
+  other=$(grep -rnE 'throw .*(to_string|snprintf)' "${CODE[@]}" || true)
+  [ -z "$plus$other" ] || printf '%s\n' "$plus" "$other" | grep -v '^$'
+  echo "messages joined with +: $(printf '%s' "$plus" | grep -c . || true)"
+  echo "messages with to_string or snprintf: $(printf '%s' "$other" | grep -c . || true)"
+}
+
+# A rate unit tested by its text instead of core::RateUnit.
+UNIT_TEXT='[!=]= *"(°/h|°/s|m°/s|rad/s|deg/h|deg/s|dph|dps|mdps|radps|rads)"'
+
+units() {
+  echo "== rate units compared as text (grep -rnE '$UNIT_TEXT') in ${CODE[*]}"
+  grep -rnE "$UNIT_TEXT" "${CODE[@]}" || true
+  echo "rate units compared as text: $(grep -rnE "$UNIT_TEXT" "${CODE[@]}" | wc -l)"
+}
+
 parts=("$@")
-[ ${#parts[@]} -gt 0 ] || parts=(functions files history scratch concepts)
+[ ${#parts[@]} -gt 0 ] || parts=(functions files history scratch concepts messages units)
 for p in "${parts[@]}"; do
   case "$p" in
-    functions | files | history | scratch | concepts) "$p"; echo ;;
-    *) echo "code_metrics: unknown part '$p' (functions, files, history, scratch, concepts)" >&2; exit 2 ;;
+    functions | files | history | scratch | concepts | messages | units) "$p"; echo ;;
+    *) echo "code_metrics: unknown part '$p' (functions, files, history, scratch, concepts, messages, units)" >&2; exit 2 ;;
   esac
 done

@@ -1,6 +1,7 @@
 #include "calibration_options.hpp"
 
 #include <charconv>
+#include <fmt/core.h>
 #include <string>
 
 #include "delimiter_option.hpp"
@@ -22,7 +23,7 @@ void add_calibration_options(CLI::App& sub, workflow::CalibrateArgs& c) {
     int order = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), order);
     if (text != "auto" && (ec != std::errc{} || end != text.data() + text.size() || order < 1 || order > 7))
-      throw CLI::ValidationError("--bias-order: expected 'auto' or an order from 1 to 7, got '" + text + "'");
+      throw CLI::ValidationError(fmt::format("--bias-order: expected 'auto' or an order from 1 to 7, got '{}'", text));
     c.bias_order = text == "auto" ? 0 : order;
   };
   sub.add_option_function<std::string>("--bias-order", bias_order,
@@ -31,7 +32,7 @@ void add_calibration_options(CLI::App& sub, workflow::CalibrateArgs& c) {
       ->default_str("auto");
   auto rate_term = [&c](const std::string& text) {
     if (text != "auto" && text != "on" && text != "off")
-      throw CLI::ValidationError("--rate-term: expected auto, on or off, got '" + text + "'");
+      throw CLI::ValidationError(fmt::format("--rate-term: expected auto, on or off, got '{}'", text));
     c.series.rate_term = text == "on" ? calib::TermChoice::on : text == "off" ? calib::TermChoice::off
                                                                               : calib::TermChoice::automatic;
   };
@@ -43,7 +44,8 @@ void add_calibration_options(CLI::App& sub, workflow::CalibrateArgs& c) {
     double tau = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), tau);
     if (text != "auto" && (ec != std::errc{} || end != text.data() + text.size() || !(tau > 0) || !(tau < 1e9)))
-      throw CLI::ValidationError("--rate-tau: expected 'auto' or a time constant in seconds, got '" + text + "'");
+      throw CLI::ValidationError(
+          fmt::format("--rate-tau: expected 'auto' or a time constant in seconds, got '{}'", text));
     c.series.filter_tau_s = text == "auto" ? 0.0 : tau;
   };
   sub.add_option_function<std::string>("--rate-tau", rate_tau,
@@ -54,7 +56,7 @@ void add_calibration_options(CLI::App& sub, workflow::CalibrateArgs& c) {
     int order = 0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), order);
     if (text != "auto" && (ec != std::errc{} || end != text.data() + text.size() || order < 1 || order > 6))
-      throw CLI::ValidationError("--sf-order: expected 'auto' or an order from 1 to 6, got '" + text + "'");
+      throw CLI::ValidationError(fmt::format("--sf-order: expected 'auto' or an order from 1 to 6, got '{}'", text));
     c.series.scale_factor_order = text == "auto" ? 0 : order;
   };
   sub.add_option_function<std::string>("--sf-order", sf_order,
@@ -71,7 +73,10 @@ void add_calibration_options(CLI::App& sub, workflow::CalibrateArgs& c) {
   sub.add_option("--time-unit", c.time_unit, "Unit of the time column: s, ms, us")->capture_default_str();
   sub.add_option("--freq-unit", c.freq_unit, "Unit of the frequency column(s): Hz, kHz")->capture_default_str();
   sub.add_option("--temp-unit", c.temp_unit, "Unit of the temperature column: C, K")->capture_default_str();
-  sub.add_option("--rate-unit", c.rate_unit, "Unit of the rate column(s): dph, dps, radps, mdps (default: from the name)");
+  // Parsed here (workflow::rate_unit_option): an unknown unit is bad usage before any work.
+  sub.add_option_function<std::string>(
+      "--rate-unit", [&c](const std::string& text) { c.rate_unit = workflow::rate_unit_option(text); },
+      "Unit of the rate column(s): dph, dps, radps, mdps (default: from the name)");
   sub.add_flag("--strict", c.strict, "Warnings (drift far above the noise) are errors");
   sub.add_flag("--points", c.points, "The input is a table of pre-averaged points (one row per temperature)");
   sub.add_option("--outlier-threshold", c.series.outliers.threshold,

@@ -4,6 +4,7 @@
 // options are parsed: "--kind must be rate or angle, not 'x'".
 #include <CLI/CLI.hpp>
 
+#include <fmt/core.h>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,7 +28,7 @@ CLI::Option* add_choice_option(CLI::App& sub, const std::string& name, T& target
         target = v;
         return;
       }
-    throw CLI::ValidationError(name + " must be " + list + ", not '" + s + "'");
+    throw CLI::ValidationError(fmt::format("{} must be {}, not '{}'", name, list, s));
   };
   return sub.add_option_function<std::string>(name, store, help)->default_str(shown);
 }

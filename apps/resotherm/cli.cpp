@@ -42,7 +42,7 @@ void refuse_options_as_values(CLI::App& app) {
           if (text.size() < 2 || text[0] != '-') return "";
           const std::string name = text.substr(0, text.find('='));
           for (const CLI::Option* other : owner->get_options())
-            if (other->check_name(name)) return "expected a value, not the option " + name;
+            if (other->check_name(name)) return fmt::format("expected a value, not the option {}", name);
           return "";
         },
         ""));
@@ -94,7 +94,7 @@ void add_all_commands(CLI::App& app, Runner& run, std::string_view only) {
   // Bad usage is one line, like every other error (CLI11's default adds a
   // second, "Run with --help for more information.").
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
-    return "resotherm: " + text::terminal(e.what()) + " (see --help)\n";
+    return fmt::format("resotherm: {} (see --help)\n", text::terminal(e.what()));
   });
   app.require_subcommand(1);
   struct Command {
@@ -124,6 +124,10 @@ int run_cli(int argc, const char* const* argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? exit_ok : exit_usage;
+  } catch (...) {
+    // An option parsed by the workflow's own parser refuses bad text with its
+    // RequestError (--rate-unit: workflow::rate_unit_option).
+    return exit_status_of(std::current_exception());
   }
   try {
     const int status = run ? run() : exit_usage;

@@ -20,7 +20,6 @@ void add_adev_command(CLI::App& app, Runner& run) {
     workflow::AllanRequest request;  // every option but these two
     bool timings = false;
     bool json = false;
-    std::string topic;
     bool dynamic = false;
     double window_s = 0;
     std::optional<double> step_s;
@@ -44,7 +43,7 @@ void add_adev_command(CLI::App& app, Runner& run) {
       "interval; oadev/adev curves also the IEEE Std 952 noise parameters (Q, N, B, K, R) with the tau\n"
       "range each was read from.");
   add_rate_source_options(*sub, args->request.source);
-  add_topic_option(*sub, args->topic);
+  add_topic_option(*sub, args->request.source.topic);
   sub->get_option("--col")->description(
       "rate column; or several, a,b,c (one reading of the file; a name holding a comma in double quotes): a table "
       "each, or with --json an array of the one-column documents");
@@ -115,10 +114,9 @@ void add_adev_command(CLI::App& app, Runner& run) {
     if (!args->figure_dir.empty()) throw UsageError("--figure goes with --dynamic");
     // Notes on stderr, so that a script's output is untouched; after the
     // work, so that an error stays one line.
-    const auto ulog = open_rate_source(args->request.source, args->topic);
-    const auto o = rewriting_errors({ulog.get()}, [&] { return workflow::allan_output(args->request, args->json, args->timings); });
-    for (const auto& m : o.messages) fmt::print(stderr, "resotherm adev: {}\n", text::terminal(shown({ulog.get()}, m)));
-    fmt::print("{}", shown({ulog.get()}, o.out));
+    const auto o = workflow::allan_output(args->request, args->json, args->timings);
+    for (const auto& m : o.messages) fmt::print(stderr, "resotherm adev: {}\n", text::terminal(m));
+    fmt::print("{}", o.out);
     return exit_ok;
   });
 }

@@ -42,14 +42,10 @@ void add_batch_command(CLI::App& app, Runner& run) {
       "--rate-col x,y,z --db sqlite:line.db\n"
       "  resotherm db --db sqlite:line.db stats");
   on_run(sub, run, [sub, args, url] {
-    // With a ULog topic: its time column is `timestamp`, in µs, unless told otherwise.
-    if (!args->topic.empty()) {
-      if (sub->count("--time-col") == 0) args->calibrate.time_col = "timestamp";
-      if (sub->count("--time-unit") == 0) args->calibrate.time_unit = "us";
-      if (sub->count("--rate-unit") == 0)
-        if (const std::string u = workflow::px4_rate_unit_of(args->topic, args->calibrate.rate_col, "--rate-col"); !u.empty())
-          args->calibrate.rate_unit = u;
-    }
+    // With a ULog topic: `timestamp`, µs and PX4's rad/s for the options not given.
+    args->given = {.time_col = sub->count("--time-col") > 0,
+                   .time_unit = sub->count("--time-unit") > 0,
+                   .rate_unit = sub->count("--rate-unit") > 0};
     std::optional<ProgressBar> bar;
     const auto r = workflow::batch_command(
         *args, *url,

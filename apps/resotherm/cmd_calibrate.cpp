@@ -4,7 +4,6 @@
 
 #include <cstdio>
 #include <memory>
-#include <optional>
 
 #include "calibration_options.hpp"
 #include "command.hpp"
@@ -14,6 +13,7 @@
 #include "resotherm/io/output_file.hpp"
 #include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/calibration_files.hpp"
+#include "resotherm/workflow/calibration_input.hpp"
 
 namespace resotherm::app {
 
@@ -44,19 +44,12 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   on_run(sub, run, [sub, args, files, topic] {
     files->progress = progress_reporter();
     files->command = typed_command(*sub);
-    // A ULog topic: its time column is `timestamp`, in µs, unless told otherwise.
-    std::optional<workflow::LogRecord> ulog;
-    if (ulog_input(args->input, *topic)) {
-      ulog = workflow::read_ulog_topic(args->input, *topic);
-      if (sub->count("--time-col") == 0) args->time_col = "timestamp";
-      if (sub->count("--time-unit") == 0) args->time_unit = "us";
-      // PX4's gyro fields are rad/s: the model's unit unless --rate-unit says otherwise.
-      if (sub->count("--rate-unit") == 0)
-        if (const std::string u = workflow::px4_rate_unit_of(*topic, args->rate_col, "--rate-col"); !u.empty()) args->rate_unit = u;
-    }
     workflow::check_calibration_files(args->input, *files);
-    workflow::CalibrationLog log = ulog ? workflow::calibration_log(*ulog, *args) : workflow::read_calibration_log(*args);
-    ulog.reset();
+    workflow::CalibrationLog log = workflow::read_calibration_input(
+        *args, *topic,
+        {.time_col = sub->count("--time-col") > 0,
+         .time_unit = sub->count("--time-unit") > 0,
+         .rate_unit = sub->count("--rate-unit") > 0});
     const auto w = workflow::calibrate_to_files(std::move(log), *args, *files);
     // With --out - the model goes to stdout, so the summary moves to stderr.
     fmt::print(files->model_out == "-" ? stderr : stdout, "{}", w.summary);

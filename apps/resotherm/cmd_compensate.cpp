@@ -11,6 +11,8 @@
 #include "resotherm/io/output_file.hpp"
 #include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/compensate.hpp"
+#include "resotherm/workflow/topic_option.hpp"
+#include "resotherm/workflow/ulog_topic.hpp"
 
 namespace resotherm::app {
 
@@ -56,15 +58,8 @@ void add_compensate_command(CLI::App& app, Runner& run) {
       "  resotherm compensate --model model.json --input flight.ulg --topic sensor_gyro --out gyro_comp.csv");
   on_run(sub, run, [sub, a, topic] {
     // A ULog topic: its time column is `timestamp`, in µs, unless told otherwise.
-    if (ulog_input(a->input, *topic)) {
-      const workflow::LogRecord log = workflow::read_ulog_topic(a->input, *topic);
-      if (sub->count("--time-col") == 0) a->time_col = "timestamp";
-      if (sub->count("--time-unit") == 0) a->time_scale_to_s = 1e-6;
-      const workflow::CompensateSummary s = workflow::compensate_record_to_file(*a, log);
-      fmt::print(stderr, "resotherm compensate: {}\n", text::terminal(workflow::compensate_summary_text(s)));
-      return exit_ok;
-    }
-    const workflow::CompensateSummary s = workflow::compensate_file(*a);
+    const workflow::CompensateSummary s = workflow::compensate_input_to_file(
+        *a, *topic, {.time_col = sub->count("--time-col") > 0, .time_unit = sub->count("--time-unit") > 0});
     fmt::print(stderr, "resotherm compensate: {}\n", text::terminal(workflow::compensate_summary_text(s)));
     return exit_ok;
   });

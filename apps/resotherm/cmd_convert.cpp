@@ -2,7 +2,7 @@
 #include <fmt/core.h>
 
 #include "command.hpp"
-#include "resotherm/workflow/ulog_input.hpp"
+#include "resotherm/workflow/convert_topic.hpp"
 
 namespace resotherm::app {
 

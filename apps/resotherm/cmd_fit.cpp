@@ -24,11 +24,10 @@ void add_fit_command(CLI::App& app, Runner& run) {
     workflow::FitRequest request;
     std::string order_text = "1";  // N or "auto"
     bool json = false;
-    std::string topic;
   };
   auto args = std::make_shared<FitArgs>();
   sub->add_option("--input", args->request.input, "CSV file ('-' for stdin) or PX4 ULog (with --topic)")->required();
-  add_topic_option(*sub, args->topic);
+  add_topic_option(*sub, args->request.topic);
   sub->add_option("--x", args->request.x,
                   "x column, or several separated by commas or given again (linear in each; a name with a comma in "
                   "double quotes, as in a CSV header)")
@@ -47,11 +46,7 @@ void add_fit_command(CLI::App& app, Runner& run) {
       "  resotherm fit --input longley.csv --x x1,x2,x3,x4,x5,x6 --y y\n"
       "  resotherm fit --input warmup.ulg --topic sensor_gyro --x temperature --y x --order 3");
   on_run(sub, run, [args] {
-    const auto ulog = open_ulog_input(args->request.input, args->topic);
-    if (ulog) args->request.input = ulog->csv_path();
-    const std::string out =
-        rewriting_errors({ulog.get()}, [&] { return workflow::fit_output(args->request, args->order_text, args->json); });
-    fmt::print("{}", shown({ulog.get()}, out));
+    fmt::print("{}", workflow::fit_output(args->request, args->order_text, args->json));
     return exit_ok;
   });
 }

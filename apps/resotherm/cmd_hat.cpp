@@ -13,7 +13,6 @@ void add_hat_command(CLI::App& app, Runner& run) {
   struct HatArgs {
     workflow::HatRequest request;
     bool json = false;
-    std::string topic;
   };
   auto args = std::make_shared<HatArgs>();
   auto* sub = app.add_subcommand(
@@ -23,7 +22,7 @@ void add_hat_command(CLI::App& app, Runner& run) {
       "NIST SP 1065): sigma_a^2 = (s_ab^2 + s_ca^2 - s_bc^2)/2 per tau. A unit much quieter than the\n"
       "others can get a negative variance estimate: shown as such ('neg', null deviation in JSON).");
   add_rate_source_options(*sub, args->request.source);
-  add_topic_option(*sub, args->topic);
+  add_topic_option(*sub, args->request.source.topic);
   auto cols = [args](const std::string& text) {
     try {
       args->request.columns = workflow::hat_columns(text);
@@ -43,9 +42,8 @@ void add_hat_command(CLI::App& app, Runner& run) {
   sub->footer("Example:\n  resotherm hat --input table.csv --cols g1_g2,g2_g3,g3_g1 --rate-hz 100 --unit dph --taus decade");
   on_run(sub, run, [args] {
     auto& a = *args;
-    const auto ulog = open_rate_source(a.request.source, a.topic);
-    const auto h = rewriting_errors({ulog.get()}, [&] { return workflow::analyse_hat(a.request); });
-    fmt::print("{}", shown({ulog.get()}, a.json ? workflow::hat_json(h) : workflow::hat_text(h)));
+    const auto h = workflow::analyse_hat(a.request);
+    fmt::print("{}", a.json ? workflow::hat_json(h) : workflow::hat_text(h));
     return exit_ok;
   });
 }

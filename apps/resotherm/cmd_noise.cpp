@@ -5,6 +5,7 @@
 #include "command.hpp"
 #include "finite_option.hpp"
 #include "rate_options.hpp"
+#include "ulog_option.hpp"
 #include <filesystem>
 
 #include "resotherm/io/output_file.hpp"
@@ -39,6 +40,7 @@ void add_noise_command(CLI::App& app, Runner& run) {
       "intervals or a term rests on fewer than 3 tau points. --format writes the file a filter reads.");
   add_rate_source_options(*sub, args->request.source);
   sub->get_option("--col")->description("the gyro columns, one axis each: gx_dps,gy_dps,gz_dps");
+  add_topic_option(*sub, args->request.source.topic);
   sub->add_option("--confidence", args->request.confidence, "confidence of the intervals")
       ->capture_default_str()
       ->check(open_unit_interval);
@@ -63,7 +65,8 @@ void add_noise_command(CLI::App& app, Runner& run) {
       "Examples:\n"
       "  resotherm noise --input imu.csv --col gx_dps,gy_dps,gz_dps --rate-hz 100\n"
       "  resotherm noise --input imu.csv --col gx_dps,gy_dps,gz_dps --time-col time_s --format kalibr --out imu.yaml\n"
-      "  resotherm noise --input imu.csv --col wx,wy,wz --unit radps --rate-hz 200 --format px4 --out ekf2.params");
+      "  resotherm noise --input imu.csv --col wx,wy,wz --unit radps --rate-hz 200 --format px4 --out ekf2.params\n"
+      "  resotherm noise --input flight.ulg --topic sensor_gyro --col x,y,z --format kalibr --out imu.yaml");
   on_run(sub, run, [args] {
     auto& a = *args;
     a.request.columns = workflow::column_names(a.request.source.column, "--col");

@@ -43,10 +43,10 @@ void add_report_command(CLI::App& app, Runner& run) {
       ->excludes(sub->add_option("--run", req->run_path,
                                  "run to compensate and assess (time series, stability, Allan deviation)"));
   sub->add_option("--out", fleet->out_dir, "report folder (created if absent)")->required();
-  auto topic = std::make_shared<std::string>();
-  add_topic_option(*sub, *topic)->description(
+  CLI::Option* topic = add_topic_option(*sub, req->topic)->description(
       "With PX4 ULogs as --chamber or --run: the topic to read from each, NAME or NAME:INSTANCE (0 by default); "
       "`timestamp` (µs) is the time column");
+  db->excludes(topic);
   sub->add_option("--time-col", req->columns.time, "time column, s")->capture_default_str();
   sub->add_option("--freq-col", req->columns.freq, "resonance frequency column, Hz")->capture_default_str();
   sub->add_option("--rate-col", req->columns.rate, "rate column")->capture_default_str();
@@ -70,26 +70,11 @@ void add_report_command(CLI::App& app, Runner& run) {
                   "JSON of acceptance limits, {\"QUANTITY\": {\"min\": V, \"max\": V}, ...}: a PASS/FAIL line per "
                   "quantity at the top of the report (exit status stays 0); with --db the fleet's limits (see db stats). "
                   "Quantities:" + quantities);
-  on_run(sub, run, [sub, req, fleet, topic] {
+  on_run(sub, run, [sub, req, fleet] {
     req->commands = {typed_command(*sub)};
     req->progress = progress_reporter();
-    // ULog logs: the time column `timestamp` (handed over in s) unless --time-col.
-    const bool any_ulog = (!req->chamber_path.empty() && workflow::is_ulog_input(req->chamber_path)) ||
-                          (!req->run_path.empty() && workflow::is_ulog_input(req->run_path));
-    if (any_ulog && sub->count("--time-col") == 0) req->columns.time = "timestamp";
-    std::unique_ptr<workflow::UlogScratch> chamber, run_log;
-    if (!req->chamber_path.empty() && workflow::is_ulog_input(req->chamber_path)) {
-      chamber = open_ulog_input(req->chamber_path, *topic, req->columns.time);
-      req->chamber_path = chamber->csv_path();
-    }
-    if (!req->run_path.empty() && workflow::is_ulog_input(req->run_path)) {
-      run_log = open_ulog_input(req->run_path, *topic, req->columns.time);
-      req->run_path = run_log->csv_path();
-    }
-    if (!any_ulog && !topic->empty()) throw UsageError("--topic is for ULog logs (--chamber or --run FILE.ulg)");
-    const std::string out = rewriting_errors({chamber.get(), run_log.get()},
-                                             [&] { return workflow::write_unit_or_fleet_report(*req, *fleet); });
-    fmt::print("{}", shown({chamber.get(), run_log.get()}, out));
+    req->time_col_given = sub->count("--time-col") > 0;  // (ULog logs: `timestamp` if not)
+    fmt::print("{}", workflow::write_unit_or_fleet_report(*req, *fleet));
     return exit_ok;
   });
 }

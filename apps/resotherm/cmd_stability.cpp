@@ -5,16 +5,16 @@
 #include "finite_option.hpp"
 #include "rate_options.hpp"
 #include "ulog_option.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/stability.hpp"
 
 namespace resotherm::app {
 
 void add_stability_command(CLI::App& app, Runner& run) {
   struct StabilityArgs {
-    workflow::RateSource source;  // --input, --col, --time-col | --rate-hz, --unit
+    workflow::RateSource source;  // --input, --topic, --col, --time-col | --rate-hz, --unit
     double tau_s = 10.0;
     bool json = false;
-    std::string topic;
   };
   auto args = std::make_shared<StabilityArgs>();
   auto* sub = app.add_subcommand(
@@ -23,17 +23,15 @@ void add_stability_command(CLI::App& app, Runner& run) {
       "consecutive non-overlapping windows of tau seconds (GJB 2426A style; tau = 10 s by default).\n"
       "Needs at least 2 windows.");
   add_rate_source_options(*sub, args->source);
-  add_topic_option(*sub, args->topic);
+  add_topic_option(*sub, args->source.topic);
   sub->add_option("--tau", args->tau_s, "window length, s")->capture_default_str()->check(finite_positive);
   sub->add_flag("--json", args->json, "JSON on stdout (keys mean, stability, tau_s, n_windows, ...)");
   sub->footer("Example:\n  resotherm stability --input run_comp.csv --col rate_comp --tau 10 --json");
   on_run(sub, run, [args] {
     auto& a = *args;
-    const auto ulog = open_rate_source(a.source, a.topic);
-    const auto s = rewriting_errors({ulog.get()}, [&] { return workflow::assess_stability(a.source, a.tau_s); });
-    for (const auto& note : s.record.notes)
-      fmt::print(stderr, "resotherm stability: note: {}\n", shown({ulog.get()}, note));
-    fmt::print("{}", shown({ulog.get()}, a.json ? workflow::stability_json(s) : workflow::stability_text(s)));
+    const auto s = workflow::assess_stability(a.source, a.tau_s);
+    for (const auto& note : s.record.notes) fmt::print(stderr, "resotherm stability: note: {}\n", text::terminal(note));
+    fmt::print("{}", a.json ? workflow::stability_json(s) : workflow::stability_text(s));
     return exit_ok;
   });
 }

@@ -5,6 +5,7 @@
 // ranges, and NaN compares false with both ends, so `--duration nan` passed
 // them and was then silently ignored.
 #include <CLI/CLI.hpp>
+#include <fmt/core.h>
 #include <optional>
 #include <string>
 
@@ -27,7 +28,7 @@ inline std::optional<double> decimal_value(std::string& text) {
 // would be given a copy of the text to trim).
 inline const CLI::Validator decimal_number(
     [](std::string& text) -> std::string {
-      return decimal_value(text) ? std::string() : "must be a finite decimal number, not '" + text + "'";
+      return decimal_value(text) ? std::string() : fmt::format("must be a finite decimal number, not '{}'", text);
     },
     "");
 
@@ -42,11 +43,10 @@ inline CLI::Validator integer_number(bool allow_negative) {
         const bool negative = !t.empty() && t.front() == '-';
         if (!t.empty() && (t.front() == '+' || negative)) t.erase(0, 1);
         if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || (negative && !allow_negative))
-          return "must be a" + std::string(allow_negative ? "n" : " non-negative") + " decimal integer, not '" + text +
-                 "'";
+          return fmt::format("must be a{} decimal integer, not '{}'", allow_negative ? "n" : " non-negative", text);
         t.erase(0, std::min(t.find_first_not_of('0'), t.size() - 1));
         if (t.size() > 19 && !(t.size() == 20 && !negative && t <= "18446744073709551615"))
-          return "must be a decimal integer of at most 18446744073709551615, not '" + text + "'";
+          return fmt::format("must be a decimal integer of at most 18446744073709551615, not '{}'", text);
         text = (negative ? "-" : "") + t;
         return {};
       },
@@ -58,7 +58,7 @@ inline CLI::Validator finite_number(bool allow_zero) {
       [allow_zero](std::string& text) -> std::string {
         const std::optional<double> v = decimal_value(text);
         if (!v || *v < 0 || (!allow_zero && *v == 0))
-          return "must be a finite number " + std::string(allow_zero ? ">= 0" : "> 0") + ", not '" + text + "'";
+          return fmt::format("must be a finite number {}, not '{}'", allow_zero ? ">= 0" : "> 0", text);
         return {};
       },
       allow_zero ? "NONNEGATIVE" : "POSITIVE");
@@ -72,7 +72,7 @@ inline const CLI::Validator open_unit_interval(
     [](std::string& text) -> std::string {
       const std::optional<double> v = decimal_value(text);
       if (v && *v > 0 && *v < 1) return {};
-      return "must be in (0, 1), not '" + text + "'";
+      return fmt::format("must be in (0, 1), not '{}'", text);
     },
     "(0, 1)");
 

@@ -1,7 +1,5 @@
 #include "rate_options.hpp"
 
-#include <stdexcept>
-
 #include "delimiter_option.hpp"
 #include "resotherm/analysis/tau_grid.hpp"
 
@@ -19,9 +17,11 @@ void add_rate_source_options(CLI::App& sub, workflow::RateSource& source) {
       ->check(CLI::Range(1e-9, 0.49))
       ->capture_default_str();
   add_delimiter_option(sub, source.delimiter);
-  sub.add_option("--unit", source.unit,
-                 "unit of the column, e.g. dph (°/h: noise parameters also in °/√h, °/h/√h); default: the column "
-                 "name's suffix (dph, dps, degps, mdps, radps, rads, rad_s)");
+  // Any text: a spelling core/rate_unit.hpp knows is that unit, other text (LSB, mV) its description.
+  sub.add_option_function<std::string>(
+      "--unit", [&source](const std::string& text) { source.unit = model::rate_unit_label(text); },
+      "unit of the column, e.g. dph (°/h: noise parameters also in °/√h, °/h/√h); default: the column "
+      "name's suffix (dph, dps, degps, mdps, radps, rads, rad_s)");
 }
 
 CLI::Option* add_statistic_option(CLI::App& sub, analysis::Statistic& stat,

@@ -357,11 +357,16 @@ def noise_parameters(data=None, rate_hz: float = 1.0, *, tau_s=None, deviation=N
 
 
 def report(out_dir: str, model: Model | str | None = None, chamber: str | None = None, run: str | None = None,
-           tau_s: float = 10.0, title: str = "resotherm report") -> dict:
+           tau_s: float = 10.0, title: str = "resotherm report", topic: str | None = None,
+           temp_col: str | None = None) -> dict:
     """The HTML report (``resotherm report``) into out_dir: model a Model
-    or a MODEL.json path; chamber: the chamber log (CSV); run: a run to
-    compensate (CSV). Returns index (the page's path), figures, run_samples,
-    stability_before / stability_after at tau_s, rate_unit."""
+    or a MODEL.json path; chamber: the chamber log; run: a run to
+    compensate; each a CSV or a PX4 ULog (FILE.ulg) read with topic
+    'NAME[:INSTANCE]' (time `timestamp`, µs). temp_col: the chamber log's
+    temperature column (default chamber_temp_c). Returns index (the page's
+    path), figures, run_samples, stability_before / stability_after at
+    tau_s, rate_unit."""
     obj = model if isinstance(model, Model) else None
     path = model if isinstance(model, str) else ""
-    return _c.report(str(out_dir), obj, path, chamber or "", run or "", float(tau_s), title)
+    return _c.report(str(out_dir), obj, path, chamber or "", run or "", topic or "", temp_col or "", float(tau_s),
+                     title)

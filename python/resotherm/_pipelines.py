@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 import numbers
-import re
 
 from . import _resotherm as _c
 from ._resotherm import Model
@@ -30,16 +29,6 @@ _CALIBRATE_NUMBERS = (("outlier_threshold", True), ("max_outliers", False), ("wi
 _CHOICES = {"method": ("auto", "plateaus", "ramp"), "rate_term": ("auto", "on", "off"),
             "out_of_range": ("extrapolate", "clamp", "fail")}
 _TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6}
-
-# The command's flags, as the library's messages name them, by argument name.
-_FLAG = re.compile(r"--([a-z][a-z-]*[a-z])")
-
-
-def _python_words(message: str) -> str:
-    """The library's message with each option flag (--sensor-col) named as
-    the Python argument (sensor_col)."""
-    return _FLAG.sub(lambda m: m.group(1).replace("-", "_"), message)
-
 
 def _text(value, name: str) -> str:
     if not isinstance(value, str):
@@ -149,10 +138,7 @@ def calibrate(data=None, *, input: str | None = None, topic: str | None = None, 
     args = calibrate_options(options)
     if input is not None:
         input = _text(input, "input")
-    try:
-        r = _c.calibrate(data, args, input or "", _text(topic or "", "topic"), _text(delimiter, "delimiter"))
-    except ValueError as e:
-        raise ValueError(_python_words(str(e))) from None
+    r = _c.calibrate(data, args, input or "", _text(topic or "", "topic"), _text(delimiter, "delimiter"))
     model = r.model
     model.summary = r.summary
     model.warnings = list(r.warnings)
@@ -187,10 +173,7 @@ def compensate(model: Model, data, *, freq_col="freq_hz", rate_col="rate_dph", o
                "sensor_col": _text(sensor_col, "sensor_col"), "out_of_range": _choice(out_of_range, "out_of_range"),
                "time_scale_to_s": _TIME_UNITS[time_unit], "freq_unit": _text(freq_unit, "freq_unit"),
                "temp_unit": _text(temp_unit, "temp_unit")}
-    try:
-        names, arrays, summary = _c.compensate(model, data, options)
-    except ValueError as e:
-        raise ValueError(_python_words(str(e))) from None
+    names, arrays, summary = _c.compensate(model, data, options)
     if _is_dataframe(data):
         out = data.copy()
         for n, a in zip(names, arrays):

@@ -12,7 +12,6 @@
 #include <fmt/format.h>
 #include <limits>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -39,7 +38,7 @@ namespace {
 
 Statistic statistic_named(const std::string& text) {
   if (const analysis::StatisticInfo* s = analysis::statistic_named(text)) return s->statistic;
-  throw py::value_error("stat must be one of " + analysis::statistic_names(", ") + ", not '" + text + "'");
+  throw py::value_error(fmt::format("stat must be one of {}, not '{}'", analysis::statistic_names(", "), text));
 }
 
 // The input: rate data y are summed by the library (analysis::centred_phase,
@@ -57,7 +56,7 @@ struct Samples {
 bool is_phase(const std::string& data_type) {
   if (data_type == "phase") return true;
   if (data_type == "rate" || data_type == "freq") return false;
-  throw py::value_error("data_type must be 'rate', 'freq' or 'phase', not '" + data_type + "'");
+  throw py::value_error(fmt::format("data_type must be 'rate', 'freq' or 'phase', not '{}'", data_type));
 }
 
 // Bit 63 set if v is inf or NaN (an exponent of all ones carries into it):
@@ -89,7 +88,7 @@ Samples samples(const InArray& data, double rate_hz, bool phase, const std::stri
     s.rate = v;
     return s;
   }
-  if (v.size() < 2) throw io::DataError(label + ": phase data needs at least 2 points");
+  if (v.size() < 2) throw io::DataError(fmt::format("{}: phase data needs at least 2 points", label));
   s.x = v;
   return s;
 }
@@ -125,7 +124,7 @@ bool uses_every_point(Statistic stat, const std::vector<std::size_t>& m) {
 std::vector<std::size_t> averaging_factors(const std::vector<std::int64_t>& m_in) {
   std::vector<std::size_t> m;
   for (std::int64_t v : m_in) {
-    if (v < 1) throw py::value_error("averaging factors must be ≥ 1, got " + std::to_string(v));
+    if (v < 1) throw py::value_error(fmt::format("averaging factors must be ≥ 1, got {}", v));
     m.push_back(static_cast<std::size_t>(v));
   }
   return m;
@@ -134,7 +133,7 @@ std::vector<std::size_t> averaging_factors(const std::vector<std::int64_t>& m_in
 analysis::Reach parse_reach(const std::string& text) {
   if (text == "standard") return analysis::Reach::standard;
   if (text == "extended") return analysis::Reach::extended;
-  throw py::value_error("reach must be 'standard' or 'extended', not '" + text + "'");
+  throw py::value_error(fmt::format("reach must be 'standard' or 'extended', not '{}'", text));
 }
 
 py::tuple result_tuple(const analysis::DeviationResult& r) {
@@ -205,14 +204,14 @@ py::dict reading_dict(const analysis::ParameterReading& r) {
 }
 
 // IEEE 952 readings under their unit-carrying names (u = the rate's unit).
-py::dict parameters_of(const analysis::NoiseParameters& p, const std::string& unit) {
+py::dict parameters_of(const analysis::NoiseParameters& p, core::RateUnit unit) {
   py::dict d;
   d["quantization_u_s"] = reading_dict(p.quantization_u_s);
   d["angle_random_walk_u_rts"] = reading_dict(p.angle_random_walk_u_rts);
   d["bias_instability_u"] = reading_dict(p.bias_instability_u);
   d["rate_random_walk_u_per_rts"] = reading_dict(p.rate_random_walk_u_per_rts);
   d["rate_ramp_u_per_s"] = reading_dict(p.rate_ramp_u_per_s);
-  if (core::rate_unit_from_name(unit) == core::RateUnit::deg_per_h) {
+  if (unit == core::RateUnit::deg_per_h) {
     const auto g = analysis::in_deg_per_hour(p);
     d["quantization_deg"] = reading_dict(g.quantization_deg);
     d["angle_random_walk_deg_per_rth"] = reading_dict(g.angle_random_walk_deg_per_rth);
@@ -235,14 +234,14 @@ py::dict noise_parameters(const InArray& tau_s, const InArray& sigma, const std:
   r.n_terms.resize(t.size(), 1);
   const analysis::NoiseParameters p =
       analysis::read_noise_parameters(r, {.slope_tolerance = slope_tolerance, .min_points = min_points});
-  return parameters_of(p, unit);
+  return parameters_of(p, core::rate_unit_from_name(unit));
 }
 
 }  // namespace
 
 Statistic parse_statistic(const std::string& text) { return statistic_named(text); }
 
-py::dict noise_parameters_dict(const analysis::NoiseParameters& p, const std::string& unit) {
+py::dict noise_parameters_dict(const analysis::NoiseParameters& p, core::RateUnit unit) {
   return parameters_of(p, unit);
 }
 
@@ -286,7 +285,7 @@ void add_analysis(py::module_& m) {
       "simple_edf",
       [](std::optional<int> alpha, std::size_t m, std::size_t n_phase, const std::string& range) {
         if (range != "sp1065" && range != "allantools")
-          throw py::value_error("range must be 'sp1065' or 'allantools', not '" + range + "'");
+          throw py::value_error(fmt::format("range must be 'sp1065' or 'allantools', not '{}'", range));
         const auto r = range == "allantools" ? analysis::EdfRange::allantools : analysis::EdfRange::sp1065;
         // (None: a noise type outside Table 5)
         return analysis::simple_edf(alpha.value_or(std::numeric_limits<int>::min()), m, n_phase, r);

@@ -3,12 +3,12 @@
 // c_style | forcecast>: a float64 C-contiguous array is passed through as is
 // (pybind11 returns the same object, no copy); float32, other dtypes,
 // non-contiguous views and lists are converted once to a new float64 array.
+#include <fmt/core.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <cstdint>
 #include <span>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -27,8 +27,8 @@ inline std::uintptr_t& last_input_address() {
 
 // A one-dimensional view of `a`; ValueError naming `what` otherwise.
 inline std::span<const double> view(const InArray& a, const char* what) {
-  if (a.ndim() != 1) throw py::value_error(std::string(what) + ": expected a one-dimensional array, got " +
-                                           std::to_string(a.ndim()) + " dimensions");
+  if (a.ndim() != 1)
+    throw py::value_error(fmt::format("{}: expected a one-dimensional array, got {} dimensions", what, a.ndim()));
   last_input_address() = reinterpret_cast<std::uintptr_t>(a.data());
   return {a.data(), static_cast<std::size_t>(a.shape(0))};
 }

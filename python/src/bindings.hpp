@@ -6,6 +6,7 @@
 
 #include "resotherm/analysis/deviation.hpp"
 #include "resotherm/analysis/noise_parameters.hpp"
+#include "resotherm/core/rate_unit.hpp"
 
 namespace resotherm::python {
 
@@ -16,7 +17,7 @@ void add_workflow(pybind11::module_& m);
 // analysis::Statistic by its name; ValueError listing the names otherwise.
 analysis::Statistic parse_statistic(const std::string& text);
 // IEEE 952 readings under their unit-carrying names (u = the rate's unit;
-// "dph" adds the °-based ones).
-pybind11::dict noise_parameters_dict(const analysis::NoiseParameters& p, const std::string& unit);
+// deg_per_h adds the °-based ones).
+pybind11::dict noise_parameters_dict(const analysis::NoiseParameters& p, core::RateUnit unit);
 
 }  // namespace resotherm::python

@@ -1,6 +1,7 @@
 // Python mappings ↔ named columns of doubles (column_data.hpp).
 #include "column_data.hpp"
 
+#include <fmt/core.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -25,7 +26,7 @@ bool is_dataframe(py::handle obj) {
 
 namespace {
 
-std::string label(const ColumnOptions& o, const std::string& key) { return o.argument + "['" + key + "']"; }
+std::string label(const ColumnOptions& o, const std::string& key) { return fmt::format("{}['{}']", o.argument, key); }
 
 // Kinds numpy gives a column: b bool, i/u integers, f floats, O objects;
 // the rest (U/S strings, M/m datetimes, c complex, V records) are no number.
@@ -52,11 +53,10 @@ std::vector<double> read_column(py::handle value, const std::string& key, const 
   try {
     a = asarray(value);
   } catch (const py::error_already_set& e) {
-    throw py::type_error(label(o, key) + " is not an array of numbers (" + e.what() + ")");
+    throw py::type_error(fmt::format("{} is not an array of numbers ({})", label(o, key), e.what()));
   }
   if (a.ndim() != 1)
-    throw py::value_error(label(o, key) + " must be one-dimensional, not " + std::to_string(a.ndim()) +
-                          "-dimensional");
+    throw py::value_error(fmt::format("{} must be one-dimensional, not {}-dimensional", label(o, key), a.ndim()));
   // pandas' nullable columns (Int64, Float64, boolean) give objects with
   // pd.NA, which float() refuses: their own conversion, NA as NaN.
   if (kind_of(a) == Kind::object && py::hasattr(value, "to_numpy")) {
@@ -74,10 +74,10 @@ std::vector<double> read_column(py::handle value, const std::string& key, const 
       skipped = true;
       return {};
     }
-    throw py::type_error(label(o, key) + " must hold numbers, not " + dtype_text(a));
+    throw py::type_error(fmt::format("{} must hold numbers, not {}", label(o, key), dtype_text(a)));
   }
   if (k == Kind::boolean && !o.accept_bool)
-    throw py::type_error(label(o, key) + " is a bool array; give numbers (e.g. .astype(float))");
+    throw py::type_error(fmt::format("{} is a bool array; give numbers (e.g. .astype(float))", label(o, key)));
   py::array_t<double, py::array::c_style> d;
   try {
     d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
@@ -88,7 +88,7 @@ std::vector<double> read_column(py::handle value, const std::string& key, const 
       skipped = true;
       return {};
     }
-    throw py::type_error(label(o, key) + " holds a value that is not a number (dtype " + dtype_text(a) + ")");
+    throw py::type_error(fmt::format("{} holds a value that is not a number (dtype {})", label(o, key), dtype_text(a)));
   }
   return {d.data(), d.data() + d.size()};
 }
@@ -96,14 +96,15 @@ std::vector<double> read_column(py::handle value, const std::string& key, const 
 std::vector<std::string> keys_of(py::handle mapping, const ColumnOptions& o) {
   if (!o.columns.empty()) return o.columns;
   if (!py::hasattr(mapping, "keys") || !py::hasattr(mapping, "__getitem__"))
-    throw py::type_error(o.argument + " must be a mapping of column name to array (a dict or a pandas DataFrame), "
-                                      "not " + std::string(py::str(py::type::handle_of(mapping).attr("__name__"))));
+    throw py::type_error(
+        fmt::format("{} must be a mapping of column name to array (a dict or a pandas DataFrame), not {}", o.argument,
+                    std::string(py::str(py::type::handle_of(mapping).attr("__name__")))));
   std::vector<std::string> out;
   for (py::handle k : mapping.attr("keys")()) {
     if (!py::isinstance<py::str>(k))
-      throw py::type_error(o.argument + ": column names must be strings, not " +
-                           std::string(py::str(py::type::handle_of(k).attr("__name__"))) + " (" +
-                           std::string(py::repr(k)) + ")");
+      throw py::type_error(fmt::format("{}: column names must be strings, not {} ({})", o.argument,
+                                       std::string(py::str(py::type::handle_of(k).attr("__name__"))),
+                                       std::string(py::repr(k))));
     out.push_back(k.cast<std::string>());
   }
   return out;
@@ -116,25 +117,26 @@ ColumnData columns_from_python(py::handle mapping, const ColumnOptions& o) {
   out.from_dataframe = is_dataframe(mapping);
   const std::vector<std::string> keys = keys_of(mapping, o);
   if (!o.columns.empty() && !py::hasattr(mapping, "__getitem__"))
-    throw py::type_error(o.argument + " must be a mapping of column name to array (a dict or a pandas DataFrame)");
+    throw py::type_error(
+        fmt::format("{} must be a mapping of column name to array (a dict or a pandas DataFrame)", o.argument));
   for (const std::string& key : keys) {
     py::object value;
     try {
       value = mapping.attr("__getitem__")(py::str(key));
     } catch (const py::error_already_set& e) {
       if (!e.matches(PyExc_KeyError)) throw;
-      throw py::key_error(o.argument + " has no column '" + key + "'");
+      throw py::key_error(fmt::format("{} has no column '{}'", o.argument, key));
     }
     bool skipped = false;
     std::vector<double> v = read_column(value, key, o, skipped);
     if (skipped) continue;
     if (!out.columns.empty() && v.size() != out.rows())
-      throw py::value_error(label(o, key) + " has " + std::to_string(v.size()) + " values, " +
-                            label(o, out.names.front()) + " has " + std::to_string(out.rows()));
+      throw py::value_error(
+          fmt::format("{} has {} values, {} has {}", label(o, key), v.size(), label(o, out.names.front()), out.rows()));
     out.add(key, std::move(v));
   }
-  if (!o.allow_empty && out.columns.empty()) throw py::value_error(o.argument + " has no columns");
-  if (!o.allow_empty && out.rows() == 0) throw py::value_error(label(o, out.names.front()) + " is empty");
+  if (!o.allow_empty && out.columns.empty()) throw py::value_error(fmt::format("{} has no columns", o.argument));
+  if (!o.allow_empty && out.rows() == 0) throw py::value_error(fmt::format("{} is empty", label(o, out.names.front())));
   return out;
 }
 

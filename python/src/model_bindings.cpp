@@ -3,6 +3,7 @@
 // (the `compensate` workflow's in-memory run half), the model object (MODEL.json
 // round trip, docs/model-format.md) and its vectorised compensation (seed paper eq. (17)), the
 // HTML report.
+#include <fmt/core.h>
 #include <pybind11/stl.h>
 
 #include <cmath>
@@ -13,7 +14,9 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "column_data.hpp"
+#include "python_words.hpp"
 #include "resotherm/core/compensator.hpp"
+#include "resotherm/model/rate_unit_label.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/io/number_text.hpp"
@@ -29,7 +32,9 @@
 #include "resotherm/workflow/report.hpp"
 #include "resotherm/workflow/request_error.hpp"
 #include "resotherm/workflow/simulation.hpp"
-#include "resotherm/workflow/ulog_input.hpp"
+#include "resotherm/workflow/calibration_input.hpp"
+#include "resotherm/workflow/topic_option.hpp"
+#include "resotherm/workflow/ulog_topic.hpp"
 
 namespace resotherm::python {
 
@@ -100,7 +105,7 @@ workflow::CalibrateArgs calibrate_args(const py::dict& options) {
     else if (key == "time_unit") a.time_unit = text();
     else if (key == "freq_unit") a.freq_unit = text();
     else if (key == "temp_unit") a.temp_unit = text();
-    else if (key == "rate_unit") a.rate_unit = text();
+    else if (key == "rate_unit") a.rate_unit = workflow::rate_unit_option(text());
     else if (key == "unit_id") a.unit_id = text();
     else if (key == "bias_order") a.bias_order = v.cast<int>();
     else if (key == "sf_order") a.series.scale_factor_order = v.cast<int>();
@@ -116,7 +121,7 @@ workflow::CalibrateArgs calibrate_args(const py::dict& options) {
     else if (key == "window_s") a.plateau.window_s = v.cast<double>();
     else if (key == "settle_rate") a.plateau.max_temp_rate_c_per_min = v.cast<double>();
     else if (key == "min_settled_s") a.plateau.min_settled_s = v.cast<double>();
-    else throw py::type_error("calibrate() got an unexpected keyword argument '" + key + "'");
+    else throw py::type_error(fmt::format("calibrate() got an unexpected keyword argument '{}'", key));
   }
   return a;
 }
@@ -140,43 +145,23 @@ Calibrated calibrated(const workflow::CalibrateRun& run) {
 
 // `resotherm calibrate` on arrays: the command's run half (calibrate_log)
 // on the arrays as a record, no file written; or, with `input`, the
-// command's own read of that CSV file.
-// A ULog's topic as the command reads it: time `timestamp` in µs and PX4's
-// gyro fields in rad/s unless the options say otherwise.
-Calibrated calibrate_ulog(workflow::CalibrateArgs args, const py::dict& options, const std::string& topic) {
-  if (topic.empty())
-    throw py::value_error(args.input + " is a ULog: give topic='NAME[:INSTANCE]' (the topics: resotherm inspect " +
-                          args.input + ")");
-  if (!options.contains("time_col")) args.time_col = "timestamp";
-  if (!options.contains("time_unit")) args.time_unit = "us";
-  std::string name;
-  unsigned instance = 0;
-  workflow::parse_topic_option(topic, name, instance);
-  if (!options.contains("rate_unit"))
-    if (std::string u = workflow::px4_rate_unit_of(topic, args.rate_col, "rate_col"); !u.empty()) args.rate_unit = u;
-  py::gil_scoped_release release;
-  const workflow::LogRecord record = workflow::read_ulog_topic(args.input, topic);
-  return calibrated(workflow::calibrate_log(workflow::calibration_log(record, args), args));
-}
-
+// command's own read of that CSV file or ULog topic (read_calibration_input:
+// time `timestamp` in µs and PX4's gyro fields in rad/s unless the options
+// say otherwise).
 Calibrated calibrate(py::handle data, const py::dict& options, const std::string& input, const std::string& topic,
                      const std::string& delimiter) {
   workflow::CalibrateArgs args = calibrate_args(options);
   args.delimiter = delimiter;
-  if (!input.empty() && workflow::is_ulog_input(input)) {
-    args.input = input;
-    return calibrate_ulog(args, options, topic);
-  }
-  if (!topic.empty()) throw py::value_error("topic is for a ULog input (FILE.ulg)");
   if (!input.empty()) {
     args.input = input;
-    workflow::CalibrateRun run;
-    {
-      py::gil_scoped_release release;
-      run = workflow::run_calibration(args);
-    }
-    return calibrated(run);
+    const workflow::UlogOptionsGiven given{.time_col = options.contains("time_col"),
+                                           .time_unit = options.contains("time_unit"),
+                                           .rate_unit = options.contains("rate_unit")};
+    py::gil_scoped_release release;
+    workflow::CalibrationLog log = workflow::read_calibration_input(args, topic, given);
+    return calibrated(workflow::calibrate_log(std::move(log), args));
   }
+  if (!topic.empty()) throw py::value_error("topic is for a ULog input (FILE.ulg)");
   const workflow::LogRecord record = data_record(data);
   py::gil_scoped_release release;
   return calibrated(workflow::calibrate_log(workflow::calibration_log(record, args), args));
@@ -198,7 +183,7 @@ py::tuple compensate_data(const model::GyroModel& model, py::handle data, const 
     else if (key == "time_scale_to_s") r.time_scale_to_s = v.cast<double>();
     else if (key == "freq_unit") r.freq_unit = v.cast<std::string>();
     else if (key == "temp_unit") r.temp_unit = v.cast<std::string>();
-    else throw py::type_error("compensate() got an unexpected keyword argument '" + key + "'");
+    else throw py::type_error(fmt::format("compensate() got an unexpected keyword argument '{}'", key));
   }
   const workflow::LogRecord record = data_record(data);
   workflow::CompensatedColumns c;
@@ -212,8 +197,7 @@ py::tuple compensate_data(const model::GyroModel& model, py::handle data, const 
 }
 
 const model::AxisModel& axis_of(const model::GyroModel& m, std::size_t axis) {
-  if (axis >= m.axes.size())
-    throw py::index_error("axis " + std::to_string(axis) + " of a model with " + std::to_string(m.axes.size()));
+  if (axis >= m.axes.size()) throw py::index_error(fmt::format("axis {} of a model with {}", axis, m.axes.size()));
   return m.axes[axis];
 }
 
@@ -261,8 +245,8 @@ py::array_t<double> compensate(const model::GyroModel& model, const InArray& fre
     }
   }
   if (out_of_range == "fail" && outside < n)
-    throw io::DataError("sample " + std::to_string(outside) + ": outside the calibrated range (out_of_range fail)");
-  if (bad < n) throw io::DataError("sample " + std::to_string(bad) + ": compensated rate is not finite");
+    throw io::DataError(fmt::format("sample {}: outside the calibrated range (out_of_range fail)", outside));
+  if (bad < n) throw io::DataError(fmt::format("sample {}: compensated rate is not finite", bad));
   return out;
 }
 
@@ -290,9 +274,10 @@ std::string model_repr(const model::GyroModel& m) {
     s += ": k = " + io::format_number(a.thermometer.k_hz_per_c) + " Hz/°C, f0 = " +
          io::format_number(a.thermometer.f0_hz) + " Hz (thermometer R² " + io::format_number(a.thermometer.r_squared) +
          ", max residual " + io::format_number(a.thermometer.max_residual_hz) + " Hz)";
-  s += "; bias coefficients [" + coef + "] " + m.units.rate + " per x^i (R² " + io::format_number(a.bias.r_squared) +
-       ", residual SD " + io::format_number(a.bias.residual_sd) + " " + m.units.rate + ")";
-  if (m.axes.size() > 1) s += "; " + std::to_string(m.axes.size()) + " axes";
+  const std::string rate_unit = model::symbol(m.units.rate);
+  s += "; bias coefficients [" + coef + "] " + rate_unit + " per x^i (R² " + io::format_number(a.bias.r_squared) +
+       ", residual SD " + io::format_number(a.bias.residual_sd) + " " + rate_unit + ")";
+  if (m.axes.size() > 1) s += fmt::format("; {} axes", m.axes.size());
   return s + ">";
 }
 
@@ -311,7 +296,7 @@ void add_model(py::module_& m) {
            py::arg("path"))
       .def_property_readonly("n_axes", [](const model::GyroModel& g) { return g.axes.size(); })
       .def_property_readonly("method", [](const model::GyroModel& g) { return g.method; })
-      .def_property_readonly("rate_unit", [](const model::GyroModel& g) { return g.units.rate; })
+      .def_property_readonly("rate_unit", [](const model::GyroModel& g) { return model::symbol(g.units.rate); })
       .def_property_readonly("thermometer_kind",
                              [](const model::GyroModel& g) { return std::string(core::thermometer_kind_name(g.axis().thermometer.kind)); })
       .def_property_readonly("k_hz_per_c", [](const model::GyroModel& g) { return g.axis().thermometer.k_hz_per_c; })
@@ -350,24 +335,27 @@ void add_model(py::module_& m) {
       .def_readonly("rows", &Calibrated::rows)
       .def_readonly("stability_after", &Calibrated::stability_after)
       .def_readonly("stability_tau_s", &Calibrated::stability_tau_s);
-  m.def("calibrate", &calibrate, py::arg("data"), py::arg("options"), py::arg("input"), py::arg("topic"),
-        py::arg("delimiter"));
-  m.def("compensate", &compensate_data, py::arg("model"), py::arg("data"), py::arg("options"));
+  m.def("calibrate", in_python_words_of(&calibrate), py::arg("data"), py::arg("options"), py::arg("input"),
+        py::arg("topic"), py::arg("delimiter"));
+  m.def("compensate", in_python_words_of(&compensate_data), py::arg("model"), py::arg("data"), py::arg("options"));
   m.def("simulate", &simulate, py::arg("scenario"), py::arg("seed"), py::arg("duration_s"), py::arg("rate_hz"),
         py::arg("profile"));
   m.def("scenarios", &sim::scenario_names);
   m.def(
       "report",
       [](const std::string& out_dir, py::object model, const std::string& model_path, const std::string& chamber,
-         const std::string& run, double tau_s, const std::string& title) {
+         const std::string& run, const std::string& topic, const std::string& temp_col, double tau_s,
+         const std::string& title) {
         workflow::ReportRequest r;
         if (!model.is_none()) r.model = model.cast<model::GyroModel>();
         r.model_path = model_path;
         r.chamber_path = chamber;
         r.run_path = run;
+        r.topic = topic;  // PX4 ULogs: the topic read from each (time `timestamp`, µs)
+        if (!temp_col.empty()) r.columns.chamber_temp = temp_col;
         r.tau_s = tau_s;
         r.title = title;
-        const workflow::ReportSummary s = workflow::write_report(r, out_dir);
+        const workflow::ReportSummary s = in_python_words([&] { return workflow::write_report(r, out_dir); });
         py::dict d;
         d["index"] = s.index.string();
         d["figures"] = s.figures;
@@ -379,7 +367,7 @@ void add_model(py::module_& m) {
         return d;
       },
       py::arg("out_dir"), py::arg("model"), py::arg("model_path"), py::arg("chamber"), py::arg("run"),
-      py::arg("tau_s"), py::arg("title"));
+      py::arg("topic"), py::arg("temp_col"), py::arg("tau_s"), py::arg("title"));
 }
 
 }  // namespace resotherm::python

@@ -3,6 +3,7 @@
 // (workflow::rate_records, then assess_stability / analyse_allan /
 // analyse_noise on the records: the command's steps and checks, so its
 // numbers bit for bit), and read_log (a CSV or one ULog topic as columns).
+#include <fmt/core.h>
 #include <pybind11/stl.h>
 
 #include <optional>
@@ -13,9 +14,11 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "column_data.hpp"
+#include "python_words.hpp"
 #include "resotherm/io/column_scan.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/ulog_reader.hpp"
+#include "resotherm/model/rate_unit_label.hpp"
 #include "resotherm/workflow/allan_analysis.hpp"
 #include "resotherm/workflow/noise_analysis.hpp"
 #include "resotherm/workflow/rate_record.hpp"
@@ -25,34 +28,6 @@
 namespace resotherm::python {
 
 namespace {
-
-// A workflow message names the command's options; Python's caller gave
-// arguments: the same message with their names.
-std::string argument_names(std::string message) {
-  static constexpr std::pair<const char*, const char*> names[] = {
-      {"--stat gradev", "stat='gradev'"}, {"--stat ohdev", "stat='ohdev'"}, {"adev --missing skip", "missing='skip'"},
-      {"--missing skip", "missing='skip'"}, {"--kind angle", "data_type='phase'"}, {"--rate-hz", "rate_hz"},
-      {"--time-jitter", "time_jitter"}, {"--time-col", "time_col"}, {"--taus", "taus"}, {"--tau", "tau_s"},
-      {"--confidence", "confidence"}, {"--col a,b,c", "col"}, {"--col", "col"}, {"--stat", "stat"}};
-  for (const auto& [flag, argument] : names) {
-    const std::string f(flag), a(argument);
-    for (std::size_t at = message.find(f); at != std::string::npos; at = message.find(f, at + a.size()))
-      message.replace(at, f.size(), a);
-  }
-  return message;
-}
-
-// `f()` with the workflow's errors in Python's words (ValueError, module.cpp).
-template <class F>
-auto in_python_words(F&& f) {
-  try {
-    return f();
-  } catch (const workflow::RequestError& e) {
-    throw workflow::RequestError(argument_names(e.what()));
-  } catch (const io::DataError& e) {
-    throw io::DataError(argument_names(e.what()));
-  }
-}
 
 // Where the columns come from, as Python gave them.
 struct ColumnsIn {
@@ -79,14 +54,14 @@ std::vector<workflow::RateRecord> records(const ColumnsIn& in) {
     a.time_s = std::move(d.columns.back());
   }
   a.rate_hz = in.rate_hz;
-  a.unit = in.unit;
+  if (in.unit) a.unit = model::rate_unit_label(*in.unit);
   a.skip_missing = in.skip_missing;
   a.time_jitter = in.time_jitter;
   py::gil_scoped_release release;
   return workflow::rate_records(std::move(a));
 }
 
-py::dict analysis_dict(const workflow::AllanAnalysis& a, const std::string& unit) {
+py::dict analysis_dict(const workflow::AllanAnalysis& a, core::RateUnit unit) {
   const analysis::DeviationResult& r = a.deviation;
   const auto& u = a.uncertainty;
   py::dict d;
@@ -123,7 +98,7 @@ py::dict analysis_dict(const workflow::AllanAnalysis& a, const std::string& unit
 workflow::InputKind input_kind(const std::string& data_type) {
   if (data_type == "phase") return workflow::InputKind::angle;
   if (data_type == "rate" || data_type == "freq") return workflow::InputKind::rate;
-  throw py::value_error("data_type must be 'rate', 'freq' or 'phase', not '" + data_type + "'");
+  throw py::value_error(fmt::format("data_type must be 'rate', 'freq' or 'phase', not '{}'", data_type));
 }
 
 // `resotherm adev` on one column: workflow::analyse_allan's run half.
@@ -133,7 +108,7 @@ py::dict deviation_analysis(py::handle data, const std::string& label, const std
                             double confidence, std::optional<std::string> unit, const std::string& missing,
                             double time_jitter) {
   if (missing != "error" && missing != "skip")
-    throw py::value_error("missing must be error or skip, not '" + missing + "'");
+    throw py::value_error(fmt::format("missing must be error or skip, not '{}'", missing));
   workflow::AllanRequest request;
   request.stat = parse_statistic(stat);
   request.taus = taus;
@@ -143,7 +118,7 @@ py::dict deviation_analysis(py::handle data, const std::string& label, const std
   request.source.column = col;
   request.source.time_col = time_col;
   request.source.rate_hz = rate_hz;
-  request.source.unit = unit;
+  if (unit) request.source.unit = model::rate_unit_label(*unit);
   request.source.skip_missing = missing == "skip";
   request.source.time_jitter = time_jitter;
   return in_python_words([&] {
@@ -154,7 +129,7 @@ py::dict deviation_analysis(py::handle data, const std::string& label, const std
       py::gil_scoped_release release;
       a = workflow::analyse_allan(request, std::move(r.front()));
     }
-    return analysis_dict(a, a.record.unit);
+    return analysis_dict(a, a.record.unit.unit);
   });
 }
 
@@ -180,7 +155,7 @@ py::dict noise(py::handle data, const std::string& label, const std::vector<std:
   request.source.input = label;
   request.source.time_col = time_col;
   request.source.rate_hz = rate_hz;
-  request.source.unit = unit;
+  if (unit) request.source.unit = model::rate_unit_label(*unit);
   request.source.time_jitter = time_jitter;
   request.columns = cols;
   request.confidence = confidence;
@@ -210,11 +185,11 @@ py::object read_log(const std::string& path, std::optional<std::string> topic, b
     if (!topic) {
       log = io::read_ulog(path, {.keep_info = false, .keep_messages = false});
       std::string known;
-      for (const auto& t : log.topics) known += (known.empty() ? "" : ", ") + t.name + ":" + std::to_string(t.multi_id);
-      throw py::value_error(path + " is a ULog: give topic=, one of " + known);
+      for (const auto& t : log.topics) known += fmt::format("{}{}:{}", known.empty() ? "" : ", ", t.name, t.multi_id);
+      throw py::value_error(fmt::format("{} is a ULog: give topic=, one of {}", path, known));
     }
     if (!io::parse_topic_spec(*topic, name, instance))
-      throw py::value_error("topic must be NAME or NAME:INSTANCE, not '" + *topic + "'");
+      throw py::value_error(fmt::format("topic must be NAME or NAME:INSTANCE, not '{}'", *topic));
     {
       py::gil_scoped_release release;
       log = io::read_ulog(path, {.topics = {name}, .keep_info = false, .keep_messages = false});

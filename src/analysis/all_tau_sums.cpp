@@ -90,7 +90,7 @@ class Correlator {
     const int ni = static_cast<int>(n);
     Plans p{fftw_plan_dft_r2c_1d(ni, r.get(), c.get(), FFTW_ESTIMATE),
             fftw_plan_dft_c2r_1d(ni, c.get(), r.get(), FFTW_ESTIMATE)};
-    if (p.forward == nullptr || p.inverse == nullptr) throw std::runtime_error("FFTW planning failed");
+    if (p.forward == nullptr || p.inverse == nullptr) throw Error("all_tau_difference_sums: FFTW planning failed");
     return plans_.emplace(n, p).first->second;
   }
   std::map<std::size_t, Plans> plans_;

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <stdexcept>
 
 #include "parallel_for.hpp"
 #include "phase_sums.hpp"

@@ -12,7 +12,6 @@
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <vector>
 

@@ -1,7 +1,5 @@
 #include "resotherm/analysis/dynamic_deviation.hpp"
 
-#include <stdexcept>
-
 #include "resotherm/analysis/allan_deviation.hpp"
 #include "resotherm/analysis/tau_grid.hpp"
 #include "resotherm/error.hpp"

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <stdexcept>
 
 #include "resotherm/analysis/confidence.hpp"
 #include "resotherm/error.hpp"

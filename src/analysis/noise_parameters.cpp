@@ -5,7 +5,6 @@
 #include <array>
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
 #include <vector>
 
 #include "resotherm/error.hpp"
@@ -213,6 +212,17 @@ std::string_view deg_per_hour_unit(NoiseTerm t) noexcept {
     case NoiseTerm::rate_ramp: break;
   }
   return "°/h²";
+}
+
+const char* deg_per_hour_ascii_unit(NoiseTerm t) noexcept {
+  switch (t) {
+    case NoiseTerm::quantization: return "deg";
+    case NoiseTerm::angle_random_walk: return "deg/sqrt(h)";
+    case NoiseTerm::bias_instability: return "deg/h";
+    case NoiseTerm::rate_random_walk: return "deg/h/sqrt(h)";
+    case NoiseTerm::rate_ramp: break;
+  }
+  return "deg/h^2";
 }
 
 }  // namespace resotherm::analysis

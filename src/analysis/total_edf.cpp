@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "resotherm/analysis/confidence.hpp"
 #include "resotherm/error.hpp"

@@ -7,7 +7,6 @@
 #include <memory>
 #include <mutex>
 #include <numbers>
-#include <stdexcept>
 
 #include "resotherm/error.hpp"
 
@@ -51,7 +50,7 @@ PowerSpectrum welch_psd(std::span<const double> y, double rate_hz, const WelchOp
     std::lock_guard lock(planner_mutex());
     plan = fftw_plan_dft_r2c_1d(static_cast<int>(l), in.get(), out.get(), FFTW_ESTIMATE);
   }
-  if (plan == nullptr) throw std::runtime_error("welch_psd: FFTW planning failed");
+  if (plan == nullptr) throw Error("welch_psd: FFTW planning failed");
   PowerSpectrum s;
   s.segment = l;
   s.resolution_hz = rate_hz / static_cast<double>(l);

@@ -2,8 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-
-#include "format_text.hpp"
+#include <fmt/core.h>
 
 namespace resotherm::calib {
 
@@ -31,7 +30,7 @@ bool fit_thermometer(std::span<const CalibrationPoint> points, ThermometerFit& o
   }
   const fit::FitResult r = fit::fit_polynomial(t, f, 1);
   if (!r.ok()) {
-    why = "thermometer fit f = k·T + f0 failed: " + r.message;
+    why = fmt::format("thermometer fit f = k·T + f0 failed: {}", r.message);
     return false;
   }
   out.f0_hz = r.coefficients[0];
@@ -50,8 +49,8 @@ bool fit_thermometer(std::span<const CalibrationPoint> points, ThermometerFit& o
   const double change_hz = std::abs(out.k_hz_per_c) * (*tmax - *tmin);
   const bool significant = !(std::abs(out.k_hz_per_c) < 3.0 * out.k_std_error);  // NaN (2 points): accepted
   if (!std::isfinite(out.k_hz_per_c) || change_hz <= 1e-9 * std::abs(*fmax) || !significant) {
-    why = detail::format_text("the frequency does not follow the temperature (k = %.3g ± %.2g Hz/°C): no thermometer",
-                              out.k_hz_per_c, out.k_std_error);
+    why = fmt::format("the frequency does not follow the temperature (k = {:.3g} ± {:.2g} Hz/°C): no thermometer",
+                      out.k_hz_per_c, out.k_std_error);
     return false;
   }
   return true;
@@ -69,8 +68,8 @@ bool fit_bias(std::span<const CalibrationPoint> points, const CalibrationOptions
     out.order = o.bias_order;
     out.criterion = "forced (--bias-order)";
     if (o.bias_order + 1 > n) {
-      why = detail::format_text("a bias of order %d needs at least %d calibration points; there are %d",
-                                o.bias_order, o.bias_order + 1, n);
+      why = fmt::format("a bias of order {} needs at least {} calibration points; there are {}", o.bias_order,
+                        o.bias_order + 1, n);
       return false;
     }
     // An order ≥ 2 through exactly order + 1 points interpolates
@@ -78,10 +77,11 @@ bool fit_bias(std::span<const CalibrationPoint> points, const CalibrationOptions
     // and between the points such a polynomial swings freely. A line through
     // two points stays allowed (the two-point calibration).
     if (o.bias_order >= 2 && o.bias_order + 1 == n) {
-      why = detail::format_text("a bias of order %d through %d calibration points interpolates them (no residual "
-                                "degree of freedom), so the data cannot support it: use order %d or less, or add "
-                                "points (order %d needs at least %d)",
-                                o.bias_order, n, n - 2, o.bias_order, o.bias_order + 2);
+      why = fmt::format(
+          "a bias of order {} through {} calibration points interpolates them (no residual "
+          "degree of freedom), so the data cannot support it: use order {} or less, or add "
+          "points (order {} needs at least {})",
+          o.bias_order, n, n - 2, o.bias_order, o.bias_order + 2);
       return false;
     }
     r = fit::fit_polynomial(out.temp_hat_c, rate, o.bias_order);
@@ -92,7 +92,7 @@ bool fit_bias(std::span<const CalibrationPoint> points, const CalibrationOptions
     search.min_order = std::min(search.min_order, search.max_order);
     if (search.min_order == search.max_order) {
       out.order = search.min_order;
-      out.criterion = detail::format_text("only order %d possible with %d points", out.order, n);
+      out.criterion = fmt::format("only order {} possible with {} points", out.order, n);
       r = fit::fit_polynomial(out.temp_hat_c, rate, out.order);
     } else {
       fit::OrderSelection sel = fit::select_polynomial_order(out.temp_hat_c, rate, search);
@@ -103,7 +103,7 @@ bool fit_bias(std::span<const CalibrationPoint> points, const CalibrationOptions
     }
   }
   if (!r.ok()) {
-    why = detail::format_text("bias fit of order %d against T̂ failed: %s", out.order, r.message.c_str());
+    why = fmt::format("bias fit of order {} against T̂ failed: {}", out.order, r.message);
     return false;
   }
   out.coefficients = r.coefficients;
@@ -134,9 +134,9 @@ std::vector<CalibrationPoint> calibration_points(const PlateauDetection& plateau
 Calibration calibrate(std::span<const CalibrationPoint> points, const CalibrationOptions& o) {
   if (distinct_temperatures(points) < 2)
     return failed(CalibrationStatus::too_few_points,
-                  detail::format_text("need at least 2 temperature plateaus (calibration points at distinct "
-                                      "temperatures); there are %zu",
-                                      distinct_temperatures(points)));
+                  fmt::format("need at least 2 temperature plateaus (calibration points at distinct "
+                              "temperatures); there are {}",
+                              distinct_temperatures(points)));
   Calibration c;
   std::string why;
   if (!fit_thermometer(points, c.thermometer, why)) return failed(CalibrationStatus::thermometer_failed, why);

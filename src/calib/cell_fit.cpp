@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fmt/core.h>
 
-#include "format_text.hpp"
 #include "resotherm/core/binomial.hpp"
 #include "resotherm/fit/f_distribution.hpp"
 #include "resotherm/fit/least_squares.hpp"
@@ -32,7 +32,7 @@ CellFit fit_cells(const std::vector<BinCell>& cells, int order, bool use_r, int 
   const int p = order + 1 + (use_r ? 1 : 0) + (sf_order >= 0 ? sf_order + 1 : 0);
   f.params = p;
   if (n <= static_cast<std::size_t>(p)) {
-    f.why = format_text("%d coefficients need more than %d cells", p, static_cast<int>(n));
+    f.why = fmt::format("{} coefficients need more than {} cells", p, static_cast<int>(n));
     return f;
   }
   std::vector<std::vector<double>> design(static_cast<std::size_t>(p), std::vector<double>(n));

@@ -2,8 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-
-#include "format_text.hpp"
+#include <fmt/core.h>
 
 namespace resotherm::calib {
 
@@ -140,7 +139,7 @@ void settle(const ChamberSeries& s, const std::vector<Window>& windows, const Ho
     }
   }
   if (begin_w == end_w) {
-    p.note = detail::format_text("never settled: the frequency still moved %.3g °C/min at best (limit %.3g)",
+    p.note = fmt::format("never settled: the frequency still moved {:.3g} °C/min at best (limit {:.3g})",
                          slowest_c_per_min, o.max_temp_rate_c_per_min);
     return;
   }
@@ -148,14 +147,14 @@ void settle(const ChamberSeries& s, const std::vector<Window>& windows, const Ho
   const double end_s = std::min(windows[end_w - 1].end_s, s.time_s.back());
   const double settled_s = end_s - start_s;
   if (settled_s < o.min_settled_s) {
-    p.note = detail::format_text("settled for %.0f s only (at least %.0f s needed)", settled_s, o.min_settled_s);
+    p.note = fmt::format("settled for {:.0f} s only (at least {:.0f} s needed)", settled_s, o.min_settled_s);
     return;
   }
   const double tail_start_s = end_s - o.tail_fraction * settled_s;
   const std::size_t first = index_at(s.time_s, tail_start_s);
   const std::size_t last = std::min(index_at(s.time_s, end_s) + 1, s.time_s.size());
   if (last - first < std::max<std::size_t>(o.min_window_samples, 3)) {
-    p.note = detail::format_text("settled tail holds %zu samples only", last - first);
+    p.note = fmt::format("settled tail holds {} samples only", last - first);
     return;
   }
   fill_stats(s, first, last, p);
@@ -174,7 +173,7 @@ void use_unsettled(const ChamberSeries& s, double k_rough, const PlateauOptions&
   fill_stats(s, first, last, p);
   p.max_temp_rate_c_per_min = std::abs(slope(s.time_s, s.freq_hz, first, last) / k_rough) * 60.0;
   p.used = true;
-  p.note = "used although not settled (" + why + ")";
+  p.note = fmt::format("used although not settled ({})", why);
 }
 
 }  // namespace
@@ -189,7 +188,7 @@ PlateauDetection detect_plateaus(const ChamberSeries& s, const PlateauOptions& o
   const std::size_t n = s.time_s.size();
   if (n < 2 || s.time_s.back() - s.time_s.front() < o.window_s) {
     out.status = PlateauStatus::too_few_samples;
-    out.message = detail::format_text("the log spans %.0f s; plateau detection needs more than one %.0f s window",
+    out.message = fmt::format("the log spans {:.0f} s; plateau detection needs more than one {:.0f} s window",
                               n < 2 ? 0.0 : s.time_s.back() - s.time_s.front(), o.window_s);
     return out;
   }
@@ -199,8 +198,8 @@ PlateauDetection detect_plateaus(const ChamberSeries& s, const PlateauOptions& o
   const double span_s = s.time_s.back() - s.time_s.front();
   if (!(span_s / (o.window_s / 4.0) <= 4.0 * static_cast<double>(n) + 16.0)) {
     out.status = PlateauStatus::too_few_samples;
-    out.message = detail::format_text("a %g s plateau window is far shorter than the sample interval (%.3g s on average)",
-                                      o.window_s, span_s / static_cast<double>(n - 1));
+    out.message = fmt::format("a {:g} s plateau window is far shorter than the sample interval ({:.3g} s on average)",
+                              o.window_s, span_s / static_cast<double>(n - 1));
     return out;
   }
   const std::vector<Window> windows = make_windows(s, o);
@@ -220,9 +219,10 @@ PlateauDetection detect_plateaus(const ChamberSeries& s, const PlateauOptions& o
     out.status = PlateauStatus::too_few_plateaus;
     out.message = hold_temps.empty()
                       ? std::string("need at least 2 temperature plateaus; the chamber never held a temperature")
-                      : detail::format_text("need at least 2 temperature plateaus; the chamber held only one temperature "
-                                    "(%.2f °C)",
-                                    hold_temps.front());
+                      : fmt::format(
+                            "need at least 2 temperature plateaus; the chamber held only one temperature "
+                            "({:.2f} °C)",
+                            hold_temps.front());
     return out;
   }
   out.k_rough_hz_per_c = rough_k(out.holds);
@@ -245,16 +245,16 @@ PlateauDetection detect_plateaus(const ChamberSeries& s, const PlateauOptions& o
     for (auto& p : out.holds)
       if (!p.used) use_unsettled(s, out.k_rough_hz_per_c, o, p);
     out.distinct_temperatures = distinct_used();
-    out.warning = detail::format_text(
-        "only %zu of %zu chamber holds settled (|dT/dt| <= %g °C/min for %g s): all holds used, each averaged "
+    out.warning = fmt::format(
+        "only {} of {} chamber holds settled (|dT/dt| <= {:g} °C/min for {:g} s): all holds used, each averaged "
         "over its end; the lag may bias k and f0 (soak longer)",
         settled, out.holds.size(), o.max_temp_rate_c_per_min, o.min_settled_s);
   }
   if (out.distinct_temperatures < 2) {
     out.status = PlateauStatus::too_few_plateaus;
-    out.message = detail::format_text(
-        "need at least 2 settled temperature plateaus; found %zu of %zu chamber holds settled "
-        "(frequency settled = |dT/dt| <= %g °C/min for %g s; a longer soak is needed, or "
+    out.message = fmt::format(
+        "need at least 2 settled temperature plateaus; found {} of {} chamber holds settled "
+        "(frequency settled = |dT/dt| <= {:g} °C/min for {:g} s; a longer soak is needed, or "
         "loosen --settle-rate)",
         out.distinct_temperatures, out.holds.size(), o.max_temp_rate_c_per_min, o.min_settled_s);
   }

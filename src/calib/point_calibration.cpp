@@ -2,16 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fmt/core.h>
 
 #include "axis_result.hpp"
-#include "format_text.hpp"
 #include "resotherm/fit/least_squares.hpp"
 #include "resotherm/fit/order_selection.hpp"
 
 namespace resotherm::calib {
 
 using detail::failed;
-using detail::format_text;
 
 AxisCalibration calibrate_points(std::span<const CalibrationPoint> points, core::ThermometerKind kind,
                                  const SeriesOptions& o) {
@@ -38,7 +37,7 @@ AxisCalibration calibrate_points(std::span<const CalibrationPoint> points, core:
     const auto distinct = static_cast<int>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
     if (distinct < 2)
       return failed(a, SeriesStatus::too_few_temperatures,
-                    format_text("need points at 2 or more distinct sensor temperatures; there are %d", distinct));
+                    fmt::format("need points at 2 or more distinct sensor temperatures; there are {}", distinct));
     fit::FitResult r;
     if (o.bias_order > 0) {
       r = fit::fit_polynomial(t, y, o.bias_order);
@@ -55,9 +54,9 @@ AxisCalibration calibrate_points(std::span<const CalibrationPoint> points, core:
       }
     }
     if (!r.ok())
-      return failed(a, SeriesStatus::bias_failed,
-                    format_text("bias fit of order %d against the sensor temperature failed: %s", a.bias.order,
-                                        r.message.c_str()));
+      return failed(
+          a, SeriesStatus::bias_failed,
+          fmt::format("bias fit of order {} against the sensor temperature failed: {}", a.bias.order, r.message));
     a.bias.coefficients = r.coefficients, a.bias.std_errors = r.std_errors, a.bias.residuals = r.residuals;
     a.bias.temp_hat_c = t;
     for (double e : r.residuals) a.bias.max_residual = std::max(a.bias.max_residual, std::abs(e));
@@ -73,14 +72,14 @@ AxisCalibration calibrate_points(std::span<const CalibrationPoint> points, core:
   for (double e : a.bias.std_errors)
     if (!std::isfinite(e))
       return failed(a, SeriesStatus::bias_failed,
-                    format_text("%zu points for %zu coefficients leave no residual degree of freedom: the "
-                                        "standard errors cannot be computed; give more points or a lower --bias-order",
-                                        points.size(), a.bias.std_errors.size()));
+                    fmt::format("{} points for {} coefficients leave no residual degree of freedom: the "
+                                "standard errors cannot be computed; give more points or a lower --bias-order",
+                                points.size(), a.bias.std_errors.size()));
   if (!std::isfinite(a.thermometer.k_std_error) || !std::isfinite(a.thermometer.f0_std_error))
     return failed(a, SeriesStatus::thermometer_failed,
-                  format_text("%zu points leave the thermometer f = k·T + f0 no residual degree of freedom: "
-                                      "its standard errors cannot be computed; give at least 3 points",
-                                      points.size()));
+                  fmt::format("{} points leave the thermometer f = k·T + f0 no residual degree of freedom: "
+                              "its standard errors cannot be computed; give at least 3 points",
+                              points.size()));
   return a;
 }
 

@@ -3,12 +3,12 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <fmt/core.h>
 #include <numeric>
 #include <optional>
 
 #include "binned_log.hpp"
 #include "cell_fit.hpp"
-#include "format_text.hpp"
 #include "axis_result.hpp"
 #include "resotherm/fit/least_squares.hpp"
 #include "structure_selection.hpp"
@@ -20,9 +20,8 @@ namespace {
 using detail::BinnedLog;
 using detail::CellFit;
 using detail::CellSet;
-using detail::Failure;
 using detail::failed;
-using detail::format_text;
+using detail::Failure;
 using K = core::ThermometerKind;
 
 DirectionResiduals summarise(const std::vector<BinCell>& cells, int dir) {
@@ -102,13 +101,14 @@ std::optional<Failure> repair_glitches(SeriesInput& in, const OutlierOptions& oo
   scan(in.sensor_temp_c, a.outliers.temperature, true);
   a.outliers.rows = static_cast<std::size_t>(std::count(bad.begin(), bad.end(), 1));
   if (static_cast<double>(a.outliers.rows) > oo.max_fraction * static_cast<double>(n))
-    return Failure{SeriesStatus::too_many_outliers,
-                   format_text("%zu of %zu rows (%.2g %%) hold outliers (rate %zu, frequency %zu, temperature "
-                               "%zu; running median of %zu samples, |deviation| > %g MAD-sigma): more than "
-                               "%g %% is not a log with a few glitches",
-                               a.outliers.rows, n, 100.0 * static_cast<double>(a.outliers.rows) / static_cast<double>(n),
-                               a.outliers.rate, a.outliers.freq, a.outliers.temperature, oo.window, oo.threshold,
-                               100 * oo.max_fraction)};
+    return Failure{
+        SeriesStatus::too_many_outliers,
+        fmt::format("{} of {} rows ({:.2g} %) hold outliers (rate {}, frequency {}, temperature "
+                    "{}; running median of {} samples, |deviation| > {:g} MAD-sigma): more than "
+                    "{:g} % is not a log with a few glitches",
+                    a.outliers.rows, n, 100.0 * static_cast<double>(a.outliers.rows) / static_cast<double>(n),
+                    a.outliers.rate, a.outliers.freq, a.outliers.temperature, oo.window, oo.threshold,
+                    100 * oo.max_fraction)};
   return std::nullopt;
 }
 
@@ -132,16 +132,16 @@ std::optional<Failure> choose_method(const SeriesInput& in, const SeriesOptions&
       if (i == 0 || settled_temps[i] - settled_temps[i - 1] >= o.plateau.distinct_temp_c) ++distinct;
     if (distinct >= o.min_plateaus_for_auto) {
       a.method = Method::plateaus;
-      a.method_reason = format_text("%zu settled plateaus at distinct temperatures", distinct);
+      a.method_reason = fmt::format("{} settled plateaus at distinct temperatures", distinct);
     } else if (o.method == Method::plateaus) {
       return Failure{SeriesStatus::too_few_temperatures,
-                     format_text("found %zu usable (settled) plateaus at distinct temperatures; a bias "
-                                 "model from plateaus needs at least %zu (%s); use the ramp method for a "
+                     fmt::format("found {} usable (settled) plateaus at distinct temperatures; a bias "
+                                 "model from plateaus needs at least {} ({}); use the ramp method for a "
                                  "continuous log",
                                  distinct, o.min_plateaus_for_auto,
-                                 a.plateaus.message.empty() ? "soaks too short or too few" : a.plateaus.message.c_str())};
+                                 a.plateaus.message.empty() ? "soaks too short or too few" : a.plateaus.message)};
     } else {
-      a.method_reason = format_text("%zu settled plateaus (fewer than %zu): the whole log, binned in T̂", distinct,
+      a.method_reason = fmt::format("{} settled plateaus (fewer than {}): the whole log, binned in T̂", distinct,
                                     o.min_plateaus_for_auto);
     }
   } else if (o.method == Method::plateaus) {
@@ -178,7 +178,8 @@ std::optional<Failure> thermometer_variable(const SeriesInput& in, const SeriesO
   x.assign(n, 0.0);
   if (a.kind == K::frequency) {
     const ThermalLagFit lag = fit_thermal_lag(in.time_s, in.chamber_temp_c, in.freq_hz, o.lag);
-    if (!lag.ok) return Failure{SeriesStatus::thermometer_failed, "thermometer from the ramp: " + lag.message};
+    if (!lag.ok)
+      return Failure{SeriesStatus::thermometer_failed, fmt::format("thermometer from the ramp: {}", lag.message)};
     a.has_lag = true;
     a.lag_tau1_s = lag.tau1_s, a.lag_tau2_s = lag.tau2_s;
     a.lag_parallel = lag.parallel, a.lag_weight = lag.path_weight;
@@ -274,8 +275,8 @@ std::optional<Failure> candidate_structures(const SeriesOptions& o, AxisCalibrat
   if (cand.orders.empty() || (!few_temperatures && cand.orders.front() > bins_used - 2)) {
     const int need = cand.orders.empty() ? o.order_selection.min_order : cand.orders.front();
     return Failure{SeriesStatus::bias_failed,
-                   format_text("a bias of order %d needs at least %d distinct temperatures (bins with data); the "
-                               "log has %d: the data cannot support it",
+                   fmt::format("a bias of order {} needs at least {} distinct temperatures (bins with data); the "
+                               "log has {}: the data cannot support it",
                                need, need + 2, bins_used)};
   }
   if (table) {
@@ -299,8 +300,8 @@ std::optional<Failure> candidate_structures(const SeriesOptions& o, AxisCalibrat
   } else if (o.filter_tau_s > 0) {
     if (3 * o.filter_tau_s >= duration_s)
       return Failure{SeriesStatus::bad_input,
-                     format_text("the rate term's estimator (tau = %g s) needs 3 tau = %g s to start; the log "
-                                 "lasts %g s: give a shorter --rate-tau or leave the rate term out",
+                     fmt::format("the rate term's estimator (tau = {:g} s) needs 3 tau = {:g} s to start; the log "
+                                 "lasts {:g} s: give a shorter --rate-tau or leave the rate term out",
                                  o.filter_tau_s, 3 * o.filter_tau_s, duration_s)};
     taus.push_back(o.filter_tau_s);
   } else {
@@ -364,9 +365,9 @@ void record_choices(const SeriesOptions& o, const detail::StructureChoice& pick,
   const bool with_r = pick.tau > 0;
   a.bias.order = pick.order;
   a.bias.forced = o.bias_order > 0 || few_temperatures;
-  a.bias.criterion = few_temperatures ? "a straight line: too few distinct temperatures for more"
+  a.bias.criterion = few_temperatures   ? "a straight line: too few distinct temperatures for more"
                      : o.bias_order > 0 ? "forced (--bias-order)"
-                                        : "cross-validation on " + std::to_string(ncell) + " cells binned in x";
+                                        : fmt::format("cross-validation on {} cells binned in x", ncell);
   for (const auto& sc : a.structure_scores)
     if (sc.tau_s == pick.tau && sc.sf_order == pick.sf) {
       const CellFit f = detail::fit_cells(a.cells, sc.order, with_r, pick.sf, c, h, few_temperatures);
@@ -376,7 +377,8 @@ void record_choices(const SeriesOptions& o, const detail::StructureChoice& pick,
   if (with_r) {
     const CellFit without = detail::fit_cells(a.cells, a.bias.order, false, pick.sf, c, h, few_temperatures);
     a.rate_p_value = without.ok ? detail::f_test_p(without, fit, ncell) : 0.0;
-    a.rate_term_criterion = format_text("%s; tau chosen %s; F-test p = %.3g", o.rate_term == TermChoice::on ? "forced" : "kept by cross-validation",
+    a.rate_term_criterion = fmt::format("{}; tau chosen {}; F-test p = {:.3g}",
+                                        o.rate_term == TermChoice::on ? "forced" : "kept by cross-validation",
                                         o.filter_tau_s > 0 ? "by --rate-tau" : "by cross-validation", a.rate_p_value);
   } else if (a.rate_term_criterion.empty()) {
     a.rate_term_criterion = "left out by cross-validation";
@@ -476,23 +478,27 @@ std::string drift_cause(const SeriesOptions& o, const detail::Candidates& cand, 
                                  a.cooling.sd * a.cooling.sd / static_cast<double>(std::max<std::size_t>(a.cooling.cells, 1)));
   const int top_order = cand.orders.back(), top_sf = cand.sf_orders.back();
   if (few_temperatures)
-    return format_text("order: a log at about %.1f distinct temperatures supports a line only; record a "
-                       "ramp or more plateaus",
-                       a.distinct_temperatures);
+    return fmt::format(
+        "order: a log at about {:.1f} distinct temperatures supports a line only; record a "
+        "ramp or more plateaus",
+        a.distinct_temperatures);
   if (a.heating.cells > 1 && a.cooling.cells > 1 && std::abs(hc) > 3 * hc_se && std::abs(hc) > 3 * a.steady.sd)
-    return with_r ? format_text("lag: heating and cooling cells still differ by %.3g with the rate term (tau "
-                                "= %g s): the bias lags the thermometer otherwise; try --rate-tau",
-                                hc, a.filter_tau_s)
-                  : format_text("rate term: heating and cooling cells differ by %.3g (hysteresis): try "
-                                "--rate-term on",
-                                hc);
+    return with_r ? fmt::format(
+                        "lag: heating and cooling cells still differ by {:.3g} with the rate term (tau "
+                        "= {:g} s): the bias lags the thermometer otherwise; try --rate-tau",
+                        hc, a.filter_tau_s)
+                  : fmt::format(
+                        "rate term: heating and cooling cells differ by {:.3g} (hysteresis): try "
+                        "--rate-term on",
+                        hc);
   if (sf_order >= 0 && sf_order == top_sf && o.scale_factor_order == 0)
-    return format_text("SF: the scale factor took the highest order tried (%d): try --sf-order with more", sf_order);
+    return fmt::format("SF: the scale factor took the highest order tried ({}): try --sf-order with more", sf_order);
   if (m == top_order)
-    return o.bias_order > 0 ? format_text("order: the bias order %d is forced: try --bias-order auto", m)
-                            : format_text("order: the bias took the highest order tried (%d): try "
-                                          "--bias-order %d",
-                                          m, std::min(7, m + 1));
+    return o.bias_order > 0 ? fmt::format("order: the bias order {} is forced: try --bias-order auto", m)
+                            : fmt::format(
+                                  "order: the bias took the highest order tried ({}): try "
+                                  "--bias-order {}",
+                                  m, std::min(7, m + 1));
   return "order, rate term and SF all chose below their limits: the log holds an effect outside the model family";
 }
 
@@ -546,14 +552,14 @@ AxisCalibration calibrate_series(const SeriesInput& raw, const SeriesOptions& o)
   const bool few_temperatures = a.distinct_temperatures < o.min_distinct_temperatures;
   if (bins_used < 2 || a.distinct_temperatures < 1.5)
     return failed(a, SeriesStatus::too_few_temperatures,
-                  format_text("too few distinct temperatures: the log spends its time at about %.1f distinct "
-                              "values of the thermometer (%.3g..%.3g %s in %zu bins, %d with data); a model "
+                  fmt::format("too few distinct temperatures: the log spends its time at about {:.1f} distinct "
+                              "values of the thermometer ({:.3g}..{:.3g} {} in {} bins, {} with data); a model "
                               "needs at least two: record a ramp or more plateaus",
                               a.distinct_temperatures, xmin, xmax, xunit, log.bins(), bins_used));
   if (few_temperatures && o.bias_order > 1)
     return failed(a, SeriesStatus::bias_failed,
-                  format_text("a bias of order %d needs more than the about %.1f distinct temperatures the log "
-                              "holds (%.3g..%.3g %s): the data cannot support it; record a ramp or more "
+                  fmt::format("a bias of order {} needs more than the about {:.1f} distinct temperatures the log "
+                              "holds ({:.3g}..{:.3g} {}): the data cannot support it; record a ramp or more "
                               "plateaus",
                               o.bias_order, a.distinct_temperatures, xmin, xmax, xunit));
 
@@ -567,9 +573,10 @@ AxisCalibration calibrate_series(const SeriesInput& raw, const SeriesOptions& o)
   const detail::StructureChoice pick =
       detail::select_structure(log, plain, cand, c, h, few_temperatures, o, a.structure_scores);
   a.cv_residual = pick.scored ? pick.score : NAN;
-  a.selection = pick.scored ? format_text("blocked cross-validation over time (%zu blocks, %g s means; the "
-                                          "simplest one the best does not beat by 1 SE of the blocks' gain)",
-                                          log.folds(), o.cv_window_s)
+  a.selection = pick.scored ? fmt::format(
+                                  "blocked cross-validation over time ({} blocks, {:g} s means; the "
+                                  "simplest one the best does not beat by 1 SE of the blocks' gain)",
+                                  log.folds(), o.cv_window_s)
                             : "too few data to cross-validate: the simplest structure";
   const bool with_r = pick.tau > 0;
   const int sf_order = pick.sf;
@@ -581,18 +588,19 @@ AxisCalibration calibrate_series(const SeriesInput& raw, const SeriesOptions& o)
   if (few_temperatures && !with_r && sf_order < 0 && pick.order == 1) line_through_samples(in, x, use, c, fit);
   record_choices(o, pick, fit, c, h, few_temperatures, a);
   if (few_temperatures)
-    a.warnings.push_back(format_text(
-        "the log holds about %.1f distinct temperatures (%.3g..%.3g %s): a straight line (order 1), which cannot "
+    a.warnings.push_back(fmt::format(
+        "the log holds about {:.1f} distinct temperatures ({:.3g}..{:.3g} {}): a straight line (order 1), which cannot "
         "show curvature; record a ramp or more plateaus for more",
         a.distinct_temperatures, xmin, xmax, xunit));
   unpack_fit(fit, sf_order, a);
   in_sample_residual(log, fit, sf_order, a);
   prediction_band(fit, sf_order, o.band_points, xmin, xmax, a);
   if (a.drift > o.drift_ratio) {
-    const std::string msg = format_text(
-        "the fit leaves drift far above the noise: cell residuals are %.1f× their standard errors (rms; max |residual| "
-        "%.3g against noise %.3g per sample): the model family does not fit this log; %s",
-        a.drift, a.bias.max_residual, a.noise_sd, drift_cause(o, cand, sf_order, few_temperatures, a).c_str());
+    const std::string msg = fmt::format(
+        "the fit leaves drift far above the noise: cell residuals are {:.1f}× their standard errors (rms; max "
+        "|residual| "
+        "{:.3g} against noise {:.3g} per sample): the model family does not fit this log; {}",
+        a.drift, a.bias.max_residual, a.noise_sd, drift_cause(o, cand, sf_order, few_temperatures, a));
     if (o.strict) return failed(a, SeriesStatus::drift, msg);
     a.warnings.push_back(msg);
   }

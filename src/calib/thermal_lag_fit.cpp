@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <fmt/core.h>
 #include <vector>
 
-#include "format_text.hpp"
 #include "resotherm/fit/f_distribution.hpp"
 
 namespace resotherm::calib {
@@ -195,8 +195,8 @@ ThermalLagFit fit_thermal_lag(std::span<const double> time_s, std::span<const do
   }
   const auto [cmin, cmax] = std::minmax_element(bc.begin(), bc.end());
   if (!(*cmax - *cmin > 0.5)) {
-    r.message = detail::format_text("the chamber temperature spans %.3g °C: no thermometer can be fitted from it",
-                                    *cmax - *cmin);
+    r.message =
+        fmt::format("the chamber temperature spans {:.3g} °C: no thermometer can be fitted from it", *cmax - *cmin);
     return r;
   }
   std::size_t first = 0;
@@ -263,9 +263,10 @@ ThermalLagFit fit_thermal_lag(std::span<const double> time_s, std::span<const do
   r.r_squared = sff > 0 ? 1.0 - l.rss / sff : NAN;
   r.nonlinearity = fmax > fmin ? r.max_residual_hz / (fmax - fmin) : 0.0;
   if (!(std::abs(r.k_hz_per_c) > 3.0 * r.k_std_error) || !std::isfinite(r.k_hz_per_c)) {
-    r.message = detail::format_text("the frequency does not follow the lagged chamber temperature (k = %.3g ± %.2g "
-                                    "Hz/°C): no thermometer",
-                                    r.k_hz_per_c, r.k_std_error);
+    r.message = fmt::format(
+        "the frequency does not follow the lagged chamber temperature (k = {:.3g} ± {:.2g} "
+        "Hz/°C): no thermometer",
+        r.k_hz_per_c, r.k_std_error);
     return r;
   }
   r.ok = true;

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "resotherm/io/model_json.hpp"
+#include "resotherm/model/rate_unit_label.hpp"
 
 namespace resotherm::db {
 
@@ -28,7 +29,7 @@ nlohmann::ordered_json units_json(const std::vector<CalibrationRecord>& records)
       u["k_hz_per_c"] = number_or_null(a.thermometer.k_hz_per_c);
       u["f0_hz"] = number_or_null(a.thermometer.f0_hz);
       u["bias_coefficients"] = a.bias.coefficients;
-      u["rate_unit"] = m.units.rate;
+      u["rate_unit"] = model::symbol(m.units.rate);
       u["date"] = m.provenance.date;
     } else {
       u["k_hz_per_c"] = nullptr;
@@ -63,7 +64,7 @@ nlohmann::ordered_json stats_json(const FleetStatistics& s, const FleetOptions& 
     o.push_back({{"unit_id", x.unit_id}, {"reason", x.reason}, {"quantity", x.quantity},
                  {"value", number_or_null(x.value)}, {"robust_z", number_or_null(x.robust_z)}});
   return {{"units", s.units},         {"calibrated", s.calibrated}, {"failed", s.failed},
-          {"rate_unit", s.rate_unit}, {"z_threshold", options.z_threshold}, {"quantities", q},
+          {"rate_unit", model::symbol(s.rate_unit)}, {"z_threshold", options.z_threshold}, {"quantities", q},
           {"outliers", o},            {"unreadable", s.unreadable}};
 }
 

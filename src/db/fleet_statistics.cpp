@@ -11,6 +11,7 @@
 
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/model_json.hpp"
+#include "resotherm/model/rate_unit_label.hpp"
 
 namespace resotherm::db {
 
@@ -84,7 +85,7 @@ FleetStatistics fleet_statistics(const std::vector<CalibrationRecord>& latest, c
       continue;
     }
     const model::GyroModel& m = *read;
-    if (s.rate_unit.empty()) s.rate_unit = m.units.rate;
+    if (s.rate_unit == model::RateUnitLabel{}) s.rate_unit = m.units.rate;
     s.figures.push_back(unit_figures(r.unit_id, r.version, m));
     ++s.calibrated;
   }
@@ -101,7 +102,7 @@ FleetStatistics fleet_statistics(const std::vector<CalibrationRecord>& latest, c
     const auto& pairs = by_quantity[q];
     Distribution d;
     d.quantity = q;
-    d.unit = quantity_unit(q, s.rate_unit);
+    d.unit = quantity_unit(q, model::symbol(s.rate_unit));
     d.count = pairs.size();
     std::vector<double> v;
     for (const auto& [id, x] : pairs) {

@@ -170,7 +170,8 @@ class SociStore final : public CalibrationStore {
     schema_at_ = owned_schema_version();
     if (mode == OpenMode::existing) {
       if (schema_at_ == 0)
-        throw StoreError(redact_url(url_) + ": not a resotherm calibration database (no schema_version table)");
+        throw StoreError(
+            fmt::format("{}: not a resotherm calibration database (no schema_version table)", redact_url(url_)));
       return;
     }
     guarded("open", [&] {
@@ -196,7 +197,7 @@ class SociStore final : public CalibrationStore {
   // with the other's version in sight.
   int add(const CalibrationRecord& r) override {
     if (const char* why = unit_id_problem(r.unit_id))
-      throw StoreError(redact_url(url_) + ": unit id '" + io::printable(r.unit_id, 64) + "' " + why);
+      throw StoreError(fmt::format("{}: unit id '{}' {}", redact_url(url_), io::printable(r.unit_id, 64), why));
     set_row(r);
     guarded("write", [&] {
       try {
@@ -246,8 +247,8 @@ class SociStore final : public CalibrationStore {
     } catch (const DataError&) {  // StoreError included: already says which database
       throw;
     } catch (const std::exception& e) {
-      throw StoreError(redact_url(url_) + ": cannot " + what + " the calibration database: " +
-                       redact_message(engine_message(e.what()), url_));
+      throw StoreError(fmt::format("{}: cannot {} the calibration database: {}", redact_url(url_), what,
+                                   redact_message(engine_message(e.what()), url_)));
     }
   }
 
@@ -275,24 +276,25 @@ class SociStore final : public CalibrationStore {
           (sql_.prepare << "SELECT COALESCE(CAST(version AS TEXT), '') FROM schema_version");
       for (const std::string& v : rows) versions.push_back(v);
     });
-    const std::string not_ours = redact_url(url_) + ": not a resotherm calibration database (";
+    const std::string not_ours = fmt::format("{}: not a resotherm calibration database (", redact_url(url_));
     if (!schema_table) {
       if (calibrations_table || (engine_ == Engine::sqlite && any_table))
-        throw StoreError(not_ours + "tables but no schema_version; left as it is)");
+        throw StoreError(fmt::format("{}tables but no schema_version; left as it is)", not_ours));
       return 0;
     }
-    if (versions.empty()) throw StoreError(not_ours + "its schema_version table is empty; left as it is)");
+    if (versions.empty())
+      throw StoreError(fmt::format("{}its schema_version table is empty; left as it is)", not_ours));
     int at = 0;
     for (const std::string& v : versions) {
       const bool digits = !v.empty() && v.size() < 6 && v.find_first_not_of("0123456789") == std::string::npos;
       if (!digits || std::stoi(v) < 1)
-        throw StoreError(not_ours + "schema_version holds '" + io::printable(v, 32) + "'; left as it is)");
+        throw StoreError(fmt::format("{}schema_version holds '{}'; left as it is)", not_ours, io::printable(v, 32)));
       at = std::max(at, std::stoi(v));
     }
     if (at > schema_version)
       throw StoreError(fmt::format("{}: the database has schema version {}, newer than this resotherm's {}",
                                    redact_url(url_), at, schema_version));
-    if (!calibrations_table) throw StoreError(not_ours + "no calibrations table; left as it is)");
+    if (!calibrations_table) throw StoreError(fmt::format("{}no calibrations table; left as it is)", not_ours));
     return at;
   }
 
@@ -402,13 +404,15 @@ class SociStore final : public CalibrationStore {
     if (!insert_) prepare_insert();
     if (engine_ == Engine::sqlite) {
       Transaction tr(sql_, engine_, 0);
-      if (!insert_->execute(true)) throw StoreError(redact_url(url_) + ": no version given under the write lock");
+      if (!insert_->execute(true))
+        throw StoreError(fmt::format("{}: no version given under the write lock", redact_url(url_)));
       insert_->fetch();  // steps past RETURNING's row: SQLite commits no statement still running
       tr.commit();
       return;
     }
     for (int attempt = 0; !insert_->execute(true); ++attempt)
-      if (attempt == 100) throw StoreError(redact_url(url_) + ": unit " + unit_id + ": no free version after 100 tries");
+      if (attempt == 100)
+        throw StoreError(fmt::format("{}: unit {}: no free version after 100 tries", redact_url(url_), unit_id));
   }
 
   void prepare_insert() {
@@ -460,20 +464,20 @@ std::unique_ptr<CalibrationStore> open_store(const std::string& url, OpenMode mo
     const std::string path = sqlite_path(url);
     if (path.empty()) throw StoreError("sqlite: URL without a file path (sqlite:PATH)");
     if (mode == OpenMode::existing && !std::filesystem::exists(path))
-      throw StoreError(path + ": no such database (batch and db import make one)");
+      throw StoreError(fmt::format("{}: no such database (batch and db import make one)", path));
     // SOCI's sqlite3 backend splits "key=value" pairs at spaces: a path
     // without '=' goes as it is (spaces and all), one with '=' quoted; the
     // commands that read open the file read-only, which takes the quoted form.
     std::string connect = path.find('=') == std::string::npos ? path : "db=\"" + path + "\"";
     if (mode == OpenMode::existing) {
       if (path.find('"') != std::string::npos)
-        throw StoreError(path + ": a database path holding '\"' cannot be opened read-only");
+        throw StoreError(fmt::format("{}: a database path holding '\"' cannot be opened read-only", path));
       connect = "db=\"" + path + "\" readonly=1";
     }
     return std::make_unique<SociStore>(Engine::sqlite, url, connect, mode);
   }
   if (is_postgresql_url(url)) return std::make_unique<SociStore>(Engine::postgresql, url, url, mode);
-  throw StoreError("'" + redact_url(url) + "': not a database URL (sqlite:PATH or postgresql://...)");
+  throw StoreError(fmt::format("'{}': not a database URL (sqlite:PATH or postgresql://...)", redact_url(url)));
 }
 
 }  // namespace resotherm::db

@@ -1,9 +1,11 @@
 #include "resotherm/firmware/autopilot_bias.hpp"
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 #include <vector>
 
 #include "resotherm/core/rate_unit.hpp"
@@ -11,11 +13,19 @@
 
 namespace resotherm::firmware {
 
-std::optional<double> rad_per_s_per_unit(const std::string& u) {
-  const core::RateUnitInfo* unit = core::info(core::rate_unit_from_name(u));
-  if (!unit) return std::nullopt;
-  return unit->rad_per_s;
+namespace {
+
+// rad/s per one of the model's rate unit (core/rate_unit.hpp's table); 0 for unknown.
+double rad_per_s_per_unit(core::RateUnit u) { return core::conversion_factor(u, core::RateUnit::rad_per_s); }
+
+// "°/h, °/s, m°/s, rad/s": the units the table converts.
+std::string known_rate_units() {
+  std::vector<std::string_view> symbols;
+  for (const core::RateUnitInfo& u : core::rate_units) symbols.push_back(u.symbol);
+  return fmt::format("{}", fmt::join(symbols, ", "));
 }
+
+}  // namespace
 
 void check_autopilot_representable(const ExportModel& m, const char* stack) {
   const std::string who = stack;
@@ -31,9 +41,9 @@ void check_autopilot_representable(const ExportModel& m, const char* stack) {
   if (!m.scale_factor_ppm.empty())
     throw ExportError(fmt::format("{} has no scale factor against temperature; the model has one", who));
   if (m.rate_term) throw ExportError(fmt::format("{} has no dT/dt term; the model has one", who));
-  if (!rad_per_s_per_unit(m.rate_unit))
-    throw ExportError(fmt::format("{} takes rad/s; the model's rate unit '{}' is not one of °/h, °/s, m°/s, rad/s", who,
-                                  m.rate_unit));
+  if (rad_per_s_per_unit(m.rate_unit.unit) == 0.0)
+    throw ExportError(fmt::format("{} takes rad/s; the model's rate unit '{}' is not one of {}", who,
+                                  model::symbol(m.rate_unit), known_rate_units()));
 }
 
 SharedRange check_autopilot_axes(const std::vector<AutopilotAxis>& axes, const char* stack) {
@@ -54,7 +64,7 @@ SharedRange check_autopilot_axes(const std::vector<AutopilotAxis>& axes, const c
 }
 
 std::array<double, 4> bias_about_rad_s(const ExportModel& m, double t_ref_c) {
-  const long double to_rad_s = *rad_per_s_per_unit(m.rate_unit);
+  const long double to_rad_s = rad_per_s_per_unit(m.rate_unit.unit);
   std::vector<long double> c;
   for (double v : m.bias_coefficients) c.push_back(static_cast<long double>(v) * to_rad_s);
   const std::vector<long double> b = reexpand(c, t_ref_c, 1.0L);

@@ -4,6 +4,7 @@
 #include "resotherm/core/polynomial.hpp"
 
 #include <Eigen/Dense>
+#include <fmt/core.h>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -103,11 +104,10 @@ FitResult solve(const ScaledProblem& sp, std::span<const double> y, const FitOpt
     for (Eigen::Index k = qr.rank(); k < p; ++k) {
       const auto col = static_cast<std::size_t>(qr.colsPermutation().indices()(k));
       r.dependent_columns.push_back(col);
-      names += (names.empty() ? "" : ", ") + column_name(col);
+      names += fmt::format("{}{}", names.empty() ? "" : ", ", column_name(col));
     }
-    r.message = "rank deficient: rank " + std::to_string(r.rank) + " of " + std::to_string(p) +
-                " coefficients; " + names + " depend" + (p - qr.rank() == 1 ? "s" : "") +
-                " on the other columns";
+    r.message = fmt::format("rank deficient: rank {} of {} coefficients; {} depend{} on the other columns", r.rank, p,
+                            names, p - qr.rank() == 1 ? "s" : "");
     return r;
   }
 
@@ -199,7 +199,7 @@ FitResult solve(const ScaledProblem& sp, std::span<const double> y, const FitOpt
 std::string power_name(std::size_t k) {
   if (k == 0) return "the constant";
   if (k == 1) return "x";
-  return "x^" + std::to_string(k);
+  return fmt::format("x^{}", k);
 }
 
 }  // namespace
@@ -209,27 +209,22 @@ FitResult fit_polynomial(std::span<const double> x, std::span<const double> y, i
   const std::size_t n = x.size();
   const int first = options.intercept ? 0 : 1;
   if (order < first)
-    return failure(FitStatus::bad_input,
-                   "polynomial order " + std::to_string(order) + " is below " + std::to_string(first) +
-                       (options.intercept ? "" : " (no intercept)"),
-                   n, 0);
+    return failure(
+        FitStatus::bad_input,
+        fmt::format("polynomial order {} is below {}{}", order, first, options.intercept ? "" : " (no intercept)"), n,
+        0);
   const auto p = static_cast<std::size_t>(order - first + 1);
-  if (y.size() != n)
-    return failure(FitStatus::bad_input,
-                   "x has " + std::to_string(n) + " values, y " + std::to_string(y.size()), n, p);
+  if (y.size() != n) return failure(FitStatus::bad_input, fmt::format("x has {} values, y {}", n, y.size()), n, p);
   if (!all_finite(x) || !all_finite(y))
     return failure(FitStatus::bad_input, "non-finite value in x or y", n, p);
   if (n < p)
     return failure(FitStatus::too_few_points,
-                   std::to_string(n) + " points cannot determine " + std::to_string(p) +
-                       " coefficients (order " + std::to_string(order) + ")",
-                   n, p);
+                   fmt::format("{} points cannot determine {} coefficients (order {})", n, p, order), n, p);
   // With an intercept order k needs k+1 distinct x; without one, k distinct non-zero x.
   if (const std::size_t distinct = distinct_count(x, p); distinct < p) {
-    FitResult r = failure(FitStatus::rank_deficient,
-                          "rank deficient: order " + std::to_string(order) + " needs " + std::to_string(p) +
-                              " distinct x values, the data has " + std::to_string(distinct),
-                          n, p);
+    FitResult r = failure(
+        FitStatus::rank_deficient,
+        fmt::format("rank deficient: order {} needs {} distinct x values, the data has {}", order, p, distinct), n, p);
     r.rank = distinct;
     return r;
   }
@@ -289,17 +284,13 @@ FitResult fit_linear(const std::vector<std::span<const double>>& xs, std::span<c
   if (m == 0) return failure(FitStatus::bad_input, "no regressor", n, p);
   for (std::size_t j = 0; j < m; ++j) {
     if (xs[j].size() != n)
-      return failure(FitStatus::bad_input,
-                     "regressor " + std::to_string(j + 1) + " has " + std::to_string(xs[j].size()) +
-                         " values, y " + std::to_string(n),
-                     n, p);
+      return failure(FitStatus::bad_input, fmt::format("regressor {} has {} values, y {}", j + 1, xs[j].size(), n), n,
+                     p);
     if (!all_finite(xs[j])) return failure(FitStatus::bad_input, "non-finite value in a regressor", n, p);
   }
   if (!all_finite(y)) return failure(FitStatus::bad_input, "non-finite value in y", n, p);
   if (n < p)
-    return failure(FitStatus::too_few_points,
-                   std::to_string(n) + " points cannot determine " + std::to_string(p) + " coefficients", n,
-                   p);
+    return failure(FitStatus::too_few_points, fmt::format("{} points cannot determine {} coefficients", n, p), n, p);
 
   ScaledProblem sp;
   sp.y_scale = range_of(y, false).scale;
@@ -345,7 +336,7 @@ FitResult fit_linear(const std::vector<std::span<const double>>& xs, std::span<c
     }
   };
   return solve(sp, y, options, [first](std::size_t col) {
-    return col < first ? std::string("the intercept") : "regressor " + std::to_string(col - first + 1);
+    return col < first ? std::string("the intercept") : fmt::format("regressor {}", col - first + 1);
   });
 }
 
@@ -355,20 +346,16 @@ FitResult fit_design(const std::vector<std::vector<double>>& columns, std::span<
   const std::size_t p = columns.size();
   if (p == 0) return failure(FitStatus::bad_input, "no column in the design", n, p);
   if (!to_plain.empty() && to_plain.size() != p * p)
-    return failure(FitStatus::bad_input,
-                   "to_plain has " + std::to_string(to_plain.size()) + " entries, not " + std::to_string(p * p), n, p);
+    return failure(FitStatus::bad_input, fmt::format("to_plain has {} entries, not {}", to_plain.size(), p * p), n, p);
   for (std::size_t j = 0; j < p; ++j) {
     if (columns[j].size() != n)
-      return failure(FitStatus::bad_input,
-                     "column " + std::to_string(j + 1) + " has " + std::to_string(columns[j].size()) + " values, y " +
-                         std::to_string(n),
-                     n, p);
+      return failure(FitStatus::bad_input, fmt::format("column {} has {} values, y {}", j + 1, columns[j].size(), n), n,
+                     p);
     if (!all_finite(columns[j])) return failure(FitStatus::bad_input, "non-finite value in a column", n, p);
   }
   if (!all_finite(y)) return failure(FitStatus::bad_input, "non-finite value in y", n, p);
   if (n < p)
-    return failure(FitStatus::too_few_points,
-                   std::to_string(n) + " points cannot determine " + std::to_string(p) + " coefficients", n, p);
+    return failure(FitStatus::too_few_points, fmt::format("{} points cannot determine {} coefficients", n, p), n, p);
 
   ScaledProblem sp;
   sp.y_scale = range_of(y, false).scale;
@@ -390,7 +377,7 @@ FitResult fit_design(const std::vector<std::vector<double>>& columns, std::span<
   const Eigen::MatrixXd& z = sp.z;
   sp.predict = [&z](const VectorR& a, VectorR& y_hat) { y_hat = z.cast<Real>() * a; };
   sp.transpose_times = [&z](const VectorR& r, VectorR& out) { out = z.cast<Real>().transpose() * r; };
-  return solve(sp, y, options, [](std::size_t col) { return "column " + std::to_string(col + 1); });
+  return solve(sp, y, options, [](std::size_t col) { return fmt::format("column {}", col + 1); });
 }
 
 double evaluate_polynomial(std::span<const double> coefficients, double x) noexcept {

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <fmt/core.h>
 #include <limits>
 
 #include "resotherm/fit/f_distribution.hpp"
@@ -47,10 +47,9 @@ double f_test_p_value(const FitResult& low, const FitResult& high, double rss_fl
 OrderSelection select_polynomial_order(std::span<const double> x, std::span<const double> y,
                                        const OrderSelectionOptions& options) {
   OrderSelection sel;
-  char alpha[32];
-  std::snprintf(alpha, sizeof alpha, "%g", options.alpha);
-  sel.criterion = std::string("nested F-tests (extra sum of squares), alpha = ") + alpha +
-                  ": lowest order that no higher order beats significantly";
+  sel.criterion = fmt::format(
+      "nested F-tests (extra sum of squares), alpha = {:g}: lowest order that no higher order beats significantly",
+      options.alpha);
   const int n = static_cast<int>(x.size());
   const int lowest = std::max(options.min_order, 0);
   const int highest = std::min(options.max_order, n - 2);
@@ -58,9 +57,9 @@ OrderSelection select_polynomial_order(std::span<const double> x, std::span<cons
   FitResult last_failure;
   last_failure.status = FitStatus::too_few_points;
   last_failure.points = x.size();
-  last_failure.message = std::to_string(n) + " points: order selection needs at least " +
-                         std::to_string(lowest + 2) + " for order " + std::to_string(lowest) +
-                         " (one point more than the coefficients)";
+  last_failure.message =
+      fmt::format("{} points: order selection needs at least {} for order {} (one point more than the coefficients)", n,
+                  lowest + 2, lowest);
   for (int order = lowest; order <= highest; ++order) {
     FitResult f = fit_polynomial(x, y, order);
     if (!f.ok()) {

@@ -39,11 +39,11 @@ class InputFile {
  public:
   explicit InputFile(const std::string& path) {
     fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd_ < 0) throw DataError(path + ": cannot open: " + std::strerror(errno));
+    if (fd_ < 0) throw DataError(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
     struct stat st {};
     if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
       ::close(fd_);
-      throw DataError(path + ": changed while being read (no longer a regular file)");
+      throw DataError(fmt::format("{}: changed while being read (no longer a regular file)", path));
     }
     size_ = static_cast<std::size_t>(st.st_size);
   }
@@ -455,9 +455,9 @@ class ChunkParser {
                  NumberProblem problem) const {
     const std::string shown = printable(text);
     return {line_pos, cell_pos,
-            "column '" + s_.out.header[field] + "': " +
-                (problem == NumberProblem::empty ? std::string("cell ") : "'" + shown + "' ") +
-                std::string(describe(problem))};
+            fmt::format("column '{}': {}{}", s_.out.header[field],
+                        problem == NumberProblem::empty ? std::string("cell ") : fmt::format("'{}' ", shown),
+                        describe(problem))};
   }
 
   // Parses the whole lines of [p, end); `off` is the file offset of p.
@@ -562,7 +562,7 @@ void throw_first_fault(const std::string& path, int fd, const std::vector<Batch>
 
 ScannedColumns scan_columns(const std::string& path, const std::vector<std::string>& names,
                             const ColumnScanOptions& options) {
-  if (names.empty()) throw DataError(path + ": no columns asked for");
+  if (names.empty()) throw DataError(fmt::format("{}: no columns asked for", path));
   const ColumnRoles roles = column_roles(names, options);
   // A pipe or device is opened once, by the streaming reader: opening it
   // here as well took the data from the writer (adev read a FIFO twice).
@@ -600,7 +600,7 @@ ScannedColumns scan_columns(const std::string& path, const std::vector<std::stri
   throw_first_fault(path, fd, state.batches);
   for (std::size_t k = 0; k < names.size(); ++k)
     if (!roles.summarised[k]) out.values[k].reserve(out.row_count + options.reserve_extra);
-  if (out.row_count == 0) throw DataError(path + ": header only, no data rows");
+  if (out.row_count == 0) throw DataError(fmt::format("{}: header only, no data rows", path));
   return out;
 }
 

@@ -48,13 +48,14 @@ ColumnTable read_columns(CsvReader& reader, const std::vector<std::string>& name
       }
       const double v = reader.number(index[i]);
       if (!(std::abs(v) <= options.max_abs))
-        reader.fail(index[i], format_number(v) + " is too large (|value| > " + format_number(options.max_abs) + ")");
+        reader.fail(index[i],
+                    fmt::format("{} is too large (|value| > {})", format_number(v), format_number(options.max_abs)));
       if (i == increasing) order.check(reader, index[i], v);
       table.values[i].push_back(v);
     }
     table.line_numbers.push_back(reader.line_number());
   }
-  if (table.rows() == 0) throw DataError(reader.path() + ": header only, no data rows");
+  if (table.rows() == 0) throw DataError(fmt::format("{}: header only, no data rows", reader.path()));
   if (table.repeated_times * 100 > table.rows() + table.repeated_times)
     throw DataError(fmt::format("{}:{}: column '{}': {} of {} rows repeat the time of the row before (more than 1 %, "
                                 "the first here): not a clock's resolution",

@@ -65,7 +65,7 @@ struct CsvReader::Source {
     for (;;) {
       ssize_t n = ::read(fd, buf.data() + end, buf.size() - end);
       if (n < 0 && errno == EINTR) continue;
-      if (n < 0) throw DataError(path + ": cannot read: " + std::strerror(errno));
+      if (n < 0) throw DataError(fmt::format("{}: cannot read: {}", path, std::strerror(errno)));
       if (n == 0) {
         eof = true;
         // Cut short while read: what was read is not the file.
@@ -86,14 +86,14 @@ CsvReader::CsvReader(const std::string& path, const CsvOptions& options)
     source_->fd = STDIN_FILENO;
   } else {
     source_->fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (source_->fd < 0) throw DataError(path + ": cannot open: " + std::strerror(errno));
+    if (source_->fd < 0) throw DataError(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
     source_->own_fd = true;
     struct stat st {};
     if (::fstat(source_->fd, &st) == 0 && S_ISREG(st.st_mode)) source_->regular_size = static_cast<std::size_t>(st.st_size);
   }
   if (options.delimiter != 0) {
     if (options.delimiter == '"' || options.delimiter == '\n' || options.delimiter == '\r' || options.delimiter == '#')
-      throw DataError(display_path_ + ": the delimiter cannot be a quote, '#' or a line break");
+      throw DataError(fmt::format("{}: the delimiter cannot be a quote, '#' or a line break", display_path_));
     delimiter_ = options.delimiter;
     forced_ = true;
   }
@@ -104,7 +104,7 @@ CsvReader::CsvReader(const std::string& path, const CsvOptions& options)
   if (s.end - s.begin >= 3 && std::memcmp(s.buf.data() + s.begin, "\xEF\xBB\xBF", 3) == 0) s.begin += 3;
   bool first = true;
   for (;;) {
-    if (!read_line()) throw DataError(display_path_ + ": empty file: no header row");
+    if (!read_line()) throw DataError(fmt::format("{}: empty file: no header row", display_path_));
     // Excel's `sep=;` first line names the delimiter.
     if (first && line_.size() == 5 && line_.substr(0, 4) == "sep=" && line_[4] != '"') {
       if (!forced_) delimiter_ = line_[4];
@@ -156,7 +156,8 @@ bool CsvReader::has_column(std::string_view name) const noexcept {
 std::size_t CsvReader::column(std::string_view name) const {
   auto it = std::find(header_.begin(), header_.end(), name);
   if (it != header_.end()) return static_cast<std::size_t>(it - header_.begin());
-  throw DataError(display_path_ + ": no column '" + printable(name, 64) + "' (columns: " + column_list(header_) + ")");
+  throw DataError(
+      fmt::format("{}: no column '{}' (columns: {})", display_path_, printable(name, 64), column_list(header_)));
 }
 
 bool CsvReader::read_line() {
@@ -259,10 +260,10 @@ void CsvReader::split() {
   if (split.problem != CsvFieldProblem::none) {
     const std::string at = where(split.problem_at);
     if (split.problem == CsvFieldProblem::text_after_quote)
-      throw DataError(at + ": text after the closing quote of a cell");
+      throw DataError(fmt::format("{}: text after the closing quote of a cell", at));
     cell_pos_.push_back(split.problem_at);
     cells_.push_back(line_.substr(split.problem_at));
-    throw DataError(at + ": a quoted cell has no closing quote");
+    throw DataError(fmt::format("{}: a quoted cell has no closing quote", at));
   }
   std::size_t quoted = 0;
   for (const CsvField& f : split.fields) quoted += f.quoted;
@@ -316,7 +317,7 @@ bool CsvReader::next() {
   if (cells_.size() != header_.size()) {
     // At the first cell too many, or where the missing ones would start.
     const std::size_t pos = cells_.size() > header_.size() ? cell_pos_[header_.size()] : line_.size();
-    throw DataError(where(pos) + ": " + cell_count_problem(cells_.size(), header_.size()));
+    throw DataError(fmt::format("{}: {}", where(pos), cell_count_problem(cells_.size(), header_.size())));
   }
   return true;
 }
@@ -360,8 +361,8 @@ std::string CsvReader::where(std::size_t pos) const {
 }
 
 DataError CsvReader::error(std::size_t index, std::string_view what) const {
-  std::string name = index < header_.size() ? " column '" + header_[index] + "':" : "";
-  return DataError(where(index < cell_pos_.size() ? cell_pos_[index] : 0) + ":" + name + " " + std::string(what));
+  std::string name = index < header_.size() ? fmt::format(" column '{}':", header_[index]) : "";
+  return DataError(fmt::format("{}:{} {}", where(index < cell_pos_.size() ? cell_pos_[index] : 0), name, what));
 }
 
 std::string cell_count_problem(std::size_t cells, std::size_t header_cells) {

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <fmt/core.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -34,14 +34,10 @@ std::size_t key_offset(const std::string& text, const std::string& key, std::siz
 
 std::string where(const std::string& source, const std::string& text, std::size_t offset) {
   const auto [line, col] = line_column(text, offset);
-  return source + ":" + std::to_string(line) + ":" + std::to_string(col);
+  return fmt::format("{}:{}:{}", source, line, col);
 }
 
-std::string number_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
+std::string number_text(double v) { return fmt::format("{:.4g}", v); }
 
 }  // namespace
 
@@ -52,15 +48,16 @@ std::vector<Limit> parse_limits(const std::string& text, const std::string& sour
   } catch (const DuplicateJsonKey& d) {
     const std::string quoted = "\"" + d.key + "\"";  // its second place in the text (near enough to point at)
     const std::size_t second = text.find(quoted, text.find(quoted) + 1);
-    throw DataError(where(source, text, second == std::string::npos ? 0 : second) + ": key " +
-                        printable(quoted, 66) + " appears twice in one object");
+    throw DataError(fmt::format("{}: key {} appears twice in one object",
+                                where(source, text, second == std::string::npos ? 0 : second), printable(quoted, 66)));
   } catch (const json::parse_error& e) {
-    throw DataError(where(source, text, e.byte ? e.byte - 1 : 0) + ": not valid JSON");
+    throw DataError(fmt::format("{}: not valid JSON", where(source, text, e.byte ? e.byte - 1 : 0)));
   } catch (const json::exception&) {
-    throw DataError(source + ":1:1: not valid JSON (a number is out of range)");
+    throw DataError(fmt::format("{}:1:1: not valid JSON (a number is out of range)", source));
   }
   if (!doc.is_object())
-    throw DataError(source + ":1:1: limits must be an object of {\"quantity\": {\"min\": …, \"max\": …}}");
+    throw DataError(
+        fmt::format("{}:1:1: limits must be an object of {{\"quantity\": {{\"min\": …, \"max\": …}}}}", source));
   std::vector<Limit> out;
   // nlohmann's object is sorted by key: put the entries back in file order.
   std::vector<std::pair<std::size_t, std::string>> keys;
@@ -69,22 +66,22 @@ std::vector<Limit> parse_limits(const std::string& text, const std::string& sour
   for (const auto& [offset, name] : keys) {
     const json& entry = doc[name];
     const std::string at = where(source, text, offset);
-    if (!entry.is_object()) throw DataError(at + ": limit '" + name + "' must be {\"min\": …, \"max\": …}");
+    if (!entry.is_object()) throw DataError(fmt::format("{}: limit '{}' must be {{\"min\": …, \"max\": …}}", at, name));
     Limit l;
     l.quantity = name;
     std::tie(l.line, l.column) = line_column(text, offset);
     for (auto it = entry.begin(); it != entry.end(); ++it) {
       const std::string bound_at = where(source, text, key_offset(text, it.key(), offset));
       if (it.key() != "min" && it.key() != "max")
-        throw DataError(bound_at + ": limit '" + name + "': unknown key '" + it.key() + "' (min or max)");
+        throw DataError(fmt::format("{}: limit '{}': unknown key '{}' (min or max)", bound_at, name, it.key()));
       if (!it->is_number() || !std::isfinite(it->get<double>()))
-        throw DataError(bound_at + ": limit '" + name + "': " + it.key() + " must be a finite number");
+        throw DataError(fmt::format("{}: limit '{}': {} must be a finite number", bound_at, name, it.key()));
       (it.key() == "min" ? l.min : l.max) = it->get<double>();
     }
-    if (!l.min && !l.max) throw DataError(at + ": limit '" + name + "' has neither min nor max");
+    if (!l.min && !l.max) throw DataError(fmt::format("{}: limit '{}' has neither min nor max", at, name));
     if (l.min && l.max && *l.min > *l.max)
-      throw DataError(at + ": limit '" + name + "': min " + number_text(*l.min) + " is above max " +
-                          number_text(*l.max));
+      throw DataError(
+          fmt::format("{}: limit '{}': min {} is above max {}", at, name, number_text(*l.min), number_text(*l.max)));
     out.push_back(l);
   }
   return out;
@@ -92,7 +89,7 @@ std::vector<Limit> parse_limits(const std::string& text, const std::string& sour
 
 std::vector<Limit> read_limits(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw DataError(path + ": cannot read the limits file");
+  if (!in) throw DataError(fmt::format("{}: cannot read the limits file", path));
   std::stringstream ss;
   ss << in.rdbuf();
   return parse_limits(ss.str(), path);

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "resotherm/core/polynomial.hpp"
+#include "resotherm/model/rate_unit_label.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/json_object_keys.hpp"
 #include "resotherm/io/json_text.hpp"
@@ -176,25 +177,26 @@ json provenance_json(const Provenance& p) {
 struct Reader {
   const std::string& source;
 
-  [[noreturn]] void fail(const std::string& what) const { throw DataError(source + ": " + what); }
+  [[noreturn]] void fail(const std::string& what) const { throw DataError(fmt::format("{}: {}", source, what)); }
 
   const json& object(const json& parent, const char* key, const std::string& where) const {
-    if (!parent.contains(key) || !parent[key].is_object()) fail("model has no \"" + where + key + "\" object");
+    if (!parent.contains(key) || !parent[key].is_object())
+      fail(fmt::format("model has no \"{}{}\" object", where, key));
     return parent[key];
   }
   double number(const json& obj, const char* key, const std::string& where) const {
-    if (!obj.contains(key) || !obj[key].is_number()) fail("model has no number " + where + key);
+    if (!obj.contains(key) || !obj[key].is_number()) fail(fmt::format("model has no number {}{}", where, key));
     return finite(obj[key], where + key);
   }
   double finite(const json& v, const std::string& where) const {
     const double d = v.get<double>();
-    if (!std::isfinite(d)) fail("model value " + where + " is not finite");
+    if (!std::isfinite(d)) fail(fmt::format("model value {} is not finite", where));
     return d;
   }
   // An optional figure: absent or null is not_given.
   double optional(const json& obj, const char* key, const std::string& where) const {
     if (!obj.contains(key) || obj[key].is_null()) return not_given;
-    if (!obj[key].is_number()) fail("model value " + where + key + " is not a number");
+    if (!obj[key].is_number()) fail(fmt::format("model value {}{} is not a number", where, key));
     return finite(obj[key], where + key);
   }
   bool flag(const json& obj, const char* key) const {
@@ -206,13 +208,13 @@ struct Reader {
   std::vector<double> numbers(const json& obj, const char* key, const std::string& where, bool required) const {
     std::vector<double> out;
     if (!obj.contains(key)) {
-      if (required) fail("model has no array " + where + key);
+      if (required) fail(fmt::format("model has no array {}{}", where, key));
       return out;
     }
-    if (!obj[key].is_array()) fail("model has no array " + where + key);
+    if (!obj[key].is_array()) fail(fmt::format("model has no array {}{}", where, key));
     for (const auto& c : obj[key]) {
       if (!c.is_number() || !std::isfinite(c.get<double>()))
-        fail(where + key + " holds a value that is not a finite number");
+        fail(fmt::format("{}{} holds a value that is not a finite number", where, key));
       out.push_back(c.get<double>());
     }
     return out;
@@ -223,12 +225,12 @@ ThermometerModel read_thermometer(const Reader& r, const json& t, const std::str
   ThermometerModel m;
   const std::string kind = t.contains("kind") ? r.text(t, "kind") : "frequency";
   const std::optional<ThermometerKind> parsed = core::parse_thermometer_kind(kind);
-  if (!parsed) r.fail(where + "kind must be frequency, sensor or none");
+  if (!parsed) r.fail(fmt::format("{}kind must be frequency, sensor or none", where));
   m.kind = *parsed;
   if (m.kind == ThermometerKind::frequency) {
     m.k_hz_per_c = r.number(t, "k_hz_per_c", where);
     m.f0_hz = r.number(t, "f0_hz", where);
-    if (m.k_hz_per_c == 0.0) r.fail(where + "k_hz_per_c is zero");
+    if (m.k_hz_per_c == 0.0) r.fail(fmt::format("{}k_hz_per_c is zero", where));
     m.k_std_error_hz_per_c = r.optional(t, "k_std_error_hz_per_c", where);
     m.f0_std_error_hz = r.optional(t, "f0_std_error_hz", where);
     m.max_residual_hz = r.optional(t, "max_residual_hz", where);
@@ -245,14 +247,14 @@ ThermometerModel read_thermometer(const Reader& r, const json& t, const std::str
 BiasModel read_bias(const Reader& r, const json& b, const std::string& where) {
   BiasModel m;
   m.coefficients = r.numbers(b, "coefficients", where, true);
-  if (m.coefficients.empty()) r.fail(where + "coefficients is empty (the polynomial needs c0 at least)");
+  if (m.coefficients.empty()) r.fail(fmt::format("{}coefficients is empty (the polynomial needs c0 at least)", where));
   m.std_errors = r.numbers(b, "std_errors", where, false);
   if (b.contains("covariance") && b["covariance"].is_array())
     for (const auto& row : b["covariance"]) {
-      if (!row.is_array()) r.fail(where + "covariance is not a matrix");
+      if (!row.is_array()) r.fail(fmt::format("{}covariance is not a matrix", where));
       std::vector<double> v;
       for (const auto& c : row) {
-        if (!c.is_number()) r.fail(where + "covariance holds a value that is not a number");
+        if (!c.is_number()) r.fail(fmt::format("{}covariance holds a value that is not a number", where));
         v.push_back(r.finite(c, where + "covariance"));
       }
       m.covariance.push_back(std::move(v));
@@ -276,7 +278,7 @@ BiasModel read_bias(const Reader& r, const json& b, const std::string& where) {
     const json& t = r.object(b, "rate_term", where);
     m.rate_term = RateTerm{r.number(t, "coefficient", where + "rate_term."),
                            r.number(t, "filter_tau_s", where + "rate_term.")};
-    if (!(m.rate_term->filter_tau_s > 0)) r.fail(where + "rate_term.filter_tau_s must be > 0");
+    if (!(m.rate_term->filter_tau_s > 0)) r.fail(fmt::format("{}rate_term.filter_tau_s must be > 0", where));
   }
   return m;
 }
@@ -291,8 +293,9 @@ ModelRange read_range(const Reader& r, const json& parent, const std::string& wh
   }
   m.temp_hat_min_c = r.optional(g, "temp_hat_min_c", where + "range.");
   m.temp_hat_max_c = r.optional(g, "temp_hat_max_c", where + "range.");
-  if (m.freq_min_hz > m.freq_max_hz) r.fail(where + "range.freq_min_hz is above range.freq_max_hz");
-  if (m.temp_hat_min_c > m.temp_hat_max_c) r.fail(where + "range.temp_hat_min_c is above range.temp_hat_max_c");
+  if (m.freq_min_hz > m.freq_max_hz) r.fail(fmt::format("{}range.freq_min_hz is above range.freq_max_hz", where));
+  if (m.temp_hat_min_c > m.temp_hat_max_c)
+    r.fail(fmt::format("{}range.temp_hat_min_c is above range.temp_hat_max_c", where));
   m.widening = r.text(g, "widening");
   return m;
 }
@@ -397,10 +400,11 @@ json parse(std::string_view text, const std::string& source) {
   try {
     return parse_json_unique_keys(text);
   } catch (const DuplicateJsonKey& d) {
-    throw DataError(source + ": key \"" + printable(d.key, 64) + "\" appears twice in one object (an edit left both?)");
+    throw DataError(
+        fmt::format("{}: key \"{}\" appears twice in one object (an edit left both?)", source, printable(d.key, 64)));
   } catch (const json::out_of_range&) {
     // e.g. a number too large for a double: found by fuzzing.
-    throw DataError(source + ": not a valid model file (a number is out of range)");
+    throw DataError(fmt::format("{}: not a valid model file (a number is out of range)", source));
   } catch (const json::parse_error& e) {
     // e.byte is the offset of the fault; turn it into line:column.
     std::size_t line = 1, col = 1;
@@ -433,7 +437,7 @@ std::string model_to_json(const GyroModel& m) {
   doc["units"] = {{"time", m.units.time},
                   {"frequency", m.units.frequency},
                   {"temperature", m.units.temperature},
-                  {"rate", m.units.rate}};
+                  {"rate", model::symbol(m.units.rate)}};
   if (!m.method.empty()) doc["method"] = m.method;
   doc["provenance"] = provenance_json(m.provenance);
   if (m.plateaus) {
@@ -458,7 +462,7 @@ GyroModel model_from_json(std::string_view text, const std::string& source) {
   const json doc = parse(text, source);
   const Reader r{source};
   if (!doc.is_object() || !doc.contains("format") || doc["format"] != model_format)
-    r.fail(std::string("not a resotherm model (expected \"format\": \"") + model_format + "\")");
+    r.fail(fmt::format("not a resotherm model (expected \"format\": \"{}\")", model_format));
   if (!doc.contains("version") || !doc["version"].is_number_integer()) r.fail("model has no integer \"version\"");
   // Compared as a 64-bit integer: a huge version must not wrap into a readable one.
   const json& v = doc["version"];
@@ -468,7 +472,7 @@ GyroModel model_from_json(std::string_view text, const std::string& source) {
   if (version > model_version)
     r.fail(fmt::format("model version {} is newer than this resotherm reads ({}); upgrade resotherm", v.dump(),
                        model_version));
-  if (version < 1) r.fail("invalid model version " + v.dump());
+  if (version < 1) r.fail(fmt::format("invalid model version {}", v.dump()));
   GyroModel m;
   if (version >= 2 && doc.contains("axes")) {
     if (!doc["axes"].is_array() || doc["axes"].empty()) r.fail("model has no axes");
@@ -483,8 +487,10 @@ GyroModel model_from_json(std::string_view text, const std::string& source) {
     // one edited alone would be ignored without a word.
     for (const char* key : {"thermometer", "bias", "range"})
       if (doc.contains(key) && doc["axes"][0].value(key, json()) != doc[key])
-        r.fail(std::string("the top-level \"") + key + "\" differs from axes[0]'s, which is the one used: edit both "
-               "alike (the top-level copy is for version 1 readers)");
+        r.fail(
+            fmt::format("the top-level \"{}\" differs from axes[0]'s, which is the one used: edit both "
+                        "alike (the top-level copy is for version 1 readers)",
+                        key));
   } else {
     // Version 1: one axis at top level, the frequency as thermometer.
     m.axes.push_back(read_axis(r, doc, ""));
@@ -501,8 +507,10 @@ GyroModel model_from_json(std::string_view text, const std::string& source) {
   if (doc.contains("units") && doc["units"].is_object()) {
     const json& u = doc["units"];
     for (auto [key, field] : {std::pair{"time", &m.units.time}, std::pair{"frequency", &m.units.frequency},
-                              std::pair{"temperature", &m.units.temperature}, std::pair{"rate", &m.units.rate}})
+                              std::pair{"temperature", &m.units.temperature}})
       if (u.contains(key) && u[key].is_string()) *field = u[key].get<std::string>();
+    // Any spelling of a known unit is that unit; other text is kept as its label.
+    if (u.contains("rate") && u["rate"].is_string()) m.units.rate = model::rate_unit_label(u["rate"].get<std::string>());
   }
   m.method = r.text(doc, "method");
   if (doc.contains("provenance") && doc["provenance"].is_object()) m.provenance = read_provenance(r, doc["provenance"]);
@@ -514,8 +522,8 @@ GyroModel model_from_json(std::string_view text, const std::string& source) {
 void check_model_finite(const GyroModel& m, const std::string& source) {
   for (const AxisModel& a : m.axes) {
     const auto fail = [&](const std::string& what) {
-      throw DataError(source + ": model " + (a.name.empty() ? std::string() : "axis '" + a.name + "' ") + what +
-                      " over its calibrated range: results would not be finite");
+      throw DataError(fmt::format("{}: model {}{} over its calibrated range: results would not be finite", source,
+                                  (a.name.empty() ? std::string() : fmt::format("axis '{}' ", a.name)), what));
     };
     const ThermometerModel& t = a.thermometer;
     // The thermometer variable x at the ends of the range (linear in f or
@@ -559,7 +567,7 @@ void check_model_finite(const GyroModel& m, const std::string& source) {
 
 GyroModel read_model(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw DataError(path + ": cannot open model file");
+  if (!in) throw DataError(fmt::format("{}: cannot open model file", path));
   std::stringstream ss;
   ss << in.rdbuf();
   return model_from_json(ss.str(), path);

@@ -152,18 +152,19 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   if (::lstat(path_.c_str(), &lst) == 0 && S_ISLNK(lst.st_mode)) {
     char resolved[PATH_MAX];
     if (::realpath(path_.c_str(), resolved) == nullptr)  // a loop or a dangling link: not replaced by a file
-      throw DataError(path_ + ": cannot write: the symbolic link does not resolve (" + error_text(errno) + ")");
+      throw DataError(
+          fmt::format("{}: cannot write: the symbolic link does not resolve ({})", path_, error_text(errno)));
     target_ = resolved;
   }
   struct stat st {};
   const bool exists = ::stat(target_.c_str(), &st) == 0;
   const bool special = exists && !S_ISREG(st.st_mode);
-  if (exists && S_ISDIR(st.st_mode)) throw DataError(path_ + ": cannot write: is a directory");
+  if (exists && S_ISDIR(st.st_mode)) throw DataError(fmt::format("{}: cannot write: is a directory", path_));
   if (special) {
     // A device or FIFO is written in place: renaming over it would replace
     // the node by a regular file.
     fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
-    if (fd_ < 0) throw DataError(path_ + ": cannot write: " + error_text(errno));
+    if (fd_ < 0) throw DataError(fmt::format("{}: cannot write: {}", path_, error_text(errno)));
     own_fd_ = true;
     return;
   }
@@ -187,7 +188,7 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   if (fd_ < 0) {
     const int err = errno;
     temp_path_.clear();
-    throw DataError(path_ + ": cannot write: " + error_text(err));
+    throw DataError(fmt::format("{}: cannot write: {}", path_, error_text(err)));
   }
   own_fd_ = true;
   slot_ = register_temp(temp_path_);
@@ -214,10 +215,11 @@ void OutputFile::flush_if_large() {
 
 void OutputFile::flush() {
   if (fd_ == STDOUT_FILENO && std::fflush(stdout) != 0)  // what was printed comes first
-    throw DataError(path_ + ": write failed: " + error_text(errno));
-  if (fd_ < 0) throw DataError(path_ + ": write after commit");
+    throw DataError(fmt::format("{}: write failed: {}", path_, error_text(errno)));
+  if (fd_ < 0) throw DataError(fmt::format("{}: write after commit", path_));
   if (!buffer_.empty() && !write_all(fd_, buffer_.data(), buffer_.size()))
-    throw DataError((path_ == "-" ? std::string("stdout") : path_) + ": write failed: " + error_text(errno));
+    throw DataError(
+        fmt::format("{}: write failed: {}", (path_ == "-" ? std::string("stdout") : path_), error_text(errno)));
   buffer_.clear();
 }
 
@@ -227,16 +229,16 @@ void OutputFile::commit() {
     if (own_fd_) {
       const int rc = ::close(fd_);
       fd_ = -1;
-      if (rc != 0 && errno != EINTR) throw DataError(path_ + ": write failed: " + error_text(errno));
+      if (rc != 0 && errno != EINTR) throw DataError(fmt::format("{}: write failed: {}", path_, error_text(errno)));
     }
     committed_ = true;
     return;
   }
   const int rc = ::close(fd_);
   fd_ = -1;
-  if (rc != 0 && errno != EINTR) throw DataError(path_ + ": write failed: " + error_text(errno));
+  if (rc != 0 && errno != EINTR) throw DataError(fmt::format("{}: write failed: {}", path_, error_text(errno)));
   if (std::rename(temp_path_.c_str(), target_.c_str()) != 0)
-    throw DataError(path_ + ": cannot replace: " + error_text(errno));
+    throw DataError(fmt::format("{}: cannot replace: {}", path_, error_text(errno)));
   committed_ = true;
 }
 
@@ -257,14 +259,14 @@ void check_output_not_input(const std::string& output, const std::vector<std::st
     // "-": whatever stdin is (`--input - --out X < X`).
     const bool found = input == "-" ? ::fstat(STDIN_FILENO, &in) == 0 : ::stat(input.c_str(), &in) == 0;
     if (found && S_ISREG(in.st_mode) && in.st_dev == out.st_dev && in.st_ino == out.st_ino)
-      throw DataError(output + ": is the input " + (input == "-" ? std::string("(stdin)") : input) +
-                      "; writing it would destroy the input (choose another output)");
+      throw DataError(fmt::format("{}: is the input {}; writing it would destroy the input (choose another output)",
+                                  output, (input == "-" ? std::string("(stdin)") : input)));
   }
 }
 
 void finish_stdout() {
   const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout);
-  if (failed) throw DataError(std::string("stdout: write failed: ") + error_text(errno ? errno : EIO));
+  if (failed) throw DataError(fmt::format("stdout: write failed: {}", error_text(errno ? errno : EIO)));
 }
 
 }  // namespace resotherm::io

@@ -1,5 +1,6 @@
 #include "resotherm/io/staging_directory.hpp"
 
+#include <fmt/core.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -15,7 +16,7 @@ namespace fs = std::filesystem;
 
 void check_output_folder(const fs::path& out_dir) {
   if (fs::exists(out_dir) && !fs::is_directory(out_dir))
-    throw DataError(out_dir.string() + ": cannot write there: not a folder");
+    throw DataError(fmt::format("{}: cannot write there: not a folder", out_dir.string()));
 }
 
 StagingDirectory::StagingDirectory(fs::path out_dir, std::string last_file)
@@ -26,7 +27,7 @@ StagingDirectory::StagingDirectory(fs::path out_dir, std::string last_file)
   try {
     fs::create_directories(out_dir_);
   } catch (const fs::filesystem_error& e) {
-    throw DataError(out_dir_.string() + ": cannot make the folder: " + e.code().message());
+    throw DataError(fmt::format("{}: cannot make the folder: {}", out_dir_.string(), e.code().message()));
   }
   // A run killed before its destructor left its staging folder: removed
   // once its process is gone.

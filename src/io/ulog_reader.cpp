@@ -458,7 +458,7 @@ const UlogTopic& UlogLog::topic(std::string_view name, unsigned multi_id) const 
   for (const UlogTopic& t : topics)
     if (t.name == name) {
       if (t.multi_id == multi_id) return t;
-      instances += (instances.empty() ? "" : ", ") + std::to_string(t.multi_id);
+      instances += fmt::format("{}{}", instances.empty() ? "" : ", ", t.multi_id);
     }
   if (!instances.empty())
     throw DataError(fmt::format("{}: topic '{}' has no instance {} (instances with data: {})", path, name, multi_id, instances));
@@ -511,7 +511,7 @@ ColumnTable topic_columns(const UlogLog& log, const UlogTopic& topic, const std:
       const std::size_t i = topic.field_index(f);
       if (i == static_cast<std::size_t>(-1)) {
         std::string known;
-        for (const UlogField& u : topic.fields) known += (known.empty() ? "" : ", ") + u.name;
+        for (const UlogField& u : topic.fields) known += fmt::format("{}{}", known.empty() ? "" : ", ", u.name);
         throw DataError(fmt::format("{}: topic '{}' instance {} has no field '{}' (fields: {})", log.path, topic.name,
                                     topic.multi_id, printable(f), known));
       }

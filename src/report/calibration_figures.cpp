@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "figure_style.hpp"
 
@@ -35,9 +34,7 @@ std::string residual_plot(const std::string& log_file, const std::string& platea
 Figure thermometer_figure(const ThermometerFigureInput& in, const FigureLayout& layout) {
   require_same(in.plateau_temp_c.size(), in.plateau_freq_hz.size(), "thermometer_figure plateaus");
   require_same(in.log_temp_c.size(), in.log_freq_hz.size(), "thermometer_figure log");
-  Figure fig;
-  fig.name = "thermometer";
-  apply(fig, layout);
+  Figure fig = blank_figure("thermometer", layout);
   fig.caption = "Resonance frequency against chamber temperature, the fitted thermometer f = k·T + f0 "
                 "(seed paper eq. (13)) and its residuals.";
   if (!in.x_note.empty()) fig.caption += " " + in.x_note;
@@ -94,9 +91,7 @@ Figure thermometer_figure(const ThermometerFigureInput& in, const FigureLayout& 
 Figure bias_figure(const BiasFigureInput& in, const FigureLayout& layout) {
   require_same(in.plateau_temp_c.size(), in.plateau_bias.size(), "bias_figure plateaus");
   require_same(in.log_temp_c.size(), in.log_bias.size(), "bias_figure log");
-  Figure fig;
-  fig.name = "bias";
-  apply(fig, layout);
+  Figure fig = blank_figure("bias", layout);
   const std::string x_label = in.x_label.empty() ? "T̂ = (f − f0)/k (°C)" : in.x_label;
   fig.caption = in.x_label.empty()
                     ? "Bias against the temperature the frequency implies, T̂ = (f − f0)/k, with the fitted "
@@ -192,9 +187,7 @@ Figure bias_figure(const BiasFigureInput& in, const FigureLayout& layout) {
 Figure scale_factor_figure(const ScaleFactorFigureInput& in, const FigureLayout& layout) {
   if (in.coefficients_ppm.empty() || !(in.range_max > in.range_min))
     throw DataError("scale_factor_figure: no coefficients or no range");
-  Figure fig;
-  fig.name = "scale_factor";
-  apply(fig, layout);
+  Figure fig = blank_figure("scale_factor", layout);
   fig.caption = "Scale-factor error SF − 1 (ppm) against temperature over the calibrated range, with a 1σ band "
                 "from the coefficients' standard errors (taken as independent).";
   fig.height_px = layout.narrow() ? 480 : 420;

@@ -1,7 +1,6 @@
 #include "resotherm/report/decimation.hpp"
 
 #include <algorithm>
-#include <stdexcept>
 
 #include "resotherm/error.hpp"
 

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "figure_style.hpp"
 
@@ -14,9 +13,7 @@ namespace resotherm::report {
 using namespace figure_style;
 
 Figure deviation_figure(const DeviationFigureInput& in, const FigureLayout& layout) {
-  Figure fig;
-  fig.name = "adev";
-  apply(fig, layout);
+  Figure fig = blank_figure("adev", layout);
   fig.caption = "The " + in.statistic + " before and after compensation with confidence bands, and the noise "
                 "parameters where they were read (IEEE Std 952 Annex C).";
   Range x, y;
@@ -81,9 +78,7 @@ Figure deviation_figure(const DeviationFigureInput& in, const FigureLayout& layo
 }
 
 Figure spectrum_figure(const SpectrumFigureInput& in, const FigureLayout& layout) {
-  Figure fig;
-  fig.name = "psd";
-  apply(fig, layout);
+  Figure fig = blank_figure("psd", layout);
   fig.caption = "Noise density √(S/2) of each axis from its Welch spectrum S, and the white-noise density N "
                 "(dashed) at which white rate noise sits.";
   Range x, y;
@@ -133,9 +128,7 @@ Figure spectrum_figure(const SpectrumFigureInput& in, const FigureLayout& layout
 Figure dynamic_deviation_figure(const DynamicDeviationFigureInput& in, const FigureLayout& layout) {
   if (in.t_centre_s.empty() || in.tau_s.empty()) throw DataError("dynamic_deviation_figure: no windows");
   require_same(in.deviation.size(), in.t_centre_s.size(), "dynamic_deviation_figure windows");
-  Figure fig;
-  fig.name = "dynamic_adev";
-  apply(fig, layout);
+  Figure fig = blank_figure("dynamic_adev", layout);
   fig.caption = "Dynamic " + in.statistic + " σ(τ, t) of sliding windows (Galleani & Tavella 2009): a stationary "
                 "record gives the same colour along t at every τ.";
   const TimeAxis axis = choose_time_axis(in.t_centre_s.back() - in.t_centre_s.front());

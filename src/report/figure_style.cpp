@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <stdexcept>
+#include <fmt/core.h>
+#include <utility>
 
 #include "resotherm/error.hpp"
 #include "resotherm/core/polynomial.hpp"
@@ -37,9 +38,12 @@ std::string preamble(const FigureLayout& layout) {
          "set tics out nomirror\n";
 }
 
-void apply(Figure& fig, const FigureLayout& layout) {
+Figure blank_figure(std::string name, const FigureLayout& layout) {
+  Figure fig;
+  fig.name = std::move(name);
   fig.width_px = layout.width_px;
   fig.font = layout.font;
+  return fig;
 }
 
 std::string side_margins(const FigureLayout& layout) {
@@ -105,7 +109,7 @@ std::string polynomial_function(const std::vector<double>& c) {
 double polynomial(const std::vector<double>& c, double x) { return core::evaluate_polynomial(c.data(), c.size(), x); }
 
 void require_same(std::size_t a, std::size_t b, const char* what) {
-  if (a != b) throw DataError(std::string(what) + ": vectors differ in length");
+  if (a != b) throw DataError(fmt::format("{}: vectors differ in length", what));
 }
 
 std::vector<double> scaled(const std::vector<double>& v, double divisor) {

@@ -27,8 +27,8 @@ std::string q(const std::string& s);              // gnuplot_quote
 
 // grid, key box, border and tics of every figure.
 std::string preamble(const FigureLayout& layout);
-// The figure's canvas and font from its layout.
-void apply(Figure& fig, const FigureLayout& layout);
+// A figure named `name` on its layout's canvas and font.
+Figure blank_figure(std::string name, const FigureLayout& layout);
 // Left and right margins in pixels (tic labels and the y label need the same
 // pixels at any width), as screen fractions.
 std::string side_margins(const FigureLayout& layout);

@@ -5,12 +5,21 @@
 #include <cstdio>
 
 #include "resotherm/io/number_text.hpp"
+#include "resotherm/model/rate_unit_label.hpp"
 
 namespace resotherm::report {
 
 namespace {
 
 std::string num(double v) { return io::format_number(v); }
+
+// The lot's rate unit as the figures label it: the last unit's that states one.
+std::string rate_label(const FleetReportRequest& r) {
+  std::string rate = "rate unit";
+  for (const auto& u : r.units)
+    if (u.model && u.model->units.rate != model::RateUnitLabel{}) rate = model::symbol(u.model->units.rate);
+  return rate;
+}
 
 std::string sig(double v, int digits) {
   char buf[64];
@@ -24,9 +33,7 @@ struct Quantity {
 };
 
 std::vector<Quantity> quantities(const FleetReportRequest& r) {
-  std::string rate = "rate unit";
-  for (const auto& u : r.units)
-    if (u.model && !u.model->units.rate.empty()) rate = u.model->units.rate;
+  const std::string rate = rate_label(r);
   std::vector<Quantity> q{{"k", "k (Hz/°C)", {}, {}}, {"f0", "f0 (Hz)", {}, {}}};
   std::size_t n_coef = 0;
   for (const auto& u : r.units)
@@ -121,9 +128,7 @@ Figure bias_curves(const FleetReportRequest& r) {
     d.values.push_back(std::move(q));
     if (!u.outlier_reasons.empty()) outlier_names += (outlier_names.empty() ? "" : " ") + u.unit_id;
   }
-  std::string rate = "rate unit";
-  for (const auto& u : r.units)
-    if (u.model && !u.model->units.rate.empty()) rate = u.model->units.rate;
+  const std::string rate = rate_label(r);
   std::string s = "set xlabel 'T̂ (°C)'\nset ylabel " + gnuplot_quote("bias q(T̂) (" + rate + ")") +
                   "\nset grid\nset key top right\nset xrange [" + num(tmin) + ":" + num(tmax) + "]\n";
   std::vector<std::string> plots;

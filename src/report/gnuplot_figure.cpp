@@ -1,6 +1,7 @@
 #include "resotherm/report/gnuplot_figure.hpp"
 
 #include <fcntl.h>
+#include <fmt/core.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -66,7 +67,8 @@ namespace {
 std::string data_text(const DataSet& set) {
   const std::size_t rows = set.rows();
   for (const auto& column : set.values)
-    if (column.size() != rows) throw io::DataError("figure data set '" + set.name + "': columns differ in length");
+    if (column.size() != rows)
+      throw io::DataError(fmt::format("figure data set '{}': columns differ in length", set.name));
   std::string out = "#";
   for (const auto& name : set.columns) out += " " + name;
   out += "\n";
@@ -109,7 +111,7 @@ Child spawn_gnuplot(const std::string& program, const fs::path& dir, const std::
   const std::string log_s = child.log.string();
   const pid_t parent = ::getpid();
   child.pid = ::fork();
-  if (child.pid < 0) throw io::DataError(std::string("cannot start gnuplot: ") + std::strerror(errno));
+  if (child.pid < 0) throw io::DataError(fmt::format("cannot start gnuplot: {}", std::strerror(errno)));
   if (child.pid == 0) {
     // Child: only async-signal-safe calls until exec. It dies with resotherm
     // (killed, it left gnuplots writing into the folder).
@@ -162,11 +164,13 @@ std::vector<RenderedFigure> render_figures(const std::vector<Figure>& figures, c
     if (!failure.empty()) continue;
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     if (code == 127)
-      failure = "cannot run '" + options.gnuplot + "': gnuplot is not installed (Debian: apt-get install gnuplot-nox, or make deps)";
+      failure =
+          fmt::format("cannot run '{}': gnuplot is not installed (Debian: apt-get install gnuplot-nox, or make deps)",
+                      options.gnuplot);
     else if (code != 0)
-      failure = "gnuplot failed on " + rendered[i].script.string() + ": " + one_line(log.str());
+      failure = fmt::format("gnuplot failed on {}: {}", rendered[i].script.string(), one_line(log.str()));
     else if (!fs::exists(rendered[i].svg) || fs::file_size(rendered[i].svg) == 0)
-      failure = "gnuplot wrote no figure for " + rendered[i].script.string() + ": " + one_line(log.str());
+      failure = fmt::format("gnuplot wrote no figure for {}: {}", rendered[i].script.string(), one_line(log.str()));
   }
   if (!failure.empty()) throw io::DataError(failure);
   return rendered;

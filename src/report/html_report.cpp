@@ -1,6 +1,7 @@
 #include "resotherm/report/html_report.hpp"
 
 #include <cctype>
+#include <fmt/core.h>
 #include <fstream>
 #include <sstream>
 
@@ -132,7 +133,7 @@ window.addEventListener('load', function () {
 
 std::string read_svg(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw io::DataError("report: cannot read figure " + path.string());
+  if (!in) throw io::DataError(fmt::format("report: cannot read figure {}", path.string()));
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "figure_style.hpp"
 
@@ -14,9 +13,7 @@ namespace resotherm::report {
 using namespace figure_style;
 
 Figure time_series_figure(const TimeSeriesFigureInput& in, const FigureLayout& layout) {
-  Figure fig;
-  fig.name = "run";
-  apply(fig, layout);
+  Figure fig = blank_figure("run", layout);
   fig.caption = "The run before and after compensation: raw samples as min/max bands, τ = " + tau_text(in.tau_s) +
                 " averages as lines; in the middle, the compensated averages on their own scale; below, the "
                 "temperature.";
@@ -134,9 +131,7 @@ Figure time_series_figure(const TimeSeriesFigureInput& in, const FigureLayout& l
 }
 
 Figure comparison_figure(const ComparisonFigureInput& in, const FigureLayout& layout) {
-  Figure fig;
-  fig.name = "comparison";
-  apply(fig, layout);
+  Figure fig = blank_figure("comparison", layout);
   fig.caption = "Compensated rate by each temperature source (τ = " + tau_text(in.tau_s) +
                 " averages), and each one's difference from the ideal compensation.";
   Range t;

@@ -126,7 +126,7 @@ Scenario mems_die_sensor() {
   s.name = "mems-die-sensor";
   s.description = "MEMS IMU, rate in deg/s, die sensor only: chamber -10..60 degC ramps at 1 degC/min, 5 Hz";
   s.rate_hz = 5.0;
-  s.rate_unit = "dps";
+  s.rate_unit = core::RateUnit::deg_per_s;
   s.frequency_output = false;
   GyroParameters& g = s.gyro;
   g.bias_coefficients_dph = {540.0, 25.2, -0.288};
@@ -260,7 +260,7 @@ std::vector<ScenarioParameter> describe(const Scenario& s) {
     p.push_back({"rate_table_levels", static_cast<double>(s.rate_table.rates_dph.size()), "rates", "assumed"});
     if (!s.rate_table.rates_dph.empty())
       p.push_back({"rate_table_segment_s", s.rate_table.segment_s, "s", "assumed"});
-    p.push_back({"rate_unit_dps", s.rate_unit == "dps" ? 1.0 : 0.0, "bool (0: deg/h)", "assumed"});
+    p.push_back({"rate_unit_dps", s.rate_unit == core::RateUnit::deg_per_s ? 1.0 : 0.0, "bool (0: deg/h)", "assumed"});
     p.push_back({"axes", static_cast<double>(1 + s.extra_axes.size()), "axes", "assumed"});
   }
   return p;

@@ -31,9 +31,12 @@ std::vector<std::string> axis_names(const Scenario& s) {
 
 SimTable simulate_table(const Scenario& scenario, std::uint64_t seed) {
   const std::vector<std::string> axes = axis_names(scenario);
-  const bool dps = scenario.rate_unit == "dps";
-  const double unit = dps ? 1.0 / 3600.0 : 1.0;  // °/h → the output unit
-  const std::string u = dps ? "dps" : "dph";
+  // °/h → the output unit (1/3600 written exactly for °/s).
+  const double unit = scenario.rate_unit == core::RateUnit::deg_per_s
+                          ? 1.0 / 3600.0
+                          : core::conversion_factor(core::RateUnit::deg_per_h, scenario.rate_unit);
+  if (unit == 0.0) throw RequestError(fmt::format("scenario {}: no rate unit for its rate columns", scenario.name));
+  const std::string u(core::suffix(scenario.rate_unit));
   const bool table = !scenario.rate_table.rates_dph.empty();
   SimTable t;
   auto add = [&](const std::string& name) {

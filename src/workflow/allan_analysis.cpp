@@ -16,6 +16,7 @@
 #include "resotherm/analysis/gap_resistant_deviation.hpp"
 #include "resotherm/analysis/noise_identification.hpp"
 #include "resotherm/analysis/time_interval_error.hpp"
+#include "resotherm/workflow/rate_input.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
 namespace resotherm::workflow {
@@ -47,7 +48,9 @@ std::array<analysis::ParameterReading, 5> deg_readings(const analysis::NoisePara
           d.rate_random_walk_deg_per_h_per_rth, d.rate_ramp_deg_per_h2};
 }
 
-std::string rate_unit(const std::string& unit) { return unit.empty() ? "unit" : unit; }
+std::string rate_unit(const model::RateUnitLabel& unit) {
+  return unit == model::RateUnitLabel{} ? "unit" : model::suffix(unit);
+}
 
 // Indices of the points nearest to octave spacing (τ ratio ≥ 2 − 1e-9
 // between kept points): dense grids (--taus dense, all) would make the
@@ -108,7 +111,7 @@ namespace {
 
 // Adds alpha, alpha_method, edf, ci_low, ci_high, confidence and
 // noise_parameters to j.
-void add_uncertainty_json(nlohmann::json& j, const AdevUncertainty& u, const std::string& unit) {
+void add_uncertainty_json(nlohmann::json& j, const AdevUncertainty& u, const model::RateUnitLabel& unit) {
   nlohmann::json alpha = nlohmann::json::array(), method = nlohmann::json::array();
   for (const auto& e : u.noise) {
     alpha.push_back(e.alpha);
@@ -139,7 +142,7 @@ void add_uncertainty_json(nlohmann::json& j, const AdevUncertainty& u, const std
       e["tau_min_s"] = r[k]->tau_min_s;
       e["tau_max_s"] = r[k]->tau_max_s;
       e["points"] = r[k]->points;
-      if (core::rate_unit_from_name(unit) == core::RateUnit::deg_per_h) {
+      if (unit.unit == core::RateUnit::deg_per_h) {
         e["value_customary"] = d[k].value;
         e["unit_customary"] = t.deg_unit;
       }
@@ -151,7 +154,7 @@ void add_uncertainty_json(nlohmann::json& j, const AdevUncertainty& u, const std
 
 }  // namespace
 
-std::string noise_parameter_text(const AdevUncertainty& u, const std::string& unit) {
+std::string noise_parameter_text(const AdevUncertainty& u, const model::RateUnitLabel& unit) {
   if (!u.params) return "";
   std::string out = "IEEE Std 952 noise parameters (combined fit; tau range where the slope shows):\n";
   const auto r = readings(*u.params);
@@ -163,7 +166,7 @@ std::string noise_parameter_text(const AdevUncertainty& u, const std::string& un
       continue;
     }
     out += fmt::format("  {} {:<18} {:.4g} {}{}", t.symbol, t.key, r[k]->value, rate_unit(unit), t.unit_suffix);
-    if (core::rate_unit_from_name(unit) == core::RateUnit::deg_per_h) out += fmt::format(" = {:.4g} {}", d[k].value, t.deg_unit);
+    if (unit.unit == core::RateUnit::deg_per_h) out += fmt::format(" = {:.4g} {}", d[k].value, t.deg_unit);
     out += fmt::format("   (tau {:.3g} .. {:.3g} s, {} points)\n", r[k]->tau_min_s, r[k]->tau_max_s, r[k]->points);
   }
   return out;
@@ -225,20 +228,20 @@ void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec) {
   g.first_line = a.record.first_missing_line;
   if (a.request.stat != analysis::Statistic::gradev)
     throw io::DataError(fmt::format(
-        "{}:{}{}: column '{}': {} missing {} ({} empty or NaN cells, {} filled in for gaps of the time column), the "
+        "{}: column '{}': {} missing {} ({} empty or NaN cells, {} filled in for gaps of the time column), the "
         "first here: only --stat gradev takes a gapped record; {} needs every sample",
-        io::shown_path(a.request.source.input), g.first_line,
-        a.record.first_missing_col ? fmt::format(":{}", a.record.first_missing_col) : "",
+        a.record.first_missing_at.empty() ? fmt::format("{}:{}", io::shown_path(a.record.path), g.first_line)
+                                          : a.record.first_missing_at,
         a.record.first_missing_column.empty() ? a.record.column : a.record.first_missing_column, g.missing,
         angle ? "angles" : "samples", g.missing_cells, g.filled_samples, analysis::name(a.request.stat)));
-  if (angle && v.size() < 3) throw io::DataError(a.request.source.input + ": an angle column needs at least 3 points");
+  if (angle && v.size() < 3) throw io::DataError(fmt::format("{}: an angle column needs at least 3 points", a.record.path));
   a.n_samples = angle ? v.size() - 1 : v.size();
   const double tau0 = a.record.tau0_s;
   std::vector<std::size_t> m;
   try {
     m = analysis::averaging_factors(spec, analysis::Statistic::gradev, a.n_samples, tau0);
   } catch (const io::DataError& e) {
-    throw io::DataError(a.request.source.input + ": " + e.what());
+    throw io::DataError(fmt::format("{}: {}", a.record.path, e.what()));
   }
   a.rounded_taus = analysis::off_grid_taus(spec, analysis::Statistic::gradev, tau0);
   if (!(a.request.confidence > 0 && a.request.confidence < 1))
@@ -264,8 +267,8 @@ void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec) {
     // term needs x[i], x[i+m], x[i+2m] only); α from those, at m/k.
     const StridedRun run = angle ? longest_strided_run(v, 64) : StridedRun{};
     if (run.points < 3)
-      throw io::DataError(io::shown_path(a.request.source.input) + ": column '" + a.record.column +
-                          "': no two consecutive samples present: no noise type to identify");
+      throw io::DataError(fmt::format("{}: column '{}': no two consecutive samples present: no noise type to identify",
+                                      io::shown_path(a.record.path), a.record.column));
     const std::size_t k = run.stride;
     std::vector<double> strided;
     for (std::size_t j = 0; j + 1 < run.points; ++j)
@@ -292,9 +295,17 @@ void analyse_gapped(AllanAnalysis& a, const analysis::TauSpec& spec) {
 // rate_unit and phase_unit from the record's unit and the request's kind.
 void assign_units(AllanAnalysis& a) {
   const bool angle = a.request.kind == InputKind::angle;
-  const std::string& u = a.record.unit;
-  a.rate_unit = angle ? (u.empty() ? "column unit/s" : u + "/s") : a.record.unit_label();
-  a.phase_unit = angle ? a.record.unit_label() : (u.empty() ? "s × column unit" : u + "·s");
+  const bool known = a.record.unit != model::RateUnitLabel{};
+  const std::string u = model::suffix(a.record.unit);
+  a.rate_unit = angle ? (known ? u + "/s" : "column unit/s") : a.record.unit_label();
+  a.phase_unit = angle ? a.record.unit_label() : (known ? u + "·s" : "s × column unit");
+}
+
+// The unit the noise parameters are read in: the record's for a rate; for an
+// angle its rate, the column's unit per second, which the table does not know.
+model::RateUnitLabel noise_rate_unit(const AllanAnalysis& a) {
+  if (a.request.kind == InputKind::angle) return {core::RateUnit::unknown, a.rate_unit};
+  return a.record.unit;
 }
 
 }  // namespace
@@ -302,7 +313,7 @@ void assign_units(AllanAnalysis& a) {
 AllanAnalysis analyse_allan(const AllanRequest& request) {
   const analysis::TauSpec spec = analysis::parse_tau_spec(request.taus);  // RequestError "taus: ...", before reading
   const auto t_read = std::chrono::steady_clock::now();
-  RateRecord record = read_rate_record(request.source);
+  RateRecord record = std::move(read_rate_input(request.source, {request.source.column})[0]);
   const double read_s = seconds_since(t_read);
   AllanAnalysis a = analyse_allan(request, std::move(record));
   a.timings.read_s += read_s;
@@ -338,7 +349,7 @@ void analyse_record(AllanAnalysis& a, const analysis::TauSpec& spec) {
   if (analysis::is_time_interval_error(stat) && angle) phase_points = a.record.y;
   if (angle) {
     if (a.record.y.size() < 3)
-      throw io::DataError(request.source.input + ": an angle column needs at least 3 points");
+      throw io::DataError(fmt::format("{}: an angle column needs at least 3 points", a.record.path));
     angle_to_rate(a.record.y, a.record.tau0_s);
     require_varying(a.record);  // a straight angle ramp is a constant rate
   }
@@ -347,7 +358,7 @@ void analyse_record(AllanAnalysis& a, const analysis::TauSpec& spec) {
   try {
     m = analysis::averaging_factors(spec, stat, a.n_samples, a.record.tau0_s);
   } catch (const io::DataError& e) {
-    throw io::DataError(request.source.input + ": " + e.what());
+    throw io::DataError(fmt::format("{}: {}", a.record.path, e.what()));
   }
   a.rounded_taus = analysis::off_grid_taus(spec, stat, a.record.tau0_s);
   if (!(request.confidence > 0 && request.confidence < 1)) throw RequestError("the confidence must be in (0, 1)");
@@ -396,7 +407,7 @@ std::string allan_json(const AllanAnalysis& a) {
   j["adev"] = r.deviation;  // contract key (docs/cli-contract.md): the chosen statistic's σ(τ)
   j["units"] = {{"tau_s", "s"}, {"deviation", unit}, {"mean", a.rate_unit},
                 {"ci_low", unit}, {"ci_high", unit}};
-  add_uncertainty_json(j, a.uncertainty, a.request.kind == InputKind::angle ? a.rate_unit : a.record.unit);
+  add_uncertainty_json(j, a.uncertainty, noise_rate_unit(a));
   for (const auto& t : a.rounded_taus) j["rounded_taus"].push_back({{"asked_s", t.asked_s}, {"used_s", t.used_s}});
   if (a.gaps.missing > 0)
     j["missing"] = {{"count", a.gaps.missing},
@@ -407,9 +418,19 @@ std::string allan_json(const AllanAnalysis& a) {
                     {"noise_id_stride", a.gaps.stretch_stride},
                     {"note", "gradev over the terms whose samples are all present; alpha from the longest stretch "
                              "without a gap (noise_id_samples: [begin, end) rate samples; with noise_id_stride "
-                             "k > 1, of angles k apart); no edf: nan"}};
+                             "k > 1, of angles k apart); no edf: null"}};
   return io::json_text(j) + "\n";
 }
+
+namespace {
+
+// A figure of the table, or "-" where none is known (no edf for this
+// statistic or a gapped record: NaN in the analysis, null in JSON).
+std::string known_or_dash(double v, const char* spec) {
+  return std::isfinite(v) ? fmt::format(fmt::runtime(spec), v) : std::string("-");
+}
+
+}  // namespace
 
 std::string allan_text(const AllanAnalysis& a) {
   const analysis::DeviationResult& r = a.deviation;
@@ -417,7 +438,7 @@ std::string allan_text(const AllanAnalysis& a) {
   const std::string unit = deviation_unit(a, a.request.stat);
   const std::string sname(analysis::name(a.request.stat));
   std::string out = fmt::format("{} ({}) of {} column '{}' in {}\n", long_name(a.request.stat), sname,
-                                name(a.request.kind), a.request.source.column, a.request.source.input);
+                                name(a.request.kind), a.request.source.column, a.record.path);
   out += fmt::format("{} rate samples{}, tau0 = {:.6g} s (from {}), mean rate = {:.9g} {}\n", a.n_samples,
                      a.request.kind == InputKind::angle ? fmt::format(" from {} angles", a.n_samples + 1) : "",
                      a.record.tau0_s, a.record.tau0_source, a.mean, a.rate_unit);
@@ -433,10 +454,10 @@ std::string allan_text(const AllanAnalysis& a) {
   for (std::size_t i = 0; i < r.m.size(); ++i) {
     const bool neighbour = unc.noise[i].method == analysis::NoiseMethod::neighbour;
     borrowed = borrowed || neighbour;
-    out += fmt::format("{:>14.6g}  {:>10}  {:>12}  {:>14.6e}  {:>5}  {:>10.4g}  {:>12.5e}  {:>12.5e}\n", r.tau_s[i],
-                       r.m[i], r.n_terms[i], r.deviation[i],
-                       std::to_string(unc.noise[i].alpha) + (neighbour ? "*" : ""), unc.ci.edf[i], unc.ci.ci_low[i],
-                       unc.ci.ci_high[i]);
+    out += fmt::format("{:>14.6g}  {:>10}  {:>12}  {:>14.6e}  {:>5}  {:>10}  {:>12}  {:>12}\n", r.tau_s[i], r.m[i],
+                       r.n_terms[i], r.deviation[i], std::to_string(unc.noise[i].alpha) + (neighbour ? "*" : ""),
+                       known_or_dash(unc.ci.edf[i], "{:.4g}"), known_or_dash(unc.ci.ci_low[i], "{:.5e}"),
+                       known_or_dash(unc.ci.ci_high[i], "{:.5e}"));
   }
   const analysis::Statistic st = a.request.stat;
   const bool own_edf = st == analysis::Statistic::totdev || st == analysis::Statistic::mtotdev ||
@@ -449,7 +470,7 @@ std::string allan_text(const AllanAnalysis& a) {
                               : "",
                      unc.ci.confidence,
                      a.gaps.missing > 0
-                         ? fmt::format("no edf for a gapped record, Greenhall & Riley's is a gap-free one's: nan; alpha "
+                         ? fmt::format("no edf for a gapped record, Greenhall & Riley's is a gap-free one's: -; alpha "
                                        "from the longest gap-free stretch, {}",
                                        a.gaps.stretch_stride > 1
                                            ? fmt::format("angles {}..{} every {} (no two consecutive rates present)",
@@ -459,11 +480,11 @@ std::string allan_text(const AllanAnalysis& a) {
                                                          a.gaps.stretch_end - 1))
                      : own_edf ? std::string("edf of the total family and Theo1, NIST SP 1065 5.2.11-15; see "
                                              "analysis/total_edf.hpp")
-                     : analysis::variance_kind(st).d == 0 ? "no edf for " + sname + ": nan"
+                     : analysis::variance_kind(st).d == 0 ? fmt::format("no edf for {}: -", sname)
                                                           : std::string("edf by Greenhall & Riley 2003"));
   if (st == analysis::Statistic::theo1) out += "theo1: tau = 0.75 m tau0 (m even, >= 10)\n";
-  for (const auto& note : allan_notes(a)) out += "note: " + note + "\n";
-  out += noise_parameter_text(unc, a.request.kind == InputKind::angle ? a.rate_unit : a.record.unit);
+  for (const auto& note : allan_notes(a)) out += fmt::format("note: {}\n", note);
+  out += noise_parameter_text(unc, noise_rate_unit(a));
   return out;
 }
 
@@ -483,7 +504,7 @@ std::vector<AllanAnalysis> analyse_allan_columns(const AllanRequest& request, co
   }
   const analysis::TauSpec spec = analysis::parse_tau_spec(request.taus);  // RequestError "taus: ..."
   const auto t_read = std::chrono::steady_clock::now();
-  std::vector<RateRecord> records = read_rate_records(request.source, columns);
+  std::vector<RateRecord> records = read_rate_input(request.source, columns);
   for (const RateRecord& r : records) require_varying(r);
   const double read_s = seconds_since(t_read);
   std::vector<AllanAnalysis> out(records.size());
@@ -508,10 +529,10 @@ AllanOutput allan_output(const AllanRequest& request, bool json, bool timings) {
   for (const AllanAnalysis& a : all) {
     const std::string who = all.size() > 1 ? a.request.source.column + ": " : "";
     if (&a == &all.front())
-      for (const auto& note : a.record.notes) o.messages.push_back("note: " + note);
+      for (const auto& note : a.record.notes) o.messages.push_back(fmt::format("note: {}", note));
     if (timings) o.messages.push_back(who + allan_timings_text(a.timings));
     if (json)
-      for (const auto& note : allan_notes(a)) o.messages.push_back(who + "note: " + note);
+      for (const auto& note : allan_notes(a)) o.messages.push_back(fmt::format("{}note: {}", who, note));
   }
   if (all.size() == 1) {
     o.out = json ? allan_json(all.front()) : allan_text(all.front());

@@ -19,9 +19,9 @@
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/text/escape.hpp"
+#include "resotherm/workflow/calibration_input.hpp"
 #include "resotherm/workflow/figure_check.hpp"
 #include "resotherm/workflow/request_error.hpp"
-#include "resotherm/workflow/ulog_input.hpp"
 
 namespace resotherm::workflow {
 
@@ -71,16 +71,18 @@ std::string batch_summary(const BatchResult& result, int jobs, const std::string
 std::vector<std::string> batch_inputs(const BatchArgs& args) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::is_directory(args.input_dir, ec)) throw RequestError("--input-dir " + args.input_dir + ": not a folder");
+  if (!fs::is_directory(args.input_dir, ec))
+    throw RequestError(fmt::format("--input-dir {}: not a folder", args.input_dir));
   std::vector<std::string> files;
   for (const auto& entry : fs::directory_iterator(args.input_dir, ec)) {
     if (!entry.is_regular_file(ec)) continue;
     const std::string name = entry.path().filename().string();
     if (fnmatch(args.pattern.c_str(), name.c_str(), 0) == 0) files.push_back(entry.path().string());
   }
-  if (ec) throw RequestError("--input-dir " + args.input_dir + ": " + ec.message());
+  if (ec) throw RequestError(fmt::format("--input-dir {}: {}", args.input_dir, ec.message()));
   std::sort(files.begin(), files.end());
-  if (files.empty()) throw RequestError("--input-dir " + args.input_dir + ": no file matches '" + args.pattern + "'");
+  if (files.empty())
+    throw RequestError(fmt::format("--input-dir {}: no file matches '{}'", args.input_dir, args.pattern));
   return files;
 }
 
@@ -89,7 +91,7 @@ std::string batch_unit_id(const std::string& path, const std::string& unit_id_co
   // The reader calibrate uses: the same delimiters, quoting, BOM, sep= line.
   io::CsvReader reader(path, {.delimiter = io::delimiter_option(delimiter)});
   const std::size_t col = reader.column(unit_id_col);
-  if (!reader.next()) throw io::DataError(path + ": no data row to read '" + unit_id_col + "' from");
+  if (!reader.next()) throw io::DataError(fmt::format("{}: no data row to read '{}' from", path, unit_id_col));
   const std::string id(io::trim_blanks(reader.cell(col)));
   if (id.empty()) reader.fail(col, "empty");
   return id;
@@ -111,10 +113,9 @@ void refuse_shared_unit_ids(const BatchArgs& args, const std::vector<std::string
     }
     const auto [it, fresh] = id_file.emplace(id, f);
     if (!fresh)
-      throw RequestError(fmt::format("{} and {} are both unit '{}'{}: each log needs a unit id of its own", it->second,
-                                     f, io::printable(id, 64),
-                                     args.unit_id_col.empty() ? " (their file names)"
-                                                              : " (column '" + args.unit_id_col + "')"));
+      throw RequestError(fmt::format(
+          "{} and {} are both unit '{}'{}: each log needs a unit id of its own", it->second, f, io::printable(id, 64),
+          args.unit_id_col.empty() ? " (their file names)" : fmt::format(" (column '{}')", args.unit_id_col)));
   }
 }
 
@@ -150,7 +151,7 @@ BatchResult run_batch_of(const BatchArgs& args, const std::vector<std::string>& 
       } catch (const std::exception& e) {
         // The calibration is lost for the database: the unit counts as failed.
         u.ok = false;
-        u.error = (u.error.empty() ? "" : u.error + "; ") + "not stored: " + one_line(e.what());
+        u.error = fmt::format("{}{}not stored: {}", u.error, u.error.empty() ? "" : "; ", one_line(e.what()));
       }
       u.store_s = seconds_since(ts);
       if (progress) progress(u, done, files.size());
@@ -169,17 +170,14 @@ BatchResult run_batch_of(const BatchArgs& args, const std::vector<std::string>& 
         CalibrateArgs a = args.calibrate;
         a.input = u.file;
         a.unit_id = u.unit_id;
-        // A ULog: its topic read into memory, the messages naming the log and topic.
-        CalibrateRun run;
-        if (is_ulog_input(u.file)) {
-          if (args.topic.empty()) throw io::DataError(u.file + " is a ULog: give --topic NAME[:INSTANCE]");
-          run = calibrate_log(calibration_log(read_ulog_topic(u.file, args.topic), a), a);
-        } else {
-          run = run_calibration(a);
-        }
+        // A ULog: its topic read into memory, the messages naming the log and
+        // topic; with --topic every log is to be one.
+        CalibrationLog log = read_calibration_input(a, args.topic, args.given);
+        const CalibrateRun run = calibrate_log(std::move(log), a);
         io::check_model_finite(run.model, u.file);
         // A figure computed through a glitch is not a result to store as ok.
-        if (const std::string why = implausible_figure(run); !why.empty()) throw io::DataError(u.file + ": " + why);
+        if (const std::string why = implausible_figure(run); !why.empty())
+          throw io::DataError(fmt::format("{}: {}", u.file, why));
         rec.model_json = io::model_to_json(run.model);
         rec.input_sha256 = run.model.provenance.input_sha256;
         rec.stability_after = run.stability_after;

@@ -19,6 +19,7 @@
 #include "resotherm/io/file_digest.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/io/number_text.hpp"
+#include "resotherm/model/rate_unit_label.hpp"
 #include "resotherm/version.hpp"
 #include "resotherm/calib/log_units.hpp"
 #include "resotherm/calib/outlier_rejection.hpp"
@@ -29,11 +30,12 @@ namespace resotherm::workflow {
 
 namespace {
 
-// --rate-unit in any spelling core/rate_unit.hpp knows, else the unit the
-// (first) rate column's name ends in; empty when neither says.
-std::string model_rate_unit_of(const CalibrateArgs& args, const std::string& first_rate_col) {
-  if (!args.rate_unit.empty()) return std::string(core::symbol(core::rate_unit_from_name(args.rate_unit)));
-  return rate_unit_from_column(first_rate_col);
+// --rate-unit, else the unit the (first) rate column's name ends in, else
+// that column's unit described.
+model::RateUnitLabel model_rate_unit_of(const CalibrateArgs& args, const std::string& first_rate_col) {
+  if (args.rate_unit != core::RateUnit::unknown) return {args.rate_unit, {}};
+  if (const core::RateUnit u = core::rate_unit_of_column(first_rate_col); u != core::RateUnit::unknown) return {u, {}};
+  return {core::RateUnit::unknown, fmt::format("unit of column '{}'", first_rate_col)};
 }
 
 void note_repeated_times(CalibrateRun& run, const io::ColumnTable& table, const std::string& time_col) {
@@ -128,8 +130,7 @@ model::GyroModel make_model(const CalibrateRun& run) {
   for (std::size_t i = 0; i < run.points.size(); ++i)
     a.points.push_back({run.points[i].temp_c, run.points[i].freq_hz, run.points[i].rate, b.temp_hat_c[i],
                         t.residuals_hz[i], b.residuals[i]});
-  const std::string rate_unit = model_rate_unit_of(run.args, run.args.rate_col);
-  m.units.rate = rate_unit.empty() ? "unit of column '" + run.args.rate_col + "'" : rate_unit;
+  m.units.rate = model_rate_unit_of(run.args, run.args.rate_col);
   m.method = run.points_table ? "points" : "plateaus";
   model::Provenance& p = m.provenance;
   p.unit_id = run.args.unit_id;
@@ -168,7 +169,7 @@ model::GyroModel make_model(const CalibrateRun& run) {
 
 // The whole-log calibrations as the typed model (one axis per rate column).
 model::GyroModel make_series_model(const CalibrateRun& run, const std::vector<std::string>& rate_cols,
-                                   const std::vector<std::string>& freq_cols, const std::string& rate_unit) {
+                                   const std::vector<std::string>& freq_cols, const model::RateUnitLabel& rate_unit) {
   model::GyroModel m;
   for (std::size_t i = 0; i < run.axes.size(); ++i) {
     const calib::AxisCalibration& c = run.axes[i];
@@ -221,7 +222,7 @@ model::GyroModel make_series_model(const CalibrateRun& run, const std::vector<st
                {"time_unit", run.args.time_unit},
                {"freq_unit", run.args.freq_unit},
                {"temp_unit", run.args.temp_unit},
-               {"rate_unit", run.args.rate_unit}};
+               {"rate_unit", std::string(core::suffix(run.args.rate_unit))}};
   p.options.insert(p.options.end(), run.source.notes.begin(), run.source.notes.end());
   // The robust rule and what it left out, per axis (rows flagged in any column).
   const calib::OutlierOptions& oo = run.args.series.outliers;
@@ -299,7 +300,7 @@ void refuse_unknown_std_errors(const calib::Calibration& c, std::size_t points, 
 // (CalibrationLayout::point_series): one row per temperature, the sensor (or
 // chamber) temperature, the frequency (not for a sensor) and each rate column.
 void run_point_series(CalibrateRun& run, io::ColumnTable& table, const CalibrationColumns& cols,
-                      const std::string& rate_unit) {
+                      const model::RateUnitLabel& rate_unit) {
   const CalibrateArgs& a = run.args;
   const bool sensor = !a.sensor_col.empty();
   const std::vector<std::string>& rate_cols = cols.rate;
@@ -318,8 +319,8 @@ void run_point_series(CalibrateRun& run, io::ColumnTable& table, const Calibrati
       pts.push_back({table.values[0][k], sensor ? 0.0 : f[k], table.values[first_rate + i][k], 0.0});
     calib::AxisCalibration c = calib::calibrate_points(pts, sensor ? core::ThermometerKind::sensor
                                                                      : core::ThermometerKind::frequency, o);
-    const std::string axis = rate_cols.size() > 1 ? "axis " + rate_cols[i] + ": " : "";
-    if (!c.ok()) throw io::DataError(run.source.shown + ": " + axis + c.message);
+    const std::string axis = rate_cols.size() > 1 ? fmt::format("axis {}: ", rate_cols[i]) : "";
+    if (!c.ok()) throw io::DataError(fmt::format("{}: {}{}", run.source.shown, axis, c.message));
     if (i == 0) run.points = pts;
     c.points = std::move(pts);
     run.axes.push_back(std::move(c));
@@ -333,7 +334,8 @@ void run_point_series(CalibrateRun& run, io::ColumnTable& table, const Calibrati
 
 // The whole-log path (CalibrationLayout::series): every rate column
 // calibrated over the whole log.
-void run_series(CalibrateRun& run, io::ColumnTable& table, const CalibrationColumns& cols, const std::string& rate_unit) {
+void run_series(CalibrateRun& run, io::ColumnTable& table, const CalibrationColumns& cols,
+                const model::RateUnitLabel& rate_unit) {
   const CalibrateArgs& a = run.args;
   const std::vector<std::string>& rate_cols = cols.rate;
   const std::vector<std::string>& freq_cols = cols.freq;
@@ -365,8 +367,8 @@ void run_series(CalibrateRun& run, io::ColumnTable& table, const CalibrationColu
     in.rate = table.values[first_rate + i];
     if (!a.ref_rate_col.empty()) in.ref_rate = table.values.back();
     calib::AxisCalibration c = calib::calibrate_series(in, o);
-    const std::string axis = rate_cols.size() > 1 ? "axis " + rate_cols[i] + ": " : "";
-    if (!c.ok()) throw io::DataError(run.source.shown + ": " + axis + c.message);
+    const std::string axis = rate_cols.size() > 1 ? fmt::format("axis {}: ", rate_cols[i]) : "";
+    if (!c.ok()) throw io::DataError(fmt::format("{}: {}{}", run.source.shown, axis, c.message));
     for (const auto& w : c.warnings) run.warnings.push_back(axis + w);
     run.axes.push_back(std::move(c));
   }
@@ -386,7 +388,7 @@ void run_points(CalibrateRun& run, const io::ColumnTable& table) {
   options.bias_order = run.args.bias_order;
   options.range_widening_sd = 0.0;
   run.calibration = calib::calibrate(run.points, options);
-  if (!run.calibration.ok()) throw io::DataError(run.source.shown + ": " + run.calibration.message);
+  if (!run.calibration.ok()) throw io::DataError(fmt::format("{}: {}", run.source.shown, run.calibration.message));
   refuse_unknown_std_errors(run.calibration, run.points.size(), run.source.shown);
   run.model = make_model(run);
 }
@@ -432,7 +434,7 @@ std::size_t distinct_settled(const CalibrateRun& run) {
 // the whole log by the ramp method; when that fails too, why for both
 // (plateaus first, as the plateau path always said).
 void run_ramp_fallback(CalibrateRun& run, const io::ColumnTable& table, std::size_t settled,
-                       const std::string& model_rate_unit) {
+                       const model::RateUnitLabel& model_rate_unit) {
   const CalibrateArgs& args = run.args;
   calib::SeriesOptions o = args.series;
   calib::SeriesInput in{table.values[0], table.values[1], {}, table.values[2], table.values[3], {}};
@@ -450,13 +452,15 @@ void run_ramp_fallback(CalibrateRun& run, const io::ColumnTable& table, std::siz
         plateau_why = fmt::format("only {} settled plateaus at distinct temperatures (a model from plateaus needs {})",
                                   settled, args.series.min_plateaus_for_auto);
     }
-    throw io::DataError(run.source.shown + ": " + plateau_why + "; the whole log by the ramp method: " + c.message);
+    throw io::DataError(
+        fmt::format("{}: {}; the whole log by the ramp method: {}", run.source.shown, plateau_why, c.message));
   }
   c.method_reason = fmt::format("{} settled plateaus at distinct temperatures (fewer than {}): the whole log, "
                                 "binned in T̂",
                                 settled, args.series.min_plateaus_for_auto);
   if (!run.plateaus.warning.empty())
-    run.warnings.push_back(run.plateaus.warning + "; so the whole log was calibrated by the ramp method instead");
+    run.warnings.push_back(
+        fmt::format("{}; so the whole log was calibrated by the ramp method instead", run.plateaus.warning));
   for (const auto& w : c.warnings) run.warnings.push_back(w);
   run.axes.push_back(std::move(c));
   const std::vector<std::string> rate_cols{args.rate_col}, freq_cols{args.freq_col};
@@ -465,7 +469,7 @@ void run_ramp_fallback(CalibrateRun& run, const io::ColumnTable& table, std::siz
 
 // A time series of one axis (CalibrationLayout::plateaus): plateaus detected
 // and averaged, or (method auto, too few) the whole log by the ramp method.
-void run_plateaus(CalibrateRun& run, const io::ColumnTable& table, const std::string& model_rate_unit) {
+void run_plateaus(CalibrateRun& run, const io::ColumnTable& table, const model::RateUnitLabel& model_rate_unit) {
   const CalibrateArgs& args = run.args;
   note_repeated_times(run, table, args.time_col);
   run.rows = table.rows();
@@ -478,12 +482,12 @@ void run_plateaus(CalibrateRun& run, const io::ColumnTable& table, const std::st
   if (args.method == "auto" && settled < args.series.min_plateaus_for_auto) {
     run_ramp_fallback(run, table, settled, model_rate_unit);
   } else {
-    if (!run.plateaus.ok()) throw io::DataError(run.source.shown + ": " + run.plateaus.message);
+    if (!run.plateaus.ok()) throw io::DataError(fmt::format("{}: {}", run.source.shown, run.plateaus.message));
     run.points = calib::calibration_points(run.plateaus);
     calib::CalibrationOptions options;
     options.bias_order = args.bias_order;
     run.calibration = calib::calibrate(run.points, options);
-    if (!run.calibration.ok()) throw io::DataError(run.source.shown + ": " + run.calibration.message);
+    if (!run.calibration.ok()) throw io::DataError(fmt::format("{}: {}", run.source.shown, run.calibration.message));
     refuse_unknown_std_errors(run.calibration, run.points.size(), run.source.shown);
     run.model = make_model(run);
   }
@@ -496,6 +500,14 @@ std::string rate_unit_from_column(const std::string& column) {
   return std::string(core::symbol(core::rate_unit_of_column(column)));
 }
 
+core::RateUnit rate_unit_option(std::string_view text) {
+  const core::RateUnit u = core::rate_unit_from_name(text);
+  if (u == core::RateUnit::unknown && !text.empty())
+    throw RequestError(fmt::format("--rate-unit: expected deg/h, deg/s, mdeg/s or rad/s (or dph, dps, mdps, radps), "
+                                   "got '{}'", text));
+  return u;
+}
+
 CalibrateRun calibrate_log(CalibrationLog log, const CalibrateArgs& args) {
   const CalibrationColumns cols = calibration_columns(args);
   CalibrateRun run;
@@ -504,8 +516,7 @@ CalibrateRun calibrate_log(CalibrationLog log, const CalibrateArgs& args) {
   if (cols.rate.size() == 1) run.args.rate_col = cols.rate.front();
   if (cols.freq.size() == 1) run.args.freq_col = cols.freq.front();
   run.source = std::move(log.source);
-  const std::string rate_unit = model_rate_unit_of(args, cols.rate.front());
-  const std::string model_rate_unit = rate_unit.empty() ? "unit of column '" + cols.rate.front() + "'" : rate_unit;
+  const model::RateUnitLabel model_rate_unit = model_rate_unit_of(args, cols.rate.front());
   switch (log.layout) {
     case CalibrationLayout::point_series:
       run.points_table = true;

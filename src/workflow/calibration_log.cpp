@@ -7,7 +7,6 @@
 #include <filesystem>
 
 #include "resotherm/calib/log_units.hpp"
-#include "resotherm/core/rate_unit.hpp"
 #include "resotherm/io/column_scan.hpp"
 #include "resotherm/io/csv_reader.hpp"
 #include "resotherm/io/data_error.hpp"
@@ -87,9 +86,10 @@ void read_series(const Source& src, const CalibrateArgs& a, const CalibrationCol
   if (a.points || (!src.has(a.time_col) && a.method != "ramp")) {
     log.layout = CalibrationLayout::point_series;
     if (a.no_reference || !a.ref_rate_col.empty())
-      throw RequestError(std::string("--points: a table of points cannot be calibrated with ") +
-                         (a.no_reference ? "--no-reference (the bias needs a temperature)"
-                                         : "--ref-rate-col (a scale factor needs the rate-table segments of a log)"));
+      throw RequestError(
+          fmt::format("--points: a table of points cannot be calibrated with {}",
+                      (a.no_reference ? "--no-reference (the bias needs a temperature)"
+                                      : "--ref-rate-col (a scale factor needs the rate-table segments of a log)")));
     add(sensor ? "--sensor-col" : "--temp-col", sensor ? a.sensor_col : a.temp_col);
     if (!sensor)
       for (const auto& f : cols.freq) add("--freq-col", f);
@@ -122,9 +122,10 @@ void read_layout(const Source& src, const CalibrateArgs& a, const CalibrationCol
     try {
       src.require(a.temp_col);
     } catch (const io::DataError& e) {
-      throw io::DataError(std::string(e.what()) +
-                          ": the thermometer f = k·T + f0 needs a reference temperature; name it with --temp-col, "
-                          "or use --sensor-col or --no-reference");
+      throw io::DataError(
+          fmt::format("{}: the thermometer f = k·T + f0 needs a reference temperature; name it with --temp-col, or use "
+                      "--sensor-col or --no-reference",
+                      e.what()));
     }
   }
   if (beyond_paper) return read_series(src, a, cols, log);
@@ -145,14 +146,14 @@ void read_layout(const Source& src, const CalibrateArgs& a, const CalibrationCol
 }  // namespace
 
 CalibrationColumns calibration_columns(const CalibrateArgs& args) {
-  if (!calib::time_unit(args.time_unit)) throw RequestError("--time-unit: expected s, ms or us, got '" + args.time_unit + "'");
-  if (!calib::freq_unit(args.freq_unit)) throw RequestError("--freq-unit: expected Hz or kHz, got '" + args.freq_unit + "'");
-  if (!calib::temp_unit(args.temp_unit)) throw RequestError("--temp-unit: expected C or K, got '" + args.temp_unit + "'");
-  if (!args.rate_unit.empty() && core::rate_unit_from_name(args.rate_unit) == core::RateUnit::unknown)
-    throw RequestError("--rate-unit: expected deg/h, deg/s, mdeg/s or rad/s (or dph, dps, mdps, radps), got '" +
-                       args.rate_unit + "'");
+  if (!calib::time_unit(args.time_unit))
+    throw RequestError(fmt::format("--time-unit: expected s, ms or us, got '{}'", args.time_unit));
+  if (!calib::freq_unit(args.freq_unit))
+    throw RequestError(fmt::format("--freq-unit: expected Hz or kHz, got '{}'", args.freq_unit));
+  if (!calib::temp_unit(args.temp_unit))
+    throw RequestError(fmt::format("--temp-unit: expected C or K, got '{}'", args.temp_unit));
   if (args.method != "auto" && args.method != "plateaus" && args.method != "ramp")
-    throw RequestError("--method: expected auto, plateaus or ramp, got '" + args.method + "'");
+    throw RequestError(fmt::format("--method: expected auto, plateaus or ramp, got '{}'", args.method));
   CalibrationColumns c{column_names(args.rate_col, "--rate-col"), column_names(args.freq_col, "--freq-col")};
   refuse_repeated_names(c.rate, "--rate-col");  // each axis is one column
   if (c.freq.size() != 1 && c.freq.size() != c.rate.size())

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <iterator>
 
+#include "resotherm/model/rate_unit_label.hpp"
+
 namespace resotherm::workflow {
 
 namespace {
@@ -15,7 +17,7 @@ namespace {
 std::string series_summary(const CalibrateRun& run) {
   std::string s;
   auto out = std::back_inserter(s);
-  const std::string unit = run.model.units.rate;
+  const std::string unit = model::symbol(run.model.units.rate);
   for (std::size_t i = 0; i < run.axes.size(); ++i) {
     const calib::AxisCalibration& c = run.axes[i];
     const model::AxisModel& a = run.model.axes[i];
@@ -124,8 +126,9 @@ std::string calibration_summary(const CalibrateRun& run) {
   if (run.series()) return series_summary(run);
   const calib::Calibration& c = run.calibration;
   // The model's unit, or the column's when its name says none (make_model).
-  std::string unit = run.model.units.rate;
-  if (unit.rfind("unit of column '", 0) == 0) unit = "(" + run.args.rate_col + " unit)";
+  const std::string unit = run.model.units.rate.unit != core::RateUnit::unknown
+                               ? model::symbol(run.model.units.rate)
+                               : "(" + run.args.rate_col + " unit)";
   std::string s;
   auto out = std::back_inserter(s);
   if (run.points_table) {

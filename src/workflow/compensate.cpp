@@ -17,6 +17,7 @@
 #include "resotherm/io/time_order.hpp"
 #include "resotherm/workflow/column_names.hpp"
 #include "resotherm/workflow/request_error.hpp"
+#include "resotherm/workflow/ulog_topic.hpp"
 
 #include <vector>
 
@@ -60,7 +61,7 @@ std::pair<std::string, calib::LinearUnit> log_unit(const std::string& given, con
 core::OutOfRangePolicy range_policy(const std::string& text) {
   if (text == "clamp") return core::OutOfRangePolicy::clamp;
   if (text != "extrapolate" && text != "fail")
-    throw RequestError("--out-of-range: expected extrapolate, clamp or fail, got '" + text + "'");
+    throw RequestError(fmt::format("--out-of-range: expected extrapolate, clamp or fail, got '{}'", text));
   return core::OutOfRangePolicy::extrapolate;
 }
 
@@ -148,7 +149,7 @@ Plan make_plan(const model::GyroModel& model, const std::string& model_name, con
     try {
       return io::to_core<double>(m);
     } catch (const io::DataError& e) {
-      throw io::DataError(model_name + ": " + e.what());  // "model has 20 bias coefficients; ..."
+      throw io::DataError(fmt::format("{}: {}", model_name, e.what()));  // "model has 20 bias coefficients; ..."
     }
   };
   for (std::size_t i = 0; i < model.axes.size(); ++i) {
@@ -166,16 +167,18 @@ Plan make_plan(const model::GyroModel& model, const std::string& model_name, con
     }
     ax.rate = src.column(p.rate_cols[i]);
     ax.out_col = out_cols[i];
-    if (const char* why = io::column_name_problem(ax.out_col)) throw RequestError("--out-col: " + std::string(why));
+    if (const char* why = io::column_name_problem(ax.out_col)) throw RequestError(fmt::format("--out-col: {}", why));
     if (src.has(ax.out_col))
-      throw io::DataError(src.name() + ": already has a column '" + ax.out_col + "'; name another output column");
+      throw io::DataError(
+          fmt::format("{}: already has a column '{}'; name another output column", src.name(), ax.out_col));
     p.axes.push_back(std::move(ax));
   }
   p.timed = !a.time_col.empty() && src.has(a.time_col);
   for (const Axis& ax : p.axes)
     if (ax.rate_term && !p.timed)
-      throw io::DataError(src.name() + ": the model has a temperature-rate term, which needs the time column '" +
-                          a.time_col + "' (name it with --time-col)");
+      throw io::DataError(fmt::format(
+          "{}: the model has a temperature-rate term, which needs the time column '{}' (name it with --time-col)",
+          src.name(), a.time_col));
   if (p.timed) p.time = src.column(a.time_col);
   return p;
 }
@@ -205,16 +208,6 @@ CompensateSummary summary_of(const Plan& p, const model::GyroModel& model) {
                             sensor ? "°C" : "Hz"});
   }
   return summary;
-}
-
-// A record's value as a CSV reader reads a cell: finite, else the error the
-// reader gives a NaN or infinite cell.
-double finite_value(const LogRecord& log, std::size_t column, std::size_t row) {
-  const double v = log.values[column][row];
-  if (std::isfinite(v)) return v;
-  const io::NumberProblem why = std::isnan(v) ? io::NumberProblem::nan : io::NumberProblem::infinite;
-  throw log.error(row, log.names[column],
-                  fmt::format("'{}' {}", std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf", io::describe(why)));
 }
 
 }  // namespace
@@ -255,7 +248,8 @@ CompensateSummary compensate_file(const CompensateRequest& a) {
     buf += '\n';
     out.flush_if_large();
   }
-  if (p.axes.front().comp.samples() == 0) throw io::DataError(reader.path() + ": header only, no data rows");
+  if (p.axes.front().comp.samples() == 0)
+    throw io::DataError(fmt::format("{}: header only, no data rows", reader.path()));
   out.commit();
   return summary_of(p, model);
 }
@@ -271,23 +265,24 @@ CompensatedColumns compensate_record(const model::GyroModel& model, const Compen
   for (std::size_t r = 0; r < log.rows(); ++r) {
     double dt_s = 0.0;
     if (p.timed) {
-      const double t = finite_value(log, p.time, r) * a.time_scale_to_s;
+      const double t = log.number(p.time, r) * a.time_scale_to_s;
       if (!(t > last_time_s))  // io::TimeOrder's rule and words
-        throw log.error(r, log.names[p.time], "time does not increase (" + io::format_number(t) + " after " +
-                                                  io::format_number(last_time_s) + ")");
+        throw log.error(
+            r, log.names[p.time],
+            fmt::format("time does not increase ({} after {})", io::format_number(t), io::format_number(last_time_s)));
       dt_s = r == 0 ? 0.0 : t - last_time_s;
       last_time_s = t;
     }
     for (std::size_t i = 0; i < p.axes.size(); ++i) {
       Axis& ax = p.axes[i];
-      const double f = ax.uses_freq ? finite_value(log, ax.freq, r) : 0.0;
-      const double ts = ax.uses_sensor ? finite_value(log, ax.sensor, r) : 0.0;
+      const double f = ax.uses_freq ? log.number(ax.freq, r) : 0.0;
+      const double ts = ax.uses_sensor ? log.number(ax.sensor, r) : 0.0;
       std::size_t blame = 0;
-      if (const char* why = compensate_sample(ax, p, f, ts, finite_value(log, ax.rate, r), dt_s, out.values[i][r], blame))
+      if (const char* why = compensate_sample(ax, p, f, ts, log.number(ax.rate, r), dt_s, out.values[i][r], blame))
         throw log.error(r, log.names[blame], why);
     }
   }
-  if (p.axes.front().comp.samples() == 0) throw io::DataError(log.source + ": no data rows");
+  if (p.axes.front().comp.samples() == 0) throw io::DataError(fmt::format("{}: no data rows", log.source));
   out.summary = summary_of(p, model);
   return out;
 }
@@ -338,6 +333,15 @@ std::string compensate_summary_text(const CompensateSummary& s) {
   if (s.freq_unit != "Hz") text += "; frequency read in " + s.freq_unit;
   if (s.temp_unit != "C") text += "; temperature read in " + s.temp_unit;
   return text;
+}
+
+CompensateSummary compensate_input_to_file(CompensateRequest request, const std::string& topic,
+                                           const UlogOptionsGiven& given) {
+  if (!ulog_topic_input(request.input, topic)) return compensate_file(request);
+  const LogRecord log = read_ulog_topic(request.input, topic);
+  if (!given.time_col) request.time_col = "timestamp";
+  if (!given.time_unit) request.time_scale_to_s = 1e-6;
+  return compensate_record_to_file(request, log);
 }
 
 }  // namespace resotherm::workflow

@@ -61,7 +61,7 @@ std::string stats_text(const db::FleetStatistics& s, const db::FleetOptions& opt
   for (const auto& d : s.quantities)
     row(d.quantity, d.count, figure(d.median), figure(d.robust_sd), figure(d.min), figure(d.max), d.unit);
   out += fmt::format("robust_sd = 1.4826·MAD; out of family: |robust z| > {:g}{}\n", options.z_threshold,
-                     limits_file.empty() ? "" : " or outside " + limits_file);
+                     limits_file.empty() ? "" : fmt::format(" or outside {}", limits_file));
   // "none" only where the test ran: a quantity it could not run on says why.
   for (const auto& d : s.quantities)
     if (!d.z_skipped.empty()) out += fmt::format("no robust z for {}: {}\n", d.quantity, d.z_skipped);

@@ -85,7 +85,7 @@ std::vector<double> fit_bias_against(const Run& chamber, const calib::PlateauDet
     q.push_back(mean_of(chamber.rate_dph, p.first, p.samples));
   }
   const fit::FitResult r = fit::fit_polynomial(t, q, order);
-  if (!r.ok()) throw io::DataError(std::string("demo: bias fit against the ") + what + " failed: " + r.message);
+  if (!r.ok()) throw io::DataError(fmt::format("demo: bias fit against the {} failed: {}", what, r.message));
   return r.coefficients;
 }
 
@@ -335,7 +335,7 @@ DemoResult run_demo(const DemoArgs& args) {
   const fs::path dir(args.out_dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw io::DataError(args.out_dir + ": cannot create the output folder: " + ec.message());
+  if (ec) throw io::DataError(fmt::format("{}: cannot create the output folder: {}", args.out_dir, ec.message()));
   const DemoOutcome outcome = simulate_and_calibrate(args, dir);
   const std::string summary = io::json_text(summary_json(args, outcome)) + "\n";
   io::write_text_file((dir / "summary.json").string(), summary);

@@ -9,6 +9,7 @@
 #include "resotherm/io/json_text.hpp"
 #include "resotherm/report/figures.hpp"
 #include "resotherm/workflow/column_names.hpp"
+#include "resotherm/workflow/rate_input.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
 namespace resotherm::workflow {
@@ -28,7 +29,7 @@ DynamicAllan analyse_dynamic_allan(const DynamicAllanRequest& request) {
     throw RequestError("--dynamic: --stat must be adev, oadev, mdev, hdev or ohdev");
   DynamicAllan d;
   d.request = request;
-  d.record = read_rate_record(a.source);
+  d.record = std::move(read_rate_input(a.source, {a.source.column})[0]);  // a CSV file or a ULog topic
   require_varying(d.record);
   const double tau0 = d.record.tau0_s;
   const auto window = static_cast<std::size_t>(std::llround(request.window_s / tau0));
@@ -37,7 +38,7 @@ DynamicAllan analyse_dynamic_allan(const DynamicAllanRequest& request) {
   if (window < 8 || window > d.record.y.size())
     throw io::DataError(fmt::format("{}: --window {} s is {} samples: a window needs at least 8 and at most the "
                                     "record's {} ({:.6g} s)",
-                                    io::shown_path(a.source.input), request.window_s, window, d.record.y.size(),
+                                    io::shown_path(d.record.path), request.window_s, window, d.record.y.size(),
                                     static_cast<double>(d.record.y.size()) * tau0));
   d.dynamic = analysis::dynamic_deviation(a.stat, d.record.y, tau0, window, step);
   d.record.y = {};
@@ -50,7 +51,7 @@ std::string dynamic_allan_text(const DynamicAllan& d) {
   std::string out = fmt::format(
       "dynamic {} of rate column '{}' in {}: windows of {} samples ({:.6g} s) every {} samples ({:.6g} s), tau0 = "
       "{:.6g} s (from {}); sigma in {}\n",
-      long_name(dy.statistic), d.record.column, io::shown_path(d.request.allan.source.input), dy.window,
+      long_name(dy.statistic), d.record.column, io::shown_path(d.record.path), dy.window,
       static_cast<double>(dy.window) * dy.tau0_s, dy.step, static_cast<double>(dy.step) * dy.tau0_s, dy.tau0_s,
       d.record.tau0_source, unit);
   out += fmt::format("{:>12}", "t_centre_s");

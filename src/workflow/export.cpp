@@ -19,6 +19,7 @@
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/model_json.hpp"
 #include "resotherm/io/output_file.hpp"
+#include "resotherm/model/rate_unit_label.hpp"
 #include "resotherm/version.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
@@ -55,7 +56,7 @@ firmware::ExportModel to_export_model(const model::GyroModel& model, std::size_t
     m.range_min = a.range.freq_min_hz;
     m.range_max = a.range.freq_max_hz;
   }
-  if (!model.units.rate.empty()) m.rate_unit = model.units.rate;
+  if (model.units.rate != model::RateUnitLabel{}) m.rate_unit = model.units.rate;
   m.frequency_unit = model.units.frequency;
   m.temperature_unit = model.units.temperature;
   m.provenance.push_back("model: " + path + (a.name.empty() ? "" : ", axis " + a.name));
@@ -82,7 +83,8 @@ AutopilotCubic autopilot_cubic(const firmware::ExportModel& axis) {
     q[i] = core::evaluate_polynomial(c.data(), c.size(), t[i]);
   }
   const fit::FitResult cubic = fit::fit_polynomial(t, q, 3);
-  if (!cubic.ok()) throw io::DataError("the best cubic over the calibrated range could not be fitted: " + cubic.message);
+  if (!cubic.ok())
+    throw io::DataError(fmt::format("the best cubic over the calibrated range could not be fitted: {}", cubic.message));
   double sum_sq = 0.0;
   for (double r : cubic.residuals) {
     sum_sq += r * r;
@@ -105,9 +107,9 @@ std::vector<std::size_t> chosen_axes(const model::GyroModel& doc, const ExportRe
   std::string names;
   for (std::size_t i = 0; i < doc.axes.size(); ++i) {
     if (doc.axes[i].name == a.axis) return {i};
-    names += (i ? ", '" : "'") + doc.axes[i].name + "'";
+    names += fmt::format("{}'{}'", i ? ", " : "", doc.axes[i].name);
   }
-  throw RequestError("--axis: the model has no axis '" + a.axis + "' (its axes: " + names + ")");
+  throw RequestError(fmt::format("--axis: the model has no axis '{}' (its axes: {})", a.axis, names));
 }
 
 // The gyro slot (0 = x, 1 = y, 2 = z) of model axis i: the one a one-axis
@@ -139,7 +141,7 @@ std::int64_t px4_device_id(const ExportRequest& a, const model::GyroModel& doc) 
 }
 
 std::string axis_label(const model::GyroModel& doc, std::size_t i) {
-  return doc.axes[i].name.empty() ? "axis " + std::to_string(i) : "axis '" + doc.axes[i].name + "'";
+  return doc.axes[i].name.empty() ? fmt::format("axis {}", i) : fmt::format("axis '{}'", doc.axes[i].name);
 }
 
 // C: file and function prefix per axis (NAME alone for a one-axis model).
@@ -173,7 +175,7 @@ Files export_c_files(const model::GyroModel& doc, const std::vector<std::size_t>
         "{}{}float path: worst |error| over the calibrated range {:.3g} {} (at {:.6f} {}; {} points, rate 0; "
         "a nonzero rate adds the result's own rounding, half an ulp of |rate - q|)",
         doc.axes.size() > 1 ? o.prefix : "", doc.axes.size() > 1 ? ": " : "", c.float_error.max_abs_error,
-        m.rate_unit, c.float_error.at_input, m.kind == firmware::ThermometerKind::sensor ? "°C" : "Hz",
+        model::symbol(m.rate_unit), c.float_error.at_input, m.kind == firmware::ThermometerKind::sensor ? "°C" : "Hz",
         c.float_error.points));
   }
   return files;
@@ -192,7 +194,7 @@ std::vector<firmware::AutopilotAxis> autopilot_axes(const model::GyroModel& doc,
     const firmware::ExportModel full = to_export_model(doc, i, a.model_path);
     const AutopilotCubic cubic = autopilot_cubic(full);
     const int slot = slot_of(doc, i, a);
-    const std::string& unit = cubic.model.rate_unit;
+    const std::string unit = model::symbol(cubic.model.rate_unit);
     std::string note = fmt::format("{} -> gyro {}", axis_label(doc, i), slot_names[static_cast<std::size_t>(slot)]);
     if (cubic.refitted)
       note += fmt::format("; order {} bias replaced by its best cubic over {:g} .. {:g} °C: loses {:.3g} {} rms, {:.3g} {} at worst",
@@ -237,12 +239,12 @@ ExportSummary export_model_files(const ExportRequest& a) {
       files = {{a.prefix + ".json", read_bytes(a.model_path)}};
     }
   } catch (const firmware::ExportError& e) {
-    throw io::DataError(a.model_path + ": cannot export as " + a.format + ": " + e.what());
+    throw io::DataError(fmt::format("{}: cannot export as {}: {}", a.model_path, a.format, e.what()));
   }
   const std::filesystem::path dir(a.out_dir);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw io::DataError(a.out_dir + ": cannot create the output folder: " + ec.message());
+  if (ec) throw io::DataError(fmt::format("{}: cannot create the output folder: {}", a.out_dir, ec.message()));
   std::vector<std::unique_ptr<io::OutputFile>> outs;
   for (const auto& [name, text] : files) {
     outs.push_back(std::make_unique<io::OutputFile>((dir / name).string()));

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "resotherm/model/rate_unit_label.hpp"
+
 namespace resotherm::workflow {
 
 double rate_scale(const CalibrateRun& run) {
@@ -25,18 +27,18 @@ double rate_scale(const CalibrateRun& run) {
 }
 
 std::string implausible_figure(const CalibrateRun& run, double max_ratio) {
-  const std::string unit = run.model.units.rate;
+  const std::string unit = model::symbol(run.model.units.rate);
   std::vector<std::pair<std::string, double>> figures;
   figures.emplace_back("bias stability after compensation", run.stability_after);
   for (const auto& a : run.model.axes) {
-    const std::string axis = run.model.axes.size() > 1 ? " (axis " + a.name + ")" : "";
-    figures.emplace_back("bias residual sd" + axis, a.bias.residual_sd);
-    figures.emplace_back("bias max residual" + axis, a.bias.max_residual);
+    const std::string axis = run.model.axes.size() > 1 ? fmt::format(" (axis {})", a.name) : "";
+    figures.emplace_back(fmt::format("bias residual sd{}", axis), a.bias.residual_sd);
+    figures.emplace_back(fmt::format("bias max residual{}", axis), a.bias.max_residual);
   }
   for (std::size_t i = 0; i < run.axes.size(); ++i) {
-    const std::string axis = run.axes.size() > 1 ? " (axis " + run.model.axes[i].name + ")" : "";
-    figures.emplace_back("cross-validated residual" + axis, run.axes[i].cv_residual);
-    figures.emplace_back("in-sample residual" + axis, run.axes[i].in_sample_residual);
+    const std::string axis = run.axes.size() > 1 ? fmt::format(" (axis {})", run.model.axes[i].name) : "";
+    figures.emplace_back(fmt::format("cross-validated residual{}", axis), run.axes[i].cv_residual);
+    figures.emplace_back(fmt::format("in-sample residual{}", axis), run.axes[i].in_sample_residual);
   }
   const double scale = rate_scale(run), bound = max_ratio * scale;
   for (const auto& [what, v] : figures) {

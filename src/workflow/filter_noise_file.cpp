@@ -90,14 +90,16 @@ std::string filter_noise_file(const NoiseAnalysis& a, FilterFormat format) {
                                      axis.column, name(format)));
     any = any || axis.kind != AxisKind::constant;
   }
-  if (!any) throw io::DataError(io::shown_path(a.request.source.input) + ": every axis is constant: no noise figures");
+  if (!any)
+    throw io::DataError(
+        fmt::format("{}: every axis is constant: no noise figures", io::shown_path(a.request.source.input)));
   const bool yaml = format != FilterFormat::px4 && format != FilterFormat::ardupilot;
   const std::string c = "#";
   const KeyFigure n = key_figure(a, NoiseTerm::angle_random_walk, c);
   const KeyFigure k = key_figure(a, NoiseTerm::rate_random_walk, c);
   if (n.bound)
-    throw io::DataError(io::shown_path(a.request.source.input) +
-                        ": no axis shows white noise (angle random walk N): no noise density to write");
+    throw io::DataError(fmt::format("{}: no axis shows white noise (angle random walk N): no noise density to write",
+                                    io::shown_path(a.request.source.input)));
   const double rate = a.rate_hz();
   std::string out;
   if (yaml && format != FilterFormat::kalibr) out += "%YAML:1.0\n---\n";  // OpenCV FileStorage

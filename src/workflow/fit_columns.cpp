@@ -16,6 +16,8 @@
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/workflow/column_names.hpp"
 #include "resotherm/workflow/request_error.hpp"
+#include "resotherm/workflow/topic_option.hpp"
+#include "resotherm/workflow/ulog_topic.hpp"
 #include "overflow_check.hpp"
 
 namespace resotherm::workflow {
@@ -118,7 +120,7 @@ void set_fit_order(FitRequest& a, const std::string& order_text) {
   if (a.x.empty()) throw RequestError("fit: --x needs at least one column");
   refuse_repeated_names(a.x, "--x");
   for (const auto& name : a.x)
-    if (name == a.y) throw RequestError("fit: column '" + a.y + "' is both --y and --x");
+    if (name == a.y) throw RequestError(fmt::format("fit: column '{}' is both --y and --x", a.y));
   const bool polynomial = a.x.size() == 1;
   if (order_text == "auto") {
     a.auto_order = true;
@@ -129,26 +131,27 @@ void set_fit_order(FitRequest& a, const std::string& order_text) {
   const char* last = order_text.data() + order_text.size();
   const auto [end, ec] = std::from_chars(order_text.data(), last, a.order);
   if (ec != std::errc() || end != last)
-    throw RequestError("fit: --order must be a whole number or 'auto', not '" + order_text + "'");
+    throw RequestError(fmt::format("fit: --order must be a whole number or 'auto', not '{}'", order_text));
   if (!polynomial && a.order != 1)
     throw RequestError("fit: several --x columns give a linear fit; --order applies to one x");
   if (a.order < (a.no_intercept ? 1 : 0))
-    throw RequestError("fit: --order must be at least " + std::string(a.no_intercept ? "1 with --no-intercept" : "0"));
+    throw RequestError(fmt::format("fit: --order must be at least {}", a.no_intercept ? "1 with --no-intercept" : "0"));
   if (a.order > max_fit_order)
     throw RequestError(fmt::format("fit: --order must be at most {}, not {}", max_fit_order, order_text));
 }
 
-FitReport fit_columns(const FitRequest& request) {
-  FitReport rep;
-  rep.request = request;
-  FitRequest& a = rep.request;
-  rep.polynomial = a.x.size() == 1;
+namespace {
+
+std::vector<std::string> fit_names(const FitRequest& a) {
   std::vector<std::string> names = a.x;
   names.push_back(a.y);
-  const char delimiter = io::delimiter_option(a.delimiter);
-  const io::ColumnTable table = io::read_columns(a.input, names, {.delimiter = delimiter});
-  for (std::size_t c = 0; c < names.size(); ++c)  // (else the fit prints NaN)
-    detail::refuse_out_of_scale(table.values[c], table.line_numbers, a.input, delimiter, names[c], "a least-squares fit");
+  return names;
+}
+
+// The fit of the columns of `table` (the x, then y), checked.
+FitReport fit_table(FitReport rep, const io::ColumnTable& table) {
+  FitRequest& a = rep.request;
+  rep.polynomial = a.x.size() == 1;
   const std::span<const double> y = table.values.back();
   fit::FitOptions options;
   options.intercept = !a.no_intercept;
@@ -165,6 +168,33 @@ FitReport fit_columns(const FitRequest& request) {
   rep.terms = term_names(a, rep.polynomial);
   if (!rep.result.ok()) throw io::DataError(failure_message(a, rep.result, rep.terms));
   return rep;
+}
+
+}  // namespace
+
+FitReport fit_columns(const FitRequest& request) {
+  if (ulog_topic_input(request.input, request.topic))
+    return fit_columns(request, read_ulog_topic(request.input, request.topic));
+  const std::vector<std::string> names = fit_names(request);
+  const char delimiter = io::delimiter_option(request.delimiter);
+  const io::ColumnTable table = io::read_columns(request.input, names, {.delimiter = delimiter});
+  for (std::size_t c = 0; c < names.size(); ++c)  // (else the fit prints NaN)
+    detail::refuse_out_of_scale(table.values[c], table.line_numbers, request.input, delimiter, names[c],
+                                "a least-squares fit");
+  FitReport rep;
+  rep.request = request;
+  return fit_table(std::move(rep), table);
+}
+
+FitReport fit_columns(const FitRequest& request, const LogRecord& log) {
+  const std::vector<std::string> names = fit_names(request);
+  const io::ColumnTable table = select_columns(log, names);
+  for (std::size_t c = 0; c < names.size(); ++c)
+    detail::refuse_out_of_scale(table.values[c], table.line_numbers, log, names[c], "a least-squares fit");
+  FitReport rep;
+  rep.request = request;
+  rep.request.input = log.source;  // what the messages and the report name
+  return fit_table(std::move(rep), table);
 }
 
 std::string fit_json(const FitReport& r) {

@@ -11,7 +11,7 @@
 #include "resotherm/io/number_text.hpp"
 #include "resotherm/io/ulog_reader.hpp"
 #include "resotherm/workflow/request_error.hpp"
-#include "resotherm/workflow/ulog_input.hpp"
+#include "resotherm/workflow/ulog_topic.hpp"
 
 namespace resotherm::workflow {
 namespace {

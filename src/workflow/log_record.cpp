@@ -30,12 +30,18 @@ namespace {
 // A value as a CSV cell's number must be: finite (the reader refuses NaN
 // and infinities as it refuses text).
 void check_finite(const LogRecord& r, std::size_t row, std::string_view column, double v) {
-  if (std::isnan(v)) throw r.error(row, column, "'nan' " + std::string(io::describe(io::NumberProblem::nan)));
-  if (std::isinf(v))
-    throw r.error(row, column, fmt::format("'{}' {}", v > 0 ? "inf" : "-inf", io::describe(io::NumberProblem::infinite)));
+  if (std::isfinite(v)) return;
+  const io::NumberProblem why = std::isnan(v) ? io::NumberProblem::nan : io::NumberProblem::infinite;
+  throw r.error(row, column, fmt::format("'{}' {}", std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf", io::describe(why)));
 }
 
 }  // namespace
+
+double LogRecord::number(std::size_t column, std::size_t row) const {
+  const double v = values[column][row];
+  check_finite(*this, row, names[column], v);
+  return v;
+}
 
 io::ColumnTable select_columns(const LogRecord& record, const std::vector<std::string>& names,
                                const io::ColumnTableOptions& options) {
@@ -71,19 +77,21 @@ io::ColumnTable select_columns(const LogRecord& record, const std::vector<std::s
       }
       check_finite(record, r, names[i], v);
       if (!(std::abs(v) <= options.max_abs))
-        throw record.error(r, names[i], io::format_number(v) + " is too large (|value| > " +
-                                            io::format_number(options.max_abs) + ")");
+        throw record.error(
+            r, names[i],
+            fmt::format("{} is too large (|value| > {})", io::format_number(v), io::format_number(options.max_abs)));
       if (i == increasing) {  // io::TimeOrder's rule and words
         if (!(v > last_time))
-          throw record.error(r, names[i], "time does not increase (" + io::format_number(v) + " after " +
-                                              io::format_number(last_time) + ")");
+          throw record.error(
+              r, names[i],
+              fmt::format("time does not increase ({} after {})", io::format_number(v), io::format_number(last_time)));
         last_time = v;
       }
       table.values[i].push_back(v);
     }
     table.line_numbers.push_back(r + record.first_row);
   }
-  if (table.rows() == 0) throw io::DataError(record.source + ": no data rows");
+  if (table.rows() == 0) throw io::DataError(fmt::format("{}: no data rows", record.source));
   if (table.repeated_times * 100 > table.rows() + table.repeated_times)
     throw io::DataError(fmt::format("{}, row {}: column '{}': {} of {} rows repeat the time of the row before (more "
                                     "than 1 %, the first here): not a clock's resolution",

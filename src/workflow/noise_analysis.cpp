@@ -13,6 +13,7 @@
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/json_text.hpp"
 #include "resotherm/report/figures.hpp"
+#include "resotherm/workflow/rate_input.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
 namespace resotherm::workflow {
@@ -176,15 +177,8 @@ bool NoiseAxis::shows(NoiseTerm t) const { return fit && (*fit)[t].fitted && (*f
 double si_factor(const NoiseAxis& axis) { return axis.rad_s_per_unit; }
 
 double customary_factor(const NoiseAxis& axis, NoiseTerm t) {
-  const double d = axis.rad_s_per_unit * deg_per_rad;  // one unit in °/s
-  switch (t) {
-    case NoiseTerm::quantization: return d;                    // (°/s)·s = °
-    case NoiseTerm::angle_random_walk: return d * 60;          // °/s·√s = °/√s = 60 °/√h
-    case NoiseTerm::bias_instability: return d * 3600;         // °/h
-    case NoiseTerm::rate_random_walk: return d * 3600 * 60;    // °/s/√s = 3600·60 °/h/√h
-    case NoiseTerm::rate_ramp: return d * 3600 * 3600;         // °/s² = 3600² °/h²
-  }
-  return 0;
+  const double dph = axis.rad_s_per_unit * deg_per_rad * 3600;  // one unit in °/h
+  return dph * analysis::deg_per_hour_factor(t);
 }
 
 const char* si_unit(NoiseTerm t) {
@@ -198,19 +192,20 @@ const char* si_unit(NoiseTerm t) {
   return "";
 }
 
-const char* customary_unit(NoiseTerm t) {
-  switch (t) {
-    case NoiseTerm::quantization: return "deg";
-    case NoiseTerm::angle_random_walk: return "deg/sqrt(h)";
-    case NoiseTerm::bias_instability: return "deg/h";
-    case NoiseTerm::rate_random_walk: return "deg/h/sqrt(h)";
-    case NoiseTerm::rate_ramp: return "deg/h^2";
-  }
-  return "";
+const char* customary_unit(NoiseTerm t) { return analysis::deg_per_hour_ascii_unit(t); }
+
+namespace {
+
+// The axis's unit as printed (its suffix or description), `unknown` when
+// nothing is known of it.
+std::string unit_or(const NoiseAxis& axis, const char* unknown) {
+  return axis.unit == model::RateUnitLabel{} ? unknown : model::suffix(axis.unit);
 }
 
+}  // namespace
+
 std::string column_unit(const NoiseAxis& axis, NoiseTerm t) {
-  const std::string u = axis.unit.empty() ? "unit" : axis.unit;
+  const std::string u = unit_or(axis, "unit");
   switch (t) {
     case NoiseTerm::quantization: return u + "*s";
     case NoiseTerm::angle_random_walk: return u + "*sqrt(s)";
@@ -233,8 +228,7 @@ NoiseAxis analyse_noise_axis(RateRecord record, double confidence) {
   NoiseAxis axis;
   axis.column = record.column;
   axis.unit = record.unit;
-  axis.rad_s_per_unit =
-      core::conversion_factor(core::rate_unit_from_name(record.unit), core::RateUnit::rad_per_s);
+  axis.rad_s_per_unit = core::conversion_factor(record.unit.unit, core::RateUnit::rad_per_s);
   axis.n_samples = record.y.size();
   axis.tau0_s = record.tau0_s;
   axis.tau0_source = record.tau0_source;
@@ -300,7 +294,7 @@ void check_request(const NoiseRequest& request) {
 
 NoiseAnalysis analyse_noise(const NoiseRequest& request) {
   check_request(request);
-  return analyse_noise(request, read_rate_records(request.source, request.columns));
+  return analyse_noise(request, read_rate_input(request.source, request.columns));  // a CSV file or a ULog topic
 }
 
 NoiseAnalysis analyse_noise(const NoiseRequest& request, std::vector<RateRecord> records) {
@@ -322,7 +316,7 @@ std::string noise_text(const NoiseAnalysis& a) {
   std::string out;
   for (const NoiseAxis& axis : a.axes) {
     out += fmt::format("column '{}' ({}) of {}: {} samples, tau0 = {:.6g} s (from {}), record {:.6g} s\n", axis.column,
-                       axis.unit.empty() ? "unit unknown" : axis.unit, io::shown_path(a.request.source.input),
+                       unit_or(axis, "unit unknown"), io::shown_path(a.request.source.input),
                        axis.n_samples, axis.tau0_s, axis.tau0_source,
                        static_cast<double>(axis.n_samples) * axis.tau0_s);
     if (axis.kind == AxisKind::constant) {
@@ -335,7 +329,8 @@ std::string noise_text(const NoiseAnalysis& a) {
                          "below one step{}); the figures below are the quantiser's, not the sensor's\n",
                          axis.distinct_values <= 3 ? fmt::format("the samples take {} values;", axis.distinct_values)
                                                    : std::string("only the quantisation term fits;"),
-                         axis.level_step > 0 ? fmt::format(", {:.4g} {}", axis.level_step, axis.unit) : "");
+                         axis.level_step > 0 ? fmt::format(", {:.4g} {}", axis.level_step, model::suffix(axis.unit))
+                                             : "");
     const analysis::NoiseModelFit& fit = *axis.fit;
     out += fmt::format("  model fit to the whole overlapping Allan variance curve ({} tau, chi2 {:.3g} for {} dof); "
                        "{:g} % intervals\n",
@@ -362,11 +357,11 @@ std::string noise_text(const NoiseAnalysis& a) {
     }
     const double si = si_factor(axis);
     out += fmt::format("  sigma_min {:.4g} {} at tau_min {:.4g} s{} (B read as sigma_min/0.664 = {:.4g} {})\n",
-                       axis.minimum.sigma, axis.unit.empty() ? "unit" : axis.unit, axis.minimum.tau_s,
+                       axis.minimum.sigma, unit_or(axis, "unit"), axis.minimum.tau_s,
                        si > 0 ? fmt::format(" = {:.4g} rad/s = {:.4g} deg/h", axis.minimum.sigma * si,
                                             axis.minimum.sigma * customary_factor(axis, NoiseTerm::bias_instability))
                               : "",
-                       axis.minimum.sigma / 0.664, axis.unit.empty() ? "unit" : axis.unit);
+                       axis.minimum.sigma / 0.664, unit_or(axis, "unit"));
     out += fmt::format("  PSD (Welch, Hann, {} segments of {} samples, {:.4g} Hz bins): white level sqrt(S/2) over "
                        "{:.3g}..{:.3g} Hz = {:.4g} {}{}\n",
                        axis.psd.segments, axis.psd.segment, axis.psd.resolution_hz, axis.psd_lo_hz, axis.psd_hi_hz,
@@ -391,7 +386,7 @@ std::string noise_json(const NoiseAnalysis& a) {
   for (const NoiseAxis& axis : a.axes) {
     nlohmann::json j;
     j["column"] = axis.column;
-    j["unit"] = axis.unit;
+    j["unit"] = model::suffix(axis.unit);
     j["n_samples"] = axis.n_samples;
     j["tau0_s"] = axis.tau0_s;
     j["tau0_from"] = axis.tau0_source;
@@ -446,7 +441,7 @@ std::string noise_json(const NoiseAnalysis& a) {
                 {"segments", axis.psd.segments},
                 {"frequency_hz", axis.psd.frequency_hz},
                 {"psd", axis.psd.psd},
-                {"unit", (axis.unit.empty() ? std::string("unit") : axis.unit) + "^2/Hz"},
+                {"unit", unit_or(axis, "unit") + "^2/Hz"},
                 {"white_density", axis.psd_density},
                 {"white_band_hz", {axis.psd_lo_hz, axis.psd_hi_hz}}};
     j["warnings"] = axis.warnings;
@@ -473,7 +468,7 @@ report::Figure noise_figure(const NoiseAnalysis& a) {
   in.statistic = "overlapping Allan deviation and the fitted noise model";
   for (const NoiseAxis& axis : a.axes) {
     if (axis.kind == AxisKind::constant || !axis.fit) continue;
-    if (in.curves.empty()) in.rate_unit = axis.unit.empty() ? "column unit" : axis.unit;
+    if (in.curves.empty()) in.rate_unit = unit_or(axis, "column unit");
     const analysis::NoiseModelFit& fit = *axis.fit;
     report::DeviationCurve c;
     c.label = label(axis.column);
@@ -497,7 +492,8 @@ report::Figure noise_figure(const NoiseAnalysis& a) {
     in.slopes.push_back(model);
   }
   if (in.curves.empty())
-    throw io::DataError(io::shown_path(a.request.source.input) + ": every axis is constant: no curve to draw");
+    throw io::DataError(
+        fmt::format("{}: every axis is constant: no curve to draw", io::shown_path(a.request.source.input)));
   report::Figure fig = report::deviation_figure(in);
   fig.caption = "Overlapping Allan deviation of each axis with its 68 % confidence band, and the noise model fitted "
                 "to it (dashed; IEEE Std 952 Annex C terms, generalised least squares).";
@@ -508,7 +504,7 @@ report::Figure noise_psd_figure(const NoiseAnalysis& a) {
   report::SpectrumFigureInput in;
   for (const NoiseAxis& axis : a.axes) {
     if (axis.kind == AxisKind::constant || axis.psd.psd.empty()) continue;
-    if (in.curves.empty()) in.rate_unit = axis.unit.empty() ? "column unit" : axis.unit;
+    if (in.curves.empty()) in.rate_unit = unit_or(axis, "column unit");
     report::SpectrumCurve c;
     c.label = enhanced_label(axis.column);
     c.frequency_hz = axis.psd.frequency_hz;
@@ -516,13 +512,14 @@ report::Figure noise_psd_figure(const NoiseAnalysis& a) {
     // The Allan fit's N, which the filter files take; the spectrum's own level where N was not fitted.
     const bool fitted = axis.fit && (*axis.fit)[NoiseTerm::angle_random_walk].fitted;
     c.level = fitted ? (*axis.fit)[NoiseTerm::angle_random_walk].value : axis.psd_density;
-    const std::string unit = axis.unit.empty() ? "" : " " + axis.unit + "/√Hz";
+    const std::string unit = axis.unit == model::RateUnitLabel{} ? "" : " " + model::suffix(axis.unit) + "/√Hz";
     c.level_label = c.label + " N = " + fmt::format("{:.4g}", c.level) + unit +
                     (fitted ? " (Allan fit)" : " (spectrum's white level)");
     in.curves.push_back(std::move(c));
   }
   if (in.curves.empty())
-    throw io::DataError(io::shown_path(a.request.source.input) + ": every axis is constant: no spectrum to draw");
+    throw io::DataError(
+        fmt::format("{}: every axis is constant: no spectrum to draw", io::shown_path(a.request.source.input)));
   report::Figure fig = report::spectrum_figure(in);
   fig.caption = "Noise density √(S/2) of each axis from its Welch spectrum S (Hann window, half overlap), and the "
                 "white-noise density N of the Allan fit (dashed) where white rate noise sits.";

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "resotherm/workflow/log_record.hpp"
+
 namespace resotherm::workflow::detail {
 
 // Sums of squares of values beyond 1e150 overflow (deviations inf, fits
@@ -15,5 +17,9 @@ namespace resotherm::workflow::detail {
 // missing sample).
 void refuse_out_of_scale(const std::vector<double>& values, const std::vector<std::size_t>& lines,
                          const std::string& path, char delimiter, const std::string& column, const char* use);
+// The same for a column of a log in memory, `rows` the numbers its messages
+// give the values' rows (io::ColumnTable::line_numbers of select_columns).
+void refuse_out_of_scale(const std::vector<double>& values, const std::vector<std::size_t>& rows, const LogRecord& log,
+                         const std::string& column, const char* use);
 
 }  // namespace resotherm::workflow::detail

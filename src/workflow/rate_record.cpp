@@ -19,10 +19,6 @@
 namespace resotherm::workflow {
 namespace {
 
-// The unit a column name ends in, if it is a rate unit we know (rate_dph ->
-// "dph"); otherwise "" (a suffix like rate_comp's says nothing of the unit).
-std::string unit_of(const std::string& column) { return std::string(core::suffix(core::rate_unit_of_column(column))); }
-
 // Median of the steps, from at most ~10^5 of them spread over the record.
 double median_step(const std::vector<double>& t) {
   const std::size_t steps = t.size() - 1;
@@ -34,23 +30,28 @@ double median_step(const std::vector<double>& t) {
 }
 
 // Where a record's rows are, for messages: a file's cells (io::cell_error:
-// `lines` when the input was streamed), or arrays in memory named
-// "label['column'][row]" (memory set; rows 0-based; "label[row]" for a
-// column named as the label: one array).
+// `lines` when the input was streamed), a log in memory's rows (log set:
+// "log.ulg: topic sensor_gyro:0, row 12: column 'x'", `lines` the rows'
+// numbers), or arrays in memory named "label['column'][row]" (memory set;
+// rows 0-based; "label[row]" for a column named as the label: one array).
 struct Place {
   std::string path;
   char delimiter = ',';
   const std::vector<std::size_t>* lines = nullptr;
   bool memory = false;
+  const LogRecord* log = nullptr;
 
   io::DataError error(std::size_t row, const std::string& column, std::string_view what) const {
     if (memory) return io::DataError(fmt::format("{}[{}]: {}", column_name(column), row, what));
+    if (log) return log->error(row_number(row) - log->first_row, column, what);
     return io::cell_error(path, delimiter, row, *lines, column, what);
   }
   std::string column_name(const std::string& column) const {
     if (memory) return column == path ? path : fmt::format("{}['{}']", path, column);
     return fmt::format("{}: column '{}'", io::shown_path(path), column);
   }
+  // A log's row `row` (of those read) as its messages number it.
+  std::size_t row_number(std::size_t row) const { return (*lines)[row]; }
 };
 
 // Where a time column skips whole steps: before data row `row`, `missing`
@@ -161,10 +162,17 @@ void record_missing(RateRecord& r, const std::vector<TimeGap>& gaps, const Place
     r.first_missing_column = gap_first ? tcol : r.column;
     if (place.memory) {  // (the index stands where a file's line is named)
       r.first_missing_line = first_row;
+      r.first_missing_at = fmt::format("{}:{}", io::shown_path(r.path), first_row);
+    } else if (place.log) {
+      // The line is that of the log as CSV (`resotherm convert`: the header, then row 0).
+      const std::size_t index = place.row_number(first_row) - place.log->first_row;
+      r.first_missing_line = index + 2;
+      r.first_missing_at = fmt::format("{}, row {}", place.log->source, place.row_number(first_row));
     } else {
       const io::CellPosition at = io::cell_position(r.path, place.delimiter, first_row, r.first_missing_column);
       r.first_missing_line = place.lines->size() == r.y.size() ? (*place.lines)[first_row] : at.line;
-      r.first_missing_col = at.col;
+      r.first_missing_at = fmt::format("{}:{}{}", io::shown_path(r.path), r.first_missing_line,
+                                       at.col ? fmt::format(":{}", at.col) : "");
     }
   }
   if (gaps.empty()) return;
@@ -218,7 +226,8 @@ std::vector<RateRecord> named_records(const RateSource& source, const std::vecto
   for (std::size_t k = 0; k < columns.size(); ++k) {
     out[k].path = source.input;
     out[k].column = columns[k];
-    out[k].unit = source.unit ? *source.unit : unit_of(columns[k]);
+    // A suffix like rate_comp's says nothing of the unit: unknown.
+    out[k].unit = source.unit ? *source.unit : model::RateUnitLabel{core::rate_unit_of_column(columns[k]), {}};
   }
   if (source.time_col && source.rate_hz) throw RequestError("give either a time column or a sample rate, not both");
   // (Beyond this range the τ of the statistics overflow or vanish.)
@@ -229,9 +238,29 @@ std::vector<RateRecord> named_records(const RateSource& source, const std::vecto
 
 void require_distinct(const std::vector<std::string>& columns, const std::optional<std::string>& tcol) {
   for (const std::string& c : columns) {
-    if (tcol && c == *tcol) throw RequestError("column '" + c + "' is the time column, not a rate");
-    if (std::count(columns.begin(), columns.end(), c) > 1) throw RequestError("column '" + c + "' is asked for twice");
+    if (tcol && c == *tcol) throw RequestError(fmt::format("column '{}' is the time column, not a rate", c));
+    if (std::count(columns.begin(), columns.end(), c) > 1) throw RequestError(fmt::format("column '{}' is asked for twice", c));
   }
+}
+
+// What every read sets up first: the records named, and the time column
+// (the option's, else time_s when `has_time_s()` says the input has it;
+// none at a given rate), checked against the columns. UnknownSampleInterval
+// `unknown` when neither a time column nor a rate is known.
+struct RecordsToRead {
+  std::vector<RateRecord> records;
+  std::optional<std::string> time_col;  // none: at source.rate_hz
+};
+
+RecordsToRead records_to_read(const RateSource& source, const std::vector<std::string>& columns,
+                              const std::function<bool()>& has_time_s, const std::string& unknown) {
+  RecordsToRead r{named_records(source, columns), source.time_col};
+  if (!r.time_col && !source.rate_hz) {
+    if (!has_time_s()) throw UnknownSampleInterval(unknown);
+    r.time_col = "time_s";
+  }
+  require_distinct(columns, r.time_col);
+  return r;
 }
 
 // Records at a given sample rate: the values checked, τ0 = 1/rate.
@@ -253,6 +282,8 @@ std::string repeated_rows_note(const StepCheck& check, std::size_t rows, const P
   std::string first;
   if (place.memory) {
     first = fmt::format("{}[{}]", place.column_name(tcol), check.first_repeat);
+  } else if (place.log) {
+    first = fmt::format("row {}", place.row_number(check.first_repeat));
   } else {
     const io::CellPosition at = io::cell_position(place.path, place.delimiter, check.first_repeat, tcol);
     first = fmt::format("line {}", place.lines->empty() ? at.line : (*place.lines)[check.first_repeat]);
@@ -277,8 +308,8 @@ void finish_timed(std::vector<RateRecord>& out, std::vector<std::vector<double>>
                   const std::function<std::vector<double>()>& time_values, const Place& place, const std::string& tcol,
                   const RateSource& source) {
   if (steps.count < 2)
-    throw io::DataError((place.memory ? place.path : io::shown_path(place.path)) +
-                        ": one row: a time column needs at least 2 to give the sample interval");
+    throw io::DataError(fmt::format("{}: one row: a time column needs at least 2 to give the sample interval",
+                                    place.memory ? place.path : io::shown_path(place.path)));
   for (std::size_t k = 0; k < out.size(); ++k) refuse_out_of_scale(values[k], place, out[k].column, "the statistics");
   StepCheck check;
   if (!(steps.min_step > 0 && steps.max_step <= (1.0 + 0.9 * source.time_jitter) * steps.min_step))
@@ -308,6 +339,11 @@ void detail::refuse_out_of_scale(const std::vector<double>& y, const std::vector
   workflow::refuse_out_of_scale(y, {.path = path, .delimiter = delimiter, .lines = &lines}, column, use);
 }
 
+void detail::refuse_out_of_scale(const std::vector<double>& y, const std::vector<std::size_t>& rows,
+                                 const LogRecord& log, const std::string& column, const char* use) {
+  workflow::refuse_out_of_scale(y, {.path = log.source, .lines = &rows, .log = &log}, column, use);
+}
+
 void require_varying(const RateRecord& r) {
   const auto first = std::find_if(r.y.begin(), r.y.end(), [](double v) { return !std::isnan(v); });
   if (first == r.y.end()) {
@@ -325,17 +361,19 @@ void require_varying(const RateRecord& r) {
 std::vector<RateRecord> read_rate_records(const RateSource& source, const std::vector<std::string>& columns) {
   const std::string& path = source.input;
   const char delimiter = io::delimiter_option(source.delimiter);
-  std::vector<RateRecord> out = named_records(source, columns);
-  std::optional<std::string> tcol = source.time_col;
-  // stdin or a pipe given by path cannot be read twice: assume the default name
-  if (!tcol && !source.rate_hz && (path == "-" || !std::filesystem::is_regular_file(path))) tcol = "time_s";
-  if (!tcol && !source.rate_hz) {
-    const auto header = io::CsvReader(path, {.delimiter = delimiter}).header();
-    if (std::find(header.begin(), header.end(), "time_s") == header.end())
-      throw UnknownSampleInterval(io::shown_path(path) + " has no column 'time_s': the sample interval is unknown");
-    tcol = "time_s";
-  }
-  require_distinct(columns, tcol);
+  // Named members, not a structured binding: clang 14 (the fuzz build's)
+  // cannot capture a binding in a lambda.
+  RecordsToRead read = records_to_read(
+      source, columns,
+      [&] {
+        // stdin or a pipe given by path cannot be read twice: assume the default name
+        if (path == "-" || !std::filesystem::is_regular_file(path)) return true;
+        const auto header = io::CsvReader(path, {.delimiter = delimiter}).header();
+        return std::find(header.begin(), header.end(), "time_s") != header.end();
+      },
+      fmt::format("{} has no column 'time_s': the sample interval is unknown", io::shown_path(path)));
+  std::vector<RateRecord>& out = read.records;
+  const std::optional<std::string>& tcol = read.time_col;
   io::ColumnScanOptions options;
   options.delimiter = delimiter;
   if (source.skip_missing) options.missing = columns;
@@ -365,8 +403,29 @@ std::vector<RateRecord> read_rate_records(const RateSource& source, const std::v
   return out;
 }
 
-RateRecord read_rate_record(const RateSource& source) {
-  return std::move(read_rate_records(source, {source.column})[0]);
+std::vector<RateRecord> rate_records(const LogRecord& log, const RateSource& given,
+                                     const std::vector<std::string>& columns) {
+  RateSource source = given;
+  source.input = log.source;
+  auto [out, tcol] = records_to_read(
+      source, columns, [&] { return log.has("time_s"); },
+      fmt::format("{} has no column 'time_s': the sample interval is unknown", log.source));
+  std::vector<std::string> names = columns;
+  if (!source.rate_hz) names.insert(names.begin(), *tcol);
+  io::ColumnTableOptions options;
+  if (source.skip_missing) options.missing = columns;
+  io::ColumnTable table = select_columns(log, names, options);
+  const Place place{.path = log.source, .lines = &table.line_numbers, .log = &log};
+  if (source.rate_hz) {
+    finish_at_rate(out, table.values, place, source, fmt::format("--rate-hz {}", *source.rate_hz));
+    return out;
+  }
+  io::StepSummary steps;
+  for (double t : table.values[0]) steps.add(t);
+  std::vector<std::vector<double>> values(std::make_move_iterator(table.values.begin() + 1),
+                                          std::make_move_iterator(table.values.end()));
+  finish_timed(out, values, steps, [&] { return table.values[0]; }, place, *tcol, source);
+  return out;
 }
 
 std::vector<RateRecord> rate_records(RateArrays arrays) {
@@ -378,10 +437,9 @@ std::vector<RateRecord> rate_records(RateArrays arrays) {
   source.unit = arrays.unit;
   source.skip_missing = arrays.skip_missing;
   source.time_jitter = arrays.time_jitter;
-  std::vector<RateRecord> out = named_records(source, arrays.columns);
-  if (!source.time_col && !source.rate_hz)
-    throw UnknownSampleInterval(arrays.label + ": no time column and no sample rate: the sample interval is unknown");
-  require_distinct(arrays.columns, source.time_col);
+  std::vector<RateRecord> out = records_to_read(
+      source, arrays.columns, [] { return false; },
+      fmt::format("{}: no time column and no sample rate: the sample interval is unknown", arrays.label)).records;
   const Place place{.path = arrays.label, .memory = true};
   const std::vector<std::size_t> no_lines;
   for (std::size_t k = 0; k < arrays.columns.size(); ++k) {

@@ -8,6 +8,7 @@
 #include <iterator>
 #include <map>
 #include <optional>
+#include <type_traits>
 
 #include "resotherm/core/rate_unit.hpp"
 #include "resotherm/analysis/allan_deviation.hpp"
@@ -25,6 +26,7 @@
 #include "resotherm/io/output_file.hpp"
 #include "resotherm/io/staging_directory.hpp"
 #include "resotherm/io/time_order.hpp"
+#include "resotherm/model/rate_unit_label.hpp"
 #include "resotherm/report/decimation.hpp"
 #include "resotherm/report/gnuplot_figure.hpp"
 #include "resotherm/report/unit_report.hpp"
@@ -32,8 +34,11 @@
 #include "resotherm/text/escape.hpp"
 #include "resotherm/version.hpp"
 #include "resotherm/workflow/calibrate.hpp"
+#include "resotherm/workflow/log_record.hpp"
 #include "resotherm/workflow/noise_analysis.hpp"
 #include "resotherm/workflow/request_error.hpp"
+#include "resotherm/workflow/topic_option.hpp"
+#include "resotherm/workflow/ulog_topic.hpp"
 
 namespace resotherm::workflow {
 
@@ -57,8 +62,9 @@ constexpr double soak_c_per_min = 0.05;
 // frequency against the chamber temperature (through a ramp model's lags),
 // and the bias against the model's x as τ-averages (heating and cooling
 // apart for a ramp model).
+// `log`: the chamber log's ULog topic in memory (null: the CSV file).
 report::ChamberCurves chamber_curves(const model::GyroModel& model, const model::AxisModel& axis,
-                                     const ReportRequest& req) {
+                                     const ReportRequest& req, const LogRecord* log) {
   report::ChamberCurves out;
   const auto kind = axis.thermometer.kind;
   const auto thermometer = io::to_core<double>(axis).thermometer;
@@ -69,7 +75,8 @@ report::ChamberCurves chamber_curves(const model::GyroModel& model, const model:
   std::vector<std::string> cols = {c.time, freq_col, rate_col, c.chamber_temp};
   const bool sensor = kind == model::ThermometerKind::sensor;
   if (sensor) cols[1] = axis.sensor_col;  // a sensor model may have no frequency column
-  const auto table = io::read_columns(req.chamber_path, cols, {.increasing = c.time, .min_rows = 2, .delimiter = io::delimiter_option(req.delimiter)});
+  const auto table = log ? select_columns(*log, cols, {.increasing = c.time, .min_rows = 2})
+                         : io::read_columns(req.chamber_path, cols, {.increasing = c.time, .min_rows = 2, .delimiter = io::delimiter_option(req.delimiter)});
   out.rows = table.rows();
   const auto& time = table.values[0];
   const auto& freq = table.values[1];
@@ -129,7 +136,20 @@ struct RunData {
   unsigned long long out_of_range = 0;
 };
 
-std::optional<std::size_t> optional_column(const io::CsvReader& reader, const std::string& given,
+// A log in memory read row by row as io::CsvReader reads a file.
+struct RecordRows {
+  const LogRecord& log;
+  std::size_t row = static_cast<std::size_t>(-1);
+  const std::string& path() const noexcept { return log.source; }
+  std::size_t column(std::string_view name) const { return log.index(name); }
+  bool has_column(std::string_view name) const noexcept { return log.has(name); }
+  bool next() noexcept { return ++row < log.rows(); }
+  double number(std::size_t index) const { return log.number(index, row); }
+  [[noreturn]] void fail(std::size_t index, std::string_view what) const { throw log.error(row, log.names[index], what); }
+};
+
+template <class Rows>
+std::optional<std::size_t> optional_column(const Rows& reader, const std::string& given,
                                            std::initializer_list<const char*> usual) {
   if (!given.empty()) return reader.column(given);  // named by the user: must exist
   for (const char* name : usual)
@@ -137,10 +157,12 @@ std::optional<std::size_t> optional_column(const io::CsvReader& reader, const st
   return std::nullopt;
 }
 
-RunData read_run(const model::AxisModel& axis, const ReportRequest& req) {
+// The run's rows (an io::CsvReader, or RecordRows) compensated and kept.
+template <class Rows>
+RunData read_run_rows(Rows& reader, const model::AxisModel& axis, const ReportRequest& req) {
+  constexpr bool file = std::is_same_v<Rows, io::CsvReader>;
   const auto core_model = io::to_core<double>(axis);
   core::Compensator<double> compensate(core_model);
-  io::CsvReader reader(req.run_path, {.delimiter = io::delimiter_option(req.delimiter)});
   const auto& c = req.columns;
   const std::size_t i_time = reader.column(c.time);
   // The thermometer input of each sample: the frequency, or a sensor
@@ -165,7 +187,7 @@ RunData read_run(const model::AxisModel& axis, const ReportRequest& req) {
       req.case_bias_coefficients.empty() ? axis.bias.coefficients : req.case_bias_coefficients;
 
   std::uint64_t total_bytes = 0;
-  if (req.run_path != "-") {
+  if (file && req.run_path != "-") {
     std::error_code ec;
     total_bytes = fs::file_size(req.run_path, ec);
     if (ec) total_bytes = 0;
@@ -201,7 +223,7 @@ RunData read_run(const model::AxisModel& axis, const ReportRequest& req) {
   io::TimeOrder order;
   double previous_time = 0.0;
   while (reader.next()) {
-    bytes += reader.line().size() + 1;
+    if constexpr (file) bytes += reader.line().size() + 1;
     if (progress) req.progress(progress_label, bytes, total_bytes);
     const double t = reader.number(i_time);
     const double f = reader.number(i_freq);
@@ -253,10 +275,20 @@ RunData read_run(const model::AxisModel& axis, const ReportRequest& req) {
   return run;
 }
 
+// `log`: the run's ULog topic in memory (null: the CSV file).
+RunData read_run(const model::AxisModel& axis, const ReportRequest& req, const LogRecord* log) {
+  if (log) {
+    RecordRows rows{*log};
+    return read_run_rows(rows, axis, req);
+  }
+  io::CsvReader reader(req.run_path, {.delimiter = io::delimiter_option(req.delimiter)});
+  return read_run_rows(reader, axis, req);
+}
+
 // The rate unit for labels: given, else the model's, else from the column name.
 std::string rate_unit_for(const ReportRequest& req, const model::GyroModel& model) {
   if (!req.rate_unit.empty()) return req.rate_unit;
-  const std::string& r = model.units.rate;
+  const std::string r = model::symbol(model.units.rate);
   if (!r.empty() && r.rfind("unit of column", 0) != 0) return r;
   const std::string from_column = rate_unit_from_column(req.columns.rate);
   return from_column.empty() ? "rate unit" : from_column;
@@ -296,7 +328,7 @@ report::AllanCurve allan_of(const std::vector<double>& y, double tau0_s,
 // the rate before and after compensation (workflow/noise_analysis.hpp: AVLR,
 // Jurado et al. 2019); in °/√h, °/h, ... when the unit is known.
 report::NoiseFitInput noise_fit_input(const std::vector<double>& raw, const std::vector<double>& comp, double tau0_s,
-                                      const std::string& unit) {
+                                      const model::RateUnitLabel& unit) {
   auto fit = [&](const std::vector<double>& y, const char* which) -> std::optional<NoiseAxis> {
     RateRecord r;
     r.column = which;
@@ -357,7 +389,7 @@ std::vector<analysis::Statistic> requested_statistics(const std::vector<std::str
   for (const auto& want : names) {
     const analysis::StatisticInfo* s = analysis::statistic_named(want);
     if (!s)
-      throw RequestError("report: unknown statistic '" + want + "' (known: " + analysis::statistic_names(", ") + ")");
+      throw RequestError(fmt::format("report: unknown statistic '{}' (known: {})", want, analysis::statistic_names(", ")));
     if (std::find(out.begin(), out.end(), s->statistic) == out.end()) out.push_back(s->statistic);
   }
   return out;
@@ -381,14 +413,13 @@ std::vector<io::Limit> checked_limits(const std::string& path) {
   return limits;
 }
 
-// Is the rate in °/h (the noise terms then in °, °/√h, ...)?
-bool deg_per_hour(const std::string& unit) { return core::rate_unit_from_name(unit) == core::RateUnit::deg_per_h; }
-
 // The run compensated and assessed: what its page shows.
-report::RunPage run_page(const model::AxisModel& axis, const ReportRequest& req, const std::string& unit) {
-  RunData run = read_run(axis, req);
+// `log`: the run's ULog topic in memory (null: the CSV file).
+report::RunPage run_page(const model::AxisModel& axis, const ReportRequest& req, const std::string& unit,
+                         const LogRecord* log) {
+  RunData run = read_run(axis, req, log);
   report::RunPage page;
-  page.path = req.run_path;
+  page.path = log ? log->source : req.run_path;
   page.samples = run.samples;
   page.tau0_s = run.tau0_s;
   page.tau_s = static_cast<double>(run.m) * run.tau0_s;
@@ -412,7 +443,9 @@ report::RunPage run_page(const model::AxisModel& axis, const ReportRequest& req,
                                       report::block_averages(run.time_s, run.ideal_comp, run.m)};
   page.ideal_source = run.ideal_source;
   page.case_polynomial_fitted = !req.case_bias_coefficients.empty();
-  page.deg_per_hour = deg_per_hour(unit);
+  // The label's unit, parsed once: °/h puts the noise terms in °, °/√h, ...
+  const model::RateUnitLabel typed = model::rate_unit_label(unit);
+  page.deg_per_hour = typed.unit == core::RateUnit::deg_per_h;
 
   page.allan_before = allan_of(run.raw, run.tau0_s);
   page.allan_after = allan_of(run.comp, run.tau0_s);
@@ -421,7 +454,7 @@ report::RunPage run_page(const model::AxisModel& axis, const ReportRequest& req,
     page.statistics.push_back({stat, oadev ? page.allan_before : allan_of(run.raw, run.tau0_s, stat),
                                oadev ? page.allan_after : allan_of(run.comp, run.tau0_s, stat)});
   }
-  page.noise_fit = noise_fit_input(run.raw, run.comp, run.tau0_s, unit);
+  page.noise_fit = noise_fit_input(run.raw, run.comp, run.tau0_s, typed);
   return page;
 }
 
@@ -472,6 +505,27 @@ std::vector<report::Verdict> verdicts(const std::vector<io::Limit>& limits, cons
   return out;
 }
 
+// The chamber log and the run when they are ULogs: their topic in memory.
+struct UlogLogs {
+  std::optional<LogRecord> chamber, run;
+};
+
+// The logs that are ULogs read with req.topic, and the time column
+// `timestamp` for both unless given: a DataError for a ULog without a topic
+// (topic_needed), a RequestError for a topic with neither a ULog
+// (ulog_topic_inputs).
+UlogLogs read_ulog_logs(ReportRequest& req) {
+  const std::vector<bool> ulog = ulog_topic_inputs({req.chamber_path, req.run_path}, req.topic,
+                                                   "--topic is for ULog logs (--chamber or --run FILE.ulg)");
+  const bool chamber = ulog[0], run = ulog[1];
+  if (!chamber && !run) return {};
+  if (!req.time_col_given) req.columns.time = "timestamp";
+  UlogLogs logs;
+  if (chamber) logs.chamber = read_ulog_topic(req.chamber_path, req.topic, req.columns.time);
+  if (run) logs.run = read_ulog_topic(req.run_path, req.topic, req.columns.time);
+  return logs;
+}
+
 }  // namespace
 
 const std::vector<LimitQuantity>& limit_quantities() {
@@ -491,7 +545,9 @@ const std::vector<LimitQuantity>& limit_quantities() {
   return q;
 }
 
-ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
+ReportSummary write_report(const ReportRequest& request, const fs::path& out_dir) {
+  ReportRequest req = request;
+  const UlogLogs logs = read_ulog_logs(req);
   if (!req.model && req.model_path.empty()) throw RequestError("report: --model is required (or --db for a fleet report)");
   if (!req.model && req.chamber_path.empty() && req.run_path.empty())
     throw RequestError("report: give --chamber, --run or both (with --model)");
@@ -511,21 +567,23 @@ ReportSummary write_report(const ReportRequest& req, const fs::path& out_dir) {
   in.commands = req.commands;
   in.tau_s = req.tau_s;
   if (!req.chamber_path.empty())
-    for (const auto& ax : in.model.axes) in.chambers.push_back(chamber_curves(in.model, ax, req));
-  if (!req.run_path.empty()) in.run = run_page(axis, req, in.rate_unit);
+    for (const auto& ax : in.model.axes)
+      in.chambers.push_back(chamber_curves(in.model, ax, req, logs.chamber ? &*logs.chamber : nullptr));
+  if (!req.run_path.empty()) in.run = run_page(axis, req, in.rate_unit, logs.run ? &*logs.run : nullptr);
 
   ReportSummary summary;
   in.limits_path = req.limits_path;
   in.verdicts = verdicts(limits, measured_values(axis, in.rate_unit, in.run ? &*in.run : nullptr), summary);
   in.model_path = req.model_path;
-  in.chamber_path = req.chamber_path;
-  in.run_path = req.run_path;
-  auto file_link = [&](const char* label, const std::string& path) {
-    if (!path.empty()) in.files.push_back({label, path, href_beside(out_dir, path)});
+  // A ULog named with its topic ("log.ulg: topic sensor_gyro:0"), linked to the log.
+  in.chamber_path = logs.chamber ? logs.chamber->source : req.chamber_path;
+  in.run_path = logs.run ? logs.run->source : req.run_path;
+  auto file_link = [&](const char* label, const std::string& text, const std::string& path) {
+    if (!path.empty()) in.files.push_back({label, text, href_beside(out_dir, path)});
   };
-  file_link("model", req.model_path);
-  file_link("chamber log", req.chamber_path);
-  file_link("run", req.run_path);
+  file_link("model", req.model_path, req.model_path);
+  file_link("chamber log", in.chamber_path, req.chamber_path);
+  file_link("run", in.run_path, req.run_path);
   const report::UnitPage page = report::unit_page(in);
 
   io::StagingDirectory staging(out_dir, "index.html");

@@ -78,9 +78,9 @@ std::size_t write_simulation_ulog(const sim::Scenario& scenario, std::uint64_t s
   const std::vector<std::string> axes = sim::axis_names(scenario);
   if (axes.size() > 3)
     throw RequestError(fmt::format("simulate: scenario {} has {} axes; sensor_gyro holds x, y, z", scenario.name, axes.size()));
-  const std::string u = scenario.rate_unit == "dps" ? "dps" : "dph";
+  const std::string u(core::suffix(scenario.rate_unit));
   // rad/s as PX4 logs it (core/rate_unit.hpp's table).
-  const double to_rad_s = core::conversion_factor(core::rate_unit_from_name(u), core::RateUnit::rad_per_s);
+  const double to_rad_s = core::conversion_factor(scenario.rate_unit, core::RateUnit::rad_per_s);
   std::vector<std::span<const double>> rate;
   for (const std::string& a : axes) rate.push_back(t.column("rate" + (a.empty() ? "" : "_" + a) + "_" + u));
   const bool die = scenario.gyro.die_sensor.enabled;
@@ -125,8 +125,8 @@ sim::Scenario resolve_scenario(const std::string& name, const std::string& profi
   auto found = sim::find_scenario(name);
   if (!found) {
     std::string known;
-    for (const auto& n : sim::scenario_names()) known += (known.empty() ? "" : ", ") + n;
-    throw RequestError("unknown scenario '" + name + "' (known: " + known + ")");
+    for (const auto& n : sim::scenario_names()) known += fmt::format("{}{}", known.empty() ? "" : ", ", n);
+    throw RequestError(fmt::format("unknown scenario '{}' (known: {})", name, known));
   }
   sim::Scenario s = std::move(*found);
   if (!profile_path.empty()) {
@@ -146,7 +146,7 @@ sim::Scenario resolve_scenario(const std::string& name, const std::string& profi
       throw io::cell_error(profile_path, delimiter, 0, t.line_numbers, "time_s",
                            "a chamber profile must start at time_s = 0");
     sim::ChamberProfile profile(std::move(points));
-    if (const char* why = profile.problem()) throw io::DataError(profile_path + ": " + why);
+    if (const char* why = profile.problem()) throw io::DataError(fmt::format("{}: {}", profile_path, why));
     s = sim::with_profile(std::move(s), std::move(profile), profile_path);
   }
   if (duration_s > 0.0) s.duration_s = duration_s;
@@ -163,7 +163,7 @@ std::string simulate(const SimulateRequest& r) {
   const sim::Scenario s = resolve_scenario(r.scenario, r.profile, r.duration_s, r.rate_hz, r.delimiter);
   const bool ulog = r.format == "ulog" || (r.format.empty() && r.out.size() > 4 && r.out.ends_with(".ulg"));
   if (!r.format.empty() && r.format != "ulog" && r.format != "csv")
-    throw RequestError("simulate: --format '" + r.format + "': expected csv or ulog");
+    throw RequestError(fmt::format("simulate: --format '{}': expected csv or ulog", r.format));
   if (r.lot > 0) {
     if (ulog) throw RequestError("simulate --lot writes CSV logs: --format ulog is for one log");
     if (r.out == "-") throw RequestError("simulate --lot: --out is a folder");

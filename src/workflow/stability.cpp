@@ -2,17 +2,17 @@
 
 #include <fmt/core.h>
 
-#include <stdexcept>
 #include <utility>
 
 #include "record_json.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/json_text.hpp"
+#include "resotherm/workflow/rate_input.hpp"
 
 namespace resotherm::workflow {
 
 StabilityAssessment assess_stability(const RateSource& source, double tau_s) {
-  return assess_stability(read_rate_record(source), tau_s);
+  return assess_stability(std::move(read_rate_input(source, {source.column})[0]), tau_s);
 }
 
 StabilityAssessment assess_stability(RateRecord record, double tau_s) {
@@ -21,7 +21,7 @@ StabilityAssessment assess_stability(RateRecord record, double tau_s) {
   try {
     s.result = analysis::bias_stability(s.record.y, s.record.tau0_s, {.tau_s = tau_s});
   } catch (const io::DataError& e) {
-    throw io::DataError(s.record.path + ": column '" + s.record.column + "': " + e.what());
+    throw io::DataError(fmt::format("{}: column '{}': {}", s.record.path, s.record.column, e.what()));
   }
   s.record.y = {};
   return s;

@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <stdexcept>
 
 #include "record_json.hpp"
 #include "resotherm/io/data_error.hpp"
 #include "resotherm/io/json_text.hpp"
 #include "resotherm/workflow/column_names.hpp"
+#include "resotherm/workflow/rate_input.hpp"
 #include "resotherm/workflow/request_error.hpp"
 
 namespace resotherm::workflow {
@@ -67,16 +67,16 @@ HatAnalysis analyse_hat(const HatRequest& request) {
   h.request = request;
   const analysis::TauSpec spec = analysis::parse_tau_spec(request.taus);  // RequestError "taus: ..."
   if (analysis::is_time_interval_error(request.stat))
-    throw RequestError(std::string(analysis::name(request.stat)) + " is not a variance: the hat needs one");
+    throw RequestError(fmt::format("{} is not a variance: the hat needs one", analysis::name(request.stat)));
   std::vector<RateRecord> rec =
-      read_rate_records(request.source, {request.columns.begin(), request.columns.end()});
+      read_rate_input(request.source, {request.columns.begin(), request.columns.end()});
   for (const RateRecord& r : rec) require_varying(r);
-  require_closure(rec, request.source.input);
+  require_closure(rec, rec[0].path);
   h.n_samples = rec[0].y.size();
   try {
     h.hat = analysis::three_cornered_hat(rec[0].y, rec[1].y, rec[2].y, rec[0].tau0_s, spec, request.stat);
   } catch (const io::DataError& e) {
-    throw io::DataError(request.source.input + ": " + e.what());
+    throw io::DataError(fmt::format("{}: {}", rec[0].path, e.what()));
   }
   h.record = std::move(rec[0]);
   h.record.y = {};
@@ -116,7 +116,7 @@ std::string hat_text(const HatAnalysis& h) {
   const auto& c = h.request.columns;
   std::string out = fmt::format("three-cornered hat ({}) of a = ({}), b, c from columns {} (a-b), {} (b-c), {} (c-a) in {}\n",
                                 analysis::name(h.request.stat), h.record.unit_label(), c[0], c[1], c[2],
-                                h.request.source.input);
+                                h.record.path);
   out += fmt::format("{} samples, tau0 = {:.6g} s (from {})\n", h.n_samples, h.record.tau0_s, h.record.tau0_source);
   out += fmt::format("{:>14}  {:>10}  {:>13}  {:>13}  {:>13}\n", "tau_s", "m", "sigma_a", "sigma_b", "sigma_c");
   bool negative = false;

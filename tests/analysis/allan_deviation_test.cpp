@@ -10,21 +10,14 @@
 #include "resotherm/analysis/allan_deviation.hpp"
 #include "resotherm/analysis/total_deviation.hpp"
 #include "resotherm/error.hpp"
+#include "analysis/support/white_and_walk.hpp"
 
 namespace resotherm::analysis {
 namespace {
 
 // White FM plus a random walk, so several slopes are exercised.
 std::vector<double> noisy_record(std::size_t n, unsigned seed, double mean = 0.0) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  std::vector<double> y(n);
-  double walk = 0;
-  for (auto& v : y) {
-    walk += 0.05 * g(rng);
-    v = mean + g(rng) + walk;
-  }
-  return y;
+  return test::white_and_walk(n, seed, mean);
 }
 
 // ȳ over y[i .. i+m).

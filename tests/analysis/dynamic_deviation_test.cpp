@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <random>
-#include <stdexcept>
 
 #include "analysis/support/power_law_noise.hpp"
 #include "resotherm/analysis/allan_deviation.hpp"

@@ -15,6 +15,7 @@
 #include "resotherm/analysis/noise_identification.hpp"
 #include "resotherm/analysis/time_interval_error.hpp"
 #include "resotherm/error.hpp"
+#include "analysis/support/white_and_walk.hpp"
 
 namespace resotherm::analysis {
 namespace {
@@ -23,15 +24,7 @@ using ld = long double;
 
 // Rates: white FM plus a random walk and an offset (which mtie and tierms see).
 std::vector<double> noisy_rates(std::size_t n, unsigned seed, double mean = 0.3) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  std::vector<double> y(n);
-  double walk = 0;
-  for (auto& v : y) {
-    walk += 0.05 * g(rng);
-    v = mean + g(rng) + walk;
-  }
-  return y;
+  return test::white_and_walk(n, seed, mean);
 }
 
 // x_0 = 0, x_{k+1} = x_k + τ0·y_k, in long double.

@@ -8,7 +8,6 @@
 
 #include <cstdio>
 #include <random>
-#include <stdexcept>
 #include <string>
 
 #include "analysis/support/power_law_noise.hpp"

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <numbers>
 #include <random>
-#include <stdexcept>
 
 #include "analysis/support/power_law_noise.hpp"
 #include "resotherm/analysis/allan_deviation.hpp"

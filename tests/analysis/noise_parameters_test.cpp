@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <random>
-#include <stdexcept>
 
 #include "analysis/support/direct_oadev.hpp"
 #include "analysis/support/power_law_noise.hpp"

@@ -111,6 +111,11 @@ TEST(AdevStable32Cli, PdevFromAnglesAndRatesAgreeAndHasNoEdf) {
   }
   // m = 1: the Allan deviation (NBS table: 2.922319e-01).
   EXPECT_NEAR(rate["deviation"][0].get<double>(), 2.922319e-01, 0.5e-7);
+  // The table says so with a dash, not a printed NaN.
+  const auto text = run_resotherm("adev --input " + (dir / "r.csv").string() + " --col v --rate-hz 1 --stat pdev");
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_EQ(text.out.find("nan"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("(no edf for pdev: -)"), std::string::npos) << text.out;
 }
 
 TEST(AdevStable32Cli, UnitsOfAnAngleColumnAndTheHdevNote) {

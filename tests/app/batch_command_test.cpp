@@ -207,6 +207,10 @@ TEST_F(LotBatch, FleetReportDrawsTheLotAndLinksTheUnitsReports) {
   EXPECT_NE(html.find("U031"), std::string::npos);                     // the failed unit is listed
   EXPECT_NE(html.find("robust z"), std::string::npos);
   EXPECT_EQ(run_resotherm("report --db " + db() + " --model x.json --out '" + d.string() + "'").status, 2);
+  // A fleet report reads no log: a topic is a mistake, not ignored.
+  const auto topic = run_resotherm("report --db " + db() + " --topic sensor_gyro --out '" + d.string() + "'");
+  EXPECT_EQ(topic.status, 2);
+  EXPECT_NE(topic.err.find("--topic"), std::string::npos) << topic.err;
 }
 
 // --unit-id-col on a log as a spreadsheet saves it (semicolons, a quoted

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
@@ -44,6 +45,40 @@ TEST(CalibrateCommand, PreAveragedPointsTable) {
 
 // Many rows but no time column: most likely a time series with its time
 // column named otherwise, so the missing column is reported.
+// --rate-unit in any spelling of core/rate_unit.hpp names the model's unit
+// (written as its symbol, the option recorded by its suffix); other text is
+// bad usage, refused with the units it takes.
+TEST(CalibrateCommand, RateUnitOptionNamesTheModelsUnit) {
+  const auto dir = scratch_dir();
+  std::string csv = "chamber_temp_c,die_c,rate_comp\n";
+  for (int t = -10; t <= 50; t += 10)
+    csv += std::to_string(t) + "," + std::to_string(t + 1.5) + "," + std::to_string(0.02 * t + 1.5) + "\n";
+  write_file(dir / "points.csv", csv);
+  const std::string common = "calibrate --input '" + (dir / "points.csv").string() +
+                             "' --points --sensor-col die_c --rate-col rate_comp --out '" +
+                             (dir / "model.json").string() + "' --bias-order 1";
+  for (const auto& [given, symbol, suffix] : {std::tuple{"deg/s", "°/s", "dps"}, std::tuple{"radps", "rad/s", "radps"},
+                                              std::tuple{"mdps", "m°/s", "mdps"}, std::tuple{"°/h", "°/h", "dph"}}) {
+    const RunResult r = run_resotherm(common + " --rate-unit '" + given + "'");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto m = nlohmann::json::parse(read_file(dir / "model.json"));
+    EXPECT_EQ(m["units"]["rate"], symbol) << given;
+    EXPECT_NE(r.out.find(std::string(" ") + symbol + "\n"), std::string::npos) << r.out;  // c0's unit
+    bool recorded = false;
+    for (const auto& [k, v] : m["provenance"]["options"].items())
+      if (k == "rate_unit") recorded = v == suffix;
+    EXPECT_TRUE(recorded) << m["provenance"].dump();
+  }
+  // No option and a name without a unit: the column's unit, described.
+  ASSERT_EQ(run_resotherm(common).status, 0);
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "model.json"))["units"]["rate"], "unit of column 'rate_comp'");
+  const RunResult bad = run_resotherm(common + " --rate-unit furlongs");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err, "resotherm: --rate-unit: expected deg/h, deg/s, mdeg/s or rad/s (or dph, dps, mdps, radps), got "
+                     "'furlongs'\n");
+  EXPECT_EQ(bad.out, "");
+}
+
 TEST(CalibrateCommand, ALongTableWithoutTimeIsAMissingColumn) {
   const auto dir = scratch_dir();
   std::string csv = "t,chamber_temp_c,freq_hz,rate_dph\n";

@@ -192,6 +192,20 @@ TEST(ReportCommand, ABadCellIsOneLineNamingFileLineColumnAndLeavesOutUntouched) 
   EXPECT_EQ(entries, 1u) << "nothing else written";
 }
 
+// The command names its options; Python's report() names its arguments for
+// the same checks (tests/python/test_api.py).
+TEST(ReportCommand, AMissingModelOrInputIsBadUsageNamingTheOptions) {
+  const auto dir = scratch_dir();
+  const auto f = write_fixture(dir, 100);
+  auto r = run_resotherm("report --chamber '" + f.chamber.string() + "' --out '" + (dir / "rep").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "resotherm: report: --model is required (or --db for a fleet report)\n");
+  r = run_resotherm("report --model '" + f.model.string() + "' --out '" + (dir / "rep").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "resotherm: report: give --chamber, --run or both (with --model)\n");
+  EXPECT_FALSE(fs::exists(dir / "rep"));
+}
+
 // A frequency far outside the range (a glitch of 1e76 Hz) compensates to
 // 1e153: its squares overflowed the deviations, and the noise-parameter
 // reading then looped for ever.

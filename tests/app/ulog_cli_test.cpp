@@ -175,7 +175,7 @@ TEST(UlogCli, SimulatedUlogHoldsTheCsvsColumnsAndSensorGyro) {
 TEST(UlogCli, CalibrateSensorGyroOfAWarmupUlogAsItsCsv) {
   const auto w = simulated_warmup();
   const auto before = std::distance(fs::directory_iterator(w.dir), fs::directory_iterator{});
-  setenv("TMPDIR", w.dir.c_str(), 1);  // where the command's private CSV goes (and must be gone from)
+  setenv("TMPDIR", w.dir.c_str(), 1);  // where a temporary file would go: none is left there
   const auto r = run_resotherm("calibrate --input " + q(w.ulg) + " --topic sensor_gyro --sensor-col temperature "
                                "--rate-col x,y,z --bias-order 2 --out " + q(w.dir / "m.json"));
   unsetenv("TMPDIR");

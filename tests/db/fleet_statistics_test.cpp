@@ -20,7 +20,7 @@ CalibrationRecord unit(const std::string& id, double k, double f0, std::vector<d
   m.axis().thermometer.residual_sd_hz = 1e-4;
   m.axis().bias.coefficients = std::move(c);
   m.axis().bias.residual_sd = 0.5;
-  m.units.rate = "°/h";
+  m.units.rate = {resotherm::core::RateUnit::deg_per_h, {}};
   CalibrationRecord r;
   r.unit_id = id;
   r.version = 1;

@@ -13,7 +13,7 @@ inline std::string tiny_model_json(const std::string& unit, double k) {
   m.axis().thermometer.k_hz_per_c = k;
   m.axis().thermometer.f0_hz = 3837.5;
   m.axis().bias.coefficients = {1469.5, -36.9, -0.25};
-  m.units.rate = "°/h";
+  m.units.rate = {resotherm::core::RateUnit::deg_per_h, {}};
   m.provenance.unit_id = unit;
   return io::model_to_json(m);
 }

@@ -22,7 +22,7 @@ ExportModel sensor_model(const std::string& unit = "°/h") {
   ExportModel m;
   m.kind = ThermometerKind::sensor;
   m.bias_coefficients = {1474.6, -36.77, -0.249, 0.0021};
-  m.rate_unit = unit;
+  m.rate_unit = resotherm::model::rate_unit_label(unit);
   m.range_min = -10.0;
   m.range_max = 50.0;
   m.provenance = {"test model"};
@@ -30,7 +30,7 @@ ExportModel sensor_model(const std::string& unit = "°/h") {
 }
 
 double model_bias_rad_s(const ExportModel& m, double t_c) {
-  return -compensate_f64(m, t_c, 0.0) * *rad_per_s_per_unit(m.rate_unit);
+  return -compensate_f64(m, t_c, 0.0) * resotherm::core::conversion_factor(m.rate_unit.unit, resotherm::core::RateUnit::rad_per_s);
 }
 
 double rate_range_rad_s(const ExportModel& m) {
@@ -78,15 +78,6 @@ std::map<std::string, double> parse_ardupilot(const std::string& text) {
 }
 
 std::vector<AutopilotAxis> in_slot(const ExportModel& m, int slot = 2) { return {{slot, m}}; }
-
-TEST(RateUnits, ToRadiansPerSecond) {
-  EXPECT_DOUBLE_EQ(*rad_per_s_per_unit("°/h"), std::numbers::pi / 180.0 / 3600.0);
-  EXPECT_DOUBLE_EQ(*rad_per_s_per_unit("deg/s"), std::numbers::pi / 180.0);
-  EXPECT_EQ(*rad_per_s_per_unit("rad/s"), 1.0);
-  EXPECT_EQ(*rad_per_s_per_unit("rads"), 1.0);
-  EXPECT_DOUBLE_EQ(*rad_per_s_per_unit("m°/s"), std::numbers::pi / 180.0 / 1000.0);
-  EXPECT_FALSE(rad_per_s_per_unit("mV"));
-}
 
 TEST(Px4Params, ReproduceTheModelInsideTheClampedRange) {
   for (const char* unit : {"°/h", "°/s", "rad/s"}) {
@@ -186,7 +177,7 @@ TEST(AutopilotParams, RefuseWhatTheStacksCannotRepresentAndSayWhy) {
   m.rate_term = RateTerm{1.0, 30.0};
   EXPECT_NE(reason(m).find("dT/dt"), std::string::npos);
   m = sensor_model("mV");
-  EXPECT_NE(reason(m).find("rate unit 'mV'"), std::string::npos);
+  EXPECT_NE(reason(m).find("rate unit 'mV' is not one of °/h, °/s, m°/s, rad/s"), std::string::npos) << reason(m);
   EXPECT_EQ(reason(m).find("accepted"), std::string::npos);
   EXPECT_EQ(reason(sensor_model()), "accepted");
 }

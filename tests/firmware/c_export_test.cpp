@@ -149,7 +149,7 @@ TEST(HostC, EmptyBiasCompilesClean) {
 // the strict flags.
 TEST(HostC, HostileModelStringsCompileClean) {
   ExportModel m = paper_gyro();
-  m.rate_unit = "°/h /* ?\?/";
+  m.rate_unit = {resotherm::core::RateUnit::unknown, "°/h /* ?\?/"};
   m.frequency_unit = "Hz */ int evil;";
   m.temperature_unit = "degC\\";
   m.provenance = {"input: /data/run*/x.csv", "?\?/", "a/*b*/c", "line\nbreak \x1b[2J", "bytes \xff\xfe", "tail ?\?/"};

@@ -55,7 +55,7 @@ TEST(FloatProgram, NegativeKAndScaleFactorAndSensorKinds) {
   s.kind = ThermometerKind::sensor;
   s.bias_coefficients = {0.02, -1.5e-3, 4e-5};
   s.scale_factor_ppm = {120.0, -35.0, 0.4};
-  s.rate_unit = "°/s";
+  s.rate_unit = {resotherm::core::RateUnit::deg_per_s, {}};
   s.range_min = -20.0;
   s.range_max = 70.0;
   const FloatProgram p = make_float_program(s);
@@ -75,7 +75,7 @@ TEST(RateTerm, SteadyRampGivesSixtyTimesTheSlope) {
   m.kind = ThermometerKind::sensor;
   m.bias_coefficients = {};
   m.rate_term = RateTerm{1.0, 30.0};
-  m.rate_unit = "°/h";
+  m.rate_unit = {resotherm::core::RateUnit::deg_per_h, {}};
   m.range_min = 0.0;
   m.range_max = 60.0;
   const FloatProgram p = make_float_program(m);

@@ -27,7 +27,7 @@ GyroModel paper() {
   a.bias.coefficients = {1469.5, -36.92, -0.25};
   a.range.freq_min_hz = 3836.93;
   a.range.freq_max_hz = 3840.15;
-  m.units.rate = "°/h";
+  m.units.rate = {resotherm::core::RateUnit::deg_per_h, {}};
   return m;
 }
 
@@ -41,7 +41,7 @@ TEST(ModelJson, RoundTripsExactly) {
   EXPECT_EQ(m.axis().bias.coefficients, paper().axis().bias.coefficients);
   EXPECT_EQ(m.axis().range.freq_max_hz, 3840.15);
   EXPECT_TRUE(std::isnan(m.axis().bias.residual_sd));  // not given, not invented
-  EXPECT_EQ(m.units.rate, "°/h");
+  EXPECT_EQ(m.units.rate, (resotherm::model::RateUnitLabel{resotherm::core::RateUnit::deg_per_h, {}}));
   auto core = resotherm::io::to_core<float>(m.axis());
   EXPECT_EQ(core.bias.count, 3u);
 }
@@ -142,6 +142,47 @@ TEST(ModelJson, ATopLevelCopyThatDiffersFromAxisZeroIsRefused) {
 TEST(ModelJson, ANumberTooLargeIsADataErrorNotACrash) {
   // Found by `make fuzz`: nlohmann throws out_of_range, not parse_error.
   EXPECT_EQ(error_of("38e473271\n"), ": not a valid model file (a number is out of range)");
+}
+
+// units.rate: each unit of core/rate_unit.hpp is written as its symbol and
+// read back as that unit; a description of an unknown unit is kept as text.
+TEST(ModelJson, RateUnitRoundTrips) {
+  using resotherm::core::RateUnit;
+  using resotherm::model::RateUnitLabel;
+  for (const auto& u : resotherm::core::rate_units) {
+    GyroModel m = paper();
+    m.units.rate = {u.unit, {}};
+    const std::string text = resotherm::io::model_to_json(m);
+    EXPECT_NE(text.find("\"rate\": \"" + std::string(u.symbol) + "\""), std::string::npos) << text;
+    const GyroModel back = resotherm::io::model_from_json(text, "model.json");
+    EXPECT_EQ(back.units.rate, (RateUnitLabel{u.unit, {}})) << u.symbol;
+    EXPECT_EQ(resotherm::io::model_to_json(back), text);
+  }
+  GyroModel m = paper();
+  m.units.rate = {RateUnit::unknown, "unit of column 'rate_comp'"};
+  const std::string text = resotherm::io::model_to_json(m);
+  EXPECT_NE(text.find("\"rate\": \"unit of column 'rate_comp'\""), std::string::npos) << text;
+  const GyroModel back = resotherm::io::model_from_json(text, "model.json");
+  EXPECT_EQ(back.units.rate, m.units.rate);
+  EXPECT_EQ(resotherm::io::model_to_json(back), text);
+}
+
+// A hand-written units.rate: any spelling the options take is that unit, other text the label.
+TEST(ModelJson, RateUnitTextOfAnyModelIsRead) {
+  using resotherm::core::RateUnit;
+  using resotherm::model::RateUnitLabel;
+  const auto rate_of = [](const std::string& units) {
+    return resotherm::io::model_from_json(R"({"format":"resotherm-model","version":1,"thermometer":{"k_hz_per_c":0.0536,)"
+                                          R"("f0_hz":3837.47},"bias":{"coefficients":[1469.5]},"units":)" + units + "}",
+                                          "v1.json")
+        .units.rate;
+  };
+  EXPECT_EQ(rate_of(R"({"rate":"deg/h"})"), (RateUnitLabel{RateUnit::deg_per_h, {}}));
+  EXPECT_EQ(rate_of(R"({"rate":"rads"})"), (RateUnitLabel{RateUnit::rad_per_s, {}}));
+  EXPECT_EQ(rate_of(R"({"rate":"furlongs per fortnight"})"), (RateUnitLabel{RateUnit::unknown, "furlongs per fortnight"}));
+  EXPECT_EQ(rate_of(R"({"rate":""})"), RateUnitLabel{});
+  EXPECT_EQ(rate_of(R"({"time":"s"})"), RateUnitLabel{});
+  EXPECT_EQ(rate_of(R"({"rate":7})"), RateUnitLabel{});  // not text: as absent
 }
 
 }  // namespace

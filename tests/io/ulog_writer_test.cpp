@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <stdexcept>
-
 #include "resotherm/error.hpp"
 #include "resotherm/io/ulog_reader.hpp"
 

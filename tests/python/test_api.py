@@ -34,6 +34,20 @@ def test_model_recovers_the_simulators_thermometer(model):
     assert q["thermometer_r_squared"] > 0.999 and q["bias_r_squared"] > 0.99
 
 
+def test_rate_unit_is_the_models_text_through_json(sim):
+    # rate_unit= in any spelling is written as its symbol; a column without a
+    # unit in its name is described; either survives MODEL.json.
+    data = {"time_s": sim["time_s"], "freq_hz": sim["freq_hz"], "rate_comp": sim["rate_dph"],
+            "chamber_temp_c": sim["chamber_temp_c"]}
+    given = resotherm.calibrate(data, rate_col="rate_comp", rate_unit="deg/h")
+    plain = resotherm.calibrate(data, rate_col="rate_comp")
+    assert given.rate_unit == "°/h"
+    assert plain.rate_unit == "unit of column 'rate_comp'"
+    for m in (given, plain):
+        assert resotherm.Model.from_json(m.to_json()).rate_unit == m.rate_unit
+        assert json.loads(m.to_json())["units"]["rate"] == m.rate_unit
+
+
 def test_repr_shows_k_f0_coefficients_and_quality(model):
     r = repr(model)
     assert r.startswith("<resotherm.Model frequency thermometer: k = ")
@@ -128,6 +142,18 @@ def test_statistics_and_scenarios_are_listed():
     assert "paper-chamber" in resotherm.scenarios()
     with pytest.raises(ValueError, match="unknown scenario"):
         resotherm.simulate("no-such-scenario")
+
+
+def test_report_names_its_arguments_not_the_commands_options(model, tmp_path):
+    # The command says "--model is required (or --db for a fleet report)"
+    # (tests/app/report_command_test.cpp); report() has no db.
+    with pytest.raises(ValueError, match=r"^report: model is required$"):
+        resotherm.report(str(tmp_path / "r"), chamber=str(tmp_path / "chamber.csv"))
+    with pytest.raises(ValueError, match=r"^report: give chamber, run or both \(with model\)$"):
+        resotherm.report(str(tmp_path / "r"), model=str(tmp_path / "MODEL.json"))
+    with pytest.raises(ValueError, match=r"^report: out_dir is an empty folder name$"):
+        resotherm.report("", model=model, chamber=str(tmp_path / "chamber.csv"))
+    assert not (tmp_path / "r").exists()
 
 
 def test_report_writes_the_html(model, tmp_path, sim):

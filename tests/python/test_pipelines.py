@@ -192,6 +192,26 @@ def test_a_dataframe_comes_back_as_one(small_model):
     assert "samples" in out.attrs["summary"]
 
 
+def test_a_ulog_run_and_chamber_are_reported_as_the_command_does(tmp_path, resotherm_exe):
+    ulg = tmp_path / "warmup.ulg"
+    run_cli("simulate", "--scenario", "three-axis", "--duration", 600, "--seed", 4, "--out", ulg)
+    run_cli("calibrate", "--input", ulg, "--topic", "sensor_gyro", "--sensor-col", "temperature", "--rate-col", "x",
+            "--out", tmp_path / "m.json")
+    cli = run_cli("report", "--model", tmp_path / "m.json", "--chamber", ulg, "--run", ulg, "--topic", "sensor_gyro",
+                  "--temp-col", "temperature", "--out", tmp_path / "cli")
+    py = resotherm.report(str(tmp_path / "py"), model=str(tmp_path / "m.json"), chamber=str(ulg), run=str(ulg),
+                          topic="sensor_gyro", temp_col="temperature")
+    assert py["run_samples"] == 601
+    assert py["rate_unit"] == "rad/s"
+    assert py["figures"] == 3
+    assert f"run of 601 samples, bias stability at τ = 10 s: {py['stability_before']:.4g} → " in cli.stdout
+    with pytest.raises(ValueError, match=r"is a ULog: give topic='NAME\[:INSTANCE\]'"):
+        resotherm.report(str(tmp_path / "none"), model=str(tmp_path / "m.json"), run=str(ulg))
+    with pytest.raises(ValueError, match=r"^topic is for ULog logs \(chamber or run FILE\.ulg\)$"):
+        resotherm.report(str(tmp_path / "csv"), model=str(tmp_path / "m.json"), run=str(tmp_path / "m.json"),
+                         topic="sensor_gyro")
+
+
 def test_a_ulog_topic_is_calibrated_as_the_command_does(tmp_path, resotherm_exe):
     ulg = tmp_path / "warmup.ulg"
     run_cli("simulate", "--scenario", "three-axis", "--duration", 4000, "--seed", 4, "--out", ulg)
@@ -204,7 +224,11 @@ def test_a_ulog_topic_is_calibrated_as_the_command_does(tmp_path, resotherm_exe)
     py["provenance"].pop("date")
     assert py == cli
     assert py["units"]["rate"] == "rad/s"
-    with pytest.raises(ValueError, match="is a ULog: give topic="):
+    with pytest.raises(ValueError, match=r"is a ULog: give topic='NAME\[:INSTANCE\]' \(the topics: resotherm inspect "):
         resotherm.calibrate(input=str(ulg), sensor_col="temperature", rate_col="x")
+    csv = tmp_path / "chamber.csv"
+    run_cli("simulate", "--scenario", "paper-chamber", "--duration", 600, "--out", csv)
+    with pytest.raises(ValueError, match=r"^topic is for a ULog input \(FILE\.ulg\); .*chamber\.csv is not one$"):
+        resotherm.calibrate(input=str(csv), topic="sensor_gyro")
     with pytest.raises(ValueError, match=r"topic sensor_gyro:0: no field 'temp' \(fields: timestamp"):
         resotherm.calibrate(input=str(ulg), topic="sensor_gyro", sensor_col="temp", rate_col="x")

@@ -28,7 +28,7 @@ rm::GyroModel paper_model() {
     a.points.push_back({t, 3837.47 + 0.0536 * t, 1469.5 - 36.92 * t - 0.25 * t * t});
   m.axes.push_back(a);
   m.method = "plateaus";
-  m.units.rate = "°/h";
+  m.units.rate = {resotherm::core::RateUnit::deg_per_h, {}};
   return m;
 }
 

@@ -82,6 +82,21 @@ TEST(ExtendedScenarios, MemsDieSensorInDegreesPerSecond) {
   EXPECT_NEAR(sum / t.rows(), 0.0, 0.005);           // noise about the truth, °/s
 }
 
+// Any unit of core/rate_unit.hpp's table: the same gyro, its columns named
+// and scaled for that unit.
+TEST(ExtendedScenarios, RateColumnsInTheScenariosUnit) {
+  Scenario s = *find_scenario("mems-die-sensor");
+  s.duration_s = 100.0;
+  const SimTable dps = simulate_table(s, 4);
+  s.rate_unit = resotherm::core::RateUnit::rad_per_s;
+  const SimTable radps = simulate_table(s, 4);
+  const auto a = dps.column("true_bias_dps"), b = radps.column("true_bias_radps");
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(b[i], a[i] * M_PI / 180.0, 1e-15);
+  s.rate_unit = resotherm::core::RateUnit::unknown;
+  EXPECT_THROW(simulate_table(s, 4), resotherm::RequestError);
+}
+
 TEST(ExtendedScenarios, ThreeAxesEachTheirOwnGyro) {
   Scenario s = *find_scenario("three-axis");
   s.duration_s = 600.0;

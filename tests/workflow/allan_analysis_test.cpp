@@ -33,7 +33,7 @@ TEST(AllanAnalysis, WhiteNoiseGivesAlphaZeroAndItsAngleRandomWalk) {
   request.source.rate_hz = 1.0;
   const workflow::AllanAnalysis a = workflow::analyse_allan(request);
   EXPECT_EQ(a.n_samples, 20000u);
-  EXPECT_EQ(a.record.unit, "dph");
+  EXPECT_EQ(a.record.unit, (model::RateUnitLabel{core::RateUnit::deg_per_h, {}}));
   ASSERT_FALSE(a.deviation.tau_s.empty());
   EXPECT_EQ(a.deviation.tau_s[0], 1.0);
   EXPECT_NEAR(a.deviation.deviation[0], 3.0, 3.0 * 0.03);  // edf ≈ 1e4: ~1 % SD

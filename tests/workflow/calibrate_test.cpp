@@ -37,7 +37,7 @@ TEST(Calibrate, ChamberLogGivesTheModelWithItsQualityAndProvenance) {
   EXPECT_TRUE(std::isfinite(a.bias.residual_sd));
   EXPECT_EQ(a.points.size(), run.points.size());
   EXPECT_EQ(m.method, "plateaus");
-  EXPECT_EQ(m.units.rate, "°/h");
+  EXPECT_EQ(m.units.rate.unit, resotherm::core::RateUnit::deg_per_h);
   EXPECT_EQ(m.provenance.unit_id, "SN-7");
   EXPECT_EQ(m.provenance.date.size(), 20u);  // 2026-12-15T16:00:00Z
   EXPECT_EQ(m.provenance.input_sha256, io::sha256_hex_of_file(log));

@@ -11,7 +11,7 @@ namespace {
 
 CalibrateRun plateau_run(double stability) {
   CalibrateRun run;
-  run.model.units.rate = "°/h";
+  run.model.units.rate = {resotherm::core::RateUnit::deg_per_h, {}};
   run.model.axes.emplace_back();
   run.points = {{-10, 3836.9, 1813.7, 0}, {50, 3840.1, -1200.0, 0}};
   run.stability_after = stability;

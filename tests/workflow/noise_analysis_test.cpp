@@ -18,7 +18,7 @@ namespace {
 rw::NoiseAxis model_axis(const std::array<double, 5>& c, int points) {
   rw::NoiseAxis axis;
   axis.column = "gx_dps";
-  axis.unit = "dps";
+  axis.unit = {resotherm::core::RateUnit::deg_per_s, {}};
   axis.rad_s_per_unit = 3.14159265358979323846 / 180;
   axis.tau0_s = 0.01;
   axis.n_samples = std::size_t{4} << (points - 1);

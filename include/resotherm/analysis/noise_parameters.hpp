@@ -102,5 +102,8 @@ double reading_tau_s(NoiseTerm t) noexcept;
 // customary unit it gives ("°", "°/√h", "°/h", "°/h/√h", "°/h²").
 double deg_per_hour_factor(NoiseTerm t) noexcept;
 std::string_view deg_per_hour_unit(NoiseTerm t) noexcept;
+// The same unit in ASCII ("deg", "deg/sqrt(h)", "deg/h", "deg/h/sqrt(h)",
+// "deg/h^2"), for outputs read by programs (noise's text and JSON).
+const char* deg_per_hour_ascii_unit(NoiseTerm t) noexcept;
 
 }  // namespace resotherm::analysis

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "resotherm/model/rate_unit_label.hpp"
 #include "resotherm/db/calibration_record.hpp"
 #include "resotherm/io/limits_file.hpp"
 #include "resotherm/model/gyro_model.hpp"
@@ -67,7 +68,7 @@ struct FleetStatistics {
   std::size_t units = 0;          // units in the database
   std::size_t calibrated = 0;     // latest calibration succeeded
   std::size_t failed = 0;
-  std::string rate_unit;
+  model::RateUnitLabel rate_unit;  // the first readable model's
   std::vector<Distribution> quantities;
   std::vector<Outlier> outliers;  // sorted by unit id, one entry per (unit, quantity)
   std::vector<UnitFigures> figures;

@@ -8,13 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "resotherm/core/rate_unit.hpp"
 #include "resotherm/firmware/export_model.hpp"
 
 namespace resotherm::firmware {
-
-// rad/s per one rate unit, any spelling core/rate_unit.hpp knows (°/h, deg/s,
-// rad/s, dph, ...); nullopt for anything else.
-std::optional<double> rad_per_s_per_unit(const std::string& rate_unit);
 
 // One gyro axis of an autopilot's calibration: the slot it fills (0 = x,
 // 1 = y, 2 = z) and the model for it.

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "resotherm/model/rate_unit_label.hpp"
 #include "resotherm/core/thermometer.hpp"
 #include "resotherm/error.hpp"
 
@@ -44,7 +45,7 @@ struct ExportModel {
   // or T_sensor in °C (kind sensor).
   double range_min = 0.0;
   double range_max = 0.0;
-  std::string rate_unit = "°/h";
+  model::RateUnitLabel rate_unit{core::RateUnit::deg_per_h, {}};
   std::string frequency_unit = "Hz";
   std::string temperature_unit = "°C";
   std::vector<std::string> provenance;  // free text lines for the generated comments

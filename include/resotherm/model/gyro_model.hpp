@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "resotherm/model/rate_unit_label.hpp"
 #include "resotherm/core/thermometer.hpp"
 
 namespace resotherm::model {
@@ -130,7 +131,7 @@ struct PlateauSummary {
 
 struct Units {
   std::string time = "s", frequency = "Hz", temperature = "°C";
-  std::string rate;  // "°/h", "°/s", "rad/s", ... or a description when unknown
+  model::RateUnitLabel rate;  // the bias unit: °/h, °/s, rad/s, ... or a description when unknown
 };
 
 // Where the model came from.

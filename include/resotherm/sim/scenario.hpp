@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "resotherm/core/rate_unit.hpp"
 #include "resotherm/sim/chamber_profile.hpp"
 #include "resotherm/sim/noise_processes.hpp"
 #include "resotherm/sim/thermal_network.hpp"
@@ -79,7 +80,7 @@ struct Scenario {
   GyroParameters gyro{};
   // Extensions; their defaults leave a plain scenario unchanged.
   RateTable rate_table{};          // non-empty rates: Ω from the table, a reference column
-  std::string rate_unit = "dph";   // "dph" or "dps": the unit of the rate columns written
+  core::RateUnit rate_unit = core::RateUnit::deg_per_h;  // of the rate columns written (any known unit)
   bool frequency_output = true;    // false: no frequency columns (a MEMS IMU has none)
   // Further axes (y, z, ...) beside `gyro` (x): each its own gyro, same chamber
   // and thermal path. shared_frequency: one frequency column (axis x's) for all.
@@ -87,7 +88,7 @@ struct Scenario {
   bool shared_frequency = false;
   // The writer needs the extended columns (simulate_table) rather than the plain ten.
   bool extended() const noexcept {
-    return !rate_table.rates_dph.empty() || rate_unit != "dph" || !frequency_output || !extra_axes.empty() ||
+    return !rate_table.rates_dph.empty() || rate_unit != core::RateUnit::deg_per_h || !frequency_output || !extra_axes.empty() ||
            gyro.die_sensor.enabled || gyro.gradient_dph_per_c_per_min != 0.0 || gyro.scale_factor_ppm[0] != 0.0 ||
            gyro.scale_factor_ppm[1] != 0.0 || gyro.scale_factor_ppm[2] != 0.0;
   }

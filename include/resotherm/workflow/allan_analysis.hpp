@@ -32,9 +32,9 @@ std::vector<analysis::NoiseEstimate> identify_adev_noise(const analysis::Centred
 AdevUncertainty adev_uncertainty(std::vector<analysis::NoiseEstimate> noise, const analysis::DeviationResult& r,
                                  std::size_t n_samples, double confidence, bool gapped = false);
 
-// The noise-parameter lines under the table. unit: the rate's unit ("dph"
+// The noise-parameter lines under the table. unit: the rate's unit (°/h
 // adds °/h-based units).
-std::string noise_parameter_text(const AdevUncertainty& u, const std::string& unit);
+std::string noise_parameter_text(const AdevUncertainty& u, const model::RateUnitLabel& unit);
 
 // What the column holds: the rate (fractional frequency y, °/h, …) or its
 // integral, the angle (phase x: integrated gyro output, delta-angle sums).
@@ -80,7 +80,7 @@ struct AllanAnalysis {
   RateRecord record;          // without its samples
   std::size_t n_samples = 0;
   double mean = 0.0;          // of the rate, its unit
-  std::string rate_unit;      // angle input: the column's unit + "/s"; rate input: the column's
+  std::string rate_unit;      // record.unit as printed: angle input the column's unit + "/s"; rate input the column's
   std::string phase_unit;     // of tdev, mtie, tierms: the column's (angle) or rate unit·s
   analysis::DeviationResult deviation;
   AdevUncertainty uncertainty;
@@ -89,9 +89,10 @@ struct AllanAnalysis {
   std::vector<analysis::RoundedTau> rounded_taus;  // listed τ off the sample grid, and what they became
 };
 
-// Throws RequestError for a bad τ list or confidence, io::DataError for bad data.
+// The record read by read_rate_input (a CSV file or a ULog topic). Throws
+// RequestError for a bad τ list or confidence, io::DataError for bad data.
 AllanAnalysis analyse_allan(const AllanRequest& request);
-// The same on a record already read (read_rate_record, rate_records; its
+// The same on a record already read (read_rate_input, rate_records; its
 // samples consumed): the run half of analyse_allan (request.source names
 // where the record came from in messages; it is not read).
 AllanAnalysis analyse_allan(const AllanRequest& request, RateRecord record);

@@ -1,6 +1,6 @@
 #pragma once
 // `resotherm batch`: every log of a folder calibrated in parallel
-// (run_calibration per file) and stored in the calibration database, one
+// (read_calibration_input and calibrate_log per file) and stored in the calibration database, one
 // record per unit; a unit that fails is stored as failed with its error and
 // never stops the others.
 #include <cstddef>
@@ -10,6 +10,7 @@
 
 #include "resotherm/db/calibration_store.hpp"
 #include "resotherm/workflow/calibrate.hpp"
+#include "resotherm/workflow/topic_option.hpp"
 
 namespace resotherm::workflow {
 
@@ -20,6 +21,7 @@ struct BatchArgs {
   CalibrateArgs calibrate{};      // options for every unit; input and unit_id are set per file
   std::string unit_id_col;        // non-empty: the unit id is this column's first cell, else the file stem
   std::string topic;              // a PX4 ULog's topic NAME[:INSTANCE], for the logs that are ULogs
+  UlogOptionsGiven given;         // which of calibrate's options a ULog gives defaults for the user set
 };
 
 struct BatchUnit {
@@ -29,7 +31,7 @@ struct BatchUnit {
   bool stored = false;            // the record reached the database
   std::string error;              // one line, when !ok
   int version = 0;                // given by the store
-  double calibration_s = 0.0;     // run_calibration + the model document, s
+  double calibration_s = 0.0;     // reading, calibrate_log and the model document, s
   double store_s = 0.0;           // the database write, s
   double k_hz_per_c = 0.0;
   std::vector<std::string> warnings;

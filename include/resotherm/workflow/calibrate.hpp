@@ -4,11 +4,13 @@
 // is read first (calibration_log.hpp: a file, stdin, a ULog topic, arrays).
 #include <cmath>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "resotherm/calib/calibration.hpp"
 #include "resotherm/calib/plateau_detection.hpp"
 #include "resotherm/calib/series_calibration.hpp"
+#include "resotherm/core/rate_unit.hpp"
 #include "resotherm/model/gyro_model.hpp"
 #include "resotherm/workflow/calibration_log.hpp"
 
@@ -32,7 +34,7 @@ struct CalibrateArgs {
   bool no_reference = false;        // kind none: the bias against f − f_ref, no temperature column
   std::string ref_rate_col;         // rate-table reference rate: a scale factor is fitted
   std::string time_unit = "s", freq_unit = "Hz", temp_unit = "C";
-  std::string rate_unit;            // dph | dps | radps | mdps; empty: from the column name
+  core::RateUnit rate_unit = core::RateUnit::unknown;  // of the rate column(s); unknown: from the column name
   bool strict = false;              // warnings (drift above the noise) become errors
   calib::SeriesOptions series{};    // the whole-log calibration's options (method/kind/order set from the above)
 };
@@ -72,5 +74,10 @@ CalibrateRun run_calibration(const CalibrateArgs& args);
 
 // "°/h" for rate_dph and the like; empty when the name says nothing.
 std::string rate_unit_from_column(const std::string& column);
+
+// --rate-unit's text as the unit, any spelling core/rate_unit.hpp knows
+// (empty: unknown, the unit then from the column name); RequestError for
+// other text.
+core::RateUnit rate_unit_option(std::string_view text);
 
 }  // namespace resotherm::workflow

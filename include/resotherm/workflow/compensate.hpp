@@ -11,6 +11,7 @@
 #include "resotherm/core/compensator.hpp"
 #include "resotherm/model/gyro_model.hpp"
 #include "resotherm/workflow/log_record.hpp"
+#include "resotherm/workflow/topic_option.hpp"
 
 namespace resotherm::workflow {
 
@@ -71,6 +72,14 @@ CompensatedColumns compensate_record(const model::GyroModel& model, const Compen
 // columns (each row as the record's row_text spells it) and the compensated
 // ones, as compensate_file writes a CSV input's. The model from model_path.
 CompensateSummary compensate_record_to_file(const CompensateRequest& request, const LogRecord& log);
+
+// request.input compensated into request.out: with a ULog input
+// (ulog_topic_input: a DataError without a topic, RequestError for a topic
+// without a ULog) `topic` read into memory, its time column `timestamp` in
+// µs unless `given` says the user set --time-col or --time-unit
+// (compensate_record_to_file); else compensate_file.
+CompensateSummary compensate_input_to_file(CompensateRequest request, const std::string& topic,
+                                           const UlogOptionsGiven& given);
 
 // "N samples, M out of the calibrated range f1 .. f2 Hz (p %), compensated
 // anyway", an axis at a time for several.

@@ -1,5 +1,5 @@
 #pragma once
-// Least squares on CSV columns (docs/cli-contract.md): one x gives a polynomial of the
+// Least squares on the columns of a CSV file or a ULog topic (docs/cli-contract.md): one x gives a polynomial of the
 // given order (or the order chosen by F-tests), several x a linear fit.
 // Coefficients in plain powers / original units, intercept first. What
 // `resotherm fit` runs.
@@ -9,11 +9,13 @@
 
 #include "resotherm/fit/least_squares.hpp"
 #include "resotherm/fit/order_selection.hpp"
+#include "resotherm/workflow/log_record.hpp"
 
 namespace resotherm::workflow {
 
 struct FitRequest {
-  std::string input;           // CSV, "-" = stdin
+  std::string input;           // CSV, "-" = stdin, or a PX4 ULog (with topic)
+  std::string topic;           // --topic: the ULog's topic instance (topic_option.hpp)
   std::string delimiter;       // --delimiter: "" detected (sep= line, header), or , ; tab |
   std::vector<std::string> x;  // one column: polynomial; several: linear in each (an entry may list
                                // several, "a,b": split by set_fit_order, workflow::column_names)
@@ -41,9 +43,15 @@ inline constexpr int max_fit_order = 20;
 // with several x or without an intercept.
 void set_fit_order(FitRequest& request, const std::string& order_text);
 
-// Throws io::DataError for bad data or a fit that fails (rank deficiency
-// names the dependent terms).
+// Reads the columns (a CSV file, or a ULog topic: read_ulog_topic) and fits
+// them. Throws io::DataError for bad data or a fit that fails (rank
+// deficiency names the dependent terms), RequestError for a topic without
+// a ULog.
 FitReport fit_columns(const FitRequest& request);
+// The run half: the fit of columns of a log in memory (request.input and
+// topic unused; the report's input is the log's source, "log.ulg: topic
+// sensor_gyro:0").
+FitReport fit_columns(const FitRequest& request, const LogRecord& log);
 
 // The JSON document (coefficients, std_errors, residual_sd, r_squared, ...), newline-terminated.
 std::string fit_json(const FitReport& report);

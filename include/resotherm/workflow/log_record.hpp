@@ -1,6 +1,6 @@
 #pragma once
 // A log in memory: named numeric columns and where each row came from. A
-// ULog topic (ulog_input.hpp) and Python's arrays become one, and the
+// ULog topic (ulog_topic.hpp) and Python's arrays become one, and the
 // pipelines read it as they read a CSV file: the same column rules (finite
 // numbers, |value| bounded, a time that increases) with messages naming the
 // source's own place ("log.ulg: topic sensor_gyro:0, row 12: column 'x':
@@ -39,6 +39,9 @@ struct LogRecord {
   std::size_t index(std::string_view name) const;
   // "SOURCE, row R: column 'x': what", row 0-based here, numbered from first_row.
   io::DataError error(std::size_t row, std::string_view column, std::string_view what) const;
+  // Column `column`'s value at `row` as a CSV reader reads a cell: finite,
+  // else the error the reader gives a NaN or infinite cell.
+  double number(std::size_t column, std::size_t row) const;
 };
 
 // The columns `names` of the record, checked by the rules io::read_columns

@@ -40,7 +40,7 @@ struct SlopeLineComparison {
 
 struct NoiseAxis {
   std::string column;
-  std::string unit;          // suffix (dps, dph, ...) or "" when unknown
+  model::RateUnitLabel unit; // the record's
   double rad_s_per_unit = 0; // one unit in rad/s; 0 when the unit is unknown
   std::size_t n_samples = 0;
   double tau0_s = 0;
@@ -73,7 +73,7 @@ struct NoiseAnalysis {
 // Throws RequestError for bad usage (no column, a confidence outside (0, 1)),
 // io::DataError for bad data (a record too short for three τ points).
 NoiseAnalysis analyse_noise(const NoiseRequest& request);
-// The same on records already read (read_rate_records, rate_records; one
+// The same on records already read (read_rate_input, rate_records; one
 // per request.columns, consumed): the run half of analyse_noise.
 NoiseAnalysis analyse_noise(const NoiseRequest& request, std::vector<RateRecord> records);
 // The analysis of records already read (the columns' samples in y; consumed).

@@ -1,44 +1,52 @@
 #pragma once
-// One rate column of a CSV file and its sample interval, from a time column
-// (checked regular) or a given sample rate: what adev and stability read.
+// One rate column of a CSV file or a ULog topic and its sample interval,
+// from a time column (checked regular) or a given sample rate: what adev,
+// stability and hat read.
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "resotherm/model/rate_unit_label.hpp"
+#include "resotherm/workflow/log_record.hpp"
 
 namespace resotherm::workflow {
 
 struct RateRecord {
   std::string path;
   std::string column;
-  std::string unit;           // --unit, else a known suffix of the column name (rate_dph -> "dph"), else ""
+  model::RateUnitLabel unit;  // --unit (PX4's rad/s), else the column name's known suffix (rate_dph: deg_per_h)
   std::vector<double> y;      // the samples (capacity N + 1: the Allan sums reuse it)
   double tau0_s = 0.0;        // sample interval, s
   std::string tau0_source;    // "time column 'time_s'" or "--rate-hz 100"
   // Missing samples (read with skip_missing only; NaN in y): the empty or
   // NaN cells, the samples filled in for gaps of the time column, and where
-  // the first of either is: its file line (0: none), the column of the
-  // cell (0: not known, streamed input) and that column's name (this
-  // column for a cell, the time column for a gap).
+  // the first of either is: its file line (0: none; a log in memory: the
+  // line of its CSV as `resotherm convert` writes it) and the column's name
+  // (this column for a cell, the time column for a gap).
   std::size_t missing_cells = 0;
   std::size_t filled_samples = 0;
   std::size_t first_missing_line = 0;
-  std::size_t first_missing_col = 0;
   std::string first_missing_column;
+  // Where the first missing sample is, as messages name it ("run.csv:12:3",
+  // "log.ulg: topic sensor_gyro:0, row 11"); empty: none.
+  std::string first_missing_at;
   // What reading changed, to tell the user (rows whose time repeats the
   // row before are dropped, and counted here).
   std::vector<std::string> notes;
 
-  // The unit as printed: `unit`, or "column unit" when it is unknown.
-  std::string unit_label() const { return unit.empty() ? "column unit" : unit; }
+  // The unit as printed: its suffix or description, or "column unit" when
+  // nothing is known of it.
+  std::string unit_label() const { return unit == model::RateUnitLabel{} ? "column unit" : model::suffix(unit); }
 };
 
 // Where a rate record comes from: the options adev and stability share.
 struct RateSource {
   std::string input;
+  std::string topic;  // --topic: with a ULog input, the topic instance read (rate_input.hpp)
   std::string column = "rate_dph";
   std::optional<std::string> time_col;
   std::optional<double> rate_hz;
-  std::optional<std::string> unit;  // overrides the unit read off the column name
+  std::optional<model::RateUnitLabel> unit;  // overrides the unit read off the column name
   std::string delimiter;            // --delimiter: "" detected, or , ; tab |
   // adev --missing skip: an empty or NaN cell of the column is a missing
   // sample (NaN), and a step of the time column of k·τ0 (k ≥ 2, within 1 %
@@ -49,18 +57,23 @@ struct RateSource {
   double time_jitter = 0.01;
 };
 
-// Throws io::DataError for bad data (an irregular or gapped time column names
-// the line; with skip_missing a gap of whole steps is filled with NaN
-// samples instead), RequestError if neither a time column nor a rate is known.
+// The records of `columns` of a CSV file, read once (a pipe too), sharing
+// the time column. Throws io::DataError for bad data (an irregular or gapped
+// time column names the line; with skip_missing a gap of whole steps is
+// filled with NaN samples instead), RequestError if neither a time column
+// nor a rate is known or a column is named twice or is the time column.
 // With neither option given, a column named time_s is used if present
 // (on stdin, which cannot be read twice, it is assumed). Rows whose time
 // repeats the row before's are dropped (at most 1 % of the rows; more is
 // refused) and said in the record's notes.
-RateRecord read_rate_record(const RateSource& source);
-// Several columns of one file in one reading (hat's three: a pipe is read
-// once), sharing the time column; RequestError if a column is named twice
-// or is the time column.
 std::vector<RateRecord> read_rate_records(const RateSource& source, const std::vector<std::string>& columns);
+
+// The records of `columns` of a log in memory (a ULog topic): what
+// read_rate_records does on a file's columns (source.input unused), with
+// messages naming the record's rows ("log.ulg: topic sensor_gyro:0, row 12:
+// column 'x': ...").
+std::vector<RateRecord> rate_records(const LogRecord& log, const RateSource& source,
+                                     const std::vector<std::string>& columns);
 
 // Rate columns already in memory (the Python package's arrays): what
 // read_rate_records does once a file is read, on these. Messages name
@@ -72,7 +85,7 @@ struct RateArrays {
   std::string time_column;                  // time_s's name ("time_s" when empty)
   std::vector<double> time_s;               // empty: rate_hz gives the interval
   std::optional<double> rate_hz;
-  std::optional<std::string> unit;  // overrides the unit read off the column name
+  std::optional<model::RateUnitLabel> unit;  // overrides the unit read off the column name
   bool skip_missing = false;        // NaN samples are missing (RateSource::skip_missing, gaps in time_s too)
   double time_jitter = 0.01;        // RateSource::time_jitter
 };

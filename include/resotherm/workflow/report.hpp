@@ -1,6 +1,7 @@
 #pragma once
 // write_report(): the HTML report of a calibration and/or a run, the one call
-// that `report`, `calibrate --report` and `demo` make. It reads the files,
+// that `report`, `calibrate --report` and `demo` make. It reads the files
+// (CSV, or a PX4 ULog's topic read into memory: ulog_topic.hpp),
 // compensates the run (eq. (17)), computes τ-averages, bias stability, the
 // Allan deviation and the noise parameters, has report::unit_page compose
 // the page, draws the figures with gnuplot and writes DIR/index.html with
@@ -37,6 +38,12 @@ struct ReportRequest {
   std::string chamber_path;  // chamber log: thermometer and bias figures (optional)
   std::string run_path;      // a run to compensate: time series, stability, ADEV (optional)
   std::string delimiter;     // of both logs: "" detected (sep= line, header), or , ; tab |
+  // With PX4 ULogs as chamber_path or run_path: the topic instance read
+  // from each. Their time column is `timestamp` (that of both logs, then)
+  // unless time_col_given (columns.time then names it), read in s from
+  // PX4's µs.
+  std::string topic;
+  bool time_col_given = false;
   ReportColumns columns;
   // Bias polynomials for the comparison, in ascending powers of the
   // temperature each uses (empty: the model's own, driven by that

@@ -14,9 +14,10 @@ struct StabilityAssessment {
   analysis::BiasStability result;
 };
 
-// Throws io::DataError (bad data, too few windows) or RequestError.
+// The record read by read_rate_input (a CSV file or a ULog topic). Throws
+// io::DataError (bad data, too few windows) or RequestError.
 StabilityAssessment assess_stability(const RateSource& source, double tau_s);
-// The same on a record already read (read_rate_record, rate_records): the
+// The same on a record already read (read_rate_input, rate_records): the
 // run half of assess_stability. Throws io::DataError.
 StabilityAssessment assess_stability(RateRecord record, double tau_s);
 

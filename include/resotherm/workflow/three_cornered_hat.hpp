@@ -1,6 +1,6 @@
 #pragma once
 // `resotherm hat` in one call: three pairwise difference columns (a − b,
-// b − c, c − a) of one CSV file → each unit's deviation per τ
+// b − c, c − a) of one CSV file or ULog topic → each unit's deviation per τ
 // (analysis/three_cornered_hat.hpp), as JSON and as text.
 #include <array>
 #include <string>
@@ -31,7 +31,7 @@ std::array<std::string, 3> hat_columns(std::string_view text);
 
 // RequestError for a bad τ list or statistic or a column named twice,
 // io::DataError for bad data (a constant column). The three columns are
-// read in one pass (stdin and pipes work).
+// read in one pass (read_rate_input: stdin and pipes work, a ULog topic).
 HatAnalysis analyse_hat(const HatRequest& request);
 std::string hat_json(const HatAnalysis& h);
 std::string hat_text(const HatAnalysis& h);
