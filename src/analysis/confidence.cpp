@@ -246,9 +246,11 @@ ConfidenceCurve confidence_intervals(const DeviationResult& dev, std::span<const
     const double edf = own ? total_edf(st, alpha[i], dev.m[i], n_samples)
                            : equivalent_dof(kind, std::clamp(alpha[i], 2 - 2 * kind.d, 2),  // lowest valid: α + 2d = 2
                                             dev.m[i], n_samples + 1);
-    const bool known = std::isfinite(edf) && edf > 0;  // an mtot edf ≤ 0 at the longest τ: none
+    // The empirical formulas go to or below 0 past their range (mtot, and
+    // Thêo1 for α = −2, at the longest τ): no edf, not a negative one.
+    const bool known = std::isfinite(edf) && edf > 0;
     const ConfidenceInterval ci = known ? chi2_interval(dev.deviation[i], edf, confidence) : ConfidenceInterval{nan, nan};
-    out.edf[i] = edf;
+    out.edf[i] = known ? edf : nan;
     out.ci_low[i] = ci.low;
     out.ci_high[i] = ci.high;
   };

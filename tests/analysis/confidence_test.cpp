@@ -1,6 +1,7 @@
 // Equivalent degrees of freedom and χ² intervals (confidence.hpp), held to
 // published χ² tables and to Stable32's 68.3 % bounds.
 #include "resotherm/analysis/confidence.hpp"
+#include "resotherm/analysis/total_edf.hpp"
 #include "resotherm/error.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "analysis/support/stable32_chi2.hpp"
 #include "analysis/support/stable32_rows.hpp"
@@ -146,6 +148,27 @@ TEST(EquivalentDof, CurveUsesTheStatisticsKindAndRateCount) {
   EXPECT_DOUBLE_EQ(clamped.edf[3], ra::equivalent_dof(ra::Statistic::oadev, -2, rows[3].m, 1001));
   EXPECT_THROW(ra::equivalent_dof(ra::Statistic::oadev, -3, 4, 1001), resotherm::RequestError);
   EXPECT_THROW(ra::equivalent_dof(ra::Statistic::oadev, 0, 600, 1001), resotherm::DataError);
+}
+
+TEST(EquivalentDof, AnEdfAFormulaPutsAtOrBelowZeroIsNone) {
+  // Thêo1's α = −2 formula (Howe and Peppler 2003) is negative for r above
+  // about 0.61·N: on 600 samples at m = 512 (τ = 384 τ0) it is −0.0177.
+  ASSERT_LT(ra::total_edf(ra::Statistic::theo1, -2, 512, 600), 0.0);
+  ASSERT_GT(ra::total_edf(ra::Statistic::theo1, -2, 10, 600), 0.0);
+  ra::DeviationResult dev;
+  dev.statistic = ra::Statistic::theo1;
+  dev.m = {10, 512};
+  dev.tau_s = {7.5, 384};
+  dev.deviation = {1.0, 2.0};
+  dev.n_terms = {1, 1};
+  const std::vector<int> alpha = {-2, -2};
+  const auto curve = ra::confidence_intervals(dev, alpha, 600);
+  EXPECT_DOUBLE_EQ(curve.edf[0], ra::total_edf(ra::Statistic::theo1, -2, 10, 600));
+  EXPECT_LT(curve.ci_low[0], 1.0);
+  EXPECT_GT(curve.ci_high[0], 1.0);
+  EXPECT_TRUE(std::isnan(curve.edf[1]));
+  EXPECT_TRUE(std::isnan(curve.ci_low[1]));
+  EXPECT_TRUE(std::isnan(curve.ci_high[1]));
 }
 
 TEST(EquivalentDof, EmpiricalFormulaIsCloseForWhiteFmAtLongTau) {

@@ -77,7 +77,7 @@ ConfidenceInterval chi2_interval(double sigma, double edf, double confidence = s
 // family and Thêo1 take their edf from total_edf.hpp (NaN edf: NaN bounds).
 struct ConfidenceCurve {
   double confidence = stable32_confidence;
-  std::vector<double> edf;
+  std::vector<double> edf;      // NaN where there is none (d = 0, or a formula's edf ≤ 0), with NaN bounds
   std::vector<double> ci_low;   // the deviation's unit
   std::vector<double> ci_high;
 };
