@@ -20,6 +20,7 @@ import copy
 import json
 import math
 import numbers
+import os
 
 import numpy as np
 
@@ -153,16 +154,28 @@ def _is_mapping(data) -> bool:
     return hasattr(data, "keys") and hasattr(data, "__getitem__")
 
 
-def _source(data, col, time_col, rate_hz, array_name: str, default_rate_hz=None):
-    """(mapping, label, column(s), time_col, rate_hz) for the library: a
-    mapping of columns as given (col: the command's --col, "rate_dph" by
-    default; the time column time_s when present and neither time_col nor
-    rate_hz is given, as the command), or one array as a column named
-    `array_name`."""
+def _is_path(data) -> bool:
+    return isinstance(data, (str, os.PathLike))
+
+
+def _source(data, col, time_col, rate_hz, array_name: str, default_rate_hz=None, topic=None):
+    """(data, label, column(s), time_col, rate_hz) for the library: a file's
+    path (a CSV, or a PX4 ULog read with topic=), read as the command reads
+    --input; a mapping of columns as given (col: the command's --col,
+    "rate_dph" by default; the time column time_s when present and neither
+    time_col nor rate_hz is given, as the command); or one array as a column
+    named `array_name`."""
     if rate_hz is not None:
         rate_hz = _number(rate_hz, "rate_hz", positive=True)
     if time_col is not None and not isinstance(time_col, str):
         raise TypeError(f"time_col must be a column name (str), not {type(time_col).__name__}")
+    if topic is not None and not isinstance(topic, str):
+        raise TypeError(f"topic must be a ULog topic name (str), not {type(topic).__name__}")
+    if _is_path(data):
+        path = os.fspath(data)
+        return path, path, "rate_dph" if col is None else col, time_col, rate_hz
+    if topic is not None:
+        raise TypeError(f"topic= picks a topic of a ULog file; {array_name} is not a file's path")
     if _is_mapping(data):
         cols = "rate_dph" if col is None else col
         if time_col is None and rate_hz is None:
@@ -255,11 +268,15 @@ class Noise(Fields):
 
 def deviation(data, rate_hz: float | None = None, stat: str = "oadev", taus="octave", data_type: str = "rate",
               confidence: float = STABLE32_CONFIDENCE, unit: str | None = None, missing: str = "error", *,
-              col: str | None = None, time_col: str | None = None, time_jitter: float = 0.01) -> Deviation:
+              col: str | None = None, time_col: str | None = None, time_jitter: float = 0.01,
+              topic: str | None = None) -> Deviation:
     """The Allan analysis of a record (``resotherm adev``): data one array
-    (at rate_hz, 1 Hz by default) or a mapping of columns (a dict, a pandas
-    DataFrame) with col= the column ("rate_dph" by default) and time_col=
-    its time column in s, or rate_hz=; with neither, time_s if present.
+    (at rate_hz, 1 Hz by default), a mapping of columns (a dict, a pandas
+    DataFrame) or a file's path (a CSV, or a PX4 ULog with topic=, read as
+    the command reads --input and --topic: its time column ``timestamp``
+    and PX4's rad/s unless said otherwise), with col= the column
+    ("rate_dph" by default) and time_col= its time column in s, or
+    rate_hz=; with neither, time_s if present.
     stat one of :func:`statistics` (adev, oadev, mdev, tdev, hdev the
     non-overlapping and ohdev the overlapping Hadamard deviation, the total
     family, theo1, ...); taus "octave", "decade", "dense[:N]", "all" or τ
@@ -275,42 +292,47 @@ def deviation(data, rate_hz: float | None = None, stat: str = "oadev", taus="oct
     time_jitter: the command's --time-jitter."""
     if col is not None and not isinstance(col, str):
         raise TypeError(f"col must be a column name (str), not {type(col).__name__}")
-    data, label, col, time_col, rate_hz = _source(data, col, time_col, rate_hz, "data", default_rate_hz=1.0)
+    data, label, col, time_col, rate_hz = _source(data, col, time_col, rate_hz, "data",
+                                                  default_rate_hz=None if _is_path(data) else 1.0, topic=topic)
     if isinstance(taus, str):
         taus_text = taus
     else:
         taus_text = _tau_text(taus)
     return Deviation(_c.deviation_analysis(data, label, str(col), time_col, rate_hz, stat, taus_text, data_type,
                                            _number(confidence, "confidence"), _unit(unit), missing,
-                                           _number(time_jitter, "time_jitter", positive=True)))
+                                           _number(time_jitter, "time_jitter", positive=True), topic))
 
 
 def stability(data, rate_hz: float | None = None, tau_s: float = 10.0, unit: str | None = None, *,
-              col: str | None = None, time_col: str | None = None, time_jitter: float = 0.01) -> Stability:
+              col: str | None = None, time_col: str | None = None, time_jitter: float = 0.01,
+              topic: str | None = None) -> Stability:
     """Bias and bias stability (``resotherm stability``): the mean, and the
     1σ (n−1) of the means of consecutive non-overlapping τ windows (GJB
-    2426A). data one array of rates at rate_hz, or a mapping of columns
-    with col= ("rate_dph" by default) and time_col= (s) or rate_hz= (with
+    2426A). data one array of rates at rate_hz, a mapping of columns or a
+    file's path (a CSV, or a ULog with topic=, as :func:`deviation`), with
+    col= ("rate_dph" by default) and time_col= (s) or rate_hz= (with
     neither, time_s if present). The numbers are the command's, bit for
     bit; the result has its JSON document's fields (mean, stability, tau_s,
     n_windows, samples_per_window, ...) and ``to_dict()``."""
     if col is not None and not isinstance(col, str):
         raise TypeError(f"col must be a column name (str), not {type(col).__name__}")
-    data, label, col, time_col, rate_hz = _source(data, col, time_col, rate_hz, "rate")
+    data, label, col, time_col, rate_hz = _source(data, col, time_col, rate_hz, "rate", topic=topic)
     return Stability(_c.stability(data, label, str(col), time_col, rate_hz, _number(tau_s, "tau_s", positive=True),
-                                  _unit(unit), _number(time_jitter, "time_jitter", positive=True)))
+                                  _unit(unit), _number(time_jitter, "time_jitter", positive=True), topic))
 
 
 def noise(data, *, col="rate_dph", time_col: str | None = None, rate_hz: float | None = None,
-          unit: str | None = None, confidence: float = 0.95, time_jitter: float = 0.01) -> Noise:
+          unit: str | None = None, confidence: float = 0.95, time_jitter: float = 0.01,
+          topic: str | None = None) -> Noise:
     """Gyro noise parameters for navigation filters (``resotherm noise``):
     per axis the noise model fitted to the whole overlapping Allan variance
     curve (N, B, K, Q, R where they show, each with its interval and τ
     range), the curve's minimum, the IEEE 952 slope-line readings beside it
-    and the warnings. data: a mapping of columns (a dict, a DataFrame);
+    and the warnings. data: a mapping of columns (a dict, a DataFrame) or
+    a file's path (a CSV, or a ULog with topic=, as :func:`deviation`);
     col: the axes, a list or "gx_dps,gy_dps,gz_dps"; time_col (s) or
     rate_hz as for :func:`stability`; unit as the command's --unit."""
-    if not _is_mapping(data):
+    if not _is_mapping(data) and not _is_path(data):
         data = {"rate": _array(data, "data")}
         col = "rate" if col == "rate_dph" else col
     if isinstance(col, str):
@@ -319,11 +341,11 @@ def noise(data, *, col="rate_dph", time_col: str | None = None, rate_hz: float |
         cols = list(col)
     else:
         raise TypeError(f"col must be a column name, \"a,b,c\" or a list of names, not {col!r}")
-    data, label, cols, time_col, rate_hz = _source(data, cols, time_col, rate_hz, "data")
+    data, label, cols, time_col, rate_hz = _source(data, cols, time_col, rate_hz, "data", topic=topic)
     if not (0 < _number(confidence, "confidence") < 1):
         raise ValueError(f"confidence must be in (0, 1), not {confidence!r}")
     return Noise(_c.noise(data, label, cols, time_col, rate_hz, _unit(unit), float(confidence),
-                          _number(time_jitter, "time_jitter", positive=True)))
+                          _number(time_jitter, "time_jitter", positive=True), topic))
 
 
 def read_log(path, topic: str | None = None, *, as_dataframe: bool = False):
@@ -333,7 +355,6 @@ def read_log(path, topic: str | None = None, *, as_dataframe: bool = False):
     time_s, the timestamp in s, first). A dict, or a pandas DataFrame with
     as_dataframe=True. A ULog without topic= raises ValueError listing its
     topics."""
-    import os
     return _c.read_log(os.fspath(path), topic, bool(as_dataframe))
 
 

@@ -1,6 +1,6 @@
 // The commands' pipelines for Python: `stability`, `adev` and `noise` on a
-// mapping of columns (column_data.hpp), through the workflow's run halves
-// (workflow::rate_records, then assess_stability / analyse_allan /
+// mapping of columns (column_data.hpp) or a file (read_rate_input), through
+// the workflow's run halves (rate_records, then assess_stability / analyse_allan /
 // analyse_noise on the records: the command's steps and checks, so its
 // numbers bit for bit), and read_log (a CSV or one ULog topic as columns).
 #include <fmt/core.h>
@@ -21,6 +21,7 @@
 #include "resotherm/model/rate_unit_label.hpp"
 #include "resotherm/workflow/allan_analysis.hpp"
 #include "resotherm/workflow/noise_analysis.hpp"
+#include "resotherm/workflow/rate_input.hpp"
 #include "resotherm/workflow/rate_record.hpp"
 #include "resotherm/workflow/request_error.hpp"
 #include "resotherm/workflow/stability.hpp"
@@ -31,17 +32,35 @@ namespace {
 
 // Where the columns come from, as Python gave them.
 struct ColumnsIn {
-  py::handle data;
-  std::string label;  // the argument's name ("data"), or the array's for one array
+  py::handle data;    // a mapping of columns, or a file's path (str)
+  std::string label;  // the argument's name ("data"), the array's for one array, or the path
   std::vector<std::string> columns;
   std::optional<std::string> time_col;
   std::optional<double> rate_hz;
   std::optional<std::string> unit;
   bool skip_missing = false;
   double time_jitter = 0.01;
+  std::optional<std::string> topic;
 };
 
+// A file read as the command reads --input (a CSV, or a ULog's topic with
+// its defaults: workflow::read_rate_input), so its numbers bit for bit.
+std::vector<workflow::RateRecord> file_records(const ColumnsIn& in) {
+  workflow::RateSource source;
+  source.input = in.data.cast<std::string>();
+  source.topic = in.topic.value_or("");
+  source.column = in.columns.front();
+  source.time_col = in.time_col;
+  source.rate_hz = in.rate_hz;
+  if (in.unit) source.unit = model::rate_unit_label(*in.unit);
+  source.skip_missing = in.skip_missing;
+  source.time_jitter = in.time_jitter;
+  py::gil_scoped_release release;
+  return workflow::read_rate_input(source, in.columns);
+}
+
 std::vector<workflow::RateRecord> records(const ColumnsIn& in) {
+  if (py::isinstance<py::str>(in.data)) return file_records(in);
   ColumnOptions options{.argument = in.label, .columns = in.columns};
   if (in.time_col) options.columns.push_back(*in.time_col);
   ColumnData d = columns_from_python(in.data, options);
@@ -106,7 +125,7 @@ py::dict deviation_analysis(py::handle data, const std::string& label, const std
                             std::optional<std::string> time_col, std::optional<double> rate_hz,
                             const std::string& stat, const std::string& taus, const std::string& data_type,
                             double confidence, std::optional<std::string> unit, const std::string& missing,
-                            double time_jitter) {
+                            double time_jitter, std::optional<std::string> topic) {
   if (missing != "error" && missing != "skip")
     throw py::value_error(fmt::format("missing must be error or skip, not '{}'", missing));
   workflow::AllanRequest request;
@@ -115,6 +134,7 @@ py::dict deviation_analysis(py::handle data, const std::string& label, const std
   request.confidence = confidence;
   request.kind = input_kind(data_type);
   request.source.input = label;
+  request.source.topic = topic.value_or("");
   request.source.column = col;
   request.source.time_col = time_col;
   request.source.rate_hz = rate_hz;
@@ -123,7 +143,7 @@ py::dict deviation_analysis(py::handle data, const std::string& label, const std
   request.source.time_jitter = time_jitter;
   return in_python_words([&] {
     std::vector<workflow::RateRecord> r =
-        records({data, label, {col}, time_col, rate_hz, unit, missing == "skip", time_jitter});
+        records({data, label, {col}, time_col, rate_hz, unit, missing == "skip", time_jitter, topic});
     workflow::AllanAnalysis a;
     {
       py::gil_scoped_release release;
@@ -136,9 +156,10 @@ py::dict deviation_analysis(py::handle data, const std::string& label, const std
 // `resotherm stability`: workflow::assess_stability's run half.
 py::dict stability(py::handle data, const std::string& label, const std::string& col,
                    std::optional<std::string> time_col, std::optional<double> rate_hz, double tau_s,
-                   std::optional<std::string> unit, double time_jitter) {
+                   std::optional<std::string> unit, double time_jitter, std::optional<std::string> topic) {
   return in_python_words([&] {
-    std::vector<workflow::RateRecord> r = records({data, label, {col}, time_col, rate_hz, unit, false, time_jitter});
+    std::vector<workflow::RateRecord> r =
+        records({data, label, {col}, time_col, rate_hz, unit, false, time_jitter, topic});
     const workflow::StabilityAssessment s = workflow::assess_stability(std::move(r.front()), tau_s);
     py::dict d;
     d["json"] = workflow::stability_json(s);
@@ -150,9 +171,10 @@ py::dict stability(py::handle data, const std::string& label, const std::string&
 // `resotherm noise`: workflow::analyse_noise's run half.
 py::dict noise(py::handle data, const std::string& label, const std::vector<std::string>& cols,
                std::optional<std::string> time_col, std::optional<double> rate_hz, std::optional<std::string> unit,
-               double confidence, double time_jitter) {
+               double confidence, double time_jitter, std::optional<std::string> topic) {
   workflow::NoiseRequest request;
   request.source.input = label;
+  request.source.topic = topic.value_or("");
   request.source.time_col = time_col;
   request.source.rate_hz = rate_hz;
   if (unit) request.source.unit = model::rate_unit_label(*unit);
@@ -161,7 +183,7 @@ py::dict noise(py::handle data, const std::string& label, const std::vector<std:
   request.confidence = confidence;
   return in_python_words([&] {
     if (cols.empty()) throw workflow::RequestError("give the gyro columns: --col a,b,c");
-    std::vector<workflow::RateRecord> r = records({data, label, cols, time_col, rate_hz, unit, false, time_jitter});
+    std::vector<workflow::RateRecord> r = records({data, label, cols, time_col, rate_hz, unit, false, time_jitter, topic});
     workflow::NoiseAnalysis a;
     {
       py::gil_scoped_release release;
@@ -220,11 +242,11 @@ py::object read_log(const std::string& path, std::optional<std::string> topic, b
 void add_workflow(py::module_& m) {
   m.def("deviation_analysis", &deviation_analysis, py::arg("data"), py::arg("label"), py::arg("col"),
         py::arg("time_col"), py::arg("rate_hz"), py::arg("stat"), py::arg("taus"), py::arg("data_type"),
-        py::arg("confidence"), py::arg("unit"), py::arg("missing"), py::arg("time_jitter"));
+        py::arg("confidence"), py::arg("unit"), py::arg("missing"), py::arg("time_jitter"), py::arg("topic"));
   m.def("stability", &stability, py::arg("data"), py::arg("label"), py::arg("col"), py::arg("time_col"),
-        py::arg("rate_hz"), py::arg("tau_s"), py::arg("unit"), py::arg("time_jitter"));
+        py::arg("rate_hz"), py::arg("tau_s"), py::arg("unit"), py::arg("time_jitter"), py::arg("topic"));
   m.def("noise", &noise, py::arg("data"), py::arg("label"), py::arg("cols"), py::arg("time_col"), py::arg("rate_hz"),
-        py::arg("unit"), py::arg("confidence"), py::arg("time_jitter"));
+        py::arg("unit"), py::arg("confidence"), py::arg("time_jitter"), py::arg("topic"));
   m.def("read_log", &read_log, py::arg("path"), py::arg("topic"), py::arg("as_dataframe"));
 }
 

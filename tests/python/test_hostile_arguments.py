@@ -38,11 +38,23 @@ def test_messages_name_the_python_arguments_not_the_command_flags():
     lambda bad: at.gradev(bad),
 ])
 def test_object_arrays_raise_a_plain_type_error(call):
-    for bad in (np.array(["a", "b", "c"], dtype=object), [object(), object()], "text"):
+    for bad in (np.array(["a", "b", "c"], dtype=object), [object(), object()], b"text"):
         with pytest.raises(TypeError) as e:
             call(bad)
         assert SIGNATURE_DUMP not in str(e.value), str(e.value)
         assert "must be an array of numbers" in str(e.value), str(e.value)
+
+
+@pytest.mark.parametrize("call", [
+    lambda path: resotherm.deviation(path, rate_hz=1.0),
+    lambda path: resotherm.stability(path, rate_hz=1.0),
+    lambda path: resotherm.noise(path, rate_hz=1.0),
+])
+def test_a_string_is_a_files_path_and_a_missing_file_a_value_error_naming_it(call, tmp_path):
+    with pytest.raises(ValueError, match=r"no-such\.csv: cannot open"):
+        call(str(tmp_path / "no-such.csv"))
+    with pytest.raises(ValueError, match=r"no-such\.csv: cannot open"):
+        call(tmp_path / "no-such.csv")
 
 
 @pytest.mark.parametrize("seed", [-1, 2**64, 1.5, "7"])

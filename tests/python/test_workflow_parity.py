@@ -1,7 +1,8 @@
 """stability, deviation and noise on a mapping of columns against the
 commands on the same columns written as CSV: the workflow's run halves on
 the arrays, so the same numbers to the bit (the JSON documents parsed and
-compared key by key, except the keys naming where the data came from)."""
+compared key by key, except the keys naming where the data came from); and
+on a file's path, the command's own reading of it."""
 import json
 import math
 
@@ -83,6 +84,48 @@ def test_noise_at_a_rate_on_a_dataframe_is_the_command(log):
     for a, b in zip(py["axes"], cli["axes"]):
         for key in set(b) - PROVENANCE:
             assert a[key] == b[key], key
+
+
+def test_a_csv_path_is_read_as_the_command_reads_its_input(log):
+    path, _ = log
+    cli = json.loads(run_cli("adev", "--input", path, "--col", "gx_dps", "--taus", "decade", "--json").stdout)
+    d = resotherm.deviation(path, col="gx_dps", taus="decade")
+    # the same input, so the provenance too
+    assert d.to_dict() == cli
+    cli = json.loads(run_cli("stability", "--input", path, "--col", "gy_dps", "--tau", 5, "--json").stdout)
+    assert resotherm.stability(str(path), col="gy_dps", tau_s=5).to_dict() == cli
+
+
+def test_a_ulog_topic_is_read_as_the_command_reads_it():
+    if not ULOG.exists():
+        pytest.skip(f"no {ULOG}")
+    # PX4's defaults: the time column `timestamp` (µs), the gyro fields in rad/s;
+    # this log's sensor_combined has a start-up gap, so its rate is given.
+    axes = "gyro_rad[0],gyro_rad[1],gyro_rad[2]"
+    cli = json.loads(run_cli("noise", "--input", ULOG, "--topic", "sensor_combined", "--col", axes, "--rate-hz", 200,
+                             "--format", "json").stdout)
+    n = resotherm.noise(ULOG, topic="sensor_combined", col=axes, rate_hz=200)
+    assert n.to_dict() == cli
+    assert [a["unit"] for a in cli["axes"]] == ["radps"] * 3
+    cli = json.loads(run_cli("adev", "--input", ULOG, "--topic", "sensor_combined:0", "--col", "gyro_rad[1]",
+                             "--rate-hz", 200, "--json").stdout)
+    d = resotherm.deviation(ULOG, topic="sensor_combined:0", col="gyro_rad[1]", rate_hz=200)
+    assert d.to_dict() == cli and d.n_samples == 1298
+    cli = json.loads(run_cli("stability", "--input", ULOG, "--topic", "sensor_combined", "--col", "gyro_rad[2]",
+                             "--rate-hz", 200, "--tau", 1, "--json").stdout)
+    assert resotherm.stability(ULOG, topic="sensor_combined", col="gyro_rad[2]", rate_hz=200,
+                               tau_s=1).to_dict() == cli
+
+
+def test_a_ulog_without_its_topic_or_a_topic_without_a_ulog_is_refused(log):
+    path, cols = log
+    if ULOG.exists():
+        with pytest.raises(ValueError, match=r"is a ULog: give topic='NAME\[:INSTANCE\]'"):
+            resotherm.stability(ULOG, col="x")
+    with pytest.raises(ValueError, match=r"^topic is for a ULog input \(FILE\.ulg\); .*log\.csv is not one$"):
+        resotherm.deviation(path, col="gx_dps", topic="sensor_gyro")
+    with pytest.raises(TypeError, match=r"^topic= picks a topic of a ULog file; data is not a file's path"):
+        resotherm.noise(cols, col="gx_dps", topic="sensor_gyro")
 
 
 def test_a_time_column_the_command_refuses_is_refused_naming_the_row(log):
