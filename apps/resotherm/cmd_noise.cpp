@@ -1,14 +1,16 @@
 // resotherm noise: gyro noise parameters for navigation filters, with intervals.
 #include <fmt/core.h>
 
+#include <filesystem>
+
 #include "choice_option.hpp"
 #include "command.hpp"
 #include "finite_option.hpp"
 #include "rate_options.hpp"
 #include "ulog_option.hpp"
-#include <filesystem>
 
 #include "resotherm/io/output_file.hpp"
+#include "resotherm/text/escape.hpp"
 #include "resotherm/workflow/column_names.hpp"
 #include "resotherm/workflow/filter_noise_file.hpp"
 #include "resotherm/workflow/noise_analysis.hpp"
@@ -87,7 +89,8 @@ void add_noise_command(CLI::App& app, Runner& run) {
     // The warnings on stderr when the output is a filter's file (its comments hold the figures, not them).
     if (a.format != NoiseFormat::text)
       for (const auto& axis : analysis.axes)
-        for (const auto& w : axis.warnings) fmt::print(stderr, "resotherm noise: {}: {}\n", axis.column, w);
+        for (const auto& w : axis.warnings)
+          fmt::print(stderr, "resotherm noise: {}: {}\n", text::terminal(axis.column), text::terminal(w));
     if (!a.figure_dir.empty()) {
       std::filesystem::create_directories(a.figure_dir);
       report::render_figures({workflow::noise_figure(analysis), workflow::noise_psd_figure(analysis)}, a.figure_dir);

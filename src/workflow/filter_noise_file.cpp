@@ -58,7 +58,7 @@ std::string header(const NoiseAnalysis& a, const std::string& c, std::string_vie
       "{} generalised least squares, Jurado et al. NAVIGATION 2019). N: white rate noise density (angle\n"
       "{} random walk), K: rate random walk, both continuous-time. The figures are the sensor's alone, no margin:\n"
       "{} a filter usually needs more (vibration, scale factor, timing); see docs/noise-parameters.md.\n",
-      c, target, io::shown_path(a.request.source.input), cols, a.rate_hz(), c, c, c, c);
+      c, target, io::shown_path(a.input), cols, a.rate_hz(), c, c, c, c);
 }
 
 std::string key_comment(const KeyFigure& k, const std::string& c, const char* what) {
@@ -92,14 +92,14 @@ std::string filter_noise_file(const NoiseAnalysis& a, FilterFormat format) {
   }
   if (!any)
     throw io::DataError(
-        fmt::format("{}: every axis is constant: no noise figures", io::shown_path(a.request.source.input)));
+        fmt::format("{}: every axis is constant: no noise figures", io::shown_path(a.input)));
   const bool yaml = format != FilterFormat::px4 && format != FilterFormat::ardupilot;
   const std::string c = "#";
   const KeyFigure n = key_figure(a, NoiseTerm::angle_random_walk, c);
   const KeyFigure k = key_figure(a, NoiseTerm::rate_random_walk, c);
   if (n.bound)
     throw io::DataError(fmt::format("{}: no axis shows white noise (angle random walk N): no noise density to write",
-                                    io::shown_path(a.request.source.input)));
+                                    io::shown_path(a.input)));
   const double rate = a.rate_hz();
   std::string out;
   if (yaml && format != FilterFormat::kalibr) out += "%YAML:1.0\n---\n";  // OpenCV FileStorage

@@ -302,6 +302,7 @@ NoiseAnalysis analyse_noise(const NoiseRequest& request, std::vector<RateRecord>
   if (records.size() != request.columns.size()) throw RequestError("one record per column is needed");
   NoiseAnalysis a;
   a.request = request;
+  a.input = records.empty() ? request.source.input : records.front().path;
   for (RateRecord& r : records) a.axes.push_back(analyse_noise_axis(std::move(r), request.confidence));
   return a;
 }
@@ -316,7 +317,7 @@ std::string noise_text(const NoiseAnalysis& a) {
   std::string out;
   for (const NoiseAxis& axis : a.axes) {
     out += fmt::format("column '{}' ({}) of {}: {} samples, tau0 = {:.6g} s (from {}), record {:.6g} s\n", axis.column,
-                       unit_or(axis, "unit unknown"), io::shown_path(a.request.source.input),
+                       unit_or(axis, "unit unknown"), io::shown_path(a.input),
                        axis.n_samples, axis.tau0_s, axis.tau0_source,
                        static_cast<double>(axis.n_samples) * axis.tau0_s);
     if (axis.kind == AxisKind::constant) {
@@ -375,7 +376,7 @@ std::string noise_text(const NoiseAnalysis& a) {
 
 std::string noise_json(const NoiseAnalysis& a) {
   nlohmann::json doc;
-  doc["input"] = a.request.source.input;
+  doc["input"] = a.input;
   doc["confidence"] = a.request.confidence;
   doc["method"] =
       "noise model 3Q^2/tau^2 + N^2/tau + (2 ln2/pi) B^2 + K^2 tau/3 + R^2 tau^2/2 (IEEE Std 952-1997 Annex C) "
@@ -493,7 +494,7 @@ report::Figure noise_figure(const NoiseAnalysis& a) {
   }
   if (in.curves.empty())
     throw io::DataError(
-        fmt::format("{}: every axis is constant: no curve to draw", io::shown_path(a.request.source.input)));
+        fmt::format("{}: every axis is constant: no curve to draw", io::shown_path(a.input)));
   report::Figure fig = report::deviation_figure(in);
   fig.caption = "Overlapping Allan deviation of each axis with its 68 % confidence band, and the noise model fitted "
                 "to it (dashed; IEEE Std 952 Annex C terms, generalised least squares).";
@@ -519,7 +520,7 @@ report::Figure noise_psd_figure(const NoiseAnalysis& a) {
   }
   if (in.curves.empty())
     throw io::DataError(
-        fmt::format("{}: every axis is constant: no spectrum to draw", io::shown_path(a.request.source.input)));
+        fmt::format("{}: every axis is constant: no spectrum to draw", io::shown_path(a.input)));
   report::Figure fig = report::spectrum_figure(in);
   fig.caption = "Noise density √(S/2) of each axis from its Welch spectrum S (Hann window, half overlap), and the "
                 "white-noise density N of the Allan fit (dashed) where white rate noise sits.";

@@ -162,7 +162,8 @@ TEST(UlogRecordCli, AdevOfThreeGyroFieldsIsInRadPerS) {
   EXPECT_EQ(a.out.find("column unit"), std::string::npos) << a.out;
 }
 
-// noise reads a ULog topic as adev does: in memory, PX4's gyro fields in rad/s.
+// noise reads a ULog topic as adev does: in memory, PX4's gyro fields in rad/s,
+// its text and the filter's file naming the topic instance as adev's do.
 TEST(UlogRecordCli, NoiseOfThreeGyroFieldsNeedsNoTemporaryFile) {
   const fs::path dir = scratch_dir();
   write_file(dir / "g.ulg", three_axis_ulog());
@@ -173,12 +174,15 @@ TEST(UlogRecordCli, NoiseOfThreeGyroFieldsNeedsNoTemporaryFile) {
   ASSERT_EQ(n.status, 0) << n.err;
   for (const char* axis : {"x", "y", "z"})
     EXPECT_NE(n.out.find(std::string("column '") + axis + "' (radps) of " + (dir / "g.ulg").string() +
-                         ": 2000 samples, tau0 = 0.01 s (from time column 'timestamp')"),
+                         ": topic sensor_gyro:0: 2000 samples, tau0 = 0.01 s (from time column 'timestamp')"),
               std::string::npos)
         << n.out;
   // A filter's file needs a known unit: rad/s is one.
   ASSERT_EQ(k.status, 0) << k.err;
   EXPECT_NE(k.out.find("gyroscope_noise_density:"), std::string::npos) << k.out;
+  EXPECT_NE(k.out.find("from resotherm noise: " + (dir / "g.ulg").string() + ": topic sensor_gyro:0 columns x,y,z"),
+            std::string::npos)
+      << k.out;
   EXPECT_FALSE(fs::exists(dir / "no-such-folder"));
   // Without a topic a ULog is refused as the other commands refuse it.
   const auto none = run_resotherm("noise --input " + q(dir / "g.ulg") + " --col x");

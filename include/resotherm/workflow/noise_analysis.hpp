@@ -66,6 +66,9 @@ struct NoiseAxis {
 
 struct NoiseAnalysis {
   NoiseRequest request;
+  // What the records were read from, as the text and JSON name it: the
+  // file, "log.ulg: topic sensor_gyro:1", or Python's argument.
+  std::string input;
   std::vector<NoiseAxis> axes;
   double rate_hz() const { return axes.empty() ? 0.0 : 1.0 / axes.front().tau0_s; }
 };
