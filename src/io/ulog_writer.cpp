@@ -52,15 +52,24 @@ UlogWriter::UlogWriter(std::uint64_t start_timestamp_us) {
   message('B', std::string(40, '\0'));  // no compat, no incompat flags, no appended data
 }
 
-void UlogWriter::message(char type, std::string_view body) {
+void UlogWriter::message(char type, std::string_view body) { append_message(out_, type, body); }
+
+void UlogWriter::append_message(std::string& out, char type, std::string_view body) {
   if (body.size() > 65535) throw DataError("ULog message longer than 65535 bytes");
-  put_le(out_, body.size(), 2);
-  out_.push_back(type);
-  out_.append(body);
+  put_le(out, body.size(), 2);
+  out.push_back(type);
+  out.append(body);
+}
+
+void UlogWriter::start_data() {
+  if (data_started_) return;
+  out_ += subscriptions_;
+  subscriptions_.clear();
+  data_started_ = true;
 }
 
 void UlogWriter::info(std::string_view key, std::string_view value) {
-  if (data_started_) throw RequestError("UlogWriter::info after the first topic");
+  if (!topics_.empty()) throw RequestError("UlogWriter::info after the first topic");
   const std::string k = fmt::format("char[{}] {}", value.size(), key);
   if (k.size() > 255) throw DataError("ULog info key longer than 255 bytes");
   std::string body(1, static_cast<char>(k.size()));
@@ -75,6 +84,9 @@ std::uint16_t UlogWriter::add_topic(std::string_view name, const std::vector<Ulo
     throw RequestError("a ULog topic's first field is uint64_t timestamp");
   if (topics_.size() >= 65535) throw DataError("more than 65535 ULog subscriptions");
   if (std::find(formats_.begin(), formats_.end(), name) == formats_.end()) {
+    if (data_started_)
+      throw RequestError(fmt::format("UlogWriter: topic {}'s format after the data began (formats belong to the "
+                                     "definitions section: add every topic first)", name));
     std::string body = std::string(name) + ":";
     for (const UlogFieldSpec& f : fields)
       body += f.array_size ? fmt::format("{}[{}] {};", type_name(f.type), f.array_size, f.name)
@@ -86,8 +98,9 @@ std::uint16_t UlogWriter::add_topic(std::string_view name, const std::vector<Ulo
   std::string body(1, static_cast<char>(multi_id));
   put_le(body, msg_id, 2);
   body += name;
-  message('A', body);
-  data_started_ = true;
+  // Subscriptions open the data section: held back until the data begins,
+  // so that every format stays in the definitions (pyulog reads no other way).
+  append_message(data_started_ ? out_ : subscriptions_, 'A', body);
   Topic t;
   for (const UlogFieldSpec& f : fields) t.scalars.insert(t.scalars.end(), std::max<std::size_t>(f.array_size, 1), f.type);
   topics_.push_back(std::move(t));
@@ -101,6 +114,7 @@ void UlogWriter::data(std::uint16_t msg_id, std::span<const double> values) {
   std::string body;
   put_le(body, msg_id, 2);
   for (std::size_t i = 0; i < values.size(); ++i) put_value(body, t.scalars[i], values[i]);
+  start_data();
   message('D', body);
 }
 
@@ -108,6 +122,7 @@ void UlogWriter::log_message(char level, std::uint64_t timestamp_us, std::string
   std::string body(1, level);
   put_le(body, timestamp_us, 8);
   body += text;
+  start_data();
   message('L', body);
 }
 

@@ -60,6 +60,20 @@ TEST(UlogCli, InspectListsTopicsInstancesFieldsRowsAndRates) {
             std::string::npos);
 }
 
+// The command that runs pyulog's ulog2csv on `topic` of `ulog` into `dir`
+// (as DIR/NAME_TOPIC_0.csv); empty where pyulog or numpy cannot run.
+std::string ulog2csv(const fs::path& ulog, const std::string& topic, const fs::path& dir) {
+  const std::string pyulog = std::string(RESOTHERM_SHARED_DIR) + "/ref/pyulog";
+  std::string py;
+  for (const char* p : {"/usr/bin/python3", "python3"})
+    if (py.empty() && std::system((std::string(p) + " -c 'import numpy' >/dev/null 2>&1").c_str()) == 0) py = p;
+  if (py.empty() || !fs::exists(pyulog + "/pyulog/ulog2csv.py")) return {};
+  return "cd " + q(dir) + " && PYTHONPATH=" + q(pyulog) + " " + py +
+         " -c 'import sys; from pyulog.ulog2csv import convert_ulog2csv as c; "
+         "c(sys.argv[1], sys.argv[2], sys.argv[3], \",\", None, None)' " +
+         q(ulog) + " " + topic + " " + q(dir) + " >/dev/null";
+}
+
 TEST(UlogCli, InspectCsvGivesRowsDelimiterAndUnitsFromNames) {
   const auto dir = scratch_dir();
   write_file(dir / "log.csv", "time_s;freq_hz;rate_dph;case_temp_c;note\n0;1;2;3;4\n1;1;2;3;4\n");
@@ -85,15 +99,8 @@ TEST(UlogCli, ConvertWritesTheTopicAsUlog2csvDoes) {
             std::string::npos)
       << text;
   // pyulog's own ulog2csv, where it can run: the same header and values.
-  const std::string pyulog = std::string(RESOTHERM_SHARED_DIR) + "/ref/pyulog";
-  std::string py;
-  for (const char* p : {"/usr/bin/python3", "python3"})
-    if (py.empty() && std::system((std::string(p) + " -c 'import numpy' >/dev/null 2>&1").c_str()) == 0) py = p;
-  if (py.empty() || !fs::exists(pyulog + "/pyulog/ulog2csv.py")) GTEST_SKIP() << "pyulog or numpy not available";
-  const std::string cmd = "cd " + q(dir) + " && PYTHONPATH=" + q(pyulog) + " " + py +
-                          " -c 'import sys; from pyulog.ulog2csv import convert_ulog2csv as c; "
-                          "c(sys.argv[1], \"sensor_combined\", sys.argv[2], \",\", None, None)' " +
-                          q(small_ulg) + " " + q(dir) + " >/dev/null";
+  const std::string cmd = ulog2csv(small_ulg, "sensor_combined", dir);
+  if (cmd.empty()) GTEST_SKIP() << "pyulog or numpy not available";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   ASSERT_EQ(run_resotherm("convert --input " + q(small_ulg) + " --topic sensor_combined --out " + q(dir / "sc.csv")).status, 0);
   const Csv ours = parse_csv(read_file(dir / "sc.csv"));
@@ -101,6 +108,26 @@ TEST(UlogCli, ConvertWritesTheTopicAsUlog2csvDoes) {
   EXPECT_EQ(ours.header, theirs.header);
   ASSERT_EQ(ours.rows.size(), 1298u);
   EXPECT_EQ(ours.rows, theirs.rows);
+}
+
+// The simulator's ULog (two topics) read by the reference reader: every
+// format in the definitions section, so pyulog finds both topics, with
+// the values convert writes.
+TEST(UlogCli, PyulogReadsTheSimulatorsLogAsConvertDoes) {
+  const auto dir = scratch_dir();
+  ASSERT_EQ(run_resotherm("simulate --scenario paper-static --duration 50 --out " + q(dir / "sim.ulg")).status, 0);
+  for (const char* topic : {"sensor_gyro", "resotherm_sim"}) {
+    const std::string cmd = ulog2csv(dir / "sim.ulg", topic, dir);
+    if (cmd.empty()) GTEST_SKIP() << "pyulog or numpy not available";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const fs::path ours = dir / (std::string(topic) + ".csv");
+    ASSERT_EQ(run_resotherm("convert --input " + q(dir / "sim.ulg") + " --topic " + topic + " --out " + q(ours)).status, 0);
+    const Csv a = parse_csv(read_file(ours));
+    const Csv b = parse_csv(read_file(dir / ("sim_" + std::string(topic) + "_0.csv")));
+    EXPECT_EQ(a.header, b.header) << topic;
+    EXPECT_EQ(a.rows.size(), 501u) << topic;  // 50 s at 10 Hz
+    EXPECT_EQ(a.rows, b.rows) << topic;
+  }
 }
 
 TEST(UlogCli, BadTopicsFieldsAndFilesAreOneLineErrorsAndWriteNothing) {

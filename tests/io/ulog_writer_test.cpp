@@ -54,6 +54,43 @@ TEST(UlogWriter, RoundTripOfScalarsArraysAndInstances) {
             (std::vector<std::string>{"timestamp", "device_id", "v[0]", "v[1]", "v[2]", "count", "d"}));
 }
 
+// The message types in the order written, after the header and flag bits.
+std::string message_types(const std::string& bytes) {
+  std::string kinds;
+  for (std::size_t at = 16; at + 3 <= bytes.size();) {
+    const std::size_t size = static_cast<unsigned char>(bytes[at]) | static_cast<unsigned char>(bytes[at + 1]) << 8;
+    kinds += bytes[at + 2];
+    at += 3 + size;
+  }
+  return kinds;
+}
+
+TEST(UlogWriter, EveryFormatComesBeforeTheFirstSubscription) {
+  // The definitions section (B, I, F) whole, then the data section (A, D,
+  // L): pyulog stops reading formats at the first subscription.
+  UlogWriter w;
+  w.info("ver_hw", "RESOTHERM_TEST");
+  const auto a = w.add_topic("sensor_gyro", {{UlogType::uint64, "timestamp"}, {UlogType::float32, "x"}});
+  const auto b = w.add_topic("truth", {{UlogType::uint64, "timestamp"}, {UlogType::float64, "y"}});
+  const double ra[] = {1, 0.5}, rb[] = {1, 0.25};
+  w.data(a, ra);
+  w.data(b, rb);
+  // Another instance of a known format is a subscription in the data section.
+  const auto c = w.add_topic("sensor_gyro", {{UlogType::uint64, "timestamp"}, {UlogType::float32, "x"}}, 1);
+  w.data(c, ra);
+  w.log_message('6', 2, "done");
+  EXPECT_EQ(message_types(w.bytes()), "BIFFAADDADL");
+  const auto log = parse(w.bytes());
+  EXPECT_EQ(log.topic("truth", 0).value(1, 0), 0.25);
+  EXPECT_EQ(log.topic("sensor_gyro", 1).value(1, 0), 0.5);
+  // A new format once the data has begun would belong to the definitions.
+  EXPECT_THROW((void)w.add_topic("late", {{UlogType::uint64, "timestamp"}}), resotherm::RequestError);
+  // Subscriptions without data are written too.
+  UlogWriter empty;
+  (void)empty.add_topic("t", {{UlogType::uint64, "timestamp"}});
+  EXPECT_EQ(message_types(empty.take_bytes()), "BFA");
+}
+
 TEST(UlogWriter, RefusesWhatItCannotWrite) {
   UlogWriter w;
   EXPECT_THROW((void)w.add_topic("t", {{UlogType::float32, "x"}}), resotherm::RequestError);  // no timestamp first
