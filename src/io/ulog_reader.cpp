@@ -12,6 +12,11 @@
 #include <optional>
 #include <string_view>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "resotherm/io/data_error.hpp"
 
 namespace resotherm::io {
@@ -475,7 +480,44 @@ bool is_ulog_file(const std::string& path) {
   return std::memcmp(head, magic, 7) == 0;
 }
 
+namespace {
+
+// A file mapped read-only, parsed in place: no copy into a buffer, no
+// zero-filled buffer first (together two thirds of reading a 500 MB log).
+class MappedFile {
+ public:
+  explicit MappedFile(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return;
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+      void* p = ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+      if (p != MAP_FAILED) {
+        data_ = p;
+        size_ = static_cast<std::size_t>(st.st_size);
+        ::madvise(data_, size_, MADV_SEQUENTIAL);
+      }
+    }
+    ::close(fd);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  ~MappedFile() {
+    if (data_) ::munmap(data_, size_);
+  }
+  bool mapped() const noexcept { return data_ != nullptr; }
+  std::span<const std::uint8_t> bytes() const noexcept { return {static_cast<const std::uint8_t*>(data_), size_}; }
+
+ private:
+  void* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+}  // namespace
+
 UlogLog read_ulog(const std::string& path, const UlogOptions& options) {
+  if (const MappedFile file(path); file.mapped()) return parse_ulog(file.bytes(), path, options);
+  // Not a regular file that maps (a pipe, an empty file): read as a stream.
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DataError(fmt::format("{}: cannot open", shown_path(path)));
   std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
