@@ -21,24 +21,7 @@ cat "$CSV" > /dev/null  # the same warm page cache for both
 
 REPEAT=${REPEAT:-3}  # runs per command; the fastest (by wall time) is kept, for both sides alike
 
-measure() {  # name, command...: wall s and max RSS MiB from /usr/bin/time -v, best of $REPEAT
-  name=$1; shift
-  best=
-  "$@" > /dev/null 2>&1  # warm-up, not measured
-  for i in $(seq "$REPEAT"); do
-    /usr/bin/time -v "$@" > "$DIR/$name.run.json" 2> "$DIR/$name.run.time"
-    w=$(grep 'Elapsed (wall clock)' "$DIR/$name.run.time" | awk '{n=split($NF,a,":"); s=0; for(k=1;k<=n;k++) s=s*60+a[k]; print s}')
-    all="${all:-}$name run $i: wall=$w s\n"
-    if [ -z "$best" ] || awk "BEGIN{exit !($w < $best)}"; then
-      best=$w
-      mv "$DIR/$name.run.json" "$DIR/$name.json"
-      mv "$DIR/$name.run.time" "$DIR/$name.time"
-    fi
-  done
-  rm -f "$DIR/$name.run.json" "$DIR/$name.run.time"
-  rss=$(grep 'Maximum resident' "$DIR/$name.time" | awk '{printf "%.0f", $NF/1024}')
-  echo "$name walls:$(printf "$all" | grep "^$name " | sed 's/.*wall=/ /' | tr -d '\n') -> best $best s, rss_mib=$rss"
-}
+. "$HERE/measure.sh"
 
 echo "machine: $(lscpu | grep 'Model name' | sed 's/ \+/ /g'), $(nproc) cores, load: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "file: $CSV ($(du -m "$CSV" | cut -f1) MiB, $ROWS rows)"

@@ -23,24 +23,7 @@ ULG=$DIR/static_${RATE}hz_${DURATION}s.ulg
 cat "$ULG" > /dev/null  # the same warm page cache for every side
 REPEAT=${REPEAT:-3}
 
-measure() {  # name, command...: wall s and max RSS MiB from /usr/bin/time -v, best of $REPEAT
-  name=$1; shift
-  best=
-  "$@" > /dev/null 2>&1  # warm-up, not measured
-  for i in $(seq "$REPEAT"); do
-    /usr/bin/time -v "$@" > "$DIR/$name.run.out" 2> "$DIR/$name.run.time"
-    w=$(grep 'Elapsed (wall clock)' "$DIR/$name.run.time" | awk '{n=split($NF,a,":"); s=0; for(k=1;k<=n;k++) s=s*60+a[k]; print s}')
-    walls="${walls:-}$name $w\n"
-    if [ -z "$best" ] || awk "BEGIN{exit !($w < $best)}"; then
-      best=$w
-      mv "$DIR/$name.run.out" "$DIR/$name.out"
-      mv "$DIR/$name.run.time" "$DIR/$name.time"
-    fi
-  done
-  rm -f "$DIR/$name.run.out" "$DIR/$name.run.time"
-  rss=$(grep 'Maximum resident' "$DIR/$name.time" | awk '{printf "%.0f", $NF/1024}')
-  echo "$name walls:$(printf "$walls" | grep "^$name " | sed "s/^$name / /" | tr -d '\n') s -> best $best s, rss_mib=$rss"
-}
+. "$HERE/measure.sh"
 
 # convert the topic to CSV, then adev on it: what a ULog cost before it was
 # read in memory. (The CSV's timestamp is in µs, read as s: its tau_s are
@@ -62,9 +45,9 @@ d = sys.argv[1]
 def wall(name):
     v = re.search(r"Elapsed \(wall clock\).*: (\S+)", open(f"{d}/{name}.time").read()).group(1).split(":")
     return sum(float(x) * 60 ** i for i, x in enumerate(reversed(v)))
-ours = json.load(open(f"{d}/resotherm_adev.out"))
-two = json.load(open(f"{d}/two_step.out"))
-ref = json.load(open(f"{d}/pyulog_numpy.out"))
+ours = json.load(open(f"{d}/resotherm_adev.json"))
+two = json.load(open(f"{d}/two_step.json"))
+ref = json.load(open(f"{d}/pyulog_numpy.json"))
 assert ours["adev"] == two["adev"], "the topic in memory and its CSV differ"
 worst = max(abs(a / b - 1) for a, b in zip(ours["adev"], ref["adev"]))
 print(f"{len(ours['adev'])} taus; in memory = through CSV to the bit; against pyulog + numpy worst relative "
