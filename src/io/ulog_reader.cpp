@@ -483,7 +483,8 @@ bool is_ulog_file(const std::string& path) {
 namespace {
 
 // A file mapped read-only, parsed in place: no copy into a buffer, no
-// zero-filled buffer first (together two thirds of reading a 500 MB log).
+// zero-filled buffer first (more than half of reading a 500 MB log; a
+// file truncated while it is read would fault, as with any mapping).
 class MappedFile {
  public:
   explicit MappedFile(const std::string& path) {

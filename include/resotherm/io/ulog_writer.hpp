@@ -4,9 +4,9 @@
 // format per topic of scalar and array fields, its add_logged subscription
 // and data messages. The definitions section (flag bits, info, formats)
 // comes whole before the data section (subscriptions, data, logged
-// strings), as the format lays out and pyulog needs. What the simulator writes and the tests build logs
-// with; io::read_ulog reads it back. Bytes go to a buffer; write the file
-// with io::write_text_file (atomic).
+// strings), as the format lays out and pyulog needs. What the simulator
+// writes and the tests build logs with; io::read_ulog reads it back. Bytes
+// go to a buffer; write the file with io::write_text_file (atomic).
 #include <cstdint>
 #include <span>
 #include <string>
