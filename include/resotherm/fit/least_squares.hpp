@@ -38,8 +38,8 @@ struct FitOptions {
   // falls to or below this (scaled variables, so it is a relative threshold:
   // an estimate of 1/condition number of the scaled design).
   double rank_tolerance = 1e-13;
-  // Rounds of iterative refinement (step 4 above). One round reaches what
-  // long double can give on every NIST StRD set; more rounds add nothing
+  // Steps of iterative refinement (step 4 above). One step reaches what
+  // long double can give on every NIST StRD set; more steps add nothing
   // measurable (docs/fit.md); 0 turns it off (plain double-precision QR).
   int refinement_steps = 1;
 };
